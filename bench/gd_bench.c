@@ -17,11 +17,11 @@
 #include "gd_clock.h"
 #include "../tests/paper_case.h"
 
-#include "gd_casefile.h"
+#include "geardyn/casefile.h"
 #include "gd_format.h"
-#include "gd_model.h"
+#include "geardyn/model.h"
 #include "gd_pipeline.h"
-#include "gd_solve.h"
+#include "geardyn/solve.h"
 
 int main(int argc, char **argv);
 

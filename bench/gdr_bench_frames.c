@@ -14,8 +14,8 @@
 #include "gd_clock.h"
 #include "paper_case.h"
 
-#include "gd_model.h"
-#include "gd_solve.h"
+#include "geardyn/model.h"
+#include "geardyn/solve.h"
 #include "gdr_animation.h"
 #include "gdr_plot.h"
 

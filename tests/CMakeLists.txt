@@ -22,16 +22,16 @@ endfunction()
 
 gd_add_test(test_status)
 # Each group of modules registers its tests in its own fragment.
-include(geometry.cmake OPTIONAL)    # geometry, stiffness
-include(casefile.cmake OPTIONAL)    # case files
-include(model.cmake OPTIONAL)       # model, modes
-include(solver.cmake OPTIONAL)      # integrators, solve
-include(output.cmake OPTIONAL)      # summary, output files
-include(format.cmake OPTIONAL)      # the %.17g formatter
-include(analysis.cmake OPTIONAL)    # spectra, periodicity, resonance
-include(audit.cmake OPTIONAL)       # numerics audit, sensitivity, SHA-256
-include(plot.cmake OPTIONAL)        # render: plot layer
-include(figures.cmake OPTIONAL)     # render: results folder, the report's figures
-include(gears3d.cmake OPTIONAL)     # render: 3D frames, plane of action
-include(cli.cmake OPTIONAL)         # the command-line program end to end
-include(report.cmake OPTIONAL)      # render: the HTML report, `geardyn report`
+include(geometry.cmake)    # geometry, stiffness
+include(casefile.cmake)    # case files
+include(model.cmake)       # model, modes
+include(solver.cmake)      # integrators, solve
+include(output.cmake)      # summary, output files
+include(format.cmake)      # the %.17g formatter
+include(analysis.cmake)    # spectra, periodicity, resonance
+include(audit.cmake)       # numerics audit, sensitivity, SHA-256
+include(plot.cmake)        # render: plot layer
+include(figures.cmake)     # render: results folder, the report's figures
+include(gears3d.cmake)     # render: 3D frames, plane of action
+include(cli.cmake)         # the command-line program end to end
+include(report.cmake)      # render: the HTML report, `geardyn report`

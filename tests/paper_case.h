@@ -19,7 +19,7 @@
 
 #include <string.h>
 
-#include "gd_case.h"
+#include "geardyn/case.h"
 
 static const double paper_deg = 3.14159265358979323846 / 180.0;
 

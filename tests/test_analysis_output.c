@@ -30,12 +30,12 @@
 #include <cjson/cJSON.h>
 
 #include "gd_analysis_output.h"
-#include "gd_case.h"
-#include "gd_model.h"
-#include "gd_modes.h"
+#include "geardyn/case.h"
+#include "geardyn/model.h"
+#include "geardyn/modes.h"
 #include "gd_output.h"
-#include "gd_solve.h"
-#include "gd_summary.h"
+#include "geardyn/solve.h"
+#include "geardyn/summary.h"
 #include "paper_case.h"
 
 #ifndef M_PI

@@ -30,7 +30,7 @@
 #include <cjson/cJSON.h>
 
 #include "gd_audit.h"
-#include "gd_solve.h"
+#include "geardyn/solve.h"
 #include "paper_case.h"
 
 static void resolve_or_fail(const gd_case_spec *s, gd_model *m)

@@ -19,7 +19,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "gd_casefile.h"
+#include "geardyn/casefile.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)

@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gd_geometry.h"
+#include "geardyn/geometry.h"
 #include "gdr_gear_mesh.h"
 #include "gdr_plane_of_action.h"
 

@@ -12,7 +12,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "gd_geometry.h"
+#include "geardyn/geometry.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)

@@ -20,9 +20,9 @@
 
 #include "paper_case.h"
 
-#include "gd_model.h"
-#include "gd_solve.h"
-#include "gd_stiffness.h"
+#include "geardyn/model.h"
+#include "geardyn/solve.h"
+#include "geardyn/stiffness.h"
 #include "gdr_animation.h"
 #include "gdr_plot.h"
 

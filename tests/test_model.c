@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "gd_model.h"
+#include "geardyn/model.h"
 #include "paper_case.h"
 
 static const double betas[3] = {10.0, 18.0, 25.0};

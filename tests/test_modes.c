@@ -6,8 +6,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "gd_model.h"
-#include "gd_modes.h"
+#include "geardyn/model.h"
+#include "geardyn/modes.h"
 #include "paper_case.h"
 
 static const double betas[3] = {10.0, 18.0, 25.0};

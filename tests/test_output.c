@@ -22,8 +22,8 @@
 
 #include "gd_atomic_file.h"
 #include "gd_output.h"
-#include "gd_solve.h"
-#include "gd_summary.h"
+#include "geardyn/solve.h"
+#include "geardyn/summary.h"
 
 #define PI 3.14159265358979323846
 

@@ -19,7 +19,7 @@
 
 #include "gd_analysis_output.h"
 #include "gd_periodicity.h"
-#include "gd_response.h"
+#include "geardyn/response.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

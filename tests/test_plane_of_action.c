@@ -12,8 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gd_geometry.h"
-#include "gd_stiffness.h"
+#include "geardyn/geometry.h"
+#include "geardyn/stiffness.h"
 #include "gdr_gear_mesh.h"
 #include "gdr_plane_of_action.h"
 #include "gdr_plot.h"

@@ -15,7 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "gd_version.h"
+#include "geardyn/version.h"
 #include "gdr_plot.h"
 #include "gdr_png.h"
 

@@ -13,7 +13,7 @@
 #include "paper_case.h"
 
 #include "gd_rk4.h"
-#include "gd_solve.h"
+#include "geardyn/solve.h"
 
 static void resolve(const gd_case_spec *s, gd_model *m)
 {

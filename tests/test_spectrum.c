@@ -20,8 +20,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gd_response.h"
-#include "gd_spectrum.h"
+#include "geardyn/response.h"
+#include "geardyn/spectrum.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

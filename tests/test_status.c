@@ -3,7 +3,7 @@
 
 #include <string.h>
 
-#include "gd_status.h"
+#include "geardyn/status.h"
 
 static void test_first_error_wins(void **state)
 {

@@ -12,8 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gd_geometry.h"
-#include "gd_stiffness.h"
+#include "geardyn/geometry.h"
+#include "geardyn/stiffness.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)

@@ -8,7 +8,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "gd_summary.h"
+#include "geardyn/summary.h"
 
 #define EPS 2.220446049250313e-16
 #define PI 3.14159265358979323846

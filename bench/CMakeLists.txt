@@ -1,0 +1,24 @@
+# Benchmarks: programs that print figures, never run as tests.
+
+# The hot RK4 loop and the whole examples/paper.ini run, split by stage.
+add_executable(gd_bench gd_bench.c)
+target_compile_options(gd_bench PRIVATE ${GD_WARNINGS})
+target_link_libraries(gd_bench PRIVATE geardyn_core)
+target_compile_definitions(gd_bench PRIVATE GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Frames per second at 800x600 and the wall time of a 48-frame animation
+# of the paper's case.
+add_executable(gdr_bench_frames gdr_bench_frames.c)
+target_include_directories(gdr_bench_frames PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(gdr_bench_frames PRIVATE ${GD_WARNINGS})
+target_link_libraries(gdr_bench_frames PRIVATE geardyn_gears3d)
+
+# Wall time of the whole paper report (six cases, all figures), split into
+# solve, analysis, drawing and writing: runs `geardyn report` and reads its
+# final time line.
+add_executable(gdr_bench_report gdr_bench_report.c)
+target_compile_options(gdr_bench_report PRIVATE ${GD_WARNINGS})
+target_compile_definitions(gdr_bench_report PRIVATE
+  GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GD_GEARDYN_EXE="$<TARGET_FILE:geardyn>")
+add_dependencies(gdr_bench_report geardyn)
+target_link_libraries(gdr_bench_report PRIVATE geardyn_core)

@@ -1,0 +1,61 @@
+/* gd_cli.h — the command-line program's own pieces (not part of the solver
+ * library): option parsing shared by the subcommands, and the subcommands.
+ *
+ * Exit status: 0 all cases done; 1 a case failed while solving or writing
+ * (a study goes on with its other cases); 2 bad input or usage, and then
+ * nothing has been written.
+ */
+#ifndef GD_CLI_H
+#define GD_CLI_H
+
+#include <stdbool.h>
+
+#include "geardyn/casefile.h"
+#include "geardyn/model.h"
+#include "gd_pipeline.h"
+#include "geardyn/spectrum.h"
+
+enum { GD_EXIT_OK = 0, GD_EXIT_FAILED = 1, GD_EXIT_USAGE = 2 };
+
+typedef struct {
+    const char *casefile;   /* positional */
+    const char *out_dir;    /* --out, default "out" */
+    const char *case_id;    /* --case, NULL = all (animate: the first) */
+    const char *from_dir;   /* --from (report) */
+    int stride;             /* --stride, 0 = from the case file */
+    int frames;             /* --frames (animate) */
+    int width, height;      /* --size WxH (animate) */
+    bool quiet;             /* --quiet */
+    gd_window window;       /* --window (spectra), default rectangular */
+} gd_cli_options;
+
+typedef gd_pipeline_timing gd_cli_case_timing;
+
+
+
+/* Parses argv[first..] into opt. Known options per subcommand are given as
+ * a string of letters: o(ut) c(ase) s(tride) f(rom) F(rames) S(ize) q(uiet)
+ * w(indow).
+ * Prints a one-line error and returns false on a bad option. */
+bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
+                  const char *command, gd_cli_options *opt);
+
+/* Loads the case file and resolves the selected cases' models (all before
+ * anything is written). On failure prints the one-line error and returns
+ * false. On success models[0..*count) are owned by the caller
+ * (gd_cli_models_free). */
+bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *count);
+void gd_cli_models_free(gd_model *models, size_t count);
+
+/* gd_pipeline_run_case into opt->out_dir with opt->window; on failure
+ * prints the one-line error naming the case, leaves it in *err (for the
+ * report's provenance) and returns false. */
+bool gd_cli_solve_case(const gd_cli_options *opt, const gd_model *m, gd_spectrum **ws,
+                       gd_cli_case_timing *timing, gd_error *err);
+
+int gd_cli_run(int argc, char **argv);
+int gd_cli_report(int argc, char **argv);
+int gd_cli_animate(int argc, char **argv);
+int gd_cli_modes(int argc, char **argv);
+
+#endif

@@ -1,0 +1,54 @@
+/* gd_cli_animate.c — `geardyn animate`: solves one case (the first when
+ * --case is not given) and renders its tooth contact over the steady
+ * window: 3D frames (OSMesa), plane-of-action frames (cairo), an animated
+ * WebP and frames.json, into DIR/<id>/animation/.
+ */
+#include <stdio.h>
+
+#include "gd_cli.h"
+#include "geardyn/solve.h"
+#include "gdr_animation.h"
+#include "gdr_plot.h"
+
+int gd_cli_animate(int argc, char **argv)
+{
+    gd_cli_options opt;
+    if (!gd_cli_parse(argc, argv, 2, "ocFSq", "animate", &opt))
+        return GD_EXIT_USAGE;
+    gd_model *models = NULL;
+    size_t n = 0;
+    if (!gd_cli_load_models(&opt, &models, &n))
+        return GD_EXIT_USAGE;
+    const gd_model *m = &models[0];
+
+    gdr_animate_options aopt;
+    gdr_animate_options_default(&aopt);
+    if (opt.frames > 0)
+        aopt.frames = opt.frames;
+    if (opt.width > 0) {
+        aopt.width = opt.width;
+        aopt.height = opt.height;
+    }
+
+    int status = GD_EXIT_OK;
+    gd_error err;
+    gd_error_init(&err);
+    gd_response r = {0};
+    char dir[GD_PATH_MAX + GD_CASE_ID_MAX + 16];
+    snprintf(dir, sizeof dir, "%s/%s/animation", opt.out_dir, m->spec.id);
+    gdr_animate_stats stats = {0};
+    if (gd_solve(m, &r, &err) != GD_OK ||
+        gdr_animate_case_stats(m, &r, &aopt, dir, &stats, &err) != GD_OK) {
+        fprintf(stderr, "geardyn: %s: animation not written: %s\n", m->spec.id, err.message);
+        status = GD_EXIT_FAILED;
+    } else if (!opt.quiet) {
+        fprintf(stderr,
+                "geardyn: %s: wrote %s/ (%d frames %dx%d: frame_*.png, poa_*.png, "
+                "contact.webp, frames.json; %.2f s)\n",
+                m->spec.id, dir, stats.frames, aopt.width, aopt.height, stats.total_s);
+    }
+    gd_response_fini(&r);
+    gd_cli_models_free(models, n);
+    gdr_plot_release_caches();
+    return status;
+}

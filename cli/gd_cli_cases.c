@@ -1,0 +1,155 @@
+/* gd_cli_cases.c — what the subcommands share about cases: load the case
+ * file and resolve every selected case before anything is written, with
+ * errors that name file, line and key; solve one case into the output
+ * folder.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gd_cli.h"
+
+static void print_ids(const gd_case_list *list)
+{
+    for (size_t i = 0; i < list->count; i++)
+        fprintf(stderr, "%s%s", i ? ", " : "", list->cases[i].id);
+    fputc('\n', stderr);
+}
+
+/* The key the user should change, among the comma-separated candidates of
+ * the error (most responsible first): the first one a study or --stride
+ * set for this case (that value made it fail where the base case may not),
+ * else the first one written in the file, else the first. Writes it to
+ * key[size]; false when the error names none. */
+static bool blamed_key(const gd_cli_options *opt, const gd_case_list *list, size_t i,
+                       const char *keys, char *key, size_t size)
+{
+    key[0] = '\0';
+    int best_rank = -1;
+    for (const char *p = keys; *p != '\0';) {
+        const char *comma = strchr(p, ',');
+        const size_t len = comma != NULL ? (size_t)(comma - p) : strlen(p);
+        char cand[GD_ERROR_KEY_MAX];
+        snprintf(cand, sizeof cand, "%.*s", (int)len, p);
+        p += len + (comma != NULL);
+        int line = 0;
+        bool from_study = false;
+        if (!gd_case_list_origin(list, i, cand, &line, &from_study))
+            continue;   /* not a case-file key: nothing to point at */
+        const bool override = opt->stride > 0 && strcmp(cand, "solver.output_stride") == 0;
+        const int rank = override || from_study ? 2 : line > 0 ? 1 : 0;
+        if (rank > best_rank) {
+            best_rank = rank;
+            snprintf(key, size, "%s", cand);
+        }
+    }
+    return best_rank >= 0;
+}
+
+/* An error of gd_model_resolve, as the case-file reader words its own:
+ *   FILE:LINE: key = value: message                     (a key of a section)
+ *   FILE:LINE: study 'S': section.key = value: message  (a study's list)
+ *   FILE: section.key = value (the default): message    (a key not written)
+ *   FILE: --stride N: message
+ * with " (case ID)" after the value when the file has several cases; when
+ * the error names no key, "FILE: case 'ID': message". */
+static void print_resolve_error(const gd_cli_options *opt, const gd_case_list *list, size_t i,
+                                const gd_case_spec *spec, const gd_error *err)
+{
+    const char *file = opt->casefile;
+    char key[GD_ERROR_KEY_MAX], value[256];
+    if (!blamed_key(opt, list, i, err->key, key, sizeof key) ||
+        gd_casefile_format_value(spec, key, value, sizeof value, NULL) != GD_OK) {
+        fprintf(stderr, "%s: case '%s': %s\n", file, spec->id, err->message);
+        return;
+    }
+    /* The message's restated subject only when the blamed key is the one
+     * it restates (the first candidate). */
+    const size_t first_len = strcspn(err->key, ",");
+    const bool restated_key = strlen(key) == first_len && strncmp(key, err->key, first_len) == 0;
+    const char *why = restated_key ? gd_error_detail(err) : err->message;
+    char which[GD_CASE_ID_MAX + 16] = "";
+    if (list->count > 1)
+        snprintf(which, sizeof which, "case %s", spec->id);
+    int line = 0;
+    bool from_study = false;
+    gd_case_list_origin(list, i, key, &line, &from_study);
+    if (opt->stride > 0 && strcmp(key, "solver.output_stride") == 0)
+        fprintf(stderr, "%s: --stride %d%s%s%s: %s\n", file, opt->stride, *which ? " (" : "",
+                which, *which ? ")" : "", why);
+    else if (from_study)
+        fprintf(stderr, "%s:%d: study '%s': %s = %s%s%s%s: %s\n", file, line, spec->study, key,
+                value, *which ? " (" : "", which, *which ? ")" : "", why);
+    else if (line > 0)
+        fprintf(stderr, "%s:%d: %s = %s%s%s%s: %s\n", file, line, strchr(key, '.') + 1, value,
+                *which ? " (" : "", which, *which ? ")" : "", why);
+    else
+        fprintf(stderr, "%s: %s = %s (the default%s%s): %s\n", file, key, value,
+                *which ? ", " : "", which, why);
+}
+
+bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *count)
+{
+    gd_case_list list = {0};
+    gd_error err;
+    gd_error_init(&err);
+    *models = NULL;
+    *count = 0;
+    if (gd_casefile_load(opt->casefile, &list, &err) != GD_OK) {
+        fprintf(stderr, "%s\n", err.message);
+        return false;
+    }
+    size_t first = 0, n = list.count;
+    if (opt->case_id != NULL) {
+        long k = gd_case_list_find(&list, opt->case_id);
+        if (k < 0) {
+            fprintf(stderr, "%s: no case '%s'; the cases are: ", opt->casefile, opt->case_id);
+            print_ids(&list);
+            gd_case_list_fini(&list);
+            return false;
+        }
+        first = (size_t)k;
+        n = 1;
+    }
+    gd_model *m = calloc(n, sizeof *m);
+    if (m == NULL) {
+        fprintf(stderr, "geardyn: out of memory\n");
+        gd_case_list_fini(&list);
+        return false;
+    }
+    for (size_t i = 0; i < n; i++) {
+        gd_case_spec spec = list.cases[first + i];
+        if (opt->stride > 0)
+            spec.output_stride = opt->stride;
+        if (gd_model_resolve(&spec, &m[i], &err) != GD_OK) {
+            print_resolve_error(opt, &list, first + i, &spec, &err);
+            gd_cli_models_free(m, i);
+            gd_case_list_fini(&list);
+            return false;
+        }
+    }
+    gd_case_list_fini(&list);
+    *models = m;
+    *count = n;
+    return true;
+}
+
+void gd_cli_models_free(gd_model *models, size_t count)
+{
+    if (models == NULL)
+        return;
+    for (size_t i = 0; i < count; i++)
+        gd_model_fini(&models[i]);
+    free(models);
+}
+
+bool gd_cli_solve_case(const gd_cli_options *opt, const gd_model *m, gd_spectrum **ws,
+                       gd_cli_case_timing *timing, gd_error *err)
+{
+    gd_error_init(err);
+    if (gd_pipeline_run_case(m, opt->out_dir, opt->window, ws, timing, err) != GD_OK) {
+        fprintf(stderr, "geardyn: %s: not written: %s\n", m->spec.id, err->message);
+        return false;
+    }
+    return true;
+}

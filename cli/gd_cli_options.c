@@ -1,0 +1,122 @@
+/* gd_cli_options.c — the command line's options, parsed once for every
+ * subcommand: each says which options apply to it, and a bad one is a
+ * one-line error before anything runs.
+ */
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gd_cli.h"
+
+static bool parse_positive_int(const char *text, int *out)
+{
+    char *end = NULL;
+    errno = 0;
+    long v = strtol(text, &end, 10);
+    if (errno != 0 || end == text || *end != '\0' || v < 1 || v > INT_MAX)
+        return false;
+    *out = (int)v;
+    return true;
+}
+
+static bool parse_size(const char *text, int *w, int *h)
+{
+    char buf[64];
+    if (strlen(text) >= sizeof buf)
+        return false;
+    strcpy(buf, text);
+    char *x = strchr(buf, 'x');
+    if (x == NULL)
+        return false;
+    *x = '\0';
+    return parse_positive_int(buf, w) && parse_positive_int(x + 1, h) && *w <= 8192 &&
+           *h <= 8192;
+}
+
+bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
+                  const char *command, gd_cli_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->out_dir = "out";
+    opt->window = GD_WINDOW_RECT;
+    for (int i = first; i < argc; i++) {
+        const char *a = argv[i];
+        const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
+        char letter = 0;
+        if (strcmp(a, "--out") == 0) letter = 'o';
+        else if (strcmp(a, "--case") == 0) letter = 'c';
+        else if (strcmp(a, "--stride") == 0) letter = 's';
+        else if (strcmp(a, "--from") == 0) letter = 'f';
+        else if (strcmp(a, "--frames") == 0) letter = 'F';
+        else if (strcmp(a, "--size") == 0) letter = 'S';
+        else if (strcmp(a, "--quiet") == 0) letter = 'q';
+        else if (strcmp(a, "--window") == 0) letter = 'w';
+        else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "geardyn %s: unknown option '%s' (see geardyn --help)\n", command, a);
+            return false;
+        } else {
+            if (opt->casefile != NULL) {
+                fprintf(stderr, "geardyn %s: one case file only, got '%s' and '%s'\n", command,
+                        opt->casefile, a);
+                return false;
+            }
+            opt->casefile = a;
+            continue;
+        }
+        if (strchr(allowed, letter) == NULL) {
+            fprintf(stderr, "geardyn %s: option '%s' does not apply here (see geardyn --help)\n",
+                    command, a);
+            return false;
+        }
+        if (letter == 'q') {
+            opt->quiet = true;
+            continue;
+        }
+        if (value == NULL) {
+            fprintf(stderr, "geardyn %s: option '%s' needs a value\n", command, a);
+            return false;
+        }
+        i++;
+        switch (letter) {
+        case 'o': opt->out_dir = value; break;
+        case 'c': opt->case_id = value; break;
+        case 'f': opt->from_dir = value; break;
+        case 'w':
+            if (!gd_window_parse(value, &opt->window)) {
+                fprintf(stderr, "geardyn %s: --window %s: must be rectangular, hann or flattop\n",
+                        command, value);
+                return false;
+            }
+            break;
+        case 's':
+            if (!parse_positive_int(value, &opt->stride)) {
+                fprintf(stderr, "geardyn %s: --stride %s: must be a whole number >= 1\n",
+                        command, value);
+                return false;
+            }
+            break;
+        case 'F':
+            if (!parse_positive_int(value, &opt->frames) || opt->frames > 10000) {
+                fprintf(stderr, "geardyn %s: --frames %s: must be a whole number in [1, 10000]\n",
+                        command, value);
+                return false;
+            }
+            break;
+        case 'S':
+            if (!parse_size(value, &opt->width, &opt->height)) {
+                fprintf(stderr, "geardyn %s: --size %s: must be WxH, e.g. 800x600 (at most 8192)\n",
+                        command, value);
+                return false;
+            }
+            break;
+        default: break;
+        }
+    }
+    if (opt->casefile == NULL && opt->from_dir == NULL) {
+        fprintf(stderr, "geardyn %s: missing CASEFILE (see geardyn --help)\n", command);
+        return false;
+    }
+    return true;
+}

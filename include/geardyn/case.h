@@ -1,0 +1,72 @@
+/* gd_case.h — one case as the case file states it (SI inside), before the
+ * model is resolved. Plain data: copyable by assignment, owns no memory.
+ *
+ * A value of 0 in a "0: derive" field means "not given": the model derives
+ * it (masses from density and geometry, damping from the ratios, the step
+ * from the modal analysis).
+ */
+#ifndef GD_CASE_H
+#define GD_CASE_H
+
+#include <stdbool.h>
+
+#include "geardyn/geometry.h"
+#include "geardyn/stiffness.h"
+
+#define GD_CASE_ID_MAX 64
+#define GD_CASE_TITLE_MAX 256
+#define GD_PATH_MAX 1024
+
+typedef enum {
+    GD_PROJECTION_PITCH,          /* the paper's: pitch radius and beta */
+    GD_PROJECTION_LINE_OF_ACTION  /* base radius and base helix angle beta_b */
+} gd_projection;
+
+typedef enum { GD_METHOD_RK4, GD_METHOD_ADAPTIVE } gd_method;
+typedef enum { GD_START_STATIC, GD_START_ZERO } gd_start;
+
+/* One body: mass, supports (the tooth data live in gd_pair_teeth). */
+typedef struct {
+    double density_kg_per_m3;
+    double mass_kg;                        /* 0: solid disc of pitch diameter and face width */
+    double inertia_kg_m2;                  /* 0: solid disc */
+    double support_k_y_N_per_m;            /* "radial" support, along the line of action */
+    double support_k_z_N_per_m;            /* axial support */
+    double support_c_y_N_s_per_m;          /* < 0: from damping.support_ratio */
+    double support_c_z_N_s_per_m;          /* < 0: from damping.support_ratio */
+} gd_body_spec;
+
+typedef struct {
+    char id[GD_CASE_ID_MAX];               /* folder name under OUT/ */
+    char title[GD_CASE_TITLE_MAX];         /* free text for reports */
+    char source_path[GD_PATH_MAX];         /* the case file it came from */
+    char study[GD_CASE_ID_MAX];            /* study name, "" for the base case */
+
+    gd_pair_teeth teeth;
+    double backlash_m;                     /* total 2D; D = backlash_m / 2 */
+    gd_projection projection;
+    gd_body_spec pinion, gear;
+
+    double pinion_speed_rpm;
+    double pinion_torque_N_m;              /* T_p; the load torque is T_p R_g / R_p */
+
+    gd_stiffness_spec stiffness;
+
+    double mesh_damping_ratio;             /* zeta_m (MODEL.md §4) */
+    double support_damping_ratio;          /* zeta_b */
+    double mesh_damping_N_s_per_m;         /* < 0: from mesh_damping_ratio */
+    bool damping_in_backlash;              /* true: c_m delta' always (the paper's form) */
+
+    gd_method method;
+    int steps_per_mesh_period;             /* 0: from the modal analysis (MODEL.md §6) */
+    double t_end_s;
+    double t_steady_s;
+    double rtol, atol;                     /* adaptive method */
+    gd_start start;
+    int output_stride;                     /* 0: automatic; rows every stride steps */
+} gd_case_spec;
+
+/* Fills the defaults the case-file reference documents. */
+void gd_case_spec_defaults(gd_case_spec *spec);
+
+#endif

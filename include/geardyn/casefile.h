@@ -1,0 +1,83 @@
+/* gd_casefile.h — reads an INI case file (inih) into the list of cases it
+ * defines: the base case, or, when the file has studies, one case per study
+ * value (several studies per file).
+ *
+ * Every error names the file, the line, the key, the value and what is
+ * allowed, as one line: "examples/paper.ini:14: helix_angle_deg = 95: must be
+ * in [0, 45)". Nothing is returned half-filled: on error the list is empty.
+ *
+ * A [sensitivity] section (or [sensitivity STUDY], for one study's cases)
+ * lists one-at-a-time variations of the cases' assumptions; each is checked
+ * at load time against a copy of every case it applies to.
+ */
+#ifndef GD_CASEFILE_H
+#define GD_CASEFILE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "geardyn/case.h"
+#include "geardyn/status.h"
+
+/* One entry of a [sensitivity] section (README.md's case-file reference): one or more
+ * keys changed together, `section.key = value & section.key = value`. */
+#define GD_SENSITIVITY_MAX_KEYS 4
+#define GD_SENSITIVITY_KEY_MAX 64
+#define GD_SENSITIVITY_VALUE_MAX 200
+#define GD_SENSITIVITY_TEXT_MAX 1024
+
+typedef struct {
+    int line;                                  /* of the entry in the case file */
+    char study[GD_CASE_ID_MAX];                /* "" : every case; else that study's cases */
+    size_t n_keys;                             /* 1 .. GD_SENSITIVITY_MAX_KEYS */
+    char key[GD_SENSITIVITY_MAX_KEYS][GD_SENSITIVITY_KEY_MAX];        /* "section.key" */
+    char value[GD_SENSITIVITY_MAX_KEYS][GD_SENSITIVITY_VALUE_MAX];    /* as written */
+    char text[GD_SENSITIVITY_TEXT_MAX];        /* "damping.mesh_ratio = 0.10" (normalised) */
+} gd_sensitivity_variation;
+
+/* Where each key's value of each case came from (gd_case_list_origin reads
+ * it); opaque, one entry per case. */
+typedef struct gd_case_origins gd_case_origins;
+
+typedef struct {
+    size_t count;
+    gd_case_spec *cases;    /* owned; gd_case_list_fini frees */
+    gd_case_origins *origins;   /* owned; count entries, or NULL (a list built by hand) */
+    size_t n_sensitivity;
+    gd_sensitivity_variation *sensitivity;   /* owned; in file order */
+} gd_case_list;
+
+gd_status gd_casefile_load(const char *path, gd_case_list *out, gd_error *err);
+void gd_case_list_fini(gd_case_list *list);
+
+/* The index of the case with this id, or -1. */
+long gd_case_list_find(const gd_case_list *list, const char *id);
+
+/* Where the value of key section_dot_key ("pinion.teeth") of case i came
+ * from, for messages about errors found after loading (when the model is
+ * resolved): *line is its line in the case file, 0 when the key was not
+ * written (its default, or a list without origins); *from_study is true when
+ * the line is a list of the case's study (list->cases[i].study). Returns
+ * false for an unknown key. */
+bool gd_case_list_origin(const gd_case_list *list, size_t i, const char *section_dot_key,
+                         int *line, bool *from_study);
+
+/* Sets one key of spec as a case file would: section_dot_key is
+ * "section.key" ("damping.mesh_ratio"), value the text after '='. The same
+ * parsing, ranges and SI conversion as the case-file reader (a relative
+ * table_file path is taken from spec->source_path's folder). On error spec
+ * is unchanged and err says "section.key = value: reason" (with
+ * spec->source_path in front when it has one). case.id cannot be set. */
+gd_status gd_casefile_apply_override(gd_case_spec *spec, const char *section_dot_key,
+                                     const char *value, gd_error *err);
+
+/* The value of a key in spec as case-file text, in the key's unit
+ * ("0.05", "pitch", "true", "auto", "derived" for a mass, inertia or damper
+ * left to be derived), into buf[size]. GD_ERR_INPUT for an unknown key. */
+gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *section_dot_key,
+                                   char *buf, size_t size, gd_error *err);
+
+/* Whether variation v applies to case c (v->study empty, or c's study). */
+bool gd_sensitivity_variation_applies(const gd_sensitivity_variation *v, const gd_case_spec *c);
+
+#endif

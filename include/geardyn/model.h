@@ -1,0 +1,94 @@
+/* gd_model.h — the resolved 6-DOF bending–torsion–axial model of one
+ * helical pair (shared/spec/outputs.md gives the equations), built from a
+ * gd_case_spec: geometry, masses, supports, damping, stiffness, time step
+ * and initial state, exactly as solved and as params.json records it.
+ *
+ * State vector (GD_STATE_DIM = 12): q = (y_p, z_p, th_p, y_g, z_g, th_g),
+ * then their velocities in the same order.
+ */
+#ifndef GD_MODEL_H
+#define GD_MODEL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "geardyn/case.h"
+#include "geardyn/geometry.h"
+#include "geardyn/stiffness.h"
+#include "geardyn/status.h"
+
+#define GD_DOF 6
+#define GD_STATE_DIM 12
+
+enum { GD_Q_YP, GD_Q_ZP, GD_Q_THP, GD_Q_YG, GD_Q_ZG, GD_Q_THG };
+
+typedef struct {
+    int teeth;
+    double mass_kg, inertia_kg_m2;
+    double mesh_radius_m;                  /* R used by the equations */
+    double k_y_N_per_m, k_z_N_per_m;
+    double c_y_N_s_per_m, c_z_N_s_per_m;
+    double torque_N_m;                     /* pinion: T_p driving; gear: T_g load */
+    bool mass_derived, inertia_derived;    /* true: from density and geometry */
+} gd_body;
+
+typedef struct {
+    gd_case_spec spec;                     /* what it was resolved from */
+    gd_pair_geometry geometry;
+    gd_body pinion, gear;
+
+    double helix_angle_rad;                /* b used by the equations */
+    double backlash_half_m;                /* D */
+    double c_m_N_s_per_m;
+    bool damping_in_backlash;
+    double mesh_period_s;                  /* T_m = 60 / (n_p z_p) */
+    double equivalent_mass_kg;             /* m_e of the relative torsional coordinate */
+    double static_force_N;                 /* F_n static = T_p / (R_p cos b) */
+    gd_stiffness stiffness;                /* owned */
+
+    gd_method method;
+    int steps_per_mesh_period;             /* dt = T_m / steps_per_mesh_period */
+    double dt_s;
+    double t_end_s, t_steady_s;            /* t_end_s = n_steps dt exactly */
+    size_t n_steps;                        /* a multiple of output_stride */
+    double rtol, atol;
+    int output_stride;                     /* a row every output_stride steps */
+    int rows_per_mesh_period;              /* steps_per_mesh_period / output_stride when whole, else 0 */
+    gd_start start;
+    double initial_state[GD_STATE_DIM];
+
+    double natural_frequencies_Hz[GD_DOF]; /* ascending; [0] the rigid-body mode */
+} gd_model;
+
+/* Resolves spec into *out (which then owns memory: gd_model_fini). Runs the
+ * modal analysis for the default step and the damping ratios. */
+gd_status gd_model_resolve(const gd_case_spec *spec, gd_model *out, gd_error *err);
+void gd_model_fini(gd_model *m);
+
+/* v = d(delta)/dq: (cos b, sin b, R_p cos b, -cos b, -sin b, -R_g cos b). */
+void gd_model_mesh_direction(const gd_model *m, double v[GD_DOF]);
+
+/* delta of a state, the backlash function f(delta), and the mesh forces. */
+double gd_model_delta(const gd_model *m, const double *state);
+double gd_model_backlash(double delta, double D);
+/* Phi(delta) = 1/2 (|delta| - D)^2 outside the clearance, else 0: the mesh
+ * potential per unit stiffness, Phi' = f (MODEL.md §2). */
+double gd_model_backlash_potential(double delta, double D);
+/* F_n = k f(delta) + c_m delta' (c_m term only in contact when
+ * damping_in_backlash is false). */
+double gd_model_mesh_force(const gd_model *m, double k, double delta, double delta_dot);
+
+/* The generic right-hand side (gd_ode_rhs signature; params is the gd_model),
+ * with k from gd_stiffness_eval at t / T_m. Returns 0. */
+int gd_model_rhs(double t, const double *y, double *dydt, void *params);
+
+/* Static equilibrium (MODEL.md §2) into state[12]. */
+void gd_model_static_state(const gd_model *m, double state[GD_STATE_DIM]);
+
+/* Diagonal mass and the linearised stiffness K = K_supports + k_mean v v^T
+ * (row-major 6x6). printed_signs: the paper's printed rotational rows. */
+void gd_model_mass_diagonal(const gd_model *m, double mass[GD_DOF]);
+void gd_model_stiffness_matrix(const gd_model *m, bool printed_signs,
+                               double K[GD_DOF * GD_DOF]);
+
+#endif

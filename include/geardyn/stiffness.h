@@ -1,0 +1,121 @@
+/* gd_stiffness.h — mesh stiffness models k(t) of a helical pair
+ * (shared/design/MODEL.md §5): the paper's harmonic form (Table 1), the
+ * exact total contact-line length times a stiffness per unit length, the
+ * ISO 6336-1 mean stiffness, a table over one mesh period, and the paper's
+ * literal contact-line formula (kept so it can be refused with a reason).
+ *
+ * k is a function of the mesh phase tau = t / T_m (periodic with period 1).
+ */
+#ifndef GD_STIFFNESS_H
+#define GD_STIFFNESS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "geardyn/geometry.h"
+#include "geardyn/status.h"
+
+typedef enum {
+    GD_STIFFNESS_HARMONIC,      /* k_mean + k_amp cos(2 pi tau + phase) */
+    GD_STIFFNESS_CONTACT_LINE,  /* c' L(tau), L exact (MODEL.md §5.2) */
+    GD_STIFFNESS_ISO6336,       /* c_gamma_alpha b, constant (MODEL.md §5.3) */
+    GD_STIFFNESS_TABLE,         /* samples over one period, periodic linear */
+    GD_STIFFNESS_PAPER_LITERAL  /* k0 b (1 + eps_alpha cos 2 pi tau): refused when <= 0 */
+} gd_stiffness_model;
+
+/* Returns "harmonic", "contact_line", "iso6336", "table", "paper_literal". */
+const char *gd_stiffness_model_name(gd_stiffness_model m);
+/* Parses a model name; returns false if unknown. */
+bool gd_stiffness_model_parse(const char *name, gd_stiffness_model *out);
+
+/* ISO 6336-1 §9 single-pair and mesh stiffness (method B). */
+typedef struct {
+    double virtual_teeth_1, virtual_teeth_2;  /* z_n1, z_n2 */
+    double profile_shift_1, profile_shift_2;  /* x1, x2 */
+    double dedendum_coeff;                    /* h_fP / m_n of the basic rack */
+    double pressure_angle_rad;                /* alpha_Pn of the basic rack */
+    double helix_angle_rad;                   /* beta */
+    double transverse_contact_ratio;          /* eps_alpha */
+    double face_width_m;                      /* b */
+    double c_m;                               /* C_M, 0.8 for solid discs */
+    double c_r;                               /* C_R, 1 for solid blanks */
+    double load_per_width_N_per_m;            /* F_t K_A / b; 0: no low-load correction */
+} gd_iso6336_input;
+
+typedef struct {
+    double q_prime_mm_um_per_N;               /* q' */
+    double c_th_N_per_mm_um;                  /* c'_th = 1/q' */
+    double c_B;                               /* basic rack factor C_B */
+    double c_prime_N_per_mm_um;               /* c' (single pair) */
+    double c_gamma_alpha_N_per_mm_um;         /* mesh stiffness per unit width */
+    double c_gamma_beta_N_per_mm_um;
+    double mesh_stiffness_N_per_m;            /* c_gamma_alpha b */
+} gd_iso6336_result;
+
+void gd_iso6336_compute(const gd_iso6336_input *in, gd_iso6336_result *out);
+
+/* Exact total contact-line length of a helical pair at mesh phase tau
+ * (MODEL.md §5.2); the origin is where a new line's leading corner enters
+ * the field of action. eps_beta = 0 gives the spur form. Units of face_width. */
+double gd_contact_length(double eps_alpha, double eps_beta, double face_width_m,
+                         double base_helix_rad, double tau);
+/* The Fourier series of the same function with n_terms harmonics. */
+double gd_contact_length_fourier(double eps_alpha, double eps_beta,
+                                 double face_width_m, double base_helix_rad,
+                                 double tau, int n_terms);
+/* Closed forms of mean, minimum and maximum over a period. */
+void gd_contact_length_extrema(double eps_alpha, double eps_beta,
+                               double face_width_m, double base_helix_rad,
+                               double *mean, double *min, double *max);
+
+/* What the case file says about stiffness (SI). */
+typedef struct {
+    gd_stiffness_model model;
+    double mean_N_per_m;          /* harmonic */
+    double amplitude_N_per_m;     /* harmonic */
+    double phase_rad;             /* harmonic */
+    double per_length_N_per_m2;   /* contact_line / paper_literal: c' (k0); 0: from ISO 6336 */
+    double c_m;                   /* ISO C_M (default 0.8) */
+    double c_r;                   /* ISO C_R (default 1.0) */
+    char table_path[1024];        /* table: CSV path, already resolved against the case file's folder */
+} gd_stiffness_spec;
+
+/* A resolved stiffness: everything gd_stiffness_eval needs. */
+typedef struct {
+    gd_stiffness_model model;
+    double mean_N_per_m;          /* mean over one period, for every model */
+    double min_N_per_m, max_N_per_m;
+    double amplitude_N_per_m;     /* harmonic: k_amp; others: (max - min)/2 */
+    double phase_rad;             /* harmonic */
+    double per_length_N_per_m2;   /* contact_line, paper_literal */
+    double eps_alpha, eps_beta, face_width_m, base_helix_rad;
+    gd_iso6336_result iso;        /* always computed, for the report */
+    size_t table_count;           /* table: samples at tau = i / count */
+    double *table_N_per_m;        /* owned; NULL unless model == TABLE */
+} gd_stiffness;
+
+/* Resolves spec for the pair geometry g. F_t/b for the ISO low-load
+ * correction is load_per_width_N_per_m (0 disables it). Refuses (GD_ERR_STIFFNESS)
+ * a stiffness that is <= 0 at any phase, naming the phase; fails with
+ * GD_ERR_IO/GD_ERR_INPUT on a table file that cannot be read. On success
+ * *out owns memory: release with gd_stiffness_fini. */
+gd_status gd_stiffness_resolve(const gd_stiffness_spec *spec,
+                               const gd_pair_geometry *g,
+                               double load_per_width_N_per_m,
+                               gd_stiffness *out, gd_error *err);
+void gd_stiffness_fini(gd_stiffness *s);
+/* Deep copy (the table too). */
+gd_status gd_stiffness_copy(gd_stiffness *dst, const gd_stiffness *src, gd_error *err);
+
+/* k at mesh phase tau (any real; periodic). No allocation. */
+double gd_stiffness_eval(const gd_stiffness *s, double tau);
+
+/* k at tau = i/n, i = 0..n-1, into out[n]. */
+void gd_stiffness_sample(const gd_stiffness *s, size_t n, double *out);
+
+/* Reads a table CSV: optional header, one k value per row in N/m, or rows
+ * "phase,k" with phase in [0, 1). Allocates *values (caller frees). */
+gd_status gd_stiffness_table_load(const char *path, double **values, size_t *count,
+                                  gd_error *err);
+
+#endif

@@ -1,0 +1,30 @@
+/* gd_summary.h — steady-state figures of a response (summary.json):
+ * per-signal mean, rms = sqrt(mean(x^2)), p2p = max - min, min, max over
+ * t >= t_steady; contact-loss and back-side fractions; dynamic factor.
+ */
+#ifndef GD_SUMMARY_H
+#define GD_SUMMARY_H
+
+#include "geardyn/model.h"
+#include "geardyn/response.h"
+
+typedef struct {
+    double mean, rms, p2p, min, max;
+} gd_stats;
+
+typedef struct {
+    gd_stats steady[GD_SIGNAL_COUNT];
+    double mesh_frequency_Hz;
+    double loss_fraction;       /* share of steady rows with |delta| <= D */
+    double backside_fraction;   /* share with delta < -D */
+    double dynamic_factor;      /* max(F_n) / (T_p / (R_p cos b)) */
+    size_t steady_rows;
+} gd_summary;
+
+/* Fills *out from rows r->steady_begin .. r->rows - 1 (outputs.md). With no
+ * steady rows every figure but mesh_frequency_Hz is NaN (steady_rows = 0);
+ * with T_p = 0 dynamic_factor is not finite. gd_output_write_summary refuses
+ * both with a message. Deterministic: compensated sums in row order. */
+void gd_summary_compute(const gd_model *m, const gd_response *r, gd_summary *out);
+
+#endif

@@ -1,0 +1,66 @@
+# The renderer, one static target per layer, bottom to top; each links the
+# layers below it and the solver library's public headers (and its base
+# layer, for atomic files, JSON and the clock), never the solver itself:
+# the report reads results folders.
+#
+#   plot      axes, ticks, palette, PNG/SVG/PDF/CSV of a figure (cairo, pango)
+#   gears3d   helical gear meshes, OSMesa frames, plane of action, animation
+#   figures   a results folder read back, and every figure of the report
+#   report    index.html and report.css from a results folder
+function(gdr_add_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;LINKS" ${ARGN})
+  add_library(geardyn_${name} STATIC ${L_SOURCES})
+  target_include_directories(geardyn_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  target_compile_options(geardyn_${name} PRIVATE ${GD_WARNINGS})
+  target_link_libraries(geardyn_${name} PUBLIC ${L_LINKS})
+endfunction()
+
+gdr_add_layer(plot
+  SOURCES plot/gdr_png.c plot/gdr_ticks.c plot/gdr_palette.c plot/gdr_plot.c
+          plot/gdr_plot_draw.c
+  LINKS geardyn_base PkgConfig::CAIRO PkgConfig::PNG PkgConfig::FONTCONFIG m)
+
+gdr_add_layer(gears3d
+  SOURCES gears3d/gdr_gear_mesh.c gears3d/gdr_gl_frame.c
+          gears3d/gdr_plane_of_action.c gears3d/gdr_animation.c
+  LINKS geardyn_plot geardyn_core PkgConfig::OSMESA PkgConfig::CGLM PkgConfig::WEBP)
+
+gdr_add_layer(figures
+  SOURCES figures/gdr_results.c figures/gdr_fig_common.c figures/gdr_fig_stiffness.c
+          figures/gdr_fig_history.c figures/gdr_fig_trend.c figures/gdr_fig_case.c
+          figures/gdr_figures.c
+  LINKS geardyn_plot geardyn_core)
+
+# The report's template and style sheet are compiled in (an installed
+# geardyn needs no template folder, and an edited template is never stale):
+# report/embed_templates.cmake turns them into a C file at build time.
+set(GDR_TEMPLATES_C ${PROJECT_BINARY_DIR}/generated/gdr_templates.c)
+add_custom_command(
+  OUTPUT ${GDR_TEMPLATES_C}
+  COMMAND ${CMAKE_COMMAND}
+          -DIN_HTML=${PROJECT_SOURCE_DIR}/templates/report.html
+          -DIN_CSS=${PROJECT_SOURCE_DIR}/templates/report.css
+          -DOUT=${GDR_TEMPLATES_C}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed_templates.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/templates/report.html
+          ${PROJECT_SOURCE_DIR}/templates/report.css
+          ${CMAKE_CURRENT_SOURCE_DIR}/report/embed_templates.cmake
+  COMMENT "Embedding the report template and style sheet"
+  VERBATIM)
+
+gdr_add_layer(report
+  SOURCES report/gdr_html.c report/gdr_paper.c report/gdr_report_util.c
+          report/gdr_report_claims.c report/gdr_report_tables.c
+          report/gdr_report_model.c report/gdr_report_assume.c
+          report/gdr_report_sens.c report/gdr_report_animation.c
+          report/gdr_report.c ${GDR_TEMPLATES_C}
+  LINKS geardyn_figures geardyn_plot m)
+
+# Demonstrations a person looks at (not tests): a two-panel figure into
+# /tmp/plotdemo.{png,svg,pdf,csv}, and every figure of a results folder.
+add_executable(gdr_plot_demo plot/gdr_plot_demo.c)
+target_compile_options(gdr_plot_demo PRIVATE ${GD_WARNINGS})
+target_link_libraries(gdr_plot_demo PRIVATE geardyn_plot)
+add_executable(gdr_figures_demo figures/gdr_figures_demo.c)
+target_compile_options(gdr_figures_demo PRIVATE ${GD_WARNINGS})
+target_link_libraries(gdr_figures_demo PRIVATE geardyn_figures)

@@ -1,0 +1,590 @@
+/* gdr_animation.c — frames of a solved case: pose of the gears, contact
+ * lines, 3D frame with labels, plane-of-action picture, animated WebP,
+ * frames.json (what is shown is specified in gdr_animation.h).
+ *
+ * Pose (world frame of gdr_plane_of_action.h; derivation in
+ * gdr_poa_pose_offsets): with psi_p the pinion's un-thinned half base angle, a
+ * pinion tooth's drive flank at section z crosses the drive line of action
+ * at distance s = r_bp (angle + psi_p + alpha_wt) + z tan(beta_b) from T1.
+ * The pinion's angle offset puts the leading corner of a line at A at
+ * tau = 0; the wheel's offset makes s + s' = T1 T2 (tight mesh of the
+ * un-thinned teeth). The coast flanks then cross the mirrored line of
+ * action at phase tau + c0, c0 = (s_A + s_E - 2 r_bp (psi_p + alpha_wt)) / p_bt.
+ *
+ * The default view (GDR_VIEW_MESH). The contact lines lie in the plane of
+ * action, and the flanks' normals at them lie in it too (inclined by beta_b
+ * to the line of action d). Looking along the flank normal, as a first
+ * guess would, puts the plane edge-on: all 2-3 lines of the instant fall on
+ * one screen line and each hides behind the next pinion tooth, which stands
+ * p_bt further along d. So the camera looks from off the plane, by
+ * phi = 30 deg towards its normal n = (cos a_wt, -sin a_wt, 0) (the wheel's
+ * side, from where the tooth spaces of the pinion open outwards), and
+ * tilted by psi = 15 deg towards +z within it: the lines then spread over
+ * sin(phi) of the zone's depth on screen while the drive flanks still face
+ * the eye at about 33 deg. From there the wheel's teeth at the mesh are in
+ * front of every line, so the wheel is cut along the loaded side's plane
+ * of action, keeping only the part behind it (the pinion's side), and a
+ * second cut 0.3 p_bt beyond the zone's end E removes its rim; the hatched
+ * sections are then the wheel's teeth in the plane of action, each bounding
+ * a contact line: which wheel tooth touches which pinion tooth. The true
+ * geometry is kept (nothing moved or scaled). Measured on the paper's pair
+ * (tests/test_gl_frame.c): 80-89 % of each line's pixels are seen and
+ * seen apart from the others (the earlier view from (0.25, 0.75, 0.60),
+ * wheel cut at z = 0: 10-83 %, the worst line of each instant 10-29 %).
+ * What a tooth still hides is drawn dashed through it (gdr_gl_frame.c).
+ * GDR_VIEW_OVERVIEW shows both gears whole.
+ *
+ * Does not: draw shafts, housings or tooth deflection; the contact lines
+ * sit where the rigid kinematics put them (the vibratory theta, about a
+ * milliradian, moves the teeth by tens of micrometres: invisible at frame
+ * scale, and the load it carries is in the colour).
+ */
+#define _XOPEN_SOURCE 700 /* M_PI */
+#include "gdr_animation.h"
+
+#include <cairo.h>
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <webp/encode.h>
+#include <webp/mux.h>
+
+#include "gd_atomic_file.h"
+#include "gd_clock.h"
+#include "gd_json.h"
+#include "geardyn/version.h"
+#include "gdr_gl_frame.h"
+#include "gdr_png.h"
+
+#define TUBE_SIDES 10
+/* The mesh view's direction (see the top comment). */
+#define VIEW_PHI_DEG 30.0
+#define VIEW_PSI_DEG 15.0
+
+struct gdr_scene {
+    const gd_model *m;
+    gdr_animate_options opt;
+    gdr_poa poa;
+    gdr_gear_form form[2];
+    gdr_mesh mesh[2];
+    gdr_gl *gl;
+    gdr_gl_overlay overlay;
+    gdr_camera cam;
+    double pinion_offset, wheel_offset, coast_phase;
+    double view_phi, view_psi, wheel_margin;
+    double tube_radius;
+    double load_max;
+    int only_line;         /* gdr_scene_probe: < 0 all lines, else only this one */
+    int probe_gears, probe_hidden;   /* gdr_scene_probe: draw the gears, the hidden dashes */
+    float background[3];
+    uint32_t *argb;        /* cairo surface for the labels */
+};
+
+void gdr_animate_options_default(gdr_animate_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->frames = 48;
+    opt->width = 800;
+    opt->height = 600;
+    opt->supersample = 2;
+    opt->periods = 1;
+    opt->view = GDR_VIEW_MESH;
+    gdr_mesh_density_default(&opt->density);
+    opt->display_bore_ratio = 0.45;
+    opt->fps = 16;
+    opt->webp_quality = 80;
+    opt->write_webp = true;
+    opt->write_poa = true;
+}
+
+static void pose_offsets(gdr_scene *s)
+{
+    gdr_poa_pose_offsets(&s->poa, s->form[GDR_GEAR_PINION].half_base_angle_nominal_rad,
+                         s->form[GDR_GEAR_WHEEL].half_base_angle_nominal_rad,
+                         &s->pinion_offset, &s->wheel_offset, &s->coast_phase);
+}
+
+static void set_camera(gdr_scene *s)
+{
+    const gdr_poa *p = &s->poa;
+    double a = p->working_pressure_rad, rbp = p->base_radius_p_m;
+    double sm = 0.5 * (p->s_start_m + p->s_end_m);
+    double cx = rbp * cos(a) + sm * sin(a), cy = -rbp * sin(a) + sm * cos(a);
+    double dir[3], dist, tx = cx, ty = cy, tz = 0;
+    const gdr_gear_form *fp = &s->form[GDR_GEAR_PINION], *fg = &s->form[GDR_GEAR_WHEEL];
+    gdr_camera *c = &s->cam;
+    if (s->opt.view == GDR_VIEW_OVERVIEW) {
+        tx = 0.5 * (p->centre_distance_m + fg->tip_radius_m - fp->tip_radius_m);
+        ty = 0;
+        dir[0] = 0.0; dir[1] = -0.55; dir[2] = 0.84;
+        dist = 1.15 * (fp->tip_radius_m + fg->tip_radius_m) / tan(0.5 * 30 * M_PI / 180) * 0.75;
+        c->fovy_deg = 30;
+        s->tube_radius = 0.9e-3;
+    } else {
+        /* Off the plane of action by phi towards its normal n, tilted by
+         * psi towards +z within it (the top comment says why). */
+        double phi = s->view_phi, psi = s->view_psi;
+        double d[3] = {sin(a), cos(a), 0}, nn[3] = {cos(a), -sin(a), 0};
+        for (int i = 0; i < 3; i++)
+            dir[i] = cos(phi) * (cos(psi) * d[i] + sin(psi) * (i == 2)) + sin(phi) * nn[i];
+        dist = 0.85 * fmax(p->face_width_m, 6 * p->base_pitch_m) / tan(0.5 * 30 * M_PI / 180);
+        c->fovy_deg = 30;
+        s->tube_radius = 0.011 * fmax(p->face_width_m, 4 * p->base_pitch_m);
+    }
+    if (s->opt.view_dir[0] != 0 || s->opt.view_dir[1] != 0 || s->opt.view_dir[2] != 0)
+        for (int i = 0; i < 3; i++) dir[i] = s->opt.view_dir[i];
+    if (s->opt.view_zoom > 0) dist /= s->opt.view_zoom;
+    double l = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    c->eye[0] = (float)(tx + dist * dir[0] / l);
+    c->eye[1] = (float)(ty + dist * dir[1] / l);
+    c->eye[2] = (float)(tz + dist * dir[2] / l);
+    c->target[0] = (float)tx; c->target[1] = (float)ty; c->target[2] = (float)tz;
+    if (s->opt.view == GDR_VIEW_MESH) {
+        double u[3] = {sin(a), cos(a), 0};   /* the line of action, up on screen */
+        double k = (u[0] * dir[0] + u[1] * dir[1] + u[2] * dir[2]) / (l * l);
+        for (int i = 0; i < 3; i++) c->up[i] = (float)(u[i] - k * dir[i]);
+    } else
+    /* Up: the component of +y (or +z when looking along y) normal to the
+     * view, so that the centre line stays horizontal on screen. */
+    if (fabs(dir[1]) / l > 0.6) { c->up[0] = 0; c->up[1] = (float)dir[2]; c->up[2] = (float)(-dir[1]); }
+    else { c->up[0] = 0; c->up[1] = 1; c->up[2] = 0; }
+    c->near_m = (float)(0.05 * dist);
+    c->far_m = (float)(4 * dist + 1);
+}
+
+gd_status gdr_scene_alloc(const gd_model *m, const gdr_animate_options *opt,
+                          gdr_scene **out, gd_error *err)
+{
+    *out = NULL;
+    gdr_scene *s = calloc(1, sizeof *s);
+    if (!s) return gd_error_set(err, GD_ERR_NOMEM, "animation scene");
+    gd_status st = GD_OK;
+    s->m = m;
+    s->opt = *opt;
+    gdr_scene_probe(s, -1, true, true);
+    s->background[0] = 0.93f; s->background[1] = 0.935f; s->background[2] = 0.94f;
+    gdr_poa_init(&m->geometry, &s->poa);
+    for (int w = 0; w < 2; w++) {
+        const gd_gear_teeth *gt = w ? &m->spec.teeth.gear : &m->spec.teeth.pinion;
+        const gd_gear_geometry *gg = w ? &m->geometry.gear : &m->geometry.pinion;
+        double bore = gt->bore_radius_m > 0 ? 0 : opt->display_bore_ratio * gg->root_radius_m;
+        st = gdr_gear_form_init(&m->spec.teeth, &m->geometry, (gdr_gear_which)w,
+                                2 * m->backlash_half_m, bore, &s->form[w], err);
+        if (st != GD_OK) goto fail;
+        st = gdr_gear_mesh_build(&s->form[w], &opt->density, &s->mesh[w], err);
+        if (st != GD_OK) goto fail;
+    }
+    pose_offsets(s);
+    s->view_phi = VIEW_PHI_DEG * M_PI / 180;
+    s->view_psi = VIEW_PSI_DEG * M_PI / 180;
+    s->wheel_margin = 0.3 * s->poa.base_pitch_m;
+    set_camera(s);
+    gdr_gl_config cfg = {opt->width, opt->height, opt->supersample,
+                         {s->background[0], s->background[1], s->background[2]}};
+    if ((st = gdr_gl_alloc(&cfg, &s->gl, err)) != GD_OK) goto fail;
+    for (int w = 0; w < 2; w++)
+        if ((st = gdr_gl_set_mesh(s->gl, w, &s->mesh[w], err)) != GD_OK) goto fail;
+    if ((st = gdr_gl_overlay_init(&s->overlay, GDR_POA_MAX_LINES, TUBE_SIDES, err)) != GD_OK) goto fail;
+    s->argb = malloc((size_t)opt->width * (size_t)opt->height * 4);
+    if (!s->argb) { st = gd_error_set(err, GD_ERR_NOMEM, "label surface"); goto fail; }
+    double lmean = 0, lmin = 0, lmax = 0;
+    gd_contact_length_extrema(s->poa.eps_alpha, s->poa.eps_beta, s->poa.face_width_m,
+                              s->poa.base_helix_rad, &lmean, &lmin, &lmax);
+    s->load_max = lmin > 0 ? 1.25 * m->static_force_N / lmin : 1;
+    *out = s;
+    return GD_OK;
+fail:
+    gdr_scene_free(s);
+    return st;
+}
+
+void gdr_scene_free(gdr_scene *s)
+{
+    if (!s) return;
+    gdr_gl_free(s->gl);
+    gdr_gl_overlay_fini(&s->overlay);
+    for (int w = 0; w < 2; w++) gdr_mesh_fini(&s->mesh[w]);
+    free(s->argb);
+    free(s);
+}
+
+void gdr_scene_set_load_max(gdr_scene *s, double v) { if (v > 0) s->load_max = v; }
+void gdr_scene_probe(gdr_scene *s, int j, bool gears, bool hidden)
+{
+    s->only_line = j < 0 ? -1 : j;
+    s->probe_gears = gears;
+    s->probe_hidden = hidden;
+}
+const gdr_poa *gdr_scene_poa(const gdr_scene *s) { return &s->poa; }
+const gdr_gear_form *gdr_scene_form(const gdr_scene *s, gdr_gear_which w) { return &s->form[w]; }
+size_t gdr_scene_triangles(const gdr_scene *s) { return s->mesh[0].n_triangles + s->mesh[1].n_triangles; }
+
+void gdr_scene_background(const gdr_scene *s, uint8_t rgb[3])
+{
+    for (int i = 0; i < 3; i++) rgb[i] = (uint8_t)lround(s->background[i] * 255.0);
+}
+
+void gdr_scene_pose(const gdr_scene *s, const gdr_frame_state *st, gdr_frame_info *info)
+{
+    memset(info, 0, sizeof *info);
+    double D = s->m->backlash_half_m;
+    info->tau = st->t_s / s->m->mesh_period_s;
+    info->in_contact = fabs(st->delta_m) > D;
+    info->side = st->delta_m < -D ? GDR_SIDE_COAST : GDR_SIDE_DRIVE;
+    info->tau_side = info->side == GDR_SIDE_DRIVE ? info->tau : info->tau + s->coast_phase;
+    gdr_poa_segment seg[GDR_POA_MAX_LINES];
+    info->lines = gdr_poa_lines(&s->poa, info->tau_side, seg, GDR_POA_MAX_LINES,
+                                &info->contact_length_m);
+    info->load_N_per_m = info->in_contact && info->contact_length_m > 0
+                             ? fabs(st->F_n_N) / info->contact_length_m : 0;
+    int zp = s->form[GDR_GEAR_PINION].teeth, zg = s->form[GDR_GEAR_WHEEL].teeth;
+    info->pinion_angle_rad = s->pinion_offset + 2 * M_PI * info->tau / zp + st->theta_p_rad;
+    info->wheel_angle_rad = s->wheel_offset - 2 * M_PI * info->tau / zg - st->theta_g_rad;
+}
+
+static void label(cairo_t *cr, double x, double y, const char *txt)
+{
+    cairo_move_to(cr, x, y);
+    cairo_show_text(cr, txt);
+}
+
+/* Labels and the colour bar over the 3D frame. */
+static gd_status draw_labels(gdr_scene *s, const gdr_frame_state *st, const gdr_frame_info *in,
+                             uint8_t *rgba, gd_error *err)
+{
+    int W = s->opt.width, H = s->opt.height;
+    for (size_t i = 0; i < (size_t)W * (size_t)H; i++)
+        s->argb[i] = 0xff000000u | (uint32_t)rgba[4 * i] << 16 | (uint32_t)rgba[4 * i + 1] << 8 | rgba[4 * i + 2];
+    cairo_surface_t *sf = cairo_image_surface_create_for_data((unsigned char *)s->argb, CAIRO_FORMAT_ARGB32,
+                                                              W, H, W * 4);
+    cairo_t *cr = cairo_create(sf);
+    double fs = 13.0 * fmin(W / 800.0, H / 600.0);
+    if (fs < 8) fs = 8;
+    char buf[200];
+    /* Light panels under the text and the bar, so that they read over the
+     * gears as well as over the background. */
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.72);
+    cairo_rectangle(cr, 0.012 * W, 0.055 * H - 1.4 * fs, 27 * fs, 5.8 * fs);
+    cairo_rectangle(cr, 0.012 * W, H - 0.03 * H - 2.7 * fs, 36 * fs, 3.4 * fs);
+    cairo_rectangle(cr, W - 0.075 * W - 5.2 * fs, 0.2 * H - 2.8 * fs, 0.075 * W + 5.0 * fs, 0.5 * H + 3.8 * fs);
+    cairo_fill(cr);
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+    cairo_set_font_size(cr, 1.2 * fs);
+    cairo_set_source_rgb(cr, 0.12, 0.12, 0.12);
+    snprintf(buf, sizeof buf, "%s: z %d/%d, \xce\xb2 = %.1f\xc2\xb0", s->m->spec.id[0] ? s->m->spec.id : "case",
+             s->form[0].teeth, s->form[1].teeth, s->m->spec.teeth.helix_angle_rad * 180 / M_PI);
+    label(cr, 0.025 * W, 0.055 * H, buf);
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, fs);
+    snprintf(buf, sizeof buf, "t = %.3f ms    \xcf\x84 = t/T_m = %.3f", st->t_s * 1e3, in->tau);
+    label(cr, 0.025 * W, 0.055 * H + 1.5 * fs, buf);
+    if (in->in_contact)
+        snprintf(buf, sizeof buf, "%s flanks in contact: %zu lines, L = %.1f mm", in->side == GDR_SIDE_DRIVE ? "drive" : "coast (back)",
+                 in->lines, in->contact_length_m * 1e3);
+    else
+        snprintf(buf, sizeof buf, "no contact: |\xce\xb4| \xe2\x89\xa4 D, teeth separated");
+    label(cr, 0.025 * W, H - 0.03 * H - 1.5 * fs, buf);
+    snprintf(buf, sizeof buf, "F_n = %.0f N   F_n/L = %.2f N/mm   k = %.3g N/m   \xce\xb4 = %.2f \xc2\xb5m",
+             st->F_n_N, in->load_N_per_m * 1e-3, st->k_N_per_m, st->delta_m * 1e6);
+    label(cr, 0.025 * W, H - 0.03 * H, buf);
+    cairo_set_font_size(cr, 0.8 * fs);
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+    label(cr, 0.025 * W, 0.055 * H + 2.8 * fs, "contact lines: solid where seen, dashed where hidden;");
+    label(cr, 0.025 * W, 0.055 * H + 3.9 * fs, s->opt.view == GDR_VIEW_MESH ? "wheel cut along the plane of action (hatched: its teeth there)" : "");
+    gdr_draw_load_bar(cr, W - 0.085 * W, 0.2 * H, 0.022 * W, 0.5 * H, s->load_max,
+                      in->in_contact ? in->load_N_per_m : -1, fs);
+    cairo_destroy(cr);
+    cairo_surface_flush(sf);
+    cairo_status_t cs = cairo_surface_status(sf);
+    cairo_surface_destroy(sf);
+    if (cs != CAIRO_STATUS_SUCCESS)
+        return gd_error_set(err, GD_ERR_NUMERIC, "frame labels: %s", cairo_status_to_string(cs));
+    for (size_t i = 0; i < (size_t)W * (size_t)H; i++) {
+        uint32_t px = s->argb[i];
+        rgba[4 * i] = (uint8_t)(px >> 16);
+        rgba[4 * i + 1] = (uint8_t)(px >> 8);
+        rgba[4 * i + 2] = (uint8_t)px;
+        rgba[4 * i + 3] = 255;
+    }
+    return GD_OK;
+}
+
+gd_status gdr_scene_render(gdr_scene *s, const gdr_frame_state *st, uint8_t *rgba,
+                           gdr_frame_info *info, gd_error *err)
+{
+    gdr_frame_info in;
+    gdr_scene_pose(s, st, &in);
+    gdr_gl_instance inst[2];
+    inst[0].slot = 0;
+    gdr_gl_model_matrix(inst[0].model, in.pinion_angle_rad, 0, 0, 0);
+    inst[0].rgb[0] = 0.60f; inst[0].rgb[1] = 0.66f; inst[0].rgb[2] = 0.74f;
+    inst[1].slot = 1;
+    gdr_gl_model_matrix(inst[1].model, in.wheel_angle_rad, s->poa.centre_distance_m, 0, 0);
+    inst[1].rgb[0] = 0.78f; inst[1].rgb[1] = 0.74f; inst[1].rgb[2] = 0.66f;
+    memset(inst[0].clip, 0, sizeof inst[0].clip);
+    memset(inst[1].clip, 0, sizeof inst[1].clip);
+    if (s->opt.view == GDR_VIEW_MESH) {
+        /* The wheel cut along the loaded side's plane of action, keeping the
+         * part on the pinion's side of it (behind the lines from the eye),
+         * and beyond the zone's end E by a base pitch. */
+        double a = s->poa.working_pressure_rad, sg = in.side == GDR_SIDE_DRIVE ? 1 : -1;
+        double nx = cos(a), ny = -sg * sin(a), dx = sin(a), dy = sg * cos(a);
+        inst[1].clip[0][0] = (float)-nx;
+        inst[1].clip[0][1] = (float)-ny;
+        inst[1].clip[0][3] = (float)s->poa.base_radius_p_m;
+        double smax = s->poa.s_end_m + s->wheel_margin;
+        inst[1].clip[1][0] = (float)-dx;
+        inst[1].clip[1][1] = (float)-dy;
+        inst[1].clip[1][3] = (float)smax;
+    }
+    /* Contact lines: coloured by load when in contact, grey when separated. */
+    s->overlay.n_vertices = 0;
+    gdr_poa_segment seg[GDR_POA_MAX_LINES];
+    double total = 0;
+    size_t n = gdr_poa_lines(&s->poa, in.tau_side, seg, GDR_POA_MAX_LINES, &total);
+    double rgb[3] = {0.55, 0.55, 0.55};
+    if (in.in_contact) gdr_load_colour(in.load_N_per_m / s->load_max, rgb);
+    float frgb[3] = {(float)rgb[0], (float)rgb[1], (float)rgb[2]};
+    double r = in.in_contact ? s->tube_radius : 0.5 * s->tube_radius;
+    for (size_t i = 0; i < n; i++) {
+        if (s->only_line >= 0 && (size_t)s->only_line != i) continue;
+        double p0[3], p1[3];
+        gdr_poa_point_world(&s->poa, in.side, seg[i].x0, seg[i].y0, p0);
+        gdr_poa_point_world(&s->poa, in.side, seg[i].x1, seg[i].y1, p1);
+        gdr_gl_overlay_add_tube(&s->overlay, p0, p1, r, TUBE_SIDES, frgb);
+    }
+    s->overlay.show_hidden = s->probe_hidden;
+    s->overlay.hidden_margin_m = 3 * r;
+    gd_status stt = gdr_gl_render(s->gl, &s->cam, inst, s->probe_gears ? 2 : 0, &s->overlay, rgba, err);
+    if (stt != GD_OK) return stt;
+    if ((stt = draw_labels(s, st, &in, rgba, err)) != GD_OK) return stt;
+    if (info) *info = in;
+    return GD_OK;
+}
+
+gd_status gdr_scene_render_poa(gdr_scene *s, const gdr_frame_state *st, uint8_t *rgba,
+                               gd_error *err)
+{
+    gdr_frame_info in;
+    gdr_scene_pose(s, st, &in);
+    gdr_poa_frame f = {0};
+    f.title = s->m->spec.id[0] ? s->m->spec.id : NULL;
+    f.t_s = st->t_s;
+    f.tau = in.tau;
+    f.delta_m = st->delta_m;
+    f.backlash_half_m = s->m->backlash_half_m;
+    f.k_N_per_m = st->k_N_per_m;
+    f.F_n_N = st->F_n_N;
+    f.load_max_N_per_m = s->load_max;
+    f.side = in.side;
+    f.in_contact = in.in_contact;
+    f.tau_side = in.tau_side;
+    f.stiffness = &s->m->stiffness;
+    f.k_curve_min_N_per_m = s->m->stiffness.min_N_per_m;
+    f.k_curve_max_N_per_m = s->m->stiffness.max_N_per_m;
+    return gdr_poa_render(&s->poa, &f, s->opt.width, s->opt.height, rgba, err);
+}
+
+/* ---- The animation. */
+
+/* Linear interpolation of signal sig at time t (rows sorted by t). */
+static double interp(const gd_response *r, gd_signal sig, double t)
+{
+    size_t lo = 0, hi = r->rows - 1;
+    if (t <= r->t_s[0]) return r->signal[sig][0];
+    if (t >= r->t_s[hi]) return r->signal[sig][hi];
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (r->t_s[mid] <= t) lo = mid; else hi = mid;
+    }
+    double w = (t - r->t_s[lo]) / (r->t_s[hi] - r->t_s[lo]);
+    return (1 - w) * r->signal[sig][lo] + w * r->signal[sig][hi];
+}
+
+static gd_status join(char *dst, size_t cap, const char *dir, const char *name, gd_error *err)
+{
+    int n = snprintf(dst, cap, "%s/%s", dir, name);
+    if (n < 0 || (size_t)n >= cap)
+        return gd_error_set(err, GD_ERR_INPUT, "output path too long: %s/%s", dir, name);
+    return GD_OK;
+}
+
+static cJSON *array_of(const double *v, int n)
+{
+    return cJSON_CreateDoubleArray(v, n);
+}
+
+gd_status gdr_animate_case(const gd_model *m, const gd_response *r,
+                           const gdr_animate_options *opt, const char *out_dir,
+                           gd_error *err)
+{
+    return gdr_animate_case_stats(m, r, opt, out_dir, NULL, err);
+}
+
+gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
+                                 const gdr_animate_options *opt, const char *out_dir,
+                                 gdr_animate_stats *stats, gd_error *err)
+{
+    double t_start = gd_clock_seconds();
+    gdr_animate_stats stt = {0};
+    int N = opt->frames;
+    if (N < 1 || N > 10000 || !(opt->periods > 0))
+        return gd_error_set(err, GD_ERR_INPUT, "animation: %d frames over %g mesh periods: need 1..10000 frames and periods > 0",
+                            N, opt->periods);
+    if (r->rows < 2)
+        return gd_error_set(err, GD_ERR_INPUT, "animation: the response has %zu rows, need at least 2", r->rows);
+    gd_status st = gd_atomic_file_mkdirs(out_dir, err);
+    if (st != GD_OK) return st;
+
+    size_t npx = (size_t)opt->width * (size_t)opt->height;
+    gdr_scene *scene = NULL;
+    uint8_t *rgba = NULL;
+    double *tv = calloc((size_t)N * 9, sizeof(double));
+    gdr_frame_state *fs = calloc((size_t)N, sizeof *fs);
+    WebPAnimEncoder *enc = NULL;
+    WebPData webp = {NULL, 0};
+    cJSON *root = NULL;
+    if (!tv || !fs) { st = gd_error_set(err, GD_ERR_NOMEM, "animation of %d frames", N); goto done; }
+    if ((st = gdr_scene_alloc(m, opt, &scene, err)) != GD_OK) goto done;
+    rgba = malloc(npx * 4);
+    if (!rgba) { st = gd_error_set(err, GD_ERR_NOMEM, "a %dx%d frame", opt->width, opt->height); goto done; }
+
+    /* Frame states and the colour scale over all of them. */
+    size_t i0 = r->steady_begin < r->rows ? r->steady_begin : 0;
+    double t0 = r->t_s[i0], span = opt->periods * m->mesh_period_s;
+    if (t0 + span > r->t_s[r->rows - 1]) span = r->t_s[r->rows - 1] - t0;
+    double *T = tv, *TAU = tv + N, *DEL = tv + 2 * N, *K = tv + 3 * N, *F = tv + 4 * N;
+    double *L = tv + 5 * N, *W = tv + 6 * N, *PA = tv + 7 * N, *WA = tv + 8 * N;
+    double wmax = 0;
+    for (int i = 0; i < N; i++) {
+        double t = t0 + span * i / N;
+        fs[i].t_s = t;
+        fs[i].theta_p_rad = interp(r, GD_SIG_TH_P, t);
+        fs[i].theta_g_rad = interp(r, GD_SIG_TH_G, t);
+        fs[i].delta_m = interp(r, GD_SIG_DELTA, t);
+        fs[i].k_N_per_m = interp(r, GD_SIG_K, t);
+        fs[i].F_n_N = interp(r, GD_SIG_F_N, t);
+        gdr_frame_info in;
+        gdr_scene_pose(scene, &fs[i], &in);
+        if (in.load_N_per_m > wmax) wmax = in.load_N_per_m;
+    }
+    /* Top of the scale: the largest load of the frames, rounded up to two
+     * significant digits so that the bar's ticks are round. */
+    if (wmax > 0) {
+        double e = pow(10, floor(log10(wmax)) - 1);
+        gdr_scene_set_load_max(scene, ceil(wmax * 1.05 / e) * e);
+    }
+    stt.triangles = gdr_scene_triangles(scene);
+
+    if (opt->write_webp) {
+        WebPAnimEncoderOptions eo;
+        if (!WebPAnimEncoderOptionsInit(&eo)) { st = gd_error_set(err, GD_ERR_NUMERIC, "libwebp: version mismatch"); goto done; }
+        eo.anim_params.loop_count = 0;
+        eo.allow_mixed = 0;
+        enc = WebPAnimEncoderNew(opt->width, opt->height, &eo);
+        if (!enc) { st = gd_error_set(err, GD_ERR_NOMEM, "libwebp: animation encoder %dx%d", opt->width, opt->height); goto done; }
+    }
+    int frame_ms = 1000 / (opt->fps > 0 ? opt->fps : 16);
+    stt.setup_s = gd_clock_seconds() - t_start;
+    char path[GD_ATOMIC_PATH_MAX], name[64];
+    char case_txt[GD_CASE_ID_MAX + 8], t_txt[64];
+    for (int i = 0; i < N; i++) {
+        double a = gd_clock_seconds();
+        gdr_frame_info in;
+        if ((st = gdr_scene_render(scene, &fs[i], rgba, &in, err)) != GD_OK) goto done;
+        double b = gd_clock_seconds();
+        stt.render_s += b - a;
+        snprintf(case_txt, sizeof case_txt, "%s", m->spec.id);
+        snprintf(t_txt, sizeof t_txt, "%.9f", fs[i].t_s);
+        gdr_png_text texts[3] = {{"geardyn:case", case_txt}, {"geardyn:version", GD_VERSION},
+                                 {"geardyn:t_s", t_txt}};
+        snprintf(name, sizeof name, "frame_%04d.png", i);
+        if ((st = join(path, sizeof path, out_dir, name, err)) != GD_OK) goto done;
+        if ((st = gdr_png_write_rgba(path, opt->width, opt->height, (size_t)opt->width * 4, rgba, texts, 3, err)) != GD_OK) goto done;
+        double c = gd_clock_seconds();
+        stt.png_s += c - b;
+        if (enc) {
+            WebPConfig cfg;
+            WebPPicture pic;
+            if (!WebPConfigInit(&cfg) || !WebPPictureInit(&pic)) { st = gd_error_set(err, GD_ERR_NUMERIC, "libwebp: version mismatch"); goto done; }
+            cfg.quality = opt->webp_quality;
+            cfg.method = 1;   /* fast: the frames are smooth shading and flat background */
+            pic.use_argb = 1;
+            pic.width = opt->width;
+            pic.height = opt->height;
+            int ok = WebPPictureImportRGBA(&pic, rgba, opt->width * 4) &&
+                     WebPAnimEncoderAdd(enc, &pic, i * frame_ms, &cfg);
+            WebPPictureFree(&pic);
+            if (!ok) { st = gd_error_set(err, GD_ERR_NUMERIC, "libwebp: frame %d: %s", i, WebPAnimEncoderGetError(enc)); goto done; }
+        }
+        double d = gd_clock_seconds();
+        stt.webp_s += d - c;
+        if (opt->write_poa) {
+            if ((st = gdr_scene_render_poa(scene, &fs[i], rgba, err)) != GD_OK) goto done;
+            double e = gd_clock_seconds();
+            stt.poa_s += e - d;
+            snprintf(name, sizeof name, "poa_%04d.png", i);
+            if ((st = join(path, sizeof path, out_dir, name, err)) != GD_OK) goto done;
+            if ((st = gdr_png_write_rgba(path, opt->width, opt->height, (size_t)opt->width * 4, rgba, texts, 3, err)) != GD_OK) goto done;
+            stt.png_s += gd_clock_seconds() - e;
+        }
+        T[i] = fs[i].t_s; TAU[i] = in.tau; DEL[i] = fs[i].delta_m; K[i] = fs[i].k_N_per_m;
+        F[i] = fs[i].F_n_N; L[i] = in.contact_length_m; W[i] = in.load_N_per_m;
+        PA[i] = in.pinion_angle_rad; WA[i] = in.wheel_angle_rad;
+        if (!in.in_contact) W[i] = 0;
+    }
+    if (enc) {
+        double c = gd_clock_seconds();
+        if (!WebPAnimEncoderAdd(enc, NULL, N * frame_ms, NULL) || !WebPAnimEncoderAssemble(enc, &webp)) {
+            st = gd_error_set(err, GD_ERR_NUMERIC, "libwebp: assembling the animation: %s", WebPAnimEncoderGetError(enc));
+            goto done;
+        }
+        if ((st = join(path, sizeof path, out_dir, "contact.webp", err)) != GD_OK) goto done;
+        if ((st = gd_atomic_file_write_all(path, webp.bytes, webp.size, err)) != GD_OK) goto done;
+        stt.webp_s += gd_clock_seconds() - c;
+    }
+    /* frames.json for the report's player. */
+    root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "case", m->spec.id);
+    cJSON_AddNumberToObject(root, "frames", N);
+    cJSON_AddNumberToObject(root, "width", opt->width);
+    cJSON_AddNumberToObject(root, "height", opt->height);
+    cJSON_AddNumberToObject(root, "frame_ms", frame_ms);
+    cJSON_AddNumberToObject(root, "mesh_period_s", m->mesh_period_s);
+    cJSON_AddNumberToObject(root, "backlash_half_m", m->backlash_half_m);
+    cJSON_AddNumberToObject(root, "load_max_N_per_m", scene->load_max);
+    cJSON_AddStringToObject(root, "frame_pattern", "frame_%04d.png");
+    cJSON_AddStringToObject(root, "poa_pattern", opt->write_poa ? "poa_%04d.png" : "");
+    cJSON_AddStringToObject(root, "animation", opt->write_webp ? "contact.webp" : "");
+    cJSON_AddItemToObject(root, "t_s", array_of(T, N));
+    cJSON_AddItemToObject(root, "tau", array_of(TAU, N));
+    cJSON_AddItemToObject(root, "delta_m", array_of(DEL, N));
+    cJSON_AddItemToObject(root, "k_N_per_m", array_of(K, N));
+    cJSON_AddItemToObject(root, "F_n_N", array_of(F, N));
+    cJSON_AddItemToObject(root, "contact_length_m", array_of(L, N));
+    cJSON_AddItemToObject(root, "load_N_per_m", array_of(W, N));
+    cJSON_AddItemToObject(root, "pinion_angle_rad", array_of(PA, N));
+    cJSON_AddItemToObject(root, "wheel_angle_rad", array_of(WA, N));
+    cJSON *sides = cJSON_AddArrayToObject(root, "contact");
+    for (int i = 0; i < N; i++) {
+        const char *c = fabs(DEL[i]) <= m->backlash_half_m ? "none" : DEL[i] > 0 ? "drive" : "coast";
+        cJSON_AddItemToArray(sides, cJSON_CreateString(c));
+    }
+    if ((st = join(path, sizeof path, out_dir, "frames.json", err)) != GD_OK) goto done;
+    if ((st = gd_json_write_file(path, root, err)) != GD_OK) goto done;
+    stt.frames = N;
+done:
+    cJSON_Delete(root);
+    WebPDataClear(&webp);
+    if (enc) WebPAnimEncoderDelete(enc);
+    free(rgba);
+    free(fs);
+    free(tv);
+    gdr_scene_free(scene);
+    stt.total_s = gd_clock_seconds() - t_start;
+    if (stats) *stats = stt;
+    return st;
+}

@@ -1,0 +1,24 @@
+/* gdr_png.h — writes an RGBA8 image as PNG through libpng, with tEXt chunks
+ * (case id, geardyn version, input hash ...), atomically (temporary name,
+ * then rename). Shared by the plots and the 3D frames.
+ */
+#ifndef GDR_PNG_H
+#define GDR_PNG_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "geardyn/status.h"
+
+typedef struct {
+    const char *key;    /* Latin-1, 1..79 characters, e.g. "geardyn:case" */
+    const char *value;
+} gdr_png_text;
+
+/* rgba: height rows of `stride` bytes, 4 bytes a pixel, R G B A, not
+ * premultiplied. */
+gd_status gdr_png_write_rgba(const char *path, int width, int height, size_t stride,
+                             const uint8_t *rgba, const gdr_png_text *texts,
+                             size_t n_texts, gd_error *err);
+
+#endif

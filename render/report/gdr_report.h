@@ -1,0 +1,68 @@
+/* gdr_report.h — the HTML report of a results folder: DIR/index.html and
+ * DIR/report.css, the figures (already drawn into DIR/figures by
+ * gdr_figures) linked relatively. No network, no external script or font:
+ * the folder is the report, and it prints.
+ *
+ * Sections: summary, model and equations, assumptions, parameters,
+ * stiffness, helix study, torque study, spectra, modes, claims check,
+ * numerics audit, provenance (and the tooth-contact player when an
+ * animation folder is given). Every text from a case file is HTML-escaped.
+ *
+ * Numbers in the tables that come from a case's files carry their source,
+ * so that a test (or a reader's script) can check them against the files:
+ *   <td data-case="helix-10" data-file="summary" data-key="steady.y_p_m.amp"
+ *       data-scale="1e6">0.00560</td>
+ * data-file is "summary" (summary.json), "modes" (modes.json) or "params"
+ * (params.json); data-key a dotted path (numbers index arrays) whose last
+ * part may be one of the derived "amp" (p2p / 2) or "absmax"
+ * (max(|min|, |max|)) of a statistics object; the cell shows the value
+ * times data-scale, to the significant digits printed.
+ *
+ * Reproducibility: two reports of the same folder are the same bytes
+ * except between the markers GDR_REPORT_VOLATILE_BEGIN and _END (the
+ * provenance's date and the timings).
+ *
+ * The template and the style sheet are compiled in (render/report.cmake
+ * turns templates/report.html and templates/report.css into C arrays), so an
+ * installed geardyn needs no template folder.
+ */
+#ifndef GDR_REPORT_H
+#define GDR_REPORT_H
+
+#include <stdbool.h>
+
+#include "geardyn/status.h"
+#include "gdr_figures.h"
+#include "gdr_html.h"
+#include "gdr_results.h"
+
+#define GDR_REPORT_VOLATILE_BEGIN "<!-- geardyn:volatile-begin -->"
+#define GDR_REPORT_VOLATILE_END "<!-- geardyn:volatile-end -->"
+
+typedef struct {
+    /* Time this run spent drawing the figures (shown in the volatile
+     * block; < 0: not shown). */
+    double draw_s;
+    /* A folder under DIR (relative; `geardyn report` uses "animation")
+     * holding gdr_animate_case's frames.json and frames, or NULL: the
+     * "Tooth contact" section says there is no animation. */
+    const char *animation_rel_dir;
+    /* Time the animation took (< 0: not shown). */
+    double animation_s;
+} gdr_report_options;
+
+void gdr_report_options_default(gdr_report_options *opt);
+
+/* The whole index.html into out (appended). */
+gd_status gdr_report_render(const gdr_results *res, const gdr_figure_list *figs,
+                            const gdr_report_options *opt, gdr_buf *out, gd_error *err);
+
+/* The style sheet compiled into the program, and its length. */
+const char *gdr_report_css(size_t *len);
+
+/* Writes res->dir/index.html and res->dir/report.css (atomically). opt may
+ * be NULL (defaults). */
+gd_status gdr_report_write(const gdr_results *res, const gdr_figure_list *figs,
+                           const gdr_report_options *opt, gd_error *err);
+
+#endif

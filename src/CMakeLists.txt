@@ -1,0 +1,63 @@
+# The solver library, one static target per layer, bottom to top. A layer
+# links only the layers below it, and sees only their headers: an upward
+# #include does not compile, and an upward call does not link.
+# (tests/check_layers.sh checks the same from the sources.)
+#
+#   base      status, clock, JSON writer, atomic files, SHA-256, number formatter
+#   gear      ISO 21771 geometry, contact line, ISO 6336 stiffness, stiffness models
+#   case      the case-file reader, its keys, studies, [sensitivity]
+#   model     the resolved 6-DOF model, modes, the time grid
+#   solve     RK4, the adaptive integrator, the response
+#   analysis  summary, spectra, periodicity, resonance, audit, sensitivity
+#   io        the files of a case, the pipeline of one case, the study runner
+#
+# Every layer is compiled position-independent with hidden visibility, so
+# the same objects make the shared libgeardyn (only the public API of
+# include/geardyn/ exported) and the static archives the tests link.
+function(gd_add_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;LINKS" ${ARGN})
+  add_library(geardyn_${name} STATIC ${L_SOURCES})
+  target_include_directories(geardyn_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  target_compile_options(geardyn_${name} PRIVATE ${GD_WARNINGS})
+  target_link_libraries(geardyn_${name} PUBLIC ${L_LINKS})
+endfunction()
+
+gd_add_layer(base
+  SOURCES base/gd_status.c base/gd_clock.c base/gd_atomic_file.c base/gd_json.c
+          base/gd_format.c base/gd_sha256.c
+  LINKS PkgConfig::CJSON m)
+target_include_directories(geardyn_base PUBLIC ${PROJECT_SOURCE_DIR}/include
+                           ${PROJECT_BINARY_DIR}/generated)
+
+gd_add_layer(gear
+  SOURCES gear/gd_geometry.c gear/gd_contact_line.c gear/gd_iso6336.c
+          gear/gd_stiffness.c gear/gd_stiffness_table.c
+  LINKS geardyn_base)
+
+gd_add_layer(case
+  SOURCES case/gd_case.c case/gd_casekeys.c case/gd_casefile_reader.c
+          case/gd_casefile_study.c case/gd_casefile_sensitivity.c
+          case/gd_casefile_value.c case/gd_casefile.c
+  LINKS geardyn_gear PkgConfig::INIH)
+
+gd_add_layer(model
+  SOURCES model/gd_model.c model/gd_modes.c model/gd_model_resolve.c
+  LINKS geardyn_case PkgConfig::LAPACKE)
+
+gd_add_layer(solve
+  SOURCES solve/gd_response.c solve/gd_ode.c solve/gd_rk4.c solve/gd_solve.c
+  LINKS geardyn_model PkgConfig::GSL)
+
+gd_add_layer(analysis
+  SOURCES analysis/gd_summary.c analysis/gd_spectrum.c analysis/gd_periodicity.c
+          analysis/gd_resonance.c analysis/gd_audit.c analysis/gd_sensitivity.c
+  LINKS geardyn_solve PkgConfig::FFTW)
+
+gd_add_layer(io
+  SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_pipeline.c
+  LINKS geardyn_analysis)
+
+# Every solver layer at once, for the programs that use the whole library
+# (the command line, tests, benchmarks).
+add_library(geardyn_core INTERFACE)
+target_link_libraries(geardyn_core INTERFACE geardyn_io)

@@ -1,0 +1,500 @@
+/* gd_audit.c — the numerics audit of one case (definitions, formulas and
+ * pass marks at the top of gd_audit.h): half step, RK4 against the adaptive
+ * method, the energy balance over the steady window, periodicity; and
+ * audit.json.
+ *
+ * Deliberately not here: any file but audit.json, the report's wording, the
+ * sensitivity study (gd_sensitivity.c). The extra solves write nothing.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "gd_clock.h"
+#include "gd_audit.h"
+
+#include <assert.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gd_atomic_file.h"
+#include "gd_json.h"
+#include "geardyn/solve.h"
+
+#define PI 3.14159265358979323846
+
+/* ---- comparisons ------------------------------------------------------- */
+
+double gd_audit_rel_change(double a, double b, double level)
+{
+    const double den = fmax(fabs(a), GD_AUDIT_LEVEL_FLOOR * fabs(level));
+    const double d = fabs(b - a);
+    if (den > 0.0)
+        return d / den;
+    return d == 0.0 ? 0.0 : INFINITY;
+}
+
+static void window_range(const gd_response *r, gd_signal s, double *lo, double *hi)
+{
+    const double *x = r->signal[s];
+    double a = INFINITY, b = -INFINITY;
+    for (size_t i = r->steady_begin; i < r->rows; i++) {
+        a = fmin(a, x[i]);
+        b = fmax(b, x[i]);
+    }
+    *lo = a;
+    *hi = b;
+}
+
+void gd_audit_compare_responses(const gd_response *base, const gd_response *other, double mark,
+                                gd_audit_compare *out)
+{
+    assert(base != NULL && other != NULL && out != NULL);
+    out->max_rel_change = 0.0;
+    out->worst = (gd_signal)0;
+    out->mark = mark;
+    /* The level of the rotations: the larger of the two (header). */
+    double rot_level = 0.0;
+    static const gd_signal rotations[2] = {GD_SIG_TH_P, GD_SIG_TH_G};
+    for (int k = 0; k < 2; k++) {
+        double lo, hi;
+        window_range(base, rotations[k], &lo, &hi);
+        rot_level = fmax(rot_level, fmax(fabs(lo), fabs(hi)));
+    }
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
+        double lo, hi, olo, ohi;
+        window_range(base, (gd_signal)s, &lo, &hi);
+        window_range(other, (gd_signal)s, &olo, &ohi);
+        out->base_p2p[s] = hi - lo;
+        out->other_p2p[s] = ohi - olo;
+        const bool rotation = s == GD_SIG_TH_P || s == GD_SIG_TH_G;
+        out->rel_change[s] = gd_audit_rel_change(hi - lo, ohi - olo,
+                                                 rotation ? rot_level : fmax(fabs(lo), fabs(hi)));
+        /* NaN must not hide: it fails every comparison, so test it first. */
+        if (isnan(out->rel_change[s]) || out->rel_change[s] > out->max_rel_change) {
+            out->max_rel_change = isnan(out->rel_change[s]) ? INFINITY : out->rel_change[s];
+            out->worst = (gd_signal)s;
+        }
+    }
+    out->pass = out->max_rel_change < mark;
+}
+
+/* ---- quadrature -------------------------------------------------------- */
+
+double gd_audit_quadrature(const double *f, size_t n, double h)
+{
+    assert(f != NULL && n >= 1);
+    if (n == 1)
+        return 0.0;
+    /* The trapezoid, then Gregory's corrections at each end, which cancel
+     * the h^2 and h^4 terms of the Euler–Maclaurin error with forward
+     * (backward) differences: weights (-1/8, 1/6, -1/24) on the first
+     * (last) three samples. They add up to 0, so the sum of the weights
+     * stays n - 1. */
+    double s = 0.5 * (f[0] + f[n - 1]);
+    for (size_t i = 1; i + 1 < n; i++)
+        s += f[i];
+    if (n >= 3) {
+        s += -f[0] / 8.0 + f[1] / 6.0 - f[2] / 24.0;
+        s += -f[n - 1] / 8.0 + f[n - 2] / 6.0 - f[n - 3] / 24.0;
+    }
+    return h * s;
+}
+
+/* ---- energy balance ---------------------------------------------------- */
+
+/* dk/dt at time t (header: analytic where the model has a closed form). */
+static double stiffness_rate(const gd_model *m, double t)
+{
+    const gd_stiffness *k = &m->stiffness;
+    const double T = m->mesh_period_s, tau = t / T;
+    switch (k->model) {
+    case GD_STIFFNESS_HARMONIC:
+        return -k->amplitude_N_per_m * (2.0 * PI / T) * sin(2.0 * PI * tau + k->phase_rad);
+    case GD_STIFFNESS_ISO6336:
+        return 0.0;
+    default: {
+        const double d = 1e-6;
+        return (gd_stiffness_eval(k, tau + d) - gd_stiffness_eval(k, tau - d)) / (2.0 * d * T);
+    }
+    }
+}
+
+typedef struct {
+    double mass[GD_DOF], spring[GD_DOF], damper[GD_DOF], v[GD_DOF];
+} energy_terms;
+
+static void energy_terms_init(const gd_model *m, energy_terms *e)
+{
+    gd_model_mass_diagonal(m, e->mass);
+    const gd_body *b[2] = {&m->pinion, &m->gear};
+    for (int j = 0; j < 2; j++) {
+        e->spring[3 * j + 0] = b[j]->k_y_N_per_m;
+        e->spring[3 * j + 1] = b[j]->k_z_N_per_m;
+        e->spring[3 * j + 2] = 0.0;
+        e->damper[3 * j + 0] = b[j]->c_y_N_s_per_m;
+        e->damper[3 * j + 1] = b[j]->c_z_N_s_per_m;
+        e->damper[3 * j + 2] = 0.0;
+    }
+    gd_model_mesh_direction(m, e->v);
+}
+
+/* T + V at row i. */
+static double stored_energy(const gd_model *m, const energy_terms *e, const gd_response *r,
+                            size_t i)
+{
+    double s = 0.0;
+    for (int j = 0; j < GD_DOF; j++) {
+        const double q = r->signal[GD_SIG_Y_P + j][i], u = r->velocity[j][i];
+        s += 0.5 * (e->mass[j] * u * u + e->spring[j] * q * q);
+    }
+    return s + r->signal[GD_SIG_K][i] *
+                   gd_model_backlash_potential(r->signal[GD_SIG_DELTA][i], m->backlash_half_m);
+}
+
+gd_status gd_audit_energy_balance(const gd_model *m, const gd_response *r,
+                                  bool include_parametric, gd_audit_energy *out, gd_error *err)
+{
+    assert(m != NULL && r != NULL && out != NULL);
+    const double t0 = gd_clock_seconds();
+    memset(out, 0, sizeof *out);
+    if (r->velocity[0] == NULL)
+        return gd_error_set(err, GD_ERR_INPUT,
+                            "energy balance: the response holds no velocities (solve with "
+                            "store_velocity)");
+    if (r->steady_begin >= r->rows)
+        return gd_error_set(err, GD_ERR_INPUT, "energy balance: the steady window is empty");
+    const size_t a = r->steady_begin, b = r->rows - 1, n = b - a + 1;
+    double *f = malloc(2 * n * sizeof *f);
+    if (f == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "energy balance: out of memory for %zu rows", n);
+    double *p_diss = f, *p_param = f + n;
+
+    energy_terms e;
+    energy_terms_init(m, &e);
+    const double D = m->backlash_half_m;
+    /* What the terms of the balance are computed from (header: scale). */
+    double e_max = 0.0, th_p_max = 0.0, th_g_max = 0.0;
+    for (size_t i = a; i <= b; i++) {
+        th_p_max = fmax(th_p_max, fabs(r->signal[GD_SIG_TH_P][i]));
+        th_g_max = fmax(th_g_max, fabs(r->signal[GD_SIG_TH_G][i]));
+        double diss = 0.0, ddot = 0.0;
+        for (int j = 0; j < GD_DOF; j++) {
+            const double u = r->velocity[j][i];
+            diss += e.damper[j] * u * u;
+            ddot += e.v[j] * u;
+        }
+        const double delta = r->signal[GD_SIG_DELTA][i];
+        if (m->damping_in_backlash || fabs(delta) > D)
+            diss += m->c_m_N_s_per_m * ddot * ddot;
+        p_diss[i - a] = diss;
+        p_param[i - a] = stiffness_rate(m, r->t_s[i]) * gd_model_backlash_potential(delta, D);
+        e_max = fmax(e_max, stored_energy(m, &e, r, i));
+    }
+    const double h = r->dt_row_s;
+    out->t_begin_s = r->t_s[a];
+    out->t_end_s = r->t_s[b];
+    out->rows = n;
+    out->dissipated_J = gd_audit_quadrature(p_diss, n, h);
+    out->w_param_J = gd_audit_quadrature(p_param, n, h);
+    free(f);
+    out->w_in_J = m->pinion.torque_N_m * (r->signal[GD_SIG_TH_P][b] - r->signal[GD_SIG_TH_P][a])
+                  - m->gear.torque_N_m * (r->signal[GD_SIG_TH_G][b] - r->signal[GD_SIG_TH_G][a]);
+    out->e_begin_J = stored_energy(m, &e, r, a);
+    out->e_end_J = stored_energy(m, &e, r, b);
+    out->delta_e_J = out->e_end_J - out->e_begin_J;
+    out->parametric_included = include_parametric;
+    const double w_param = include_parametric ? out->w_param_J : 0.0;
+    out->residual_J = out->w_in_J + w_param - out->dissipated_J - out->delta_e_J;
+    const double magnitude = e_max + fabs(m->pinion.torque_N_m) * th_p_max +
+                             fabs(m->gear.torque_N_m) * th_g_max;
+    out->scale_J = fmax(fmax(fabs(out->w_in_J) + fabs(out->w_param_J),
+                             out->dissipated_J + fabs(out->delta_e_J)),
+                        GD_AUDIT_ENERGY_FLOOR * magnitude);
+    out->rel_residual = out->scale_J > 0.0 ? fabs(out->residual_J) / out->scale_J
+                        : out->residual_J == 0.0 ? 0.0 : INFINITY;
+    out->pass = out->rel_residual < GD_AUDIT_ENERGY_MARK;
+    out->seconds = gd_clock_seconds() - t0;
+    return GD_OK;
+}
+
+/* ---- the case ---------------------------------------------------------- */
+
+/* Resolves m's spec with a different method or grid and solves it. */
+static gd_status solve_variant(const gd_model *m, gd_case_spec *spec, bool velocities,
+                               gd_response *r, int *steps_per_period, gd_error *err)
+{
+    gd_model v;
+    gd_status st = gd_model_resolve(spec, &v, err);
+    if (st != GD_OK)
+        return st;
+    /* The same row times, or the comparison is meaningless. */
+    assert(fabs(v.dt_s * v.output_stride - m->dt_s * m->output_stride)
+           <= 1e-12 * m->dt_s * m->output_stride);
+    gd_solve_options opt;
+    gd_solve_options_default(&opt);
+    opt.store_velocity = velocities;
+    st = gd_solve_ex(&v, &opt, r, err);
+    if (steps_per_period != NULL)
+        *steps_per_period = v.steps_per_mesh_period;
+    gd_model_fini(&v);
+    return st;
+}
+
+static gd_status half_step(const gd_model *m, const gd_response *base, gd_audit_compare *out,
+                           gd_error *err)
+{
+    const double t0 = gd_clock_seconds();
+    gd_case_spec spec = m->spec;
+    if (m->method == GD_METHOD_ADAPTIVE) {
+        /* The same grid, tolerances tightened as a halved RK4 step is
+         * (gd_audit.h, check 2). */
+        spec.method = GD_METHOD_ADAPTIVE;
+        spec.rtol = m->rtol / 16.0;
+        spec.atol = m->atol / 16.0;
+        spec.steps_per_mesh_period = m->steps_per_mesh_period;
+        spec.output_stride = m->output_stride;
+    } else {
+        spec.method = GD_METHOD_RK4;
+        spec.steps_per_mesh_period = 2 * m->steps_per_mesh_period;
+        spec.output_stride = 2 * m->output_stride;
+    }
+    gd_response r;
+    int n2 = 0;
+    gd_status st = solve_variant(m, &spec, false, &r, &n2, err);
+    if (st != GD_OK)
+        return st;
+    gd_audit_compare_responses(base, &r, GD_AUDIT_HALF_STEP_MARK, out);
+    out->steps_per_mesh_period[0] = m->steps_per_mesh_period;
+    out->steps_per_mesh_period[1] = n2;
+    out->steps = r.steps;
+    out->rejected_steps = r.rejected_steps;
+    gd_response_fini(&r);
+    out->seconds = gd_clock_seconds() - t0;
+    return GD_OK;
+}
+
+static gd_status adaptive(const gd_model *m, const gd_response *base, gd_audit_compare *out,
+                          gd_error *err)
+{
+    const double t0 = gd_clock_seconds();
+    gd_case_spec spec = m->spec;
+    /* The other method: never a solve compared with itself. */
+    spec.method = m->method == GD_METHOD_ADAPTIVE ? GD_METHOD_RK4 : GD_METHOD_ADAPTIVE;
+    spec.rtol = m->rtol;
+    spec.atol = m->atol;
+    /* The base's grid, so that the rows fall at the same instants. */
+    spec.steps_per_mesh_period = m->steps_per_mesh_period;
+    spec.output_stride = m->output_stride;
+    gd_response r;
+    gd_status st = solve_variant(m, &spec, false, &r, NULL, err);
+    if (st != GD_OK)
+        return st;
+    gd_audit_compare_responses(base, &r, GD_AUDIT_ADAPTIVE_MARK, out);
+    out->steps_per_mesh_period[0] = m->steps_per_mesh_period;
+    out->steps_per_mesh_period[1] = m->steps_per_mesh_period;
+    out->steps = r.steps;
+    out->rejected_steps = r.rejected_steps;
+    gd_response_fini(&r);
+    out->seconds = gd_clock_seconds() - t0;
+    return GD_OK;
+}
+
+gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_result *out,
+                        gd_error *err)
+{
+    assert(m != NULL && base != NULL && out != NULL);
+    const double t0 = gd_clock_seconds();
+    memset(out, 0, sizeof *out);
+    snprintf(out->id, sizeof out->id, "%s", m->spec.id);
+    out->other_method = m->method == GD_METHOD_ADAPTIVE ? GD_METHOD_RK4 : GD_METHOD_ADAPTIVE;
+    out->adaptive_rtol = m->rtol;
+    out->adaptive_atol = m->atol;
+
+    gd_status st = half_step(m, base, &out->half_step, err);
+    if (st == GD_OK)
+        st = adaptive(m, base, &out->adaptive, err);
+    if (st == GD_OK) {
+        if (base->velocity[0] != NULL) {
+            st = gd_audit_energy_balance(m, base, true, &out->energy, err);
+        } else {
+            /* The base's own method and grid, with velocities. */
+            gd_response r;
+            gd_case_spec spec = m->spec;
+            spec.steps_per_mesh_period = m->steps_per_mesh_period;
+            spec.output_stride = m->output_stride;
+            const double t1 = gd_clock_seconds();
+            st = solve_variant(m, &spec, true, &r, NULL, err);
+            if (st == GD_OK) {
+                st = gd_audit_energy_balance(m, &r, true, &out->energy, err);
+                gd_response_fini(&r);
+                out->energy.seconds = gd_clock_seconds() - t1;
+            }
+        }
+    }
+    if (st == GD_OK) {
+        const size_t ns = gd_periodicity_scratch_size(base, m->mesh_period_s);
+        double *scratch = malloc((ns + 1) * sizeof *scratch);
+        if (scratch == NULL)
+            return gd_error_set(err, GD_ERR_NOMEM, "audit: out of memory for %zu doubles", ns);
+        st = gd_periodicity_classify(base, m->mesh_period_s, scratch, &out->periodicity, err);
+        free(scratch);
+        out->periodicity_pass = out->periodicity.cls == GD_PERIODIC;
+    }
+    out->pass = st == GD_OK && out->half_step.pass && out->adaptive.pass && out->energy.pass &&
+                out->periodicity_pass;
+    out->seconds = gd_clock_seconds() - t0;
+    return st;
+}
+
+/* ---- audit.json -------------------------------------------------------- */
+
+/* Non-finite numbers as null (the format documents it: gd_audit.h). */
+static bool add_num(cJSON *o, const char *key, double x)
+{
+    return gd_json_add(o, key, gd_json_number_or_null(x));
+}
+
+static cJSON *compare_json(const gd_audit_compare *c)
+{
+    cJSON *o = cJSON_CreateObject(), *sig = cJSON_CreateObject();
+    bool ok = gd_json_add(o, "signals", sig);
+    ok = ok && add_num(o, "max_rel_change", c->max_rel_change);
+    ok = ok && gd_json_add(o, "worst", cJSON_CreateString(gd_signal_name(c->worst)));
+    cJSON *n = cJSON_CreateArray();
+    ok = ok && gd_json_add(o, "steps_per_mesh_period", n);
+    for (int i = 0; ok && i < 2; i++)
+        ok = cJSON_AddItemToArray(n, cJSON_CreateNumber(c->steps_per_mesh_period[i]));
+    ok = ok && add_num(o, "steps", (double)c->steps);
+    ok = ok && add_num(o, "rejected_steps", (double)c->rejected_steps);
+    for (int s = 0; ok && s < GD_SIGNAL_COUNT; s++) {
+        cJSON *e = cJSON_CreateObject();
+        ok = gd_json_add(sig, gd_signal_name((gd_signal)s), e);
+        ok = ok && add_num(e, "base_p2p", c->base_p2p[s]);
+        ok = ok && add_num(e, "other_p2p", c->other_p2p[s]);
+        ok = ok && add_num(e, "rel_change", c->rel_change[s]);
+    }
+    ok = ok && gd_json_add(o, "mark", cJSON_CreateNumber(c->mark));
+    ok = ok && gd_json_add(o, "pass", cJSON_CreateBool(c->pass));
+    if (!ok) {
+        cJSON_Delete(o);
+        return NULL;
+    }
+    return o;
+}
+
+static cJSON *energy_json(const gd_audit_energy *e)
+{
+    cJSON *o = cJSON_CreateObject();
+    bool ok = add_num(o, "t_begin_s", e->t_begin_s);
+    ok = ok && add_num(o, "t_end_s", e->t_end_s);
+    ok = ok && add_num(o, "rows", (double)e->rows);
+    ok = ok && gd_json_add(o, "quadrature", cJSON_CreateString("gregory-4"));
+    ok = ok && add_num(o, "W_in_J", e->w_in_J);
+    ok = ok && add_num(o, "W_param_J", e->w_param_J);
+    ok = ok && add_num(o, "D_J", e->dissipated_J);
+    ok = ok && add_num(o, "Delta_E_J", e->delta_e_J);
+    ok = ok && add_num(o, "E_begin_J", e->e_begin_J);
+    ok = ok && add_num(o, "E_end_J", e->e_end_J);
+    ok = ok && add_num(o, "residual_J", e->residual_J);
+    ok = ok && add_num(o, "scale_J", e->scale_J);
+    ok = ok && add_num(o, "rel_residual", e->rel_residual);
+    ok = ok && gd_json_add(o, "mark", cJSON_CreateNumber(GD_AUDIT_ENERGY_MARK));
+    ok = ok && gd_json_add(o, "pass", cJSON_CreateBool(e->pass));
+    if (!ok) {
+        cJSON_Delete(o);
+        return NULL;
+    }
+    return o;
+}
+
+static cJSON *case_json(const gd_audit_result *r)
+{
+    cJSON *o = cJSON_CreateObject();
+    bool ok = gd_json_add(o, "id", cJSON_CreateString(r->id));
+    ok = ok && gd_json_add(o, "pass", cJSON_CreateBool(r->pass));
+    ok = ok && gd_json_add(o, "half_step", compare_json(&r->half_step));
+    cJSON *ad = compare_json(&r->adaptive);
+    ok = gd_json_add(o, "adaptive", ad) && ok;
+    ok = ok && gd_json_add(ad, "method",
+                           cJSON_CreateString(gd_solve_method_name(r->other_method)));
+    ok = ok && add_num(ad, "rtol", r->adaptive_rtol);
+    ok = ok && add_num(ad, "atol", r->adaptive_atol);
+    ok = ok && gd_json_add(o, "energy", energy_json(&r->energy));
+    cJSON *p = cJSON_CreateObject();
+    ok = ok && gd_json_add(o, "periodicity", p);
+    ok = ok && gd_json_add(p, "class", cJSON_CreateString(r->periodicity.class_name));
+    ok = ok && add_num(p, "n", r->periodicity.n);
+    ok = ok && add_num(p, "spread", r->periodicity.spread);
+    ok = ok && gd_json_add(p, "pass", cJSON_CreateBool(r->periodicity_pass));
+    if (!ok) {
+        cJSON_Delete(o);
+        return NULL;
+    }
+    return o;
+}
+
+static cJSON *marks_json(void)
+{
+    cJSON *o = cJSON_CreateObject();
+    bool ok = gd_json_add(o, "half_step", cJSON_CreateNumber(GD_AUDIT_HALF_STEP_MARK));
+    ok = ok && gd_json_add(o, "adaptive", cJSON_CreateNumber(GD_AUDIT_ADAPTIVE_MARK));
+    ok = ok && gd_json_add(o, "energy", cJSON_CreateNumber(GD_AUDIT_ENERGY_MARK));
+    ok = ok && gd_json_add(o, "periodicity", cJSON_CreateString("period-n"));
+    ok = ok &&
+         gd_json_add(o, "half_step_basis",
+                     cJSON_CreateString("RK4 is order 4: the change from h to h/2 is 15/16 of the "
+                                        "error at h; the figures must be good to 1e-3"));
+    ok = ok &&
+         gd_json_add(o, "adaptive_basis",
+                     cJSON_CreateString("an independent method (rk8pd, rtol 1e-8) agreeing with "
+                                        "RK4 to 1e-3 in every steady p2p"));
+    ok = ok &&
+         gd_json_add(o, "energy_basis",
+                     cJSON_CreateString("W_in + W_param - D - Delta E within 1e-3 of the energy "
+                                        "flow max(|W_in| + |W_param|, D + |Delta E|)"));
+    ok = ok &&
+         gd_json_add(o, "periodicity_basis",
+                     cJSON_CreateString("the steady window repeats after n mesh periods to 1e-3 "
+                                        "of each signal's p2p (gd_periodicity.h)"));
+    if (!ok) {
+        cJSON_Delete(o);
+        return NULL;
+    }
+    return o;
+}
+
+cJSON *gd_audit_json(const gd_audit_result *results, size_t n)
+{
+    assert(results != NULL || n == 0);
+    cJSON *o = cJSON_CreateObject();
+    cJSON *cases = cJSON_CreateArray();
+    bool ok = gd_json_add(o, "cases", cases);
+    for (size_t i = 0; ok && i < n; i++) {
+        cJSON *c = case_json(&results[i]);
+        ok = c != NULL && cJSON_AddItemToArray(cases, c);
+        if (!ok)
+            cJSON_Delete(c);
+    }
+    ok = ok && gd_json_add(o, "pass_marks", marks_json());
+    if (!ok) {
+        cJSON_Delete(o);
+        return NULL;
+    }
+    return o;
+}
+
+gd_status gd_audit_write_json(const char *dir, const gd_audit_result *results, size_t n,
+                              gd_error *err)
+{
+    assert(dir != NULL);
+    char path[GD_ATOMIC_PATH_MAX];
+    int len = snprintf(path, sizeof path, "%s/audit.json", dir);
+    if (len < 0 || (size_t)len >= sizeof path)
+        return gd_error_set(err, GD_ERR_IO, "%s/audit.json: path too long", dir);
+    cJSON *o = gd_audit_json(results, n);
+    gd_status st = gd_json_write_file(path, o, err);
+    cJSON_Delete(o);
+    return st;
+}

@@ -1,0 +1,191 @@
+/* gd_audit.h — the numerics audit of one solved case (project issue 4): the
+ * checks the report prints, each with a pass mark derived below, and the
+ * file DIR/audit.json that carries them.
+ *
+ * 1. Half step. The case solved again with steps_per_mesh_period and
+ *    output_stride doubled (the same row times), and the steady p2p of every
+ *    signal compared: rel = |p2p(h/2) - p2p(h)| / den. RK4's global error is
+ *    C h^4, so p2p(h) - p2p(h/2) = (1 - 1/16) C h^4: the change is 15/16 of
+ *    the base figure's own error (Richardson). Mark: the base figures must
+ *    be good to 1e-3 (the report prints three significant figures), so the
+ *    change must stay below GD_AUDIT_HALF_STEP_MARK = (15/16) 1e-3.
+ * 2. Adaptive. The case solved with the adaptive method (GSL rk8pd at the
+ *    model's rtol/atol, default 1e-8/1e-12, rows at the same instants): rel
+ *    as above between the two steady p2p. An independent method agreeing to
+ *    1e-3 shows the fixed step is not the figure; mark GD_AUDIT_ADAPTIVE_MARK
+ *    = 1e-3 (the reference's own error, ~rtol, is far below it).
+ *    A case solved with the adaptive method itself is audited the other way
+ *    round, so that neither check compares a solve with itself: check 2
+ *    solves it with RK4 on the model's grid ("other_method" names it), and
+ *    check 1 solves it again adaptively with rtol and atol divided by 16
+ *    (the tolerance analogue of halving an order-4 step).
+ *    den = max(|p2p(base)|, 1e-6 max(|min|, |max|)): a signal that barely
+ *    moves (p2p a millionth of its level) is compared to its level, so that
+ *    round-off in a constant does not read as a 100 % change; den = 0 gives
+ *    rel = 0 when both are equal, else +Inf. The level of th_p and th_g is
+ *    the larger of the two rotations' levels: both carry the rigid-body
+ *    position, which is arbitrary (th_g = 0 at the static start), so th_g
+ *    at rest has no level of its own and its round-off was its yardstick.
+ * 3. Energy balance over the steady window [t_a, t_b] (rows steady_begin ..
+ *    rows - 1). With V = 1/2 sum k_i q_i^2 + k(t) Phi(delta) (MODEL.md §2),
+ *    T = 1/2 sum m_i q_i'^2 (vibratory coordinates; the nominal rotation's
+ *    power T_p Omega_p - T_g Omega_g is 0 by the torque balance), the
+ *    equations of outputs.md give, multiplied by q' and summed,
+ *        d(T + V)/dt = P_in - P_diss + k'(t) Phi(delta),
+ *        P_in   = T_p th_p' - T_g th_g',
+ *        P_diss = sum c_i q_i'^2 + c_m delta'^2  (c_m only in contact when
+ *                 damping_in_backlash is false).
+ *    Integrated: W_in + W_param = D + Delta E. Here
+ *      W_in    = T_p (th_p(t_b) - th_p(t_a)) - T_g (th_g(t_b) - th_g(t_a)),
+ *                exact (P_in is a combination of velocities): no quadrature;
+ *      Delta E = E(t_b) - E(t_a), exact from the two rows;
+ *      D, W_param: composite trapezoid with Gregory's end corrections
+ *                (weights h (3/8, 7/6, 23/24, 1, ..., 1, 23/24, 7/6, 3/8);
+ *                two intervals give Simpson, three Simpson's 3/8): order 4
+ *                in the row spacing for smooth integrands, and with weights
+ *                1 in the interior it keeps the trapezoid's spectral
+ *                accuracy on a periodic steady state. k' is analytic for
+ *                the harmonic model, 0 for iso6336, else a central
+ *                difference of k(tau) with dtau = 1e-6 (exact on the
+ *                piecewise-linear models away from their breakpoints).
+ *    Scale. In a periodic steady state W_in ~ 0 (the relative rotation
+ *    R_p th_p - R_g th_g returns) and Delta E ~ 0: the parametric pump
+ *    W_param feeds what the dampers take, D. "Input work" is therefore the
+ *    energy that flows, the larger of what is supplied and what is taken:
+ *        S = max(|W_in| + |W_param|, D + |Delta E|),
+ *    floored at GD_AUDIT_ENERGY_FLOOR = 1e-9 of the magnitudes the terms
+ *    are computed from, M = max E + |T_p| max|th_p| + |T_g| max|th_g| over
+ *    the window: a case at rest (a constant mesh stiffness from the static
+ *    start) would otherwise divide round-off by round-off. Its residual is
+ *    the rounding of T th (th carries the backlash offset D / R, which
+ *    stores no energy) and of E: measured up to 2e-13 M on the paper's pair
+ *    at rest (1e-12 of E alone, the former floor, failed it at 1 N m by
+ *    0.17), so 1e-9 leaves 4 orders; a working case's flow is far above it
+ *    (D ~ 5e-3 M on the paper's pair at 100 N m).
+ *        rel_residual = |W_in + W_param - D - Delta E| / S.
+ *    Mark GD_AUDIT_ENERGY_MARK = 1e-3: 0.1 % of the energy flow
+ *    unaccounted for. What remains in a correct solve is RK4's own energy
+ *    error (order 4 in dt) and the quadrature's (order 4 in the row
+ *    spacing; O(h) at a jump of c_m when damping acts only in contact);
+ *    leaving out a term (W_param on a harmonic stiffness) gives ~1.
+ * 4. Periodicity: gd_periodicity_classify on the base response; passes when
+ *    the class is period-n.
+ *
+ * audit.json (timings are not written here, so the file is the same on
+ * every run; the report's provenance.json carries them):
+ *   {"cases": [{"id": "helix-18", "pass": true,
+ *               "half_step": {"signals": {"y_p_m": {"base_p2p": .., "other_p2p": ..,
+ *                                                   "rel_change": ..}, ... every column},
+ *                             "max_rel_change": 8.2e-7, "worst": "F_z_N",
+ *                             "steps_per_mesh_period": [1024, 2048],
+ *                             "steps": .., "rejected_steps": 0,     (of the other solve)
+ *                             "mark": 9.375e-4, "pass": true},
+ *               "adaptive": {the same keys, and "method": "rk8pd" (the other
+ *                            method: "rk4" when the case itself is adaptive), "rtol": 1e-8,
+ *                            "atol": 1e-12},
+ *               "energy": {"t_begin_s": 0.5, "t_end_s": 1.0, "rows": 8961,
+ *                          "quadrature": "gregory-4",
+ *                          "W_in_J": .., "W_param_J": .., "D_J": .., "Delta_E_J": ..,
+ *                          "E_begin_J": .., "E_end_J": .., "residual_J": ..,
+ *                          "scale_J": .., "rel_residual": .., "mark": 1e-3,
+ *                          "pass": true},
+ *               "periodicity": {"class": "period-1", "n": 1, "spread": 2e-7,
+ *                               "pass": true}}, ...],
+ *    "pass_marks": {"half_step": 9.375e-4, "adaptive": 1e-3, "energy": 1e-3,
+ *                   "periodicity": "period-n",
+ *                   "half_step_basis": "...", ... one sentence each}}
+ *   A number that is not finite is written as null; the others read back
+ *   to the same double (gd_json.h).
+ */
+#ifndef GD_AUDIT_H
+#define GD_AUDIT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include <cjson/cJSON.h>
+
+#include "geardyn/model.h"
+#include "gd_periodicity.h"
+#include "geardyn/response.h"
+#include "geardyn/status.h"
+
+#define GD_AUDIT_HALF_STEP_MARK (15.0 / 16.0 * 1e-3)
+#define GD_AUDIT_ADAPTIVE_MARK 1e-3
+#define GD_AUDIT_ENERGY_MARK 1e-3
+/* A signal whose p2p is below this fraction of its level is compared to the level. */
+#define GD_AUDIT_LEVEL_FLOOR 1e-6
+/* The energy scale's floor, a fraction of the balance's magnitudes. */
+#define GD_AUDIT_ENERGY_FLOOR 1e-9
+
+/* One solve compared to the base, signal by signal. */
+typedef struct {
+    double base_p2p[GD_SIGNAL_COUNT], other_p2p[GD_SIGNAL_COUNT];
+    double rel_change[GD_SIGNAL_COUNT];
+    double max_rel_change;
+    gd_signal worst;                 /* where max_rel_change is */
+    int steps_per_mesh_period[2];    /* base, other (the adaptive: the base's row grid) */
+    unsigned long steps, rejected_steps;   /* of the other solve */
+    double mark;
+    bool pass;
+    double seconds;                  /* wall time of the other solve and the comparison */
+} gd_audit_compare;
+
+typedef struct {
+    double t_begin_s, t_end_s;
+    size_t rows;
+    double w_in_J, w_param_J, dissipated_J, delta_e_J;
+    double e_begin_J, e_end_J;
+    double residual_J;               /* W_in + W_param - D - Delta E */
+    double scale_J, rel_residual;
+    bool parametric_included;        /* false only when asked (the tests' wrong balance) */
+    bool pass;
+    double seconds;
+} gd_audit_energy;
+
+typedef struct {
+    char id[GD_CASE_ID_MAX];
+    gd_audit_compare half_step, adaptive;
+    gd_method other_method;          /* what check 2 solved with: adaptive, or RK4 for an adaptive case */
+    double adaptive_rtol, adaptive_atol;
+    gd_audit_energy energy;
+    gd_periodicity periodicity;
+    bool periodicity_pass;
+    bool pass;                       /* all four */
+    double seconds;                  /* the whole gd_audit_case */
+} gd_audit_result;
+
+/* Relative change of b against a as the header defines it; level = the
+ * larger |min|, |max| of the base signal. */
+double gd_audit_rel_change(double a, double b, double level);
+
+/* Compares the steady p2p of every signal of two responses on the same row
+ * grid (fills the p2p, rel_change, max_rel_change, worst; pass against mark). */
+void gd_audit_compare_responses(const gd_response *base, const gd_response *other, double mark,
+                                gd_audit_compare *out);
+
+/* The composite trapezoid with Gregory's order-4 end corrections over
+ * f[0..n-1] (n >= 1 samples, spacing h): n = 1 gives 0, n = 2 the
+ * trapezoid, n = 3 Simpson, n = 4 Simpson's 3/8. Exact for cubics when n >= 3. */
+double gd_audit_quadrature(const double *f, size_t n, double h);
+
+/* The energy balance over r's steady window; r must hold velocities
+ * (gd_solve_ex with store_velocity), else GD_ERR_INPUT. include_parametric
+ * = false leaves W_param out of the residual: a deliberately wrong balance
+ * for the tests, which must then fail the mark on a varying stiffness. */
+gd_status gd_audit_energy_balance(const gd_model *m, const gd_response *r,
+                                  bool include_parametric, gd_audit_energy *out, gd_error *err);
+
+/* The four checks for the case of m. base is its normal solve (gd_solve);
+ * if it holds velocities they are used, else the energy balance solves the
+ * case once more with them. Three or four extra solves, no files. */
+gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_result *out,
+                        gd_error *err);
+
+/* audit.json as a cJSON tree (caller owns: cJSON_Delete), NULL when out of
+ * memory; and the file DIR/audit.json written atomically. */
+cJSON *gd_audit_json(const gd_audit_result *results, size_t n);
+gd_status gd_audit_write_json(const char *dir, const gd_audit_result *results, size_t n,
+                              gd_error *err);
+
+#endif

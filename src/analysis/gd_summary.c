@@ -1,0 +1,111 @@
+/* gd_summary.c — steady-state figures of a response, as summary.json states
+ * them (shared/spec/outputs.md, "summary.json"):
+ *
+ *   over rows i >= steady_begin (t >= t_steady), n of them:
+ *     mean = (1/n) sum x_i,   rms = sqrt((1/n) sum x_i^2)  (not the std. deviation)
+ *     p2p  = max - min
+ *     loss_fraction     = #{|delta_i| <= D} / n     (teeth apart)
+ *     backside_fraction = #{delta_i < -D} / n       (back flanks in contact)
+ *     dynamic_factor    = max F_n / F_static,  F_static = T_p / (R_p cos b)
+ *     mesh_frequency_Hz = 1 / T_m
+ *
+ * Sums are compensated (Neumaier's variant of Kahan summation) and taken in
+ * row order, so the result is deterministic and its error does not grow
+ * with the row count: a million rows of k ~ 5e8 N/m would otherwise lose
+ * about six digits of the mean's ripple. The sum of squares is taken of x
+ * scaled by a power of two near max|x| (exact scaling), so it neither
+ * overflows nor underflows for any finite signal.
+ *
+ * Not done here: anything spectral (gd_spectrum.c), any check that the
+ * steady window is steady (gd_periodicity.c).
+ */
+#include "geardyn/summary.h"
+
+#include <assert.h>
+#include <math.h>
+
+/* Neumaier summation: s + c is the sum to about one rounding of the result. */
+typedef struct {
+    double s, c;
+} csum;
+
+static void csum_add(csum *a, double x)
+{
+    double t = a->s + x;
+    if (fabs(a->s) >= fabs(x))
+        a->c += (a->s - t) + x;
+    else
+        a->c += (x - t) + a->s;
+    a->s = t;
+}
+
+static void stats_of(const double *x, size_t n, gd_stats *out)
+{
+    if (n == 0) {
+        out->mean = out->rms = out->p2p = out->min = out->max = NAN;
+        return;
+    }
+    double lo = x[0], hi = x[0];
+    csum sum = {0.0, 0.0};
+    for (size_t i = 0; i < n; i++) {
+        lo = fmin(lo, x[i]);
+        hi = fmax(hi, x[i]);
+        csum_add(&sum, x[i]);
+    }
+    double dn = (double)n;
+    double amax = fmax(fabs(lo), fabs(hi));
+    double rms = 0.0;
+    if (amax > 0.0 && isfinite(amax)) {
+        int e;
+        frexp(amax, &e); /* amax in [2^(e-1), 2^e): x * 2^-e in (-1, 1), exact */
+        csum sq = {0.0, 0.0};
+        for (size_t i = 0; i < n; i++) {
+            double u = ldexp(x[i], -e);
+            csum_add(&sq, u * u);
+        }
+        rms = ldexp(sqrt((sq.s + sq.c) / dn), e);
+    } else if (!isfinite(amax)) {
+        rms = amax; /* Inf or NaN in, the same out: the writer refuses it */
+    }
+    out->mean = (sum.s + sum.c) / dn;
+    out->rms = rms;
+    out->min = lo;
+    out->max = hi;
+    out->p2p = hi - lo;
+}
+
+void gd_summary_compute(const gd_model *m, const gd_response *r, gd_summary *out)
+{
+    assert(m != NULL && r != NULL && out != NULL);
+    size_t begin = r->steady_begin < r->rows ? r->steady_begin : r->rows;
+    size_t n = r->rows - begin;
+    out->steady_rows = n;
+
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++)
+        stats_of(r->signal[s] != NULL ? r->signal[s] + begin : NULL, n, &out->steady[s]);
+
+    out->mesh_frequency_Hz = 1.0 / m->mesh_period_s;
+
+    const double D = m->backlash_half_m;
+    size_t loss = 0, back = 0;
+    if (n > 0) {
+        const double *delta = r->signal[GD_SIG_DELTA] + begin;
+        for (size_t i = 0; i < n; i++) {
+            if (fabs(delta[i]) <= D)
+                loss++;
+            else if (delta[i] < -D)
+                back++;
+        }
+        out->loss_fraction = (double)loss / (double)n;
+        out->backside_fraction = (double)back / (double)n;
+    } else {
+        out->loss_fraction = out->backside_fraction = NAN;
+    }
+
+    /* The contract's F_static (outputs.md) from the torque and the geometry
+     * the equations use; m->static_force_N is the same number by
+     * construction, but the contract's formula is the definition. */
+    double f_static =
+        m->pinion.torque_N_m / (m->pinion.mesh_radius_m * cos(m->helix_angle_rad));
+    out->dynamic_factor = out->steady[GD_SIG_F_N].max / f_static;
+}

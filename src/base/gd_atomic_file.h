@@ -1,0 +1,69 @@
+/* gd_atomic_file.h — whole-file writes that never leave a half-written file
+ * under the final name, and mkdir -p.
+ *
+ * A file is written to "<path>.tmp.<pid>" in the same folder and renamed
+ * onto <path> (rename(2) within one file system replaces the name in one
+ * step), so a reader sees the old file or the complete new one, never a
+ * part. On any failure the temporary is removed and GD_ERR_IO names the path
+ * and strerror.
+ *
+ * Durability: no fsync. A failed or killed run cannot expose a partial file,
+ * which is what the output contract needs; surviving a power cut in the
+ * middle would need fsync of the file and the folder, which costs tens of
+ * milliseconds per file on ordinary disks and buys nothing for results that
+ * are re-computable.
+ *
+ * Use: open -> write (or fprintf on f->fp) ... -> finish (the temporary is
+ * complete on disk, still under its temporary name) -> commit (rename).
+ * abort removes the temporary in any state and may always be called. A
+ * caller writing several files stages them all (finish) and commits only
+ * when every one succeeded.
+ */
+#ifndef GD_ATOMIC_FILE_H
+#define GD_ATOMIC_FILE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "geardyn/status.h"
+
+#define GD_ATOMIC_PATH_MAX 4096
+
+typedef enum {
+    GD_ATOMIC_IDLE,       /* nothing on disk from this object */
+    GD_ATOMIC_OPEN,       /* fp open on the temporary */
+    GD_ATOMIC_STAGED,     /* temporary complete and closed */
+    GD_ATOMIC_COMMITTED   /* renamed onto path */
+} gd_atomic_state;
+
+/* Caller storage; no heap memory. Zero-initialise or let open fill it. */
+typedef struct {
+    FILE *fp;                              /* the temporary while OPEN */
+    gd_atomic_state state;
+    char path[GD_ATOMIC_PATH_MAX];         /* final name */
+    char tmp_path[GD_ATOMIC_PATH_MAX + 32];
+} gd_atomic_file;
+
+/* Creates "<path>.tmp.<pid>" for writing (binary). */
+gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err);
+/* fwrite of n bytes to the temporary; on failure aborts f. */
+gd_status gd_atomic_file_write(gd_atomic_file *f, const void *data, size_t n,
+                               gd_error *err);
+/* Flushes and closes the temporary, checking for write errors; on failure
+ * aborts f. After success f is STAGED. */
+gd_status gd_atomic_file_finish(gd_atomic_file *f, gd_error *err);
+/* finish (if still OPEN), then rename onto path; on failure aborts f. */
+gd_status gd_atomic_file_commit(gd_atomic_file *f, gd_error *err);
+/* Closes and removes the temporary unless committed. Idempotent. */
+void gd_atomic_file_abort(gd_atomic_file *f);
+
+/* open + write + commit of one buffer. */
+gd_status gd_atomic_file_write_all(const char *path, const void *data, size_t n,
+                                   gd_error *err);
+
+/* mkdir -p: creates the folder and any missing parents (mode 0777 & umask).
+ * An existing folder is success; an existing non-folder or a failed mkdir is
+ * GD_ERR_IO naming the folder that could not be made. */
+gd_status gd_atomic_file_mkdirs(const char *dir, gd_error *err);
+
+#endif

@@ -1,0 +1,61 @@
+/* gd_case.c — the defaults of a case, as README.md's case-file reference documents them.
+ *
+ * Keys the case file must state (module, teeth, helix angle, supports, speed,
+ * torque, the stiffness model ...) stay 0 here: the case-file reader refuses
+ * a file that leaves them out, so no default is ever mistaken for data.
+ * The assumed values (damping ratios, simulated time) are MODEL.md §4 and §6.
+ */
+#include "geardyn/case.h"
+
+#include <string.h>
+
+/* M_PI is POSIX, not C17. */
+#define PI 3.14159265358979323846
+
+static void body_defaults(gd_body_spec *b)
+{
+    b->density_kg_per_m3 = 7850.0;     /* steel; the paper's 7.85 g/cm3 */
+    b->mass_kg = 0.0;                  /* derive: solid disc */
+    b->inertia_kg_m2 = 0.0;
+    b->support_c_y_N_s_per_m = -1.0;   /* from damping.support_ratio */
+    b->support_c_z_N_s_per_m = -1.0;
+}
+
+static void teeth_defaults(gd_gear_teeth *t)
+{
+    t->profile_shift = 0.0;
+    t->addendum_coeff = 1.0;           /* ISO 53 basic rack */
+    t->dedendum_coeff = 1.25;
+    t->bore_radius_m = 0.0;
+}
+
+void gd_case_spec_defaults(gd_case_spec *spec)
+{
+    memset(spec, 0, sizeof *spec);
+    spec->teeth.normal_pressure_angle_rad = 20.0 * PI / 180.0;
+    teeth_defaults(&spec->teeth.pinion);
+    teeth_defaults(&spec->teeth.gear);
+    spec->projection = GD_PROJECTION_PITCH;
+    body_defaults(&spec->pinion);
+    body_defaults(&spec->gear);
+
+    spec->stiffness.model = GD_STIFFNESS_HARMONIC;
+    spec->stiffness.phase_rad = 0.0;
+    spec->stiffness.per_length_N_per_m2 = 0.0;  /* from ISO 6336 */
+    spec->stiffness.c_m = 0.8;                  /* ISO 6336-1 C_M, solid discs */
+    spec->stiffness.c_r = 1.0;                  /* C_R, solid blanks */
+
+    spec->mesh_damping_ratio = 0.05;            /* MODEL.md §4 */
+    spec->support_damping_ratio = 0.02;
+    spec->mesh_damping_N_s_per_m = -1.0;        /* from the ratio */
+    spec->damping_in_backlash = true;           /* the paper's c_m delta' term */
+
+    spec->method = GD_METHOD_RK4;
+    spec->steps_per_mesh_period = 0;            /* from the modal analysis (MODEL.md §6) */
+    spec->t_end_s = 1.0;
+    spec->t_steady_s = 0.5;
+    spec->rtol = 1e-8;
+    spec->atol = 1e-12;
+    spec->start = GD_START_STATIC;
+    spec->output_stride = 0;
+}

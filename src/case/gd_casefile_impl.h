@@ -1,0 +1,110 @@
+/* gd_casefile_impl.h — NOT a public header: the case-file reader's state
+ * and the few functions its files call across one another
+ * (gd_casefile.c, gd_casefile_study.c, gd_casefile_sensitivity.c,
+ * gd_casefile_value.c).
+ * Nothing outside those files includes it; the interface is gd_casefile.h.
+ *
+ * It holds no logic beyond the reader's error latch: the line reader and
+ * load live in gd_casefile.c, studies and the finished case list in
+ * gd_casefile_study.c, [sensitivity] in gd_casefile_sensitivity.c, single
+ * keys outside a file in gd_casefile_value.c.
+ */
+#ifndef GD_CASEFILE_IMPL_H
+#define GD_CASEFILE_IMPL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include "geardyn/casefile.h"
+#include "gd_casekeys.h"
+
+/* Where a key's value came from: its line (0: the default) and the study
+ * that set it (NULL: the base case). */
+typedef struct {
+    int line;
+    const char *study;
+} gd_casefile_origin;
+
+/* What the list keeps of a case's origins: the study's name is the case's
+ * own (gd_case_spec.study), so a flag replaces the reader's pointer. */
+struct gd_case_origins {
+    int line[GD_CASEKEYS_MAX];
+    bool from_study[GD_CASEKEYS_MAX];
+};
+
+/* One `section.key = v1, v2, ...` (or `ids = ...`) of a study. */
+typedef struct {
+    size_t key;
+    int line;
+    size_t count;
+    char *text;        /* owned: the list with each ',' replaced by '\0' */
+    char **items;      /* owned: count pointers into text, trimmed */
+} gd_casefile_study_list;
+
+typedef struct {
+    char name[GD_CASE_ID_MAX];
+    int line;                         /* of the [study NAME] header */
+    char title[GD_CASE_TITLE_MAX];
+    int title_line;
+    gd_casefile_study_list ids;                   /* count 0: ids not given */
+    gd_casefile_study_list *lists;                /* owned */
+    size_t n_lists, cap_lists;
+    size_t length;                    /* common length of its lists, 0 before the first */
+    char first_list[96];              /* the list that set length, for messages */
+} gd_casefile_study;
+
+typedef struct {
+    const char *path;                 /* as the user gave it: every message starts with it */
+    char dir[GD_PATH_MAX];            /* its folder, "" for the current one */
+    FILE *fp;
+    int line;
+    gd_status st;
+    gd_error *err;
+
+    int section;                      /* a gd_casekey_section, or -1 */
+    long cur_study;                   /* index into studies, or -1 */
+
+    gd_case_spec base;
+    gd_casefile_origin base_origin[GD_CASEKEYS_MAX];
+
+    gd_casefile_study *studies;                   /* owned */
+    size_t n_studies, cap_studies;
+
+    bool in_sens;                     /* inside [sensitivity] or [sensitivity STUDY] */
+    char sens_study[GD_CASE_ID_MAX];  /* that STUDY, "" for all cases */
+    int sens_line;                    /* of the header */
+    gd_sensitivity_variation *sens;   /* owned until handed to the list */
+    size_t n_sens, cap_sens;
+} gd_casefile_reader;
+
+static inline bool gd_casefile_failed(const gd_casefile_reader *r)
+{
+    return r->st != GD_OK;
+}
+
+/* Records the first error (later ones are dropped) and latches r->st. */
+void gd_casefile_fail(gd_casefile_reader *r, gd_status st, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Trims blanks at both ends, in place; returns the first non-blank. */
+char *gd_casefile_trim(char *s);
+
+/* The key of "section.key", or -1. */
+long gd_casefile_find_dotted(const char *name);
+
+/* gd_casefile_study.c */
+void gd_casefile_open_study(gd_casefile_reader *r, const char *name);
+void gd_casefile_study_key(gd_casefile_reader *r, const char *name, const char *value);
+void gd_casefile_studies_fini(gd_casefile_reader *r);
+gd_status gd_casefile_build_list(gd_casefile_reader *r, gd_case_list *out);
+
+/* gd_casefile_sensitivity.c */
+void gd_casefile_open_sensitivity(gd_casefile_reader *r, const char *study_name_);
+void gd_casefile_sensitivity_key(gd_casefile_reader *r, const char *name, const char *value);
+void gd_casefile_check_sensitivity(gd_casefile_reader *r, const gd_case_list *list);
+
+#endif

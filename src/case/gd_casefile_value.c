@@ -1,0 +1,114 @@
+/* gd_casefile_value.c — one key of a case, set or read as case-file text
+ * outside a file (gd_casefile_apply_override, gd_casefile_format_value):
+ * the same parsing, ranges and SI conversion as the reader, through
+ * gd_casekeys.
+ *
+ * It does not read files, studies or [sensitivity] (gd_casefile.c and its
+ * siblings).
+ */
+#include "geardyn/casefile.h"
+
+#include <assert.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "gd_casefile_impl.h"
+#include "gd_casekeys.h"
+
+gd_status gd_casefile_apply_override(gd_case_spec *spec, const char *section_dot_key,
+                                     const char *value, gd_error *err)
+{
+    assert(spec != NULL && section_dot_key != NULL && value != NULL);
+    const char *src = spec->source_path;
+    const char *sep = *src ? ": " : "";
+    long k = gd_casefile_find_dotted(section_dot_key);
+    if (k < 0)
+        return gd_error_set(err, GD_ERR_INPUT, "%s%sunknown key '%s' (expected section.key)",
+                            src, sep, section_dot_key);
+    if (!gd_casekeys_variable((size_t)k))
+        return gd_error_set(err, GD_ERR_INPUT, "%s%s%s cannot be changed", src, sep,
+                            section_dot_key);
+    char dir[GD_PATH_MAX] = "";
+    const char *slash = strrchr(src, '/');
+    if (slash == src)
+        snprintf(dir, sizeof dir, "/");
+    else if (slash != NULL)
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - src), src);
+    /* gd_casekeys_apply's message is "FILE:LINE: key = value: reason";
+     * keep the reason and say where it came from ourselves. */
+    gd_error local = {0};
+    gd_casekey_where w = {"", 0, dir, NULL};
+    gd_case_spec copy = *spec;
+    gd_status st = gd_casekeys_apply(&copy, (size_t)k, value, &w, &local);
+    if (st != GD_OK) {
+        const char *why = strstr(local.message, value);
+        why = why != NULL ? strstr(why + strlen(value), ": ") : NULL;
+        return gd_error_set(err, st, "%s%s%s = %s: %s", src, sep, section_dot_key, value,
+                            why != NULL ? why + 2 : local.message);
+    }
+    *spec = copy;
+    return GD_OK;
+}
+
+/* The keys that are not plain numbers, and how their value reads. */
+static bool format_special(const gd_case_spec *c, const char *name, char *buf, size_t size)
+{
+    static const char *const proj[] = {"pitch", "line_of_action"};
+    static const char *const method[] = {"rk4", "adaptive"};
+    static const char *const start[] = {"static", "zero"};
+    if (strcmp(name, "case.id") == 0)
+        snprintf(buf, size, "%s", c->id);
+    else if (strcmp(name, "case.title") == 0)
+        snprintf(buf, size, "%s", c->title);
+    else if (strcmp(name, "pair.projection") == 0)
+        snprintf(buf, size, "%s", proj[c->projection == GD_PROJECTION_LINE_OF_ACTION]);
+    else if (strcmp(name, "pinion.teeth") == 0)
+        snprintf(buf, size, "%d", c->teeth.pinion.teeth);
+    else if (strcmp(name, "gear.teeth") == 0)
+        snprintf(buf, size, "%d", c->teeth.gear.teeth);
+    else if (strcmp(name, "stiffness.model") == 0)
+        snprintf(buf, size, "%s", gd_stiffness_model_name(c->stiffness.model));
+    else if (strcmp(name, "stiffness.table_file") == 0)
+        snprintf(buf, size, "%s", c->stiffness.table_path);
+    else if (strcmp(name, "damping.in_backlash") == 0)
+        snprintf(buf, size, "%s", c->damping_in_backlash ? "true" : "false");
+    else if (strcmp(name, "solver.method") == 0)
+        snprintf(buf, size, "%s", method[c->method == GD_METHOD_ADAPTIVE]);
+    else if (strcmp(name, "solver.start") == 0)
+        snprintf(buf, size, "%s", start[c->start == GD_START_ZERO]);
+    else if (strcmp(name, "solver.steps_per_mesh_period") == 0 ||
+             strcmp(name, "solver.output_stride") == 0) {
+        const int n = name[7] == 's' ? c->steps_per_mesh_period : c->output_stride;
+        if (n == 0)
+            snprintf(buf, size, "auto");
+        else
+            snprintf(buf, size, "%d", n);
+    } else
+        return false;
+    return true;
+}
+
+gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *section_dot_key,
+                                   char *buf, size_t size, gd_error *err)
+{
+    assert(spec != NULL && section_dot_key != NULL && buf != NULL && size > 0);
+    buf[0] = '\0';
+    long k = gd_casefile_find_dotted(section_dot_key);
+    if (k < 0)
+        return gd_error_set(err, GD_ERR_INPUT, "unknown key '%s' (expected section.key)",
+                            section_dot_key);
+    if (format_special(spec, section_dot_key, buf, size))
+        return GD_OK;
+    const double v = gd_casekeys_file_value(spec, (size_t)k);
+    /* 0 (mass, inertia) and < 0 (dampers) mean "derive it" (gd_case.h). */
+    const char *key = strchr(section_dot_key, '.') + 1;
+    const bool derive_if_zero = strcmp(key, "mass_kg") == 0 || strcmp(key, "inertia_kg_m2") == 0;
+    const bool derive_if_negative = strncmp(key, "support_damping_", 16) == 0 ||
+                                    strcmp(key, "mesh_N_s_per_m") == 0;
+    if ((derive_if_zero && v == 0.0) || (derive_if_negative && v < 0.0))
+        snprintf(buf, size, "derived");
+    else
+        snprintf(buf, size, "%.15g", v);   /* 0.05 reads as 0.05, and round-trips to 1 ulp */
+    return GD_OK;
+}

@@ -1,0 +1,50 @@
+/* gd_output.h — writes one case's contract files (shared/spec/outputs.md is
+ * the contract; the project's copy is docs in README.md) into DIR/<id>/:
+ * params.json, response.csv, summary.json.
+ *
+ * Each file is written under a temporary name in the same folder and
+ * renamed into place, so an interrupted or failed run leaves no half-written
+ * result. Identical input gives byte-identical files.
+ */
+#ifndef GD_OUTPUT_H
+#define GD_OUTPUT_H
+
+#include "geardyn/model.h"
+#include "geardyn/response.h"
+#include "geardyn/status.h"
+#include "geardyn/summary.h"
+
+struct cJSON;
+
+/* Adds keys beyond the contract's to the summary object before it is
+ * written (the analysis adds "harmonics" and "periodicity"). The contract's
+ * keys are already in `summary` and must not be changed. Add numbers as
+ * ordinary cJSON numbers: the writer prints every one of them so that it
+ * reads back to the same double (cJSON 1.7.15's printer does not), and
+ * refuses a NaN or Inf with GD_ERR_INPUT naming its key path
+ * ("harmonics.amplitudes[3]"). A status other than GD_OK aborts the write
+ * (no file is left); the hook's own gd_error message is kept. */
+typedef gd_status (*gd_output_summary_extend_fn)(struct cJSON *summary, void *ctx,
+                                                  gd_error *err);
+
+/* Creates DIR/<m->spec.id>/ (and DIR) if needed and writes the three files.
+ * extend may be NULL. All three are written to temporaries first and renamed
+ * only when all succeeded, so a failure leaves the folder as it was (an
+ * earlier run's set untouched). Should a rename fail after another one
+ * succeeded, all three names are removed rather than leave a mixed set.
+ * Refuses (GD_ERR_INPUT) a case id that is empty, "." or ".." or holds '/';
+ * GD_ERR_IO names a folder that cannot be made. Non-finite values are
+ * refused with GD_ERR_INPUT naming the key (JSON) or the row and column
+ * (CSV). summary.json needs s->steady_rows > 0. */
+gd_status gd_output_write_case(const char *dir, const gd_model *m, const gd_response *r,
+                               const gd_summary *s, gd_output_summary_extend_fn extend,
+                               void *extend_ctx, gd_error *err);
+
+/* Each file alone, to a path (written atomically). */
+gd_status gd_output_write_params(const char *path, const gd_model *m, gd_error *err);
+gd_status gd_output_write_response(const char *path, const gd_response *r, gd_error *err);
+gd_status gd_output_write_summary(const char *path, const gd_model *m, const gd_summary *s,
+                                  gd_output_summary_extend_fn extend, void *extend_ctx,
+                                  gd_error *err);
+
+#endif

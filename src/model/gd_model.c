@@ -1,0 +1,162 @@
+/* gd_model.c — the 6-DOF bending–torsion–axial model that the integrators
+ * solve: its right-hand side, the mesh deflection and force with backlash,
+ * the static equilibrium, and the mass and stiffness matrices of the
+ * linearised pair. How a case becomes a model is gd_model_resolve.c.
+ *
+ * The equations are those of shared/spec/outputs.md (the energy-consistent
+ * signs, not the paper's printed ones); the resolution follows
+ * shared/design/MODEL.md: geometry (§1, gd_geometry), the static mesh force,
+ * equilibrium start and equivalent mass (§2), the modal analysis (§3,
+ * gd_modes), damping from ratios (§4), stiffness (§5, gd_stiffness) and the
+ * default time step from the highest natural frequency (§6).
+ *
+ * What it deliberately does not do: integrate, write files, or check the
+ * case file's syntax and ranges of single keys (gd_casefile does that).
+ * Only checks that need resolved numbers, or that would make the model
+ * meaningless (a zero mass, a zero support), are repeated here, so that a
+ * hand-built spec cannot produce NaNs.
+ */
+#include "geardyn/model.h"
+
+#include <assert.h>
+#include <math.h>
+#include <string.h>
+
+void gd_model_fini(gd_model *m)
+{
+    if (m == NULL)
+        return;
+    gd_stiffness_fini(&m->stiffness);
+    memset(&m->stiffness, 0, sizeof m->stiffness);
+}
+
+/* ---- the equations ---- */
+
+void gd_model_mesh_direction(const gd_model *m, double v[GD_DOF])
+{
+    const double c = cos(m->helix_angle_rad), s = sin(m->helix_angle_rad);
+    v[GD_Q_YP] = c;
+    v[GD_Q_ZP] = s;
+    v[GD_Q_THP] = m->pinion.mesh_radius_m * c;
+    v[GD_Q_YG] = -c;
+    v[GD_Q_ZG] = -s;
+    v[GD_Q_THG] = -m->gear.mesh_radius_m * c;
+}
+
+double gd_model_delta(const gd_model *m, const double *state)
+{
+    double v[GD_DOF];
+    gd_model_mesh_direction(m, v);
+    double d = 0.0;
+    for (int i = 0; i < GD_DOF; i++)
+        d += v[i] * state[i];
+    return d;
+}
+
+double gd_model_backlash(double delta, double D)
+{
+    if (delta > D)
+        return delta - D;
+    if (delta < -D)
+        return delta + D;
+    return 0.0;
+}
+
+double gd_model_backlash_potential(double delta, double D)
+{
+    const double gap = fabs(delta) - D;
+    return gap > 0.0 ? 0.5 * gap * gap : 0.0;
+}
+
+double gd_model_mesh_force(const gd_model *m, double k, double delta, double delta_dot)
+{
+    const double D = m->backlash_half_m;
+    const double elastic = k * gd_model_backlash(delta, D);
+    if (!m->damping_in_backlash && fabs(delta) <= D)
+        return elastic;
+    return elastic + m->c_m_N_s_per_m * delta_dot;
+}
+
+/* The generalised forces are -F_n v (v = d delta / dq) plus the supports and
+ * the torques: the energy-consistent signs of shared/spec/outputs.md. */
+int gd_model_rhs(double t, const double *y, double *dydt, void *params)
+{
+    const gd_model *m = params;
+    double v[GD_DOF];
+    gd_model_mesh_direction(m, v);
+    double delta = 0.0, delta_dot = 0.0;
+    for (int i = 0; i < GD_DOF; i++) {
+        delta += v[i] * y[i];
+        delta_dot += v[i] * y[GD_DOF + i];
+    }
+    const double k = gd_stiffness_eval(&m->stiffness, t / m->mesh_period_s);
+    const double Fn = gd_model_mesh_force(m, k, delta, delta_dot);
+
+    const gd_body *p = &m->pinion, *g = &m->gear;
+    const double *q = y, *u = y + GD_DOF;
+    double *a = dydt + GD_DOF;
+    for (int i = 0; i < GD_DOF; i++)
+        dydt[i] = u[i];
+    a[GD_Q_YP] = (-Fn * v[GD_Q_YP] - p->c_y_N_s_per_m * u[GD_Q_YP] -
+                  p->k_y_N_per_m * q[GD_Q_YP]) / p->mass_kg;
+    a[GD_Q_ZP] = (-Fn * v[GD_Q_ZP] - p->c_z_N_s_per_m * u[GD_Q_ZP] -
+                  p->k_z_N_per_m * q[GD_Q_ZP]) / p->mass_kg;
+    a[GD_Q_THP] = (p->torque_N_m - Fn * v[GD_Q_THP]) / p->inertia_kg_m2;
+    a[GD_Q_YG] = (-Fn * v[GD_Q_YG] - g->c_y_N_s_per_m * u[GD_Q_YG] -
+                  g->k_y_N_per_m * q[GD_Q_YG]) / g->mass_kg;
+    a[GD_Q_ZG] = (-Fn * v[GD_Q_ZG] - g->c_z_N_s_per_m * u[GD_Q_ZG] -
+                  g->k_z_N_per_m * q[GD_Q_ZG]) / g->mass_kg;
+    a[GD_Q_THG] = (-g->torque_N_m - Fn * v[GD_Q_THG]) / g->inertia_kg_m2;
+    return 0;
+}
+
+/* MODEL.md §2. The supports carry the static mesh force; the pinion turns
+ * so that delta closes the clearance and compresses the mesh by F_n/k_mean.
+ * A negative torque loads the back flanks: delta_s = -D + F_n/k_mean. */
+void gd_model_static_state(const gd_model *m, double state[GD_STATE_DIM])
+{
+    const double b = m->helix_angle_rad, c = cos(b), s = sin(b);
+    const double F = m->static_force_N, D = m->backlash_half_m;
+    const gd_body *p = &m->pinion, *g = &m->gear;
+    memset(state, 0, GD_STATE_DIM * sizeof *state);
+    state[GD_Q_YP] = -F * c / p->k_y_N_per_m;
+    state[GD_Q_ZP] = -F * s / p->k_z_N_per_m;
+    state[GD_Q_YG] = F * c / g->k_y_N_per_m;
+    state[GD_Q_ZG] = F * s / g->k_z_N_per_m;
+    const double delta_s = (F >= 0.0 ? D : -D) + F / m->stiffness.mean_N_per_m;
+    state[GD_Q_THP] = ((delta_s - s * (state[GD_Q_ZP] - state[GD_Q_ZG])) / c -
+                       (state[GD_Q_YP] - state[GD_Q_YG])) / p->mesh_radius_m;
+    state[GD_Q_THG] = 0.0;
+}
+
+void gd_model_mass_diagonal(const gd_model *m, double mass[GD_DOF])
+{
+    mass[GD_Q_YP] = m->pinion.mass_kg;
+    mass[GD_Q_ZP] = m->pinion.mass_kg;
+    mass[GD_Q_THP] = m->pinion.inertia_kg_m2;
+    mass[GD_Q_YG] = m->gear.mass_kg;
+    mass[GD_Q_ZG] = m->gear.mass_kg;
+    mass[GD_Q_THG] = m->gear.inertia_kg_m2;
+}
+
+/* MODEL.md §3: K = K_supports + k_mean v v^T. The paper prints the
+ * rotational equations with the generalised force +R F_y instead of
+ * -R F_y, which flips the sign of the mesh terms of those two rows (the
+ * supports have none there): K is then no longer symmetric. */
+void gd_model_stiffness_matrix(const gd_model *m, bool printed_signs,
+                               double K[GD_DOF * GD_DOF])
+{
+    double v[GD_DOF];
+    gd_model_mesh_direction(m, v);
+    const double k = m->stiffness.mean_N_per_m;
+    for (int i = 0; i < GD_DOF; i++) {
+        const double row_sign =
+            printed_signs && (i == GD_Q_THP || i == GD_Q_THG) ? -1.0 : 1.0;
+        for (int j = 0; j < GD_DOF; j++)
+            K[i * GD_DOF + j] = row_sign * k * (v[i] * v[j]); /* exactly symmetric */
+    }
+    K[GD_Q_YP * GD_DOF + GD_Q_YP] += m->pinion.k_y_N_per_m;
+    K[GD_Q_ZP * GD_DOF + GD_Q_ZP] += m->pinion.k_z_N_per_m;
+    K[GD_Q_YG * GD_DOF + GD_Q_YG] += m->gear.k_y_N_per_m;
+    K[GD_Q_ZG * GD_DOF + GD_Q_ZG] += m->gear.k_z_N_per_m;
+}

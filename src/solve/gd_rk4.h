@@ -1,0 +1,48 @@
+/* gd_rk4.h — the hot path: classical fixed-step RK4 specialised for the
+ * gear pair (the right-hand side of shared/spec/outputs.md written inline,
+ * k(t) from a table at the stage times), and the divergence check that
+ * both integration paths share.
+ *
+ * gd_solve() is the public entry; this header is for gd_solve.c, the
+ * benchmark and the tests.
+ */
+#ifndef GD_RK4_H
+#define GD_RK4_H
+
+#include <stdbool.h>
+
+#include "geardyn/model.h"
+#include "geardyn/response.h"
+#include "geardyn/status.h"
+
+/* The bound beyond which a displacement counts as diverged, in metres,
+ * applied to |y|, |z| and |R theta| of both bodies:
+ *     max(1000 (D + F_static / k_mean), 1 mm).
+ * A physical response stays within D plus a few static deflections (the
+ * mesh's F/k_mean and the supports' F/k_support, both a few um here), so
+ * a thousand times that is far outside any real motion, yet reached within
+ * a few e-foldings of an exponential growth, long before Inf; the 1 mm
+ * floor keeps a tiny-backlash, stiff case from tripping on a transient. */
+double gd_rk4_divergence_bound(const gd_model *m);
+
+/* True when every state component is finite and the six displacements are
+ * within bound (NaN fails every comparison, so it is caught too). */
+bool gd_rk4_state_ok(const gd_model *m, double bound_m, const double state[GD_STATE_DIM]);
+
+/* Records GD_ERR_DIVERGED with t, delta and the six coordinates in err;
+ * returns GD_ERR_DIVERGED. */
+gd_status gd_rk4_diverged(const gd_model *m, double t, const double state[GD_STATE_DIM],
+                          double bound_m, gd_error *err);
+
+/* Integrates m from m->initial_state over m->n_steps steps of m->dt_s into r,
+ * which gd_response_init has sized to n_steps / output_stride + 1 rows:
+ * fills t_s and the signals of every row (a row every output_stride steps,
+ * t = 0 first), the velocities too when r->velocity[0] != NULL, and
+ * steps / rhs_calls. Stops with GD_ERR_DIVERGED at the first stored row
+ * that fails gd_rk4_state_ok; r's rows are then partly filled and the
+ * caller discards them. k(t) comes from a table of 2N + 1 values at
+ * j dt / 2 when dt = T_m / N (N = steps_per_mesh_period), else from
+ * gd_stiffness_eval at every stage. No allocation beyond the table. */
+gd_status gd_rk4_integrate(const gd_model *m, gd_response *r, gd_error *err);
+
+#endif

@@ -1,0 +1,159 @@
+/* gd_solve.c — runs a resolved model through an integrator into a
+ * gd_response (gd_solve.h): the hot RK4 of gd_rk4.c, or the generic path of
+ * gd_ode.c (classical RK4, or GSL's rk8pd advanced to each row time
+ * exactly with gsl_odeiv2_evolve_apply), with the shared divergence check at
+ * every stored row.
+ *
+ * Deliberately not here: the equations (gd_model.c, gd_rk4.c), statistics
+ * of the response (gd_summary.c), files (gd_output.c).
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "gd_clock.h"
+#include "geardyn/solve.h"
+
+#include <assert.h>
+#include <math.h>
+#include <string.h>
+
+#include "gd_ode.h"
+#include "gd_rk4.h"
+
+/* The adaptive method's stepper: Prince–Dormand 8(7), the most accurate
+ * explicit pair GSL offers, so that it is a strong reference for RK4. */
+#define ADAPTIVE_STEPPER GD_ODE_RK8PD
+
+const char *gd_solve_method_name(gd_method method)
+{
+    return gd_ode_method_name(method == GD_METHOD_RK4 ? GD_ODE_RK4 : ADAPTIVE_STEPPER);
+}
+
+/* A row from the generic model functions (the hot path has its own). */
+static void store_row(const gd_model *m, gd_response *r, size_t row, double t,
+                      const double *y)
+{
+    const double k = gd_stiffness_eval(&m->stiffness, t / m->mesh_period_s);
+    const double delta = gd_model_delta(m, y);
+    const double fn = gd_model_mesh_force(m, k, delta, gd_model_delta(m, y + GD_DOF));
+    r->t_s[row] = t;
+    for (int i = 0; i < GD_DOF; i++)
+        r->signal[GD_SIG_Y_P + i][row] = y[i];
+    r->signal[GD_SIG_DELTA][row] = delta;
+    r->signal[GD_SIG_K][row] = k;
+    r->signal[GD_SIG_F_N][row] = fn;
+    r->signal[GD_SIG_F_Y][row] = cos(m->helix_angle_rad) * fn;
+    r->signal[GD_SIG_F_Z][row] = sin(m->helix_angle_rad) * fn;
+    if (r->velocity[0] != NULL)
+        for (int i = 0; i < GD_DOF; i++)
+            r->velocity[i][row] = y[GD_DOF + i];
+}
+
+static gd_status integrate_generic(const gd_model *m, gd_response *r, gd_error *err)
+{
+    const gd_ode_method method = m->method == GD_METHOD_RK4 ? GD_ODE_RK4 : ADAPTIVE_STEPPER;
+    /* gd_model_rhs only reads the model through params. */
+    const gd_ode_system sys = {gd_model_rhs, GD_STATE_DIM, (void *)m};
+    gd_ode_driver *d = gd_ode_driver_alloc(&sys, method, m->dt_s, err);
+    if (d == NULL)
+        return err != NULL ? err->status : GD_ERR_NOMEM;
+    gd_status st = GD_OK;
+    if (gd_ode_method_is_adaptive(method)) {
+        st = gd_ode_driver_set_tolerances(d, m->rtol, m->atol, err);
+        /* A guard against a step size collapsing, not a real limit: the
+         * adaptive method needs far fewer steps than RK4 on smooth parts. */
+        gd_ode_driver_set_max_steps(d, 100 * (unsigned long)m->n_steps + 100000UL);
+    }
+    const size_t stride = (size_t)m->output_stride;
+    const double bound = gd_rk4_divergence_bound(m);
+    double y[GD_STATE_DIM];
+    for (int i = 0; i < GD_STATE_DIM; i++)
+        y[i] = m->initial_state[i];
+    double t = 0.0;
+    if (st == GD_OK) {
+        store_row(m, r, 0, t, y);
+        if (!gd_rk4_state_ok(m, bound, y))
+            st = gd_rk4_diverged(m, t, y, bound, err);
+    }
+    for (size_t row = 1; st == GD_OK && row < r->rows; row++) {
+        const double t1 = (double)(row * stride) * m->dt_s;
+        if (method == GD_ODE_RK4) {
+            st = gd_ode_driver_apply_fixed(d, &t, (unsigned long)stride, y, err);
+            if (st == GD_OK)
+                t = t1;   /* the hot path's row time, not t + stride dt rounded */
+        } else {
+            st = gd_ode_driver_apply(d, &t, t1, y, err);
+        }
+        if (st != GD_OK)
+            break;
+        store_row(m, r, row, t, y);
+        if (!gd_rk4_state_ok(m, bound, y))
+            st = gd_rk4_diverged(m, t, y, bound, err);
+    }
+    gd_ode_stats stats;
+    gd_ode_driver_stats(d, &stats);
+    r->steps = stats.steps;
+    r->rejected_steps = stats.rejected_steps;
+    r->rhs_calls = stats.rhs_calls;
+    gd_ode_driver_free(d);
+    return st;
+}
+
+static gd_status solve(const gd_model *m, bool hot, bool velocities, gd_response *out,
+                       gd_error *err)
+{
+    assert(m != NULL && out != NULL);
+    memset(out, 0, sizeof *out);   /* empty unless we succeed */
+    if (m->output_stride <= 0 || m->n_steps == 0
+        || m->n_steps % (size_t)m->output_stride != 0 || !(m->dt_s > 0.0))
+        return gd_error_set(err, GD_ERR_INPUT,
+                            "solve: %zu steps of dt = %g s with a row every %d steps: the "
+                            "step count must be a positive multiple of the stride",
+                            m->n_steps, m->dt_s, m->output_stride);
+    const size_t stride = (size_t)m->output_stride;
+    gd_status st = gd_response_init_ex(out, m->n_steps / stride + 1, velocities, err);
+    if (st != GD_OK)
+        return st;
+    out->dt_row_s = (double)stride * m->dt_s;
+
+    const double t0 = gd_clock_seconds();
+    if (hot && m->method == GD_METHOD_RK4)
+        st = gd_rk4_integrate(m, out, err);
+    else
+        st = integrate_generic(m, out, err);
+    out->solve_seconds = gd_clock_seconds() - t0;
+    if (st != GD_OK) {
+        gd_response_fini(out);
+        return st;
+    }
+    /* Row times are i dt_row up to round-off: allow a millionth of a row so
+     * that t_steady = 0.5 s picks the row at 0.5 s, not the one after. */
+    const double t_begin = m->t_steady_s - 1e-6 * out->dt_row_s;
+    size_t b = 0;
+    while (b < out->rows && out->t_s[b] < t_begin)
+        b++;
+    out->steady_begin = b;
+    return GD_OK;
+}
+
+void gd_solve_options_default(gd_solve_options *opt)
+{
+    assert(opt != NULL);
+    memset(opt, 0, sizeof *opt);
+}
+
+gd_status gd_solve(const gd_model *m, gd_response *out, gd_error *err)
+{
+    return solve(m, true, false, out, err);
+}
+
+gd_status gd_solve_ex(const gd_model *m, const gd_solve_options *opt, gd_response *out,
+                      gd_error *err)
+{
+    assert(opt != NULL);
+    return solve(m, !opt->generic, opt->store_velocity, out, err);
+}
+
+gd_status gd_solve_generic(const gd_model *m, gd_response *out, gd_error *err)
+{
+    return solve(m, false, false, out, err);
+}
