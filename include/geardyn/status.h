@@ -13,6 +13,8 @@
 
 #include <stddef.h>
 
+#include "geardyn/export.h"
+
 /* X-macro list: name, short message (as SUNDIALS' SUN_ERR_CODE_LIST). */
 #define GD_STATUS_LIST(X)                                         \
     X(GD_OK, "success")                                           \
