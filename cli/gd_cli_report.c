@@ -69,7 +69,7 @@ typedef struct {
 } split;
 
 /* The report's animation: sized to the 5 s budget of the whole paper
- * report (issue 4). 24 frames over one mesh period at 640 x 480 take about
+ * report. 24 frames over one mesh period at 640 x 480 take about
  * 1.5-1.7 s alone on this 2-core machine and run beside the 2.0-2.4 s of
  * solves, audit and figures, so the report waits for none of it (48 frames
  * at 800 x 600, the animate defaults, take 3.8 s: the page would wait
@@ -609,7 +609,7 @@ int gd_cli_report(int argc, char **argv)
     }
     cJSON_Delete(prov);
 
-    /* Issue 2: a failed case does not stop the report; it is drawn from
+    /* A failed case does not stop the report; it is drawn from
      * the written cases and names the failed ones (exit 1 still). */
     bool report_ok = build_report(dir, &sp, &anim, &anim_ok, NULL);
     if (failed == n)

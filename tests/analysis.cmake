@@ -1,4 +1,4 @@
-# Frequency-domain analysis (issue 3): spectra, periodicity, resonance map,
+# Frequency-domain analysis: spectra, periodicity, resonance map,
 # and the files they write. test_analysis_output integrates the paper's pair
 # (three 1 s runs, about 0.1 s in all at -O2), so it needs no "slow" label.
 gd_add_test(test_spectrum)

@@ -1,4 +1,4 @@
-# Numerics audit, sensitivity and SHA-256 (issue 4). test_audit solves the
+# Numerics audit, sensitivity and SHA-256. test_audit solves the
 # paper's case several times (base, half step, quarter step, adaptive):
 # see the timing it prints.
 gd_add_test(test_audit)

@@ -1,5 +1,5 @@
 # tests/figures.cmake — the results-folder loader and the report's figures
-# (render/, issue 4). Both make a results folder with the built geardyn.
+# (render/figures). Both make a results folder with the built geardyn.
 gd_add_test(test_results LIBS geardyn_figures)
 add_dependencies(test_results geardyn)
 gd_add_test(test_figures SLOW LIBS geardyn_figures PkgConfig::PNG)

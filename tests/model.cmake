@@ -1,3 +1,3 @@
-# Model and modes (issue 2).
+# Model and modes.
 gd_add_test(test_model)
 gd_add_test(test_modes)

@@ -1,4 +1,4 @@
-# tests/report.cmake — `geardyn report` and the HTML report (issue 4).
+# tests/report.cmake — `geardyn report` and the HTML report.
 # test_report runs the built geardyn on a shortened paper case; the
 # browser test opens the report in headless Chromium (slow) and keeps a
 # screenshot in this build folder: tests/report_screenshot.png.

@@ -721,7 +721,7 @@ static void test_files(void **state)
     gd_case_list_fini(&list);
 }
 
-/* ---- [sensitivity] and overrides (gd_audit's helper, issue 4) ---------- */
+/* ---- [sensitivity] and overrides (gd_audit's helper) ----------------- */
 
 static void test_sensitivity_section(void **state)
 {

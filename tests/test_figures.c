@@ -1,5 +1,5 @@
-/* test_figures.c — the report's figures (render/gdr_figures.c) drawn from a
- * results folder written by the built geardyn (figures_results.h):
+/* test_figures.c — the report's figures (render/figures/gdr_figures.c)
+ * drawn from a results folder written by the built geardyn (figures_results.h):
  *   - the list names every expected figure once, and each has its PNG,
  *     SVG, PDF and CSV;
  *   - each PNG decodes with libpng at the listed size, is not blank, and
@@ -11,7 +11,7 @@
  *     mean over a period is that ISO mean (the model's definition of c');
  *   - the torque study's fitted line is the closed-form least-squares line
  *     through the three amplitudes;
- *   - failed cases (issue 2) are left out: with torque-200 and torque-300
+ *   - failed cases are left out: with torque-200 and torque-300
  *     failed the torque trend still has its one solved point and no fitted
  *     line (a line needs two), nothing names a failed case and no CSV holds a
  *     non-finite model value; with the whole torque study failed it gets no

@@ -1,7 +1,7 @@
-/* test_geometry.c — gd_geometry against MODEL.md §1's table of the paper's
- * pair (every column, to the digits printed), a profile-shifted pair checked
- * by hand (ISO/TR 6336-30 Example 1), the involute and its inverse, and the
- * input errors.
+/* test_geometry.c — gd_geometry against a table of the paper's pair
+ * computed from the ISO 21771 formulas (every column, to the digits
+ * printed), a profile-shifted pair checked by hand (ISO/TR 6336-30
+ * Example 1), the involute and its inverse, and the input errors.
  *
  * Tolerances: a printed value is matched to half a unit of its last digit
  * (the table's own rounding), plus 1e-12 for the arithmetic.
@@ -42,7 +42,7 @@ typedef struct {
 static void test_paper_table(void **state)
 {
     (void)state;
-    /* MODEL.md §1 (mm and degrees as printed). */
+    /* ISO 21771 values of the paper's pair (mm and degrees). */
     static const table_row rows[] = {
         {10, 4.06171, 20.2836, 56.8639, 142.1597, 53.3377, 133.3442, 9.3913, 60.8639, 1.68538,
          0.89820},

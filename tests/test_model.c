@@ -1,8 +1,8 @@
 /* test_model.c — the resolved model (gd_model.c) against closed forms:
  * the paper's Table 2 solid discs, the static mesh force, the equivalent
- * mass, damping from ratios, the time grid of MODEL.md §6, the static start,
+ * mass, damping from ratios, the default time grid, the static start,
  * the projection options, and the right-hand side against the equations of
- * shared/spec/outputs.md, energy balance and the conserved angular momentum
+ * README, The model, energy balance and the conserved angular momentum
  * combination. */
 #include "gd_test.h"
 
@@ -46,7 +46,8 @@ static void random_state(const gd_model *m, unsigned long long *x, double y[GD_S
 
 /* ---- masses, inertias, equivalent mass ---- */
 
-/* NOTES.md 5: Table 2's masses and inertias are solid discs of the pitch
+/* The paper's Table 2 (README, Where the paper is wrong, and what geardyn
+ * does, point 5): masses and inertias are solid discs of the pitch
  * diameter and face width at beta = 18 deg; compare to the printed digits
  * (half a unit of the last digit). */
 static void test_solid_disc_table2(void **state)
@@ -76,7 +77,7 @@ static void test_solid_disc_table2(void **state)
 }
 
 /* An annulus: m = rho pi (r^2 - r_i^2) b, I = m (r^2 + r_i^2)/2 with the
- * pitch radius r = 58.8819 mm of MODEL.md §1 (4 decimals in mm: relative
+ * pitch radius r = 58.8819 mm at 18 deg (ISO 21771; 4 decimals in mm: relative
  * error of r^2 - r_i^2 below 2e-6, hence the 5e-6). */
 static void test_solid_disc_bore(void **state)
 {
@@ -101,7 +102,7 @@ static void test_solid_disc_bore(void **state)
     gd_model_fini(&m);
 }
 
-/* MODEL.md §2: m_e = I_p I_g / (I_p R_g^2 + I_g R_p^2) = 2.5577 kg at 18 deg. */
+/* Equivalent mass: m_e = I_p I_g / (I_p R_g^2 + I_g R_p^2) = 2.5577 kg at 18 deg. */
 static void test_equivalent_mass(void **state)
 {
     (void)state;
@@ -140,7 +141,7 @@ static void test_static_force(void **state)
     }
 }
 
-/* Line-of-action projection: R = r_b, b = beta_b (MODEL.md §1 at 18 deg:
+/* Line-of-action projection: R = r_b, b = beta_b (ISO 21771 at 18 deg:
  * 54.9923 / 137.4809 mm, 16.8808 deg), and F_n = T_p / (r_bp cos beta_b) =
  * 2 T_p / (z_p m_n cos alpha_n), the normal tooth force (1900.33 N). */
 static void test_line_of_action(void **state)
@@ -167,7 +168,7 @@ static void test_line_of_action(void **state)
     gd_model_fini(&m);
 }
 
-/* ---- damping (MODEL.md §4) ---- */
+/* ---- damping from ratios ---- */
 
 static void test_damping(void **state)
 {
@@ -196,7 +197,7 @@ static void test_damping(void **state)
     gd_model_fini(&m);
 }
 
-/* ---- time grid (MODEL.md §6) ---- */
+/* ---- time grid ---- */
 
 static void test_default_step(void **state)
 {
@@ -222,7 +223,7 @@ static void test_default_step(void **state)
         assert_int_equal(m.method, GD_METHOD_RK4);
         gd_assert_rel(m.rtol, 1e-8, 0.0);
         gd_assert_rel(m.atol, 1e-12, 0.0);
-        /* f_max near 2.9 kHz (MODEL.md §6: "near 3 kHz"): 1024 or 1152 steps */
+        /* the highest mode near 2.9 kHz: 1024 or 1152 steps */
         assert_true(f_max > 2500.0 && f_max < 3500.0);
         gd_model_fini(&m);
     }
@@ -483,7 +484,7 @@ static void test_mesh_force(void **state)
     gd_model_fini(&m);
 }
 
-/* The rhs against an independent transcription of shared/spec/outputs.md. */
+/* The rhs against an independent transcription of README, The model. */
 static void test_rhs_equations(void **state)
 {
     (void)state;
@@ -593,7 +594,7 @@ static void test_energy_balance(void **state)
     }
 }
 
-/* MODEL.md §2: with T_g = T_p R_g / R_p, R_g I_p th_p' + R_p I_g th_g' is
+/* Rigid-body mode: with T_g = T_p R_g / R_p, R_g I_p th_p' + R_p I_g th_g' is
  * conserved whatever the state, stiffness phase and damping. */
 static void test_rigid_body_invariant(void **state)
 {

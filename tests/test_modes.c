@@ -1,5 +1,5 @@
 /* test_modes.c — the linearised modes (gd_modes.c) of the paper's pair
- * against closed forms (MODEL.md §3) and against an independent root search
+ * against closed forms (stated at each test) and against an independent root search
  * of det(K - lambda M) by bisection, which uses no LAPACK. */
 #include "gd_test.h"
 
@@ -66,7 +66,7 @@ static bool has_frequency(const gd_modes *md, double f, double rtol)
     return false;
 }
 
-/* MODEL.md §3: a gear (pinion) translation perpendicular to the mesh
+/* A gear (pinion) translation perpendicular to the mesh
  * direction (sin b, -cos b) in the y-z plane leaves delta unchanged, so with
  * k_y = k_z sqrt(k/m)/2pi is a natural frequency at every helix angle and in
  * either projection: 801.26 and 1794.22 Hz (printed to 0.01 Hz, ~6e-6). The
@@ -248,7 +248,8 @@ static void test_torsion_estimate(void **state)
     }
 }
 
-/* The paper's printed signs (MODEL.md §3): M^-1 K has a negative eigenvalue,
+/* The paper's printed signs (README, Where the paper is wrong, and what
+ * geardyn does, point 1): M^-1 K has a negative eigenvalue,
  * about -1.2e8 s^-2 at 18 deg (two digits: within 0.05e8). dgeev's value is
  * checked against a bisection root of det(K_printed - l M) on l < 0 (the
  * most negative sign change on a fine geometric scan of [-1e10, -1e5]); the

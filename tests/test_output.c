@@ -1,4 +1,4 @@
-/* test_output.c — the three contract files (shared/spec/outputs.md) and the
+/* test_output.c — the three contract files (README, Output files) and the
  * atomic writer: every value read back bitwise (0.1, 1/3, 0.1 + 0.2, 5e-324,
  * DBL_MAX, -0.0, 1 + 2^-52), key names and order as the contract lists them,
  * response.csv header, row count and strtod round trip, byte-identical

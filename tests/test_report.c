@@ -17,7 +17,7 @@
  * - the printed-sign eigenvalue is negative (the paper's equations are
  *   unstable) and no larger in magnitude than the rigid-support torsion
  *   estimate k_mean cos^2(b) / m_e (supports in series only soften it);
- * - the "Tooth contact" section (issue 5): the player's two images and
+ * - the "Tooth contact" section: the player's two images and
  *   every frame file its embedded data names exist, as many as frames.json
  *   says (24, the report's choice); the embedded t, delta and k equal
  *   frames.json's to the 9 significant digits printed (|a - b| <= 5e-9 |b|,
@@ -29,11 +29,11 @@
  * - the assumptions register splits beta and T_p into given (helix study
  *   beta 10/18/25, torque study T_p 100/200/300) and assumed (torque study
  *   beta 10, helix study T_p 100); Table 2's derived geometry at 18 deg to
- *   NOTES.md's decimals; round-off (mean F_y / (T_p/R_p) - 1 ~ 1e-7, the
+ *   fixed decimals; round-off (mean F_y / (T_p/R_p) - 1 ~ 1e-7, the
  *   rigid-body eigenvalue) shown as "≈ 0"; the summary quotes the paper's
  *   8.5 μm and 0.002 rad as printed; no claim without a reason;
  * - bad input: exit 2, one line, nothing written;
- * - a case that fails (issue 2): the short paper case at 128 steps per mesh
+ * - a case that fails: the short paper case at 128 steps per mesh
  *   period with torque-300's pinion supports at 1e13 N/m (a mode near
  *   200 kHz: omega dt ~ 70, far beyond RK4's stability limit of 2.8, so it
  *   diverges; tests/test_cli.c uses the same trick) gives exit 1 and still
@@ -389,7 +389,7 @@ static void test_register_origins(void **state)
                  "5.98 / 34.72");
     register_row(html, "Mesh damping ratio ζ<sub>m</sub>", "assumed", "0.05");
     assert_null(strstr(html, "see below"));
-    /* Table 2's derived geometry at 18 deg to fixed decimals (NOTES.md):
+    /* Table 2's derived geometry at 18 deg to fixed decimals:
      * beta_b 16.881 deg, eps_alpha 1.6028, eps_beta 1.5984 (b = 65 mm),
      * R_p / R_g 58.882 / 147.205 mm; Table 1's 0.9e8 as printed. */
     assert_non_null(strstr(html, "<td class=\"num\">16.881</td><td class=\"num\">1.6028</td>"

@@ -2,8 +2,8 @@
  * Campbell data for the paper's pair (beta = 18 deg, pitch projection).
  *
  * The modes come from LAPACKE_dsygv called here on M and K built in the
- * test from outputs.md's equations, independently of gd_modes.c. Exact
- * checks (MODEL.md §3): a gear translation perpendicular to the mesh
+ * test from the equations of README, The model, independently of gd_modes.c. Exact
+ * checks: a gear translation perpendicular to the mesh
  * direction in the y-z plane, (y_g, z_g) ~ (-sin b, cos b), leaves delta
  * unchanged, so it is a mode at sqrt(k_g/m_g)/2pi = 801.26 Hz with kinetic
  * shares sin^2 b (y_g) and cos^2 b (z_g), no mesh strain, and support strain

@@ -1,4 +1,4 @@
-/* test_results.c — the results-folder loader (render/gdr_results.c) on a
+/* test_results.c — the results-folder loader (render/figures/gdr_results.c) on a
  * folder written by the built geardyn (figures_results.h):
  *   - every statistic of summary.json is reproduced bit for bit by
  *     gd_summary_compute on the loaded response and the re-resolved model
@@ -9,7 +9,7 @@
  *     the re-computed modes equal modes.json's natural frequencies;
  *   - a missing or malformed file fails with a message naming it, and
  *     leaves the struct empty;
- *   - a case that provenance.json marks "written": false (issue 2: it
+ *   - a case that provenance.json marks "written": false (it
  *     failed, the study went on) loads as failed, its folder absent: the
  *     model resolved (beta = 10 deg, T_p = 200 N m from case.ini), nothing
  *     read (0 rows, no summary, spectrum or modes), provenance's "error"

@@ -74,7 +74,7 @@ static void test_paper_helix_18(void **state)
     assert_int_equal(r.n_rows, 7);
     assert_string_equal(r.case_id, "helix-18");
     /* The base figures: F_z mean = T_p tan(beta) / R_p = 551.8 N at 18 deg
-     * (MODEL.md §2; R_p = 58.8819 mm); the dynamic factor is just above 1. */
+     * (R_p = 58.8819 mm); the dynamic factor is just above 1. */
     gd_assert_rel(r.base[GD_HL_MEAN_F_Z], 100.0 * tan(18.0 * 3.14159265358979323846 / 180.0)
                                               / 0.0588819,
                   1e-4);
@@ -104,7 +104,7 @@ static void test_paper_helix_18(void **state)
     assert_int_equal(two->variation.n_keys, 2);
     assert_string_equal(two->base_value[0], "1");
     assert_string_equal(two->base_value[1], "0.5");
-    /* Settled by 0.5 s (MODEL.md: the slowest mode decays by e^-50): a
+    /* Settled by 0.5 s (the slowest mode decays by e^-50): a
      * longer run moves nothing beyond the periodicity mark, 1e-3. */
     assert_true(two->max_abs_rel_change < 1e-3);
 

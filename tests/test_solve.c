@@ -172,7 +172,7 @@ static void test_hot_fourth_order(void **state)
 
 /* No backlash, constant stiffness: from rest the damped transient dies out
  * (slowest decay zeta_b w ~ 0.02 x 2 pi 800 Hz = 100 1/s: e^-50 by 0.5 s)
- * and the state is the static solution of MODEL.md §2, written out here:
+ * and the state is the static solution of the model, written out here:
  *   F = T_p / (R_p cos b),  delta_s = F / k,  y_p = -F cos b / k_py,
  *   z_p = -F sin b / k_pz,  y_g = F cos b / k_gy,  z_g = F sin b / k_gz,
  *   R_p th_p - R_g th_g = delta_s / cos b - (y_p - y_g) - tan b (z_p - z_g).

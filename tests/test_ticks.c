@@ -1,6 +1,6 @@
-/* test_ticks.c — round ticks and short labels (render/gdr_ticks.c).
+/* test_ticks.c — round ticks and short labels (render/plot/gdr_ticks.c).
  *
- * The awkward ranges of issue 4 (1e-7..3e-7, -0.3..11, a constant signal),
+ * Awkward ranges (1e-7..3e-7, -0.3..11, a constant signal),
  * log decades, and a property sweep over 2000 pseudo-random ranges: every
  * tick inside the range, on a multiple of a 1-2-5 step, no more ticks than
  * asked for, and every label reading back as its value.

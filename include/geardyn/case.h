@@ -52,13 +52,13 @@ typedef struct {
 
     gd_stiffness_spec stiffness;
 
-    double mesh_damping_ratio;             /* zeta_m (MODEL.md §4) */
+    double mesh_damping_ratio;             /* zeta_m (README, The model) */
     double support_damping_ratio;          /* zeta_b */
     double mesh_damping_N_s_per_m;         /* < 0: from mesh_damping_ratio */
     bool damping_in_backlash;              /* true: c_m delta' always (the paper's form) */
 
     gd_method method;
-    int steps_per_mesh_period;             /* 0: from the modal analysis (MODEL.md §6) */
+    int steps_per_mesh_period;             /* 0: from the modal analysis */
     double t_end_s;
     double t_steady_s;
     double rtol, atol;                     /* adaptive method */

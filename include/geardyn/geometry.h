@@ -1,6 +1,5 @@
 /* gd_geometry.h — helical gear pair geometry after ISO 21771
- * (shared/design/MODEL.md §1 carries the formulas; the project's copy of
- * them is the comment block of gd_geometry.c).
+ * (the formulas are in the comment block of gd_geometry.c).
  *
  * Pure functions of the tooth data: no allocation, no state.
  */

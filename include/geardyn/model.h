@@ -1,5 +1,5 @@
 /* gd_model.h — the resolved 6-DOF bending–torsion–axial model of one
- * helical pair (shared/spec/outputs.md gives the equations), built from a
+ * helical pair (README, The model, gives the equations), built from a
  * gd_case_spec: geometry, masses, supports, damping, stiffness, time step
  * and initial state, exactly as solved and as params.json records it.
  *
@@ -72,7 +72,7 @@ void gd_model_mesh_direction(const gd_model *m, double v[GD_DOF]);
 double gd_model_delta(const gd_model *m, const double *state);
 double gd_model_backlash(double delta, double D);
 /* Phi(delta) = 1/2 (|delta| - D)^2 outside the clearance, else 0: the mesh
- * potential per unit stiffness, Phi' = f (MODEL.md §2). */
+ * potential per unit stiffness, Phi' = f. */
 double gd_model_backlash_potential(double delta, double D);
 /* F_n = k f(delta) + c_m delta' (c_m term only in contact when
  * damping_in_backlash is false). */
@@ -82,7 +82,7 @@ double gd_model_mesh_force(const gd_model *m, double k, double delta, double del
  * with k from gd_stiffness_eval at t / T_m. Returns 0. */
 int gd_model_rhs(double t, const double *y, double *dydt, void *params);
 
-/* Static equilibrium (MODEL.md §2) into state[12]. */
+/* Static equilibrium at k_mean (a run's start) into state[12]. */
 void gd_model_static_state(const gd_model *m, double state[GD_STATE_DIM]);
 
 /* Diagonal mass and the linearised stiffness K = K_supports + k_mean v v^T

@@ -1,6 +1,6 @@
 /* gd_modes.h — natural frequencies and mass-normalised mode shapes of the
  * linearised pair (mean stiffness, backlash closed): the generalised
- * symmetric eigenproblem K phi = w^2 M phi (LAPACKE dsygv). MODEL.md §3.
+ * symmetric eigenproblem K phi = w^2 M phi (LAPACKE dsygv).
  */
 #ifndef GD_MODES_H
 #define GD_MODES_H

@@ -1,5 +1,5 @@
 /* gd_stiffness.h — mesh stiffness models k(t) of a helical pair
- * (shared/design/MODEL.md §5): the paper's harmonic form (Table 1), the
+ * (README, The model): the paper's harmonic form (Table 1), the
  * exact total contact-line length times a stiffness per unit length, the
  * ISO 6336-1 mean stiffness, a table over one mesh period, and the paper's
  * literal contact-line formula (kept so it can be refused with a reason).
@@ -17,8 +17,8 @@
 
 typedef enum {
     GD_STIFFNESS_HARMONIC,      /* k_mean + k_amp cos(2 pi tau + phase) */
-    GD_STIFFNESS_CONTACT_LINE,  /* c' L(tau), L exact (MODEL.md §5.2) */
-    GD_STIFFNESS_ISO6336,       /* c_gamma_alpha b, constant (MODEL.md §5.3) */
+    GD_STIFFNESS_CONTACT_LINE,  /* c' L(tau), L exact (gd_contact_line.c) */
+    GD_STIFFNESS_ISO6336,       /* c_gamma_alpha b, constant (ISO 6336-1 §9) */
     GD_STIFFNESS_TABLE,         /* samples over one period, periodic linear */
     GD_STIFFNESS_PAPER_LITERAL  /* k0 b (1 + eps_alpha cos 2 pi tau): refused when <= 0 */
 } gd_stiffness_model;
@@ -55,7 +55,7 @@ typedef struct {
 void gd_iso6336_compute(const gd_iso6336_input *in, gd_iso6336_result *out);
 
 /* Exact total contact-line length of a helical pair at mesh phase tau
- * (MODEL.md §5.2); the origin is where a new line's leading corner enters
+ * (gd_contact_line.c); the origin is where a new line's leading corner enters
  * the field of action. eps_beta = 0 gives the spur form. Units of face_width. */
 double gd_contact_length(double eps_alpha, double eps_beta, double face_width_m,
                          double base_helix_rad, double tau);

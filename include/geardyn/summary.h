@@ -21,7 +21,8 @@ typedef struct {
     size_t steady_rows;
 } gd_summary;
 
-/* Fills *out from rows r->steady_begin .. r->rows - 1 (outputs.md). With no
+/* Fills *out from rows r->steady_begin .. r->rows - 1 (README, Output
+ * files). With no
  * steady rows every figure but mesh_frequency_Hz is NaN (steady_rows = 0);
  * with T_p = 0 dynamic_factor is not finite. gd_output_write_summary refuses
  * both with a message. Deterministic: compensated sums in row order. */

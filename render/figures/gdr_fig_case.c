@@ -1,5 +1,5 @@
 /* gdr_fig_case.c — the figures every case gets: the mesh deflection delta
- * against the backlash band +-D (outputs.md's f(delta): no contact inside
+ * against the backlash band +-D (the dead zone f(delta): no contact inside
  * the band), the phase portrait (delta, delta'), and the Campbell diagram
  * of modes.json (mesh orders h z_p n / 60 against the pinion speed n, the
  * natural frequencies, their crossings, the operating speed).

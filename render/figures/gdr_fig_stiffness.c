@@ -2,7 +2,7 @@
  * periods at each helix angle of the helix study, the model as solved
  * (Table 1's harmonic form) beside the two models of the geometry, the
  * exact contact-line length times c' and the ISO 6336-1 mean c_gamma_alpha b
- * (MODEL.md §5). The two are resolved here with gd_stiffness_resolve on the
+ * (README, The model). The two are resolved here with gd_stiffness_resolve on the
  * case's own geometry and with the ISO low-load correction at the load per
  * width (T_p / r_p) / b, as gd_model.c does, so they are the solver's models.
  *

@@ -1,4 +1,4 @@
-/* gdr_figures.c — the report's figures (issue 4) from a results folder:
+/* gdr_figures.c — the report's figures from a results folder:
  * which figures a case file gets, in what order, and the writing of each
  * as PNG, SVG, PDF and CSV. The figures themselves are drawn by the
  * families in gdr_fig_*.c (stiffness, time histories and spectra, trends,

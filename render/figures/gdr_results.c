@@ -8,7 +8,7 @@
  * resolved from case.ini is the one the solver used.
  *
  * A case that provenance.json marks "written": false is loaded as failed
- * (model only, and the message): issue 2's study goes on without it.
+ * (model only, and the message): the study went on without it.
  *
  * Not here: any check that the folder was written from this case.ini
  * beyond the case ids and the row counts (provenance.json carries the
@@ -313,7 +313,7 @@ static gd_status load_case(const char *dir, const gd_case_spec *spec, const cJSO
         return st;
     const cJSON *nw = not_written_entry(prov, spec->id);
     if (nw != NULL) {
-        /* Issue 2: the study went on without this case; the report says
+        /* The study went on without this case; the report says
          * why instead of refusing the whole folder. */
         const char *msg = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(nw, "error"));
         c->failed = true;

@@ -9,9 +9,9 @@
  *                                 "error" (only when not written), "solve_s",
  *                                 "analysis_s", "write_s"}], "timings": {...}}
  *   DIR/audit.json               numerics audit (src/gd_audit.h documents it)
- *   DIR/sensitivity.json         one-at-a-time sensitivity (src/gd_sensitivity.h)
+ *   DIR/sensitivity.json         one-at-a-time sensitivity (gd_sensitivity.h)
  *   DIR/<id>/params.json, response.csv, summary.json      the contract
- *   DIR/<id>/spectrum.csv, modes.json                     the analysis (issue 3)
+ *   DIR/<id>/spectrum.csv, modes.json                     the analysis
  *   DIR/figures/<name>.png|.svg|.pdf|.csv                 drawn by gdr_figures
  *   DIR/index.html, DIR/report.css                        written by gdr_report
  *
@@ -36,7 +36,7 @@
 struct cJSON;
 
 /* One case's files, parsed. A case that provenance.json marks
- * "written": false (it failed while solving or writing: issue 2) is loaded
+ * "written": false (it failed while solving or writing) is loaded
  * as failed: its model is resolved, everything read from its folder is
  * left zero (no response, summary, spectrum, modes) and failure holds
  * provenance.json's "error" message. */

@@ -1,4 +1,4 @@
-/* gdr_animation.h — animated tooth contact of one solved case (issue 5):
+/* gdr_animation.h — animated tooth contact of one solved case:
  * 3D frames of the meshing pair (OSMesa), the same instants in the plane of
  * action (cairo), an animated WebP for slides, and frames.json for the
  * report's player.

@@ -1,5 +1,5 @@
 /* gdr_gl_frame.h — off-screen OpenGL frames through OSMesa (llvmpipe, no
- * display, no GPU; shared/design/PLATFORM.md): a compatibility-profile
+ * display, no GPU; OpenGL 4.5 in Mesa 22): a compatibility-profile
  * context from OSMesaCreateContextAttribs, GLSL per-pixel lighting
  * (Blinn-Phong, a key and a fill light fixed to the camera), meshes held in
  * vertex buffers, contact-line tubes drawn solid where visible and dashed

@@ -1,5 +1,5 @@
 /* gdr_plane_of_action.c — contact lines in the plane of action (geometry in
- * gdr_plane_of_action.h, MODEL.md §5.2) and the 2D picture of them drawn
+ * gdr_plane_of_action.h) and the 2D picture of them drawn
  * with cairo: the zone g_alpha x b to true scale, the lines at beta_b
  * coloured by load per unit length, a colour bar, and L(tau) and k(tau)
  * over one mesh period with the current phase marked.

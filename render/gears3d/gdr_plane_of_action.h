@@ -1,5 +1,5 @@
 /* gdr_plane_of_action.h — the contact lines of a helical pair in its plane
- * of action, and where they sit in 3D (shared/design/MODEL.md §5.2).
+ * of action (the zone of action of ISO 21771), and where they sit in 3D.
  *
  * Plane-of-action coordinates: x along the transverse line of action from
  * the start of contact A (the wheel's tip circle), 0 <= x <= g_alpha; y

@@ -1,6 +1,7 @@
 /* gdr_paper.c — the paper's published numbers (Tables 1-3 and the text's
- * quantitative statements) and the reading notes of shared/paper/NOTES.md,
- * transcribed once here so that the installed program carries them.
+ * quantitative statements) and the reading notes (README, Where the paper
+ * is wrong, and what geardyn does), transcribed once here so that the
+ * installed program carries them.
  *
  * Values are the paper's as printed, converted to SI. Where the paper's
  * claim is a derived quantity (a reduction, a linearity), the paper's side

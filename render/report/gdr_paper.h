@@ -1,9 +1,9 @@
 /* gdr_paper.h — the source paper's published values and our reading notes,
  * as data the program carries (the report compares against them; nothing
- * at run time reads the paper or shared/paper/NOTES.md).
+ * at run time reads the paper or any notes).
  *
  * Paper: "helical gear pair, 6-DOF bending-torsion-axial model with
- * time-varying mesh stiffness and backlash" (shared/paper/000_*.txt):
+ * time-varying mesh stiffness and backlash":
  * Table 1 (stiffness per helix angle), Table 2 (the pair), Table 3 (torque
  * study), and the quantitative statements of its text.
  *
@@ -62,7 +62,8 @@ typedef struct {
 #define GDR_PAPER_TABLE3_ROWS 3
 extern const gdr_paper_table3_row gdr_paper_table3[GDR_PAPER_TABLE3_ROWS];
 
-/* ---- Reading notes (shared/paper/NOTES.md, points 1..8). */
+/* ---- Reading notes (README, Where the paper is wrong, and what geardyn
+ * does, points 1..8). */
 typedef struct {
     int number;
     const char *title;         /* plain text */

@@ -117,7 +117,7 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
                       "input stated as an assumption. The paper is the anchor, not the truth: its "
                       "numbers and the model's are shown side by side.</p>\n");
     if (res->failed_count > 0) {
-        /* Issue 2: the study went on without them; say so before anything else. */
+        /* The study went on without them; say so before anything else. */
         if (res->failed_count == res->count)
             gdr_buf_printf(b, "<div class=\"failures\"><p><strong>Every case (%zu) failed</strong>: "
                               "nothing below comes from a solved case; the tables, figures and "

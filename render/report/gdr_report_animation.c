@@ -1,4 +1,4 @@
-/* gdr_report_animation.c — the report's "Tooth contact" section (issue 5):
+/* gdr_report_animation.c — the report's "Tooth contact" section:
  * a player over the frames gdr_animate_case wrote (frames.json, frame_NNNN.png,
  * poa_NNNN.png, contact.webp under DIR/<animation_rel_dir>/).
  *

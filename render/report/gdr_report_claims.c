@@ -33,7 +33,7 @@ static const char *verdict_class(gdr_verdict v)
 }
 
 /* Relative fluctuation (max - min) / (2 mean) of the exact contact-line
- * stiffness for the case's geometry (MODEL.md §5.2); NaN if it cannot be
+ * stiffness for the case's geometry (gd_contact_line.c); NaN if it cannot be
  * resolved. Scale-free, so c' (from ISO 6336) does not matter. */
 static double contact_line_rel_fluct(const gdr_case_results *c)
 {

@@ -1,5 +1,5 @@
 /* gdr_report_model.c — the report's sections on the model itself: the
- * equations solved (shared/spec/outputs.md) beside the paper's printed ones,
+ * equations solved (README, The model) beside the paper's printed ones,
  * with the smallest eigenvalue of the printed-sign system (gd_modes:
  * negative = unstable), the natural frequencies and resonance speeds
  * (modes.json) and the mesh-harmonic spectra (summary.json "harmonics").

@@ -4,7 +4,8 @@
  * same geometry), the helix study and the torque study (Table 3).
  *
  * "Amplitude" is half the steady peak-to-peak value (the paper does not say
- * how it measures one: NOTES.md 7); the peak |x| is shown beside it,
+ * how it measures one: README, Where the paper is wrong, and what geardyn
+ * does, point 7); the peak |x| is shown beside it,
  * because the paper's figures are closer to it for some signals.
  */
 #include <math.h>
@@ -192,8 +193,8 @@ void gdr_report_sec_parameters(gdr_report_ctx *ctx, gdr_buf *b)
         gdr_rep_td_num(b, G->gear.pitch_radius_m * 1e3, 6);
         gdr_rep_td_num(b, G->pinion.base_radius_m * 1e3, 5);
         gdr_rep_td_num(b, G->gear.base_radius_m * 1e3, 6);
-        /* Fixed decimals down the column (β_b to 0.001°, ε to 1e-4, as in
-         * NOTES.md), not significant digits: 9.391 / 16.881, 0.8982 / 1.5984. */
+        /* Fixed decimals down the column (β_b to 0.001°, ε to 1e-4),
+         * not significant digits: 9.391 / 16.881, 0.8982 / 1.5984. */
         gdr_buf_printf(b, "<td class=\"num\">%.3f</td>", G->base_helix_angle_rad * DEG);
         gdr_buf_printf(b, "<td class=\"num\">%.4f</td>", G->transverse_contact_ratio);
         gdr_buf_printf(b, "<td class=\"num\">%.4f</td>", G->overlap_ratio);

@@ -1,4 +1,4 @@
-/* gd_audit.h — the numerics audit of one solved case (project issue 4): the
+/* gd_audit.h — the numerics audit of one solved case: the
  * checks the report prints, each with a pass mark derived below, and the
  * file DIR/audit.json that carries them.
  *
@@ -27,10 +27,10 @@
  *    position, which is arbitrary (th_g = 0 at the static start), so th_g
  *    at rest has no level of its own and its round-off was its yardstick.
  * 3. Energy balance over the steady window [t_a, t_b] (rows steady_begin ..
- *    rows - 1). With V = 1/2 sum k_i q_i^2 + k(t) Phi(delta) (MODEL.md §2),
+ *    rows - 1). With the potential V = 1/2 sum k_i q_i^2 + k(t) Phi(delta),
  *    T = 1/2 sum m_i q_i'^2 (vibratory coordinates; the nominal rotation's
  *    power T_p Omega_p - T_g Omega_g is 0 by the torque balance), the
- *    equations of outputs.md give, multiplied by q' and summed,
+ *    equations of README, The model, give, multiplied by q' and summed,
  *        d(T + V)/dt = P_in - P_diss + k'(t) Phi(delta),
  *        P_in   = T_p th_p' - T_g th_g',
  *        P_diss = sum c_i q_i'^2 + c_m delta'^2  (c_m only in contact when

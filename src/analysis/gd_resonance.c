@@ -1,6 +1,6 @@
 /* gd_resonance.c — modal energy shares, labels, mesh-harmonic and
  * parametric resonance speeds, Campbell data (definitions in
- * gd_resonance.h; speeds from MODEL.md §3).
+ * gd_resonance.h).
  *
  * The mesh direction v is rebuilt here from the helix angle and the mesh
  * radii, the same formula gd_model_mesh_direction documents, so that this

@@ -1,7 +1,7 @@
 /* gd_resonance.h — what each natural mode is, and at which speeds the mesh
  * excites it: energy shares and labels of the modes of gd_modes, the
  * speeds where mesh harmonic h meets natural frequency f_i
- * (n = 60 f_i / (h z_p) rpm, MODEL.md §3), the principal parametric
+ * (n = 60 f_i / (h z_p) rpm), the principal parametric
  * resonance (mesh frequency = 2 f_i, n = 120 f_i / z_p), and the data of a
  * Campbell diagram (mesh orders as lines f = h z_p n / 60 against the
  * natural frequencies as horizontal lines).
@@ -10,7 +10,7 @@
  * - kinetic: m_j phi_j^2 for each DOF j (y_p, z_p, th_p, y_g, z_g, th_g with
  *   the inertias for th), over their sum (= 1 for a mass-normalised shape);
  * - strain: mesh k_mean (v . phi)^2 and each support k phi_j^2 (y_p, z_p,
- *   y_g, z_g), over their sum (= w^2), v = d(delta)/dq (outputs.md).
+ *   y_g, z_g), over their sum (= w^2), v = d(delta)/dq (README, The model).
  * A mode with w^2 <= 1e-9 max w^2 is the rigid-body rotation: strain shares 0.
  *
  * Label, built from the shares so a reader knows what a crossing excites:

@@ -1,5 +1,5 @@
 /* gd_summary.c — steady-state figures of a response, as summary.json states
- * them (shared/spec/outputs.md, "summary.json"):
+ * them (README, Output files, "summary.json"):
  *
  *   over rows i >= steady_begin (t >= t_steady), n of them:
  *     mean = (1/n) sum x_i,   rms = sqrt((1/n) sum x_i^2)  (not the std. deviation)
@@ -102,8 +102,8 @@ void gd_summary_compute(const gd_model *m, const gd_response *r, gd_summary *out
         out->loss_fraction = out->backside_fraction = NAN;
     }
 
-    /* The contract's F_static (outputs.md) from the torque and the geometry
-     * the equations use; m->static_force_N is the same number by
+    /* The contract's F_static (README, Output files) from the torque and
+     * the geometry the equations use; m->static_force_N is the same number by
      * construction, but the contract's formula is the definition. */
     double f_static =
         m->pinion.torque_N_m / (m->pinion.mesh_radius_m * cos(m->helix_angle_rad));

@@ -3,7 +3,8 @@
  * Keys the case file must state (module, teeth, helix angle, supports, speed,
  * torque, the stiffness model ...) stay 0 here: the case-file reader refuses
  * a file that leaves them out, so no default is ever mistaken for data.
- * The assumed values (damping ratios, simulated time) are MODEL.md §4 and §6.
+ * The assumed values (damping ratios, simulated time) are the README's
+ * (Case-file reference, [damping] and [solver]).
  */
 #include "geardyn/case.h"
 
@@ -45,13 +46,13 @@ void gd_case_spec_defaults(gd_case_spec *spec)
     spec->stiffness.c_m = 0.8;                  /* ISO 6336-1 C_M, solid discs */
     spec->stiffness.c_r = 1.0;                  /* C_R, solid blanks */
 
-    spec->mesh_damping_ratio = 0.05;            /* MODEL.md §4 */
+    spec->mesh_damping_ratio = 0.05;            /* README, The model: Damping */
     spec->support_damping_ratio = 0.02;
     spec->mesh_damping_N_s_per_m = -1.0;        /* from the ratio */
     spec->damping_in_backlash = true;           /* the paper's c_m delta' term */
 
     spec->method = GD_METHOD_RK4;
-    spec->steps_per_mesh_period = 0;            /* from the modal analysis (MODEL.md §6) */
+    spec->steps_per_mesh_period = 0;            /* from the modal analysis */
     spec->t_end_s = 1.0;
     spec->t_steady_s = 0.5;
     spec->rtol = 1e-8;

@@ -1,8 +1,8 @@
 /* gd_geometry.c — helical gear pair geometry (ISO 21771:2007, cylindrical
  * involute gears; the virtual number of teeth after ISO 6336-1:2006 §9).
  *
- * The project's copy of the formulas (nothing in the product reads the
- * design notes). Inputs: normal module m_n, normal pressure angle alpha_n,
+ * The formulas are written out below.
+ * Inputs: normal module m_n, normal pressure angle alpha_n,
  * reference helix angle beta, teeth z, face widths b, profile shifts x,
  * addendum h_a m_n and dedendum h_f m_n (defaults 1.0 and 1.25).
  *

@@ -15,7 +15,7 @@
  *   c_gamma_alpha = c' (0.75 eps_alpha + 0.25),  c_gamma_beta = 0.85 c_gamma_alpha
  *   mesh stiffness [N/m] = c_gamma_alpha [N/(mm um)] * b [mm] * 1e6
  *
- * Low-load correction (ISO 6336-1 §9.3, noted "check" in the design notes):
+ * Low-load correction (ISO 6336-1 §9.3):
  * for F_t K_A / b < 100 N/mm, c' is multiplied by ((F_t K_A / b) / 100)^0.25.
  * It applies before c_gamma, so the mesh stiffness carries it too.
  *

@@ -1,4 +1,4 @@
-/* gd_output.c — the three contract files of one case (shared/spec/outputs.md):
+/* gd_output.c — the three contract files of one case (README, Output files):
  * params.json (the resolved model), response.csv (the rows), summary.json
  * (the steady-state figures plus an extension hook's keys).
  *

@@ -1,5 +1,5 @@
-/* gd_output.h — writes one case's contract files (shared/spec/outputs.md is
- * the contract; the project's copy is docs in README.md) into DIR/<id>/:
+/* gd_output.h — writes one case's contract files (README, Output files, is
+ * the contract) into DIR/<id>/:
  * params.json, response.csv, summary.json.
  *
  * Each file is written under a temporary name in the same folder and

@@ -3,12 +3,12 @@
  * the static equilibrium, and the mass and stiffness matrices of the
  * linearised pair. How a case becomes a model is gd_model_resolve.c.
  *
- * The equations are those of shared/spec/outputs.md (the energy-consistent
- * signs, not the paper's printed ones); the resolution follows
- * shared/design/MODEL.md: geometry (§1, gd_geometry), the static mesh force,
- * equilibrium start and equivalent mass (§2), the modal analysis (§3,
- * gd_modes), damping from ratios (§4), stiffness (§5, gd_stiffness) and the
- * default time step from the highest natural frequency (§6).
+ * The equations are those of README, The model (the energy-consistent
+ * signs, not the paper's printed ones); the resolution: geometry after
+ * ISO 21771 (gd_geometry), the static mesh force, equilibrium start and
+ * equivalent mass (Lagrange's equations of the pair), the modal analysis
+ * (gd_modes), damping from ratios, stiffness (gd_stiffness) and the
+ * default time step from the highest natural frequency.
  *
  * What it deliberately does not do: integrate, write files, or check the
  * case file's syntax and ranges of single keys (gd_casefile does that).
@@ -78,7 +78,7 @@ double gd_model_mesh_force(const gd_model *m, double k, double delta, double del
 }
 
 /* The generalised forces are -F_n v (v = d delta / dq) plus the supports and
- * the torques: the energy-consistent signs of shared/spec/outputs.md. */
+ * the torques: the energy-consistent signs of README, The model. */
 int gd_model_rhs(double t, const double *y, double *dydt, void *params)
 {
     const gd_model *m = params;
@@ -110,7 +110,7 @@ int gd_model_rhs(double t, const double *y, double *dydt, void *params)
     return 0;
 }
 
-/* MODEL.md §2. The supports carry the static mesh force; the pinion turns
+/* The static start. The supports carry the static mesh force; the pinion turns
  * so that delta closes the clearance and compresses the mesh by F_n/k_mean.
  * A negative torque loads the back flanks: delta_s = -D + F_n/k_mean. */
 void gd_model_static_state(const gd_model *m, double state[GD_STATE_DIM])
@@ -139,7 +139,7 @@ void gd_model_mass_diagonal(const gd_model *m, double mass[GD_DOF])
     mass[GD_Q_THG] = m->gear.inertia_kg_m2;
 }
 
-/* MODEL.md §3: K = K_supports + k_mean v v^T. The paper prints the
+/* Linearised: K = K_supports + k_mean v v^T. The paper prints the
  * rotational equations with the generalised force +R F_y instead of
  * -R F_y, which flips the sign of the mesh terms of those two rows (the
  * supports have none there): K is then no longer symmetric. */

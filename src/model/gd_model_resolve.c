@@ -162,7 +162,7 @@ static gd_status resolve_body(const gd_body_spec *bs, const gd_gear_teeth *t,
     return GD_OK;
 }
 
-/* Support damping c = 2 zeta_b sqrt(k m) per direction unless given (MODEL.md §4). */
+/* Support damping c = 2 zeta_b sqrt(k m) per direction unless given. */
 static void resolve_support_damping(const gd_body_spec *bs, double zeta_b, gd_body *b)
 {
     b->c_y_N_s_per_m = bs->support_c_y_N_s_per_m >= 0.0
@@ -173,7 +173,7 @@ static void resolve_support_damping(const gd_body_spec *bs, double zeta_b, gd_bo
                            : 2.0 * zeta_b * sqrt(b->k_z_N_per_m * b->mass_kg);
 }
 
-/* ---- time grid (MODEL.md §6) ---- */
+/* ---- time grid ---- */
 
 /* Rows per mesh period kept when the stride is automatic: a power of two
  * (FFT-friendly) and at the same phases in every period. */
@@ -202,7 +202,7 @@ static gd_status resolve_grid(gd_model *m, gd_error *err)
          * stride only thins (or thickens) the rows: it keeps this grid,
          * rounded up to a whole number of rows per period, so that a stride
          * dividing N_default stores a subset of the same steps
-         * (outputs.md: "a --stride may thin the rows"). */
+         * (README, Output files: --stride thins the rows). */
         N = ROWS_PER_PERIOD * ((need + ROWS_PER_PERIOD - 1) / ROWS_PER_PERIOD);
         if (stride == 0)
             stride = N / ROWS_PER_PERIOD;
@@ -298,7 +298,7 @@ gd_status gd_model_resolve(const gd_case_spec *spec, gd_model *out, gd_error *er
     out->mesh_period_s = 60.0 / (spec->pinion_speed_rpm * (double)spec->teeth.pinion.teeth);
 
     /* Steady running: the load torque balances the pinion's through the
-     * ratio (MODEL.md §2), so the static mesh force is T_p / (R_p cos b). */
+     * ratio, T_g = T_p R_g / R_p, so the static mesh force is T_p / (R_p cos b). */
     const double Rp = out->pinion.mesh_radius_m, Rg = out->gear.mesh_radius_m;
     const double cb = cos(out->helix_angle_rad);
     out->pinion.torque_N_m = spec->pinion_torque_N_m;
@@ -317,7 +317,7 @@ gd_status gd_model_resolve(const gd_case_spec *spec, gd_model *out, gd_error *er
     const double Ip = out->pinion.inertia_kg_m2, Ig = out->gear.inertia_kg_m2;
     out->equivalent_mass_kg = Ip * Ig / (Ip * Rg * Rg + Ig * Rp * Rp);
 
-    /* MODEL.md §4: ratios of critical damping of the mesh (relative
+    /* Damping: ratios of critical damping of the mesh (relative
      * torsional coordinate) and of each support direction. */
     out->c_m_N_s_per_m =
         spec->mesh_damping_N_s_per_m >= 0.0

@@ -1,5 +1,5 @@
 /* gd_modes.c — natural frequencies and mode shapes of the linearised pair
- * (MODEL.md §3): mean mesh stiffness, clearance closed, no damping, so
+ * (README, The model): mean mesh stiffness, clearance closed, no damping, so
  * M q'' + K q = 0 with K = K_supports + k_mean v v^T and M diagonal.
  *
  * K phi = w^2 M phi is a generalised symmetric-definite eigenproblem:

@@ -8,7 +8,7 @@
  * (Abramowitz & Stegun 25.5.10) that the paper uses and the hot path
  * (gd_rk4.c) implements. The hot path is tested against this one.
  *
- * Failure contract (STYLE.md): a failed step leaves t and y as they were.
+ * Failure contract: a failed step leaves t and y as they were.
  * GSL's evolve restores y after a rejected step but not after a user
  * function failure (GSL_EBADFUNC) nor after "cannot reach the tolerance",
  * where it has already advanced t; so this driver keeps its own copy of

@@ -1,6 +1,6 @@
 /* gd_response.c — storage of a solved time series (gd_response.h): the row
  * times and the eleven signals in one owned, column-major block, and the
- * column names of response.csv (shared/spec/outputs.md); optionally the six
+ * column names of response.csv (README, Output files); optionally the six
  * velocities (for the energy balance of gd_audit.c) in the same block. */
 /* madvise and MADV_HUGEPAGE are not in C17 or POSIX: ask for them. */
 #define _DEFAULT_SOURCE

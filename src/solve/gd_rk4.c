@@ -1,5 +1,5 @@
 /* gd_rk4.c — classical RK4 (Abramowitz & Stegun 25.5.10) specialised for
- * the 12-state helical pair of shared/spec/outputs.md:
+ * the 12-state helical pair of README, The model:
  *
  *   delta = cos b (y_p - y_g + R_p th_p - R_g th_g) + sin b (z_p - z_g)
  *   F_n = k(t) f(delta) + c_m delta',  f the dead zone of half-width D
@@ -67,7 +67,7 @@ static void pair_init(const gd_model *m, pair *p)
     p->tg = m->gear.torque_N_m;
 }
 
-/* delta = v . q (outputs.md), summed in index order. */
+/* delta = v . q (README, The model), summed in index order. */
 static inline double mesh_delta(const pair *p, const double *q)
 {
     double d = 0.0;

@@ -1,5 +1,5 @@
 /* gd_rk4.h — the hot path: classical fixed-step RK4 specialised for the
- * gear pair (the right-hand side of shared/spec/outputs.md written inline,
+ * gear pair (the right-hand side of README, The model, written inline,
  * k(t) from a table at the stage times), and the divergence check that
  * both integration paths share.
  *
