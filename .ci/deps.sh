@@ -5,6 +5,7 @@
 set -eu
 packages="build-essential cmake pkg-config
   libinih-dev libcjson-dev libcmocka-dev liblapacke-dev libgsl-dev libfftw3-dev
+  nettle-dev
   libcairo2-dev libpango1.0-dev libpng-dev fonts-dejavu-core
   libosmesa6-dev libcglm-dev libwebp-dev
   chromium"

@@ -1,6 +1,8 @@
-/* test_sha256.c — SHA-256 against the FIPS 180-4 example vectors (NIST's
- * "Examples with intermediate values": "abc", the 448-bit message, one
- * million 'a'), the empty message, chunking at every block boundary, and a
+/* test_sha256.c — SHA-256 against the FIPS 180-2 / 180-4 example vectors
+ * (NIST's "Examples with intermediate values": "abc" in one block, the
+ * 448-bit message whose padding needs a second block, one million 'a'),
+ * the 896-bit message of NIST's additional examples (two full blocks of
+ * message), the empty message, chunking at every block boundary, and a
  * file against its buffer digest and against sha256sum's value. */
 #define _POSIX_C_SOURCE 200809L
 
@@ -29,6 +31,11 @@ static void test_fips_vectors(void **state)
     const char *m448 = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
     hex_of(m448, strlen(m448), hex);
     assert_string_equal(hex, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+    const char *m896 = "abcdefghbcdefghicdefghijdefghijkefghijklfghijklmghijklmn"
+                       "hijklmnoijklmnopjklmnopqklmnopqrlmnopqrsmnopqrstnopqrstu";
+    assert_int_equal(strlen(m896), 112);
+    hex_of(m896, strlen(m896), hex);
+    assert_string_equal(hex, "cf5b16a778af8380036ce59e7b0492370b249b11e8f07a51afac45037afee9d1");
     hex_of("", 0, hex);
     assert_string_equal(hex, "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
     /* One million 'a', fed in uneven pieces to exercise the buffering. */

@@ -1,17 +1,18 @@
 /* gd_sha256.h — SHA-256 (FIPS 180-4 §6.2) of a buffer or a file: the input
  * file's hash in the report's provenance.
  *
- * Hand-written because none of the libraries geardyn may use (inih, cJSON,
- * cmocka, LAPACKE, FFTW3, GSL, cairo, pango, libpng, OSMesa, libwebp, cglm)
- * offers a message digest; the only candidates (OpenSSL, libgcrypt,
- * nettle) are not among them. Checked against the FIPS 180-4 example
- * vectors in tests/test_sha256.c.
+ * The hash itself is nettle's (Debian nettle-dev, pkg-config nettle); this
+ * module adds only the hex form and the reading of a file with an error
+ * that names it. Checked against the FIPS 180-4 example vectors in
+ * tests/test_sha256.c.
  */
 #ifndef GD_SHA256_H
 #define GD_SHA256_H
 
 #include <stddef.h>
 #include <stdint.h>
+
+#include <nettle/sha2.h>
 
 #include "geardyn/status.h"
 
@@ -20,10 +21,7 @@
 
 /* Streaming state: caller storage, no heap memory. */
 typedef struct {
-    uint32_t h[8];
-    uint64_t length_bytes;
-    unsigned char block[64];
-    size_t used;               /* bytes waiting in block */
+    struct sha256_ctx ctx;     /* nettle's */
 } gd_sha256;
 
 void gd_sha256_init(gd_sha256 *s);
