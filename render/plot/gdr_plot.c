@@ -6,6 +6,14 @@
  * renamed into place.
  *
  * Layout and drawing live in gdr_plot_draw.c.
+ *
+ * Why a plot layer of our own: Debian 12's one C plotting library that
+ * draws through cairo and pango is PLplot 5.15 (libplplot-dev with
+ * plplot-driver-cairo: pngcairo, svgcairo, pdfcairo, extcairo). Its layout
+ * is its own; ours (labels measured before the margins are fixed, shared
+ * panel margins, the least-crossed legend slot, the CSV of the plotted data,
+ * byte-identical PNGs with provenance) and every figure test would have to
+ * be rebuilt on it. A possible later change, not a missing library.
  */
 #define _POSIX_C_SOURCE 200809L /* getpid */
 #include "gdr_plot_impl.h"

@@ -5,8 +5,8 @@
  * computed as k * step from an integer k, never by repeated addition, so
  * that 0 is exactly 0 and 0.3 does not print as 0.30000000000000004.
  *
- * Hand-written because none of the allowed libraries (cairo, pango, GSL)
- * places axis ticks.
+ * Hand-written because cairo, pango and GSL place no axis ticks; PLplot
+ * does, and gdr_plot.c says why the plot layer is not built on it.
  */
 #include "gdr_ticks.h"
 

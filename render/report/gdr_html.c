@@ -1,9 +1,11 @@
 /* gdr_html.c — text buffer, HTML escaping, numbers to significant digits,
  * and the "{{name}}" template filler (gdr_html.h).
  *
- * Hand-written rather than taken from a library: none of the allowed
- * dependencies (Debian packages listed in the brief) offers HTML escaping
- * or templating, and the whole job is a few dozen lines.
+ * Hand-written rather than taken from a library: Debian 12 packages no C
+ * template engine (its Mustache and ctemplate are C++: libkainjow-mustache-dev,
+ * libctemplate-dev), and Mustache renders a missing name as empty text where
+ * this filler refuses it. glib (under pango) has g_markup_escape_text, but it
+ * allocates per call and writes ' as &apos;; the escape here is a switch.
  */
 #include "gdr_html.h"
 

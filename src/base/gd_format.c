@@ -5,7 +5,10 @@
  * number, four to five times the solve. No library we depend on formats a
  * double faster with printf's exact %.17g layout (cJSON uses %.15g/%.17g
  * through sprintf itself; GSL has no formatter), and the contract fixes the
- * layout, so a shortest-round-trip printer would change the files.
+ * layout, so a shortest-round-trip printer would change the files. Debian
+ * 12's float-to-text libraries besides glibc (libdouble-conversion-dev,
+ * libdragonbox-dev, libfmt-dev) are C++, and geardyn is C17 throughout.
+ * The README's Speed section gives the measured gain (about seven times).
  *
  * What glibc writes. Its printf is exact: it rounds the exact binary value
  * of x to 17 significant digits, to nearest, ties to even (under the default

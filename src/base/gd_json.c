@@ -5,6 +5,14 @@
  * holding our text just before cJSON_Print, which copies raw nodes
  * verbatim; the rest of the layout is cJSON's. glibc's printf is correctly
  * rounded, so the text is deterministic.
+ *
+ * Why not a library's printer: cJSON (the project's JSON library, reader
+ * and writer) lays the tree out; only its print_number is bypassed. In
+ * libcjson 1.7.15 that tries %1.15g, keeps it when sscanf reads back a value
+ * within a relative DBL_EPSILON (compare_double), else prints %1.17g: on
+ * this machine 0.1 + 0.2 comes out as 0.3 and DBL_MAX as
+ * 1.79769313486232e+308, which reads back as inf. json-c and jansson are
+ * packaged too, but would be a second JSON library for the same trees.
  */
 #include "gd_json.h"
 
