@@ -2,7 +2,7 @@
  * over one mesh period: the exact sum, its Fourier series and the closed
  * forms of its mean, minimum and maximum.
  *
- * The project's copy of the model. The plane of action is a rectangle
+ * The model. The plane of action is a rectangle
  * g_alpha (along the transverse line of action) by b (along the face).
  * Contact lines are inclined at the base helix angle beta_b, spaced p_bt
  * apart along the line of action; each spans eps_beta p_bt along it and is

@@ -2,7 +2,7 @@
  * after ISO 6336-1:2006 §9 (method B), as checked against ISO/TR 6336-30
  * Example 1.
  *
- * The project's copy of the formulas:
+ * The formulas:
  *
  *   q'    = C1 + C2/z_n1 + C3/z_n2 + C4 x1 + C5 x1/z_n1 + C6 x2 + C7 x2/z_n2
  *           + C8 x1^2 + C9 x2^2                                 [mm um / N]

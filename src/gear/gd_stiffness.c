@@ -1,7 +1,7 @@
 /* gd_stiffness.c — resolves a mesh stiffness model k(tau), tau = t / T_m,
  * for a pair geometry, refuses unphysical ones, and evaluates it.
  *
- * The project's copy of the models (mean, min, max always filled):
+ * The models (mean, min, max always filled):
  *
  *   harmonic      k = k_mean + k_amp cos(2 pi tau + phi)          (the paper's Table 1)
  *   contact_line  k = c' L(tau), L the exact total contact-line length
