@@ -1,7 +1,9 @@
 # tests/gears3d.cmake — animated tooth contact (issue 5): gear meshes,
 # OSMesa frames, plane of action.
-gd_add_test(test_gear_mesh LIBS geardyn_gears3d)
+# Over 3 s each on 2 cores (test_gear_mesh ~6 s, test_gl_frame ~3-4 s):
+# labelled slow, so that `ctest -LE slow` stays under 20 s.
+gd_add_test(test_gear_mesh SLOW LIBS geardyn_gears3d)
 gd_add_test(test_plane_of_action LIBS geardyn_gears3d)
-gd_add_test(test_gl_frame LIBS geardyn_gears3d)
+gd_add_test(test_gl_frame SLOW LIBS geardyn_gears3d)
 set_tests_properties(test_gl_frame PROPERTIES ENVIRONMENT
   "CMOCKA_MESSAGE_OUTPUT=STDOUT;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/gears3d_lsan.supp")

@@ -2,7 +2,8 @@
 # test_report runs the built geardyn on a shortened paper case; the
 # browser test opens the report in headless Chromium (slow) and keeps a
 # screenshot in this build folder: tests/report_screenshot.png.
-gd_add_test(test_report LIBS geardyn_report)
+# test_report takes ~13 s: slow.
+gd_add_test(test_report SLOW LIBS geardyn_report)
 add_dependencies(test_report geardyn)
 gd_add_test(test_report_browser SLOW LIBS geardyn_report)
 add_dependencies(test_report_browser geardyn)
