@@ -1,9 +1,12 @@
-/* gd_test.c — the float assertions and file helpers of gd_test.h. */
+/* gd_test.c — the float and duration assertions, the clock and the file
+ * helpers of gd_test.h. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "gd_test.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
 void gd_assert_rel_at(double actual, double expected, double rtol, const char *expr,
                       const char *file, int line)
@@ -31,6 +34,24 @@ void gd_assert_abs_at(double actual, double expected, double atol, const char *e
                     expected, atol);
         _fail(file, line);
     }
+}
+
+void gd_assert_seconds_at(double seconds, double outer_s, const char *expr, const char *file,
+                          int line)
+{
+    /* 1 us of slack: two readings of the same clock rounded to double. */
+    if (!(isfinite(seconds) && seconds >= 0.0 && seconds <= outer_s + 1e-6)) {
+        print_error("%s = %.9g s, expected finite, >= 0 and <= %.9g s\n", expr, seconds,
+                    outer_s);
+        _fail(file, line);
+    }
+}
+
+double gd_test_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 char *gd_test_read_file(const char *path, size_t *len)

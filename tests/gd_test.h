@@ -24,6 +24,18 @@ void gd_assert_abs_at(double actual, double expected, double atol, const char *e
 #define gd_assert_abs(actual, expected, atol) \
     gd_assert_abs_at((actual), (expected), (atol), #actual, __FILE__, __LINE__)
 
+/* Fails unless a recorded duration is finite, non-negative and at most
+ * outer_s: the wall time the test measured around the call that recorded
+ * it, or the recorded total the duration is a part of. (A duration in the
+ * wrong unit, uninitialised, or counted twice fails; "> 0" could not.) */
+void gd_assert_seconds_at(double seconds, double outer_s, const char *expr, const char *file,
+                          int line);
+#define gd_assert_seconds(seconds, outer_s) \
+    gd_assert_seconds_at((seconds), (outer_s), #seconds, __FILE__, __LINE__)
+
+/* CLOCK_MONOTONIC in seconds, for the wall times the tests measure. */
+double gd_test_now_s(void);
+
 /* The whole file at path, NUL-terminated (caller frees); NULL if it cannot
  * be opened. Fails the test when the file cannot be read in full. *len
  * (when len is not NULL) gets its size in bytes, the NUL not counted. */

@@ -15,6 +15,11 @@
  *   falling at order >= 3 with the step), exactly on a conservative case
  *   (D = 0 and W_param = 0 exactly, W_in = Delta E to RK4's energy error),
  *   and fails the mark when the parametric term is left out.
+ * - The pass flags say pass where the numbers the test predicts on its own
+ *   lie three decades below the marks (N = 1024) and fail where they lie
+ *   above them (N = 128: order 4 predicts 4096 times the change).
+ * - The recorded timings are finite, non-negative, within the test's wall
+ *   time, and the checks' parts sum to no more than the whole.
  * - Stored velocities integrate to the stored displacements.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -179,9 +184,16 @@ static void audit_paper(int steps_per_period, int stride, gd_audit_result *a, do
     gd_response r;
     solve_or_fail(&m, false, &r);
     gd_error e = {0};
+    const double t0 = gd_test_now_s();
     gd_status st = gd_audit_case(&m, &r, a, &e);
+    const double wall_s = gd_test_now_s() - t0;
     if (st != GD_OK)
         fail_msg("audit: %s", e.message);
+    /* The three timed checks are disjoint parts of the audit, which lies
+     * within the test's wall time around it. */
+    gd_assert_seconds(a->seconds, wall_s);
+    gd_assert_seconds(a->half_step.seconds + a->adaptive.seconds + a->energy.seconds,
+                      a->seconds);
     *solve_s = r.solve_seconds;
     gd_response_fini(&r);
     gd_model_fini(&m);
@@ -212,20 +224,15 @@ static void test_audit_paper_case(void **state)
                   a.energy.w_in_J, a.energy.w_param_J, a.energy.dissipated_J,
                   a.energy.delta_e_J, a.energy.residual_J, a.energy.rel_residual,
                   b.energy.rel_residual);
-    assert_true(a.half_step.pass);
-    assert_true(a.half_step.max_rel_change < GD_AUDIT_HALF_STEP_MARK);
     const double ratio = a.half_step.max_rel_change / b.half_step.max_rel_change;
     assert_true(ratio > 13.0 && ratio < 19.0);
     /* The signals that carry no discretisation error: k is exact at the rows. */
     assert_true(a.half_step.rel_change[GD_SIG_K] == 0.0);
 
-    assert_true(a.adaptive.pass);
     assert_true(a.adaptive.steps > 0);
     gd_assert_rel(a.adaptive.max_rel_change, 16.0 / 15.0 * a.half_step.max_rel_change, 0.1);
 
-    assert_true(a.energy.pass);
     assert_true(a.energy.parametric_included);
-    assert_true(a.energy.rel_residual < GD_AUDIT_ENERGY_MARK);
     /* Steady and periodic: W_in and Delta E vanish against the flow. */
     assert_true(fabs(a.energy.w_in_J) < 1e-9 * a.energy.dissipated_J);
     assert_true(fabs(a.energy.delta_e_J) < 1e-9 * a.energy.dissipated_J);
@@ -234,10 +241,41 @@ static void test_audit_paper_case(void **state)
      * the residual by more than 2^3. */
     assert_true(a.energy.rel_residual > 8.0 * b.energy.rel_residual);
 
-    assert_true(a.periodicity_pass);
+    assert_int_equal(a.periodicity.cls, GD_PERIODIC);
     assert_int_equal(a.periodicity.n, 1);
-    assert_true(a.pass);
     assert_string_equal(a.id, "paper");
+
+    /* The pass flags against numbers the test predicts on its own. RK4's
+     * order (the ratio above) predicts the half-step change at N = 128,
+     * 8 times coarser, as 8^4 = 4096 times the N = 1024 one, and rk8pd
+     * measures RK4's error there directly (16/15 of the change, as above).
+     * At N = 1024 both are three decades below their marks, at N = 128
+     * above them: the flags must say pass at N = 1024 and fail at N = 128,
+     * whatever they compare inside. */
+    gd_audit_result c;
+    double t_solve_c;
+    audit_paper(128, 1, &c, &t_solve_c);
+    const double predicted = 4096.0 * a.half_step.max_rel_change;
+    print_message("N = 128: half step %.3g (order 4 predicts %.3g), adaptive %.3g, energy %.3g\n",
+                  c.half_step.max_rel_change, predicted, c.adaptive.max_rel_change,
+                  c.energy.rel_residual);
+    assert_true(a.half_step.max_rel_change < 1e-2 * GD_AUDIT_HALF_STEP_MARK);
+    assert_true(a.adaptive.max_rel_change < 1e-2 * GD_AUDIT_ADAPTIVE_MARK);
+    assert_true(predicted > 2.0 * GD_AUDIT_HALF_STEP_MARK);
+    /* Measured 3.5e-3 against 3.4e-3: the next term of the error
+     * expansion is 3 % at this step; 25 % allowed. */
+    gd_assert_rel(c.half_step.max_rel_change, predicted, 0.25);
+    gd_assert_rel(c.adaptive.max_rel_change, 16.0 / 15.0 * c.half_step.max_rel_change, 0.1);
+    assert_true(a.half_step.pass && a.adaptive.pass);
+    assert_false(c.half_step.pass);
+    assert_false(c.adaptive.pass);
+    /* The energy residual (1.3e-8 at N = 1024) falls at order >= 3: it is
+     * below 1e-2 of its mark at N = 1024, and the aggregate flag is the
+     * four together. */
+    assert_true(a.energy.rel_residual < 1e-2 * GD_AUDIT_ENERGY_MARK);
+    assert_true(a.energy.pass && a.periodicity_pass);
+    assert_true(a.pass);
+    assert_false(c.pass);
 }
 
 /* ---- energy balances --------------------------------------------------- */

@@ -185,9 +185,14 @@ static double png_ink(const char *path, int width, int height, int *colours, cha
 static void test_every_figure_written(void **state)
 {
     (void)state;
+    const double t0 = gd_test_now_s();
     gdr_figure_list list = draw("figures");
+    const double wall_s = gd_test_now_s() - t0;
     assert_int_equal(list.count, N_EXPECTED);
-    assert_true(list.write_seconds > 0.0 && list.draw_seconds > 0.0);
+    /* Drawing and writing are two parts of the call: together within its
+     * wall time. */
+    gd_assert_seconds(list.draw_seconds, wall_s);
+    gd_assert_seconds(list.write_seconds, wall_s - list.draw_seconds);
     fprintf(stderr, "%zu figures: draw %.3f s, write %.3f s\n", list.count, list.draw_seconds,
             list.write_seconds);
     for (size_t i = 0; i < N_EXPECTED; ++i) {

@@ -3,8 +3,8 @@
  * asked size, background corners, the gears in the centre, the same pixels
  * when rendered twice; separation (|delta| <= D) shows no contact; and
  * gdr_animate_case writes PNGs of the asked size, an animated WebP and a
- * frames.json whose contact lengths are the contact-line model's at the
- * frames' phases; in the default view every contact line of the instant
+ * frames.json whose phases are t / T_m and whose contact lengths are the
+ * ones a slice-by-slice count of the lines across the face gives; in the default view every contact line of the instant
  * is seen (pixel counts per line); hidden parts are drawn dashed; a frame
  * renders within a time bound.
  */
@@ -287,6 +287,30 @@ static void test_hidden_dashes_and_time(void **state)
     gdr_scene_free(s);
 }
 
+/* The total contact-line length at phase tau, from the geometry alone: the
+ * face [0, b] cut into N slices; in the slice at face position y a line j
+ * (j integer) sits at x = (tau - j) p_bt - (b - y) tan(beta_b) along the
+ * transverse line of action (its leading corner, y = b, enters the field
+ * x in [0, g_alpha] at tau = j), and each line inside the field adds
+ * dy / cos(beta_b). The count per slice is piecewise constant in y with a
+ * few jumps, so the midpoint sum is within ~(jumps / N) of the exact length:
+ * N = 200000: 1.3e-6 measured, asserted at 1e-5 (a phase off by 1e-3
+ * period moves L here by ~1.6e-4). */
+static double length_by_slices(const gd_pair_geometry *g, double tau)
+{
+    const int N = 200000;
+    const double b = g->common_face_width_m, pb = g->transverse_base_pitch_m;
+    const double ga = g->length_of_action_m, slope = tan(g->base_helix_angle_rad);
+    const double dy = b / N;
+    double lines = 0.0;   /* sum over slices of the lines in the field */
+    for (int k = 0; k < N; k++) {
+        const double shift = tau * pb - (b - (k + 0.5) * dy) * slope;   /* x of line 0 */
+        /* 0 <= shift - j pb <= ga  <=>  (shift - ga) / pb <= j <= shift / pb */
+        lines += floor(shift / pb) - ceil((shift - ga) / pb) + 1.0;
+    }
+    return lines * dy / cos(g->base_helix_angle_rad);
+}
+
 static size_t be32(const unsigned char *p)
 {
     return (size_t)p[0] << 24 | (size_t)p[1] << 16 | (size_t)p[2] << 8 | (size_t)p[3];
@@ -339,15 +363,21 @@ static void test_animate_case(void **state)
     cJSON *t = cJSON_GetObjectItem(root, "t_s"), *L = cJSON_GetObjectItem(root, "contact_length_m");
     assert_int_equal(cJSON_GetArraySize(t), 3);
     assert_int_equal(cJSON_GetArraySize(L), 3);
-    const gd_pair_geometry *g = &f->m.geometry;
+    cJSON *tau = cJSON_GetObjectItem(root, "tau");
+    assert_int_equal(cJSON_GetArraySize(tau), 3);
     for (int i = 0; i < 3; i++) {
         double ti = cJSON_GetArrayItem(t, i)->valuedouble;
         /* One mesh period from the first steady row, in 3 frames. */
         gd_assert_rel(ti, f->r.t_s[f->r.steady_begin] + i * f->m.mesh_period_s / 3, 1e-12);
-        double want = gd_contact_length(g->transverse_contact_ratio, g->overlap_ratio,
-                                        g->common_face_width_m, g->base_helix_angle_rad,
-                                        ti / f->m.mesh_period_s);
-        gd_assert_rel(cJSON_GetArrayItem(L, i)->valuedouble, want, 1e-12);
+        gd_assert_rel(cJSON_GetArrayItem(tau, i)->valuedouble, ti / f->m.mesh_period_s, 1e-12);
+        /* The animation sums its plane-of-action segments; the test counts
+         * lines slice by slice across the face (length_by_slices), sharing
+         * no code with it or with gd_contact_length. */
+        double want = length_by_slices(&f->m.geometry, ti / f->m.mesh_period_s);
+        print_message("frame %d: tau %.6f, L %.6f mm (slices %.6f mm)\n", i,
+                      ti / f->m.mesh_period_s, 1e3 * cJSON_GetArrayItem(L, i)->valuedouble,
+                      1e3 * want);
+        gd_assert_rel(cJSON_GetArrayItem(L, i)->valuedouble, want, 1e-5);
     }
     cJSON_Delete(root);
     free(json);

@@ -10,6 +10,10 @@
  *   linear system forced in proportion to T_p, started from a static state
  *   proportional to T_p. RK4 is a linear map on a linear system, so the
  *   scaling holds to round-off: 1e-9.
+ * - Doubling the mesh damping lowers the deflection amplitude and the
+ *   dynamic factor, by less than a single mode's estimate allows (1e-3).
+ * - The rows' timings sum to no more than the run's, which lies within the
+ *   test's own wall time around it.
  * - damping.in_backlash = false changes nothing, bit for bit, when the
  *   teeth never separate (the in-contact damper is the one used throughout).
  * - The base value of every key is reported as case-file text.
@@ -64,12 +68,22 @@ static void test_paper_helix_18(void **state)
     (void)state;
     gd_sensitivity_result r;
     gd_error e = {0};
+    const double t0 = gd_test_now_s();
     assert_int_equal(gd_sensitivity_run_case(&paper, "helix-18", &r, &e), GD_OK);
+    const double wall_s = gd_test_now_s() - t0;
     print_message("sensitivity of helix-18: %zu variations in %.3f s\n", r.n_rows, r.seconds);
-    for (size_t i = 0; i < r.n_rows; i++)
+    double rows_s = 0.0;
+    for (size_t i = 0; i < r.n_rows; i++) {
         print_message("  %-50s (base %s): max |rel change| %.3g, %.3f s\n",
                       r.rows[i].variation.text, r.rows[i].base_value[0],
                       r.rows[i].max_abs_rel_change, r.rows[i].seconds);
+        gd_assert_seconds(r.rows[i].seconds, r.seconds);
+        rows_s += r.rows[i].seconds;
+    }
+    /* The rows are disjoint parts of the run (which also solves the base),
+     * and the run lies within the test's wall time around it. */
+    gd_assert_seconds(r.seconds, wall_s);
+    gd_assert_seconds(rows_s, r.seconds);
     /* [sensitivity] has 6 entries for every case, [sensitivity helix] one. */
     assert_int_equal(r.n_rows, 7);
     assert_string_equal(r.case_id, "helix-18");
@@ -97,8 +111,22 @@ static void test_paper_helix_18(void **state)
 
     const gd_sensitivity_row *m = row_of(&r, "damping.mesh_ratio = 0.10");
     assert_string_equal(m->base_value[0], "0.05");
-    /* More damping, less dynamic mesh force (below the resonances). */
-    assert_true(m->change[GD_HL_P2P_F_N] != 0.0);
+    /* More mesh damping, less dynamic deflection: the amplitude of delta
+     * and the dynamic factor (max F_n / F_static) drop. Below the
+     * resonances (mesh 140 Hz, first mode 801 Hz: r = 0.175) a single mode's
+     * amplitude 1 / sqrt((1 - r^2)^2 + (2 zeta r)^2) falls by 4.9e-4 when
+     * zeta goes 0.05 -> 0.10, so the drop is bounded by 1e-3 (measured
+     * 2.1e-4). The p2p of F_n = k delta + c delta' rises instead (1.2e-4):
+     * the damper's own force grows with c. */
+    print_message("mesh damping 0.05 -> 0.10: amplitude delta %+.3g, dynamic factor %+.3g, "
+                  "p2p F_n %+.3g (relative)\n",
+                  m->rel_change[GD_HL_AMP_DELTA], m->rel_change[GD_HL_DYNAMIC_FACTOR],
+                  m->rel_change[GD_HL_P2P_F_N]);
+    assert_true(m->rel_change[GD_HL_AMP_DELTA] < 0.0);
+    assert_true(m->rel_change[GD_HL_AMP_DELTA] > -1e-3);
+    assert_true(m->change[GD_HL_DYNAMIC_FACTOR] < 0.0);
+    assert_true(m->rel_change[GD_HL_DYNAMIC_FACTOR] > -1e-3);
+    assert_true(m->change[GD_HL_P2P_F_N] > 0.0);
 
     const gd_sensitivity_row *two = row_of(&r, "solver.t_end_s = 2.0 & solver.t_steady_s = 1.0");
     assert_int_equal(two->variation.n_keys, 2);

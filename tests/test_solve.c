@@ -235,7 +235,9 @@ static void test_mean_force_balances_torque(void **state)
     gd_model m;
     resolve(&s, &m);
     gd_response r;
+    const double t0 = gd_test_now_s();
     solve_ok(&m, false, &r);
+    const double wall_s = gd_test_now_s() - t0;
     double sum = 0.0;
     for (size_t i = r.steady_begin; i < r.rows; i++)
         sum += r.signal[GD_SIG_F_Y][i];
@@ -253,7 +255,8 @@ static void test_mean_force_balances_torque(void **state)
     gd_assert_rel(r.dt_row_s, m.output_stride * m.dt_s, 1e-15);
     assert_true(r.t_s[r.steady_begin] >= s.t_steady_s - 1e-9);
     assert_true(r.t_s[r.steady_begin - 1] < s.t_steady_s - 1e-9);
-    assert_true(r.solve_seconds > 0.0);
+    /* The integration's own wall time lies within the test's around it. */
+    gd_assert_seconds(r.solve_seconds, wall_s);
     assert_int_equal(r.rejected_steps, 0);
     gd_response_fini(&r);
     gd_model_fini(&m);
