@@ -21,6 +21,7 @@ function(gd_add_test name)
 endfunction()
 
 gd_add_test(test_status)
+include(layers.cmake)      # the include direction of the layers
 # Each group of modules registers its tests in its own fragment.
 include(geometry.cmake)    # geometry, stiffness
 include(casefile.cmake)    # case files
