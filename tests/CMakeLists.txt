@@ -36,3 +36,4 @@ include(figures.cmake)     # render: results folder, the report's figures
 include(gears3d.cmake)     # render: 3D frames, plane of action
 include(cli.cmake)         # the command-line program end to end
 include(report.cmake)      # render: the HTML report, `geardyn report`
+include(reference.cmake)   # render: figures and a 3D frame against reference PNGs
