@@ -18,19 +18,18 @@
  *
  * Tolerances (chosen to pass rasteriser noise, fail a real change):
  *   a pixel differs when one of its R, G, B, A channels differs by more
- *   than 48 of 255 (19 %); an image fails when more than 0.1 % of its
- *   pixels differ. On one machine the renders are the same bytes (0
- *   differing pixels measured); across font hinting or antialiasing
- *   changes, glyph edges move by under a pixel and their pixels change by
- *   up to the full range, but only on glyph outlines: a 9 pt glyph at
- *   100 dpi has ~30 outline pixels, so 0.1 % of 600 x 400 (240 pixels)
- *   absorbs about eight glyphs rendered differently (the 800 x 600 frame:
- *   480 pixels), and channel changes
- *   below 48 (rounding, llvmpipe's dithering, gamma of AA) never count.
- *   A missing curve (a 2 px line across ~500 px: ~1000 pixels, 0.4 %) or a
- *   line moved by more than its width (~2000 pixels, 0.8 %) fails; the
- *   perturbation tests below assert that they do, against the same
- *   references, with at least twice the bound.
+ *   than 48 of 255 (19 %: rounding, gamma and llvmpipe's blending move
+ *   channels by a few levels and never count); an image fails when more
+ *   than 0.25 % of its pixels differ. On one machine the renders are the
+ *   same bytes (0 pixels changed, also in the sanitizer build). Stand-ins
+ *   for another machine's font hinting and antialiasing, measured here:
+ *   the figures at 9.01 pt instead of 9 pt (every glyph edge and the plot
+ *   area's margins move by a fraction of a pixel) differ in 0.07-0.13 % of
+ *   their pixels, the frame without any antialiasing (supersample 1
+ *   instead of 2) in 0.16 %: both pass. A curve left out or a line moved
+ *   by twice its width differs in 0.6-4.2 % (the perturbation tests below,
+ *   which assert at least twice the bound), and 9.03 pt already in
+ *   0.3-0.7 %: those fail.
  *
  * On failure the rendered image and a diff image (reference greyed, the
  * differing pixels red, pixels that changed within tolerance blue) are
@@ -67,7 +66,7 @@
 
 /* The tolerances of the header comment. */
 #define CHANNEL_TOL 48
-#define SHARE_TOL 1e-3
+#define SHARE_TOL 2.5e-3
 
 #define PI 3.14159265358979323846
 
@@ -472,15 +471,15 @@ static void test_compare_rules(void **state)
     assert_true(c.pass);
     assert_int_equal(c.differing, 0);
     assert_int_equal(c.max_channel, CHANNEL_TOL);
-    /* 20 pixels of 20000 = 0.1 %: still passes; 21 fail. */
-    for (int x = 0; x < 20; x++)
+    /* 50 pixels of 20000 = 0.25 %: still passes; 51 fail. */
+    for (int x = 0; x < 50; x++)
         b.rgba[4 * (50 * W + x) + 1] = 255;
     c = reference_compare(&a, &b, NULL);
-    assert_int_equal(c.differing, 20);
+    assert_int_equal(c.differing, 50);
     assert_true(c.pass);
-    b.rgba[4 * (50 * W + 20) + 3] = 0;   /* alpha counts too */
+    b.rgba[4 * (50 * W + 50) + 3] = 0;   /* alpha counts too */
     c = reference_compare(&a, &b, NULL);
-    assert_int_equal(c.differing, 21);
+    assert_int_equal(c.differing, 51);
     assert_false(c.pass);
     image small = {W - 1, H, a.rgba};
     c = reference_compare(&small, &b, NULL);
