@@ -21,6 +21,7 @@ function(gd_add_test name)
 endfunction()
 
 gd_add_test(test_status)
+include(layers.cmake)      # the include direction of the layers
 # Each group of modules registers its tests in its own fragment.
 include(geometry.cmake)    # geometry, stiffness
 include(casefile.cmake)    # case files
@@ -36,3 +37,4 @@ include(gears3d.cmake)     # render: 3D frames, plane of action
 include(cli.cmake)         # the command-line program end to end
 include(report.cmake)      # render: the HTML report, `geardyn report`
 include(hygiene.cmake)     # the sources: comments cite nothing a clone lacks
+include(reference.cmake)   # render: figures and a 3D frame against reference PNGs
