@@ -53,7 +53,7 @@ gdr_add_layer(report
           report/gdr_report_claims.c report/gdr_report_tables.c
           report/gdr_report_model.c report/gdr_report_assume.c
           report/gdr_report_sens.c report/gdr_report_animation.c
-          report/gdr_report.c ${GDR_TEMPLATES_C}
+          report/gdr_report.c report/gdr_report_build.c ${GDR_TEMPLATES_C}
   LINKS geardyn_figures geardyn_plot m)
 
 # Demonstrations a person looks at (not tests): a two-panel figure into

@@ -54,7 +54,8 @@ gd_add_layer(analysis
   LINKS geardyn_solve PkgConfig::FFTW)
 
 gd_add_layer(io
-  SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_pipeline.c
+  SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_pipeline.c io/gd_study.c
+          io/gd_study_derived.c
   LINKS geardyn_analysis)
 
 # Every solver layer at once, for the programs that use the whole library

@@ -232,7 +232,7 @@ static void test_delta_csv_holds_response(void **state)
     size_t n = csv_series(path, 2, "δ", x, y, 20000);
     const gd_response *r = &c->response;
     /* The last 5 mesh periods, every row, ending with the last row. */
-    double rpp = c->model.mesh_period_s / r->dt_row_s;
+    double rpp = c->info.mesh_period_s / r->dt_row_s;
     assert_true(n >= (size_t)(5.0 * rpp) && n <= (size_t)(5.0 * rpp) + 2);
     size_t first = r->rows - n;
     for (size_t i = 0; i < n; ++i) {
@@ -272,8 +272,13 @@ static void test_stiffness_figure(void **state)
     double k_iso = y[0];
     for (size_t i = 0; i < n; ++i)
         assert_true(y[i] == k_iso);
-    /* The solver's ISO value for this pair, as resolved with the case. */
-    gd_assert_rel(k_iso, c->model.stiffness.iso.mesh_stiffness_N_per_m, 1e-12);
+    /* The solver's ISO value for this pair, as resolved with the case (by
+     * the test: the figure drew derived.json's). */
+    size_t nm = 0;
+    gd_model *models = figures_models(dir, &nm);
+    assert_non_null(models);
+    gd_assert_rel(k_iso, models[c - res.cases].stiffness.iso.mesh_stiffness_N_per_m, 1e-12);
+    figures_models_free(models, nm);
     n = csv_series(path, 1, "contact line c′L(t)", x, y, 2000);
     assert_int_equal(n, 801);
     double sum = 0.0;
@@ -297,7 +302,7 @@ static void test_torque_fit_is_least_squares(void **state)
     static const char *const ids[3] = {"torque-100", "torque-200", "torque-300"};
     for (int i = 0; i < 3; ++i) {
         const gdr_case_results *c = gdr_results_find(&res, ids[i]);
-        assert_true(x[i] == c->model.spec.pinion_torque_N_m);
+        assert_true(x[i] == c->info.pinion_torque_N_m);
         assert_true(y[i] == 0.5 * c->summary.steady[GD_SIG_Y_P].p2p);
     }
     /* Closed form: slope = sum (x - xm)(y - ym) / sum (x - xm)^2. */

@@ -1,21 +1,23 @@
 /* test_results.c — the results-folder loader (render/gdr_results.c) on a
  * folder written by the built geardyn (figures_results.h):
  *   - every statistic of summary.json is reproduced bit for bit by
- *     gd_summary_compute on the loaded response and the re-resolved model
- *     (this holds only if response.csv round-trips, the steady window starts
- *     at the same row and the model is the one solved);
+ *     gd_summary_compute on the loaded response and the model resolved from
+ *     case.ini by the test (this holds only if response.csv round-trips, the
+ *     steady window starts at the same row and the model is the one solved);
+ *   - the case info read from params.json and derived.json equals the
+ *     resolved model's (ids, torque, dt, mesh period, geometry) bit for bit;
  *   - the parsed summary equals summary.json read independently;
  *   - spectrum.csv's order-1 bin equals summary.json's order-1 harmonic, and
- *     the re-computed modes equal modes.json's natural frequencies;
+ *     derived.json's eigenvalues equal modes.json's natural frequencies;
  *   - a missing or malformed file fails with a message naming it, and
  *     leaves the struct empty;
  *   - a case that provenance.json marks "written": false (issue 2: it
- *     failed, the study went on) loads as failed, its folder absent: the
- *     model resolved (beta = 10 deg, T_p = 200 N m from case.ini), nothing
+ *     failed, the study went on) loads as failed, its folder holding only
+ *     derived.json (with "params"): beta = 10 deg, T_p = 200 N m, nothing
  *     read (0 rows, no summary, spectrum or modes), provenance's "error"
  *     as the message (a default one when there is none), failed_count 1;
  *     the same folder without that mark is an error naming the case's
- *     params.json, as before.
+ *     params.json; no folder at all is an error naming derived.json.
  */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
 
@@ -68,17 +70,31 @@ static void test_load_reproduces_summary(void **state)
     assert_int_equal(res.count, 6);
     static const char *const ids[6] = {"helix-10",   "helix-18",   "helix-25",
                                        "torque-100", "torque-200", "torque-300"};
+    size_t nm = 0;
+    gd_model *models = figures_models(dir, &nm);
+    assert_non_null(models);
+    assert_int_equal(nm, 6);
     for (size_t i = 0; i < 6; ++i) {
         const gdr_case_results *c = &res.cases[i];
-        assert_string_equal(c->model.spec.id, ids[i]);
+        const gd_model *m = &models[i];
+        assert_string_equal(c->info.id, ids[i]);
+        assert_string_equal(c->info.study, m->spec.study);
         assert_ptr_equal(gdr_results_find(&res, ids[i]), c);
+        /* the info is the resolved model's, to the bit */
+        assert_true(c->info.pinion_torque_N_m == m->spec.pinion_torque_N_m);
+        assert_true(c->info.helix_angle_rad == m->spec.teeth.helix_angle_rad);
+        assert_true(c->info.dt_s == m->dt_s);
+        assert_true(c->info.mesh_period_s == m->mesh_period_s);
+        assert_true(c->info.pinion.mass_kg == m->pinion.mass_kg);
+        assert_true(c->info.geometry.transverse_contact_ratio ==
+                    m->geometry.transverse_contact_ratio);
+        assert_true(c->info.stiffness.mean_N_per_m == m->stiffness.mean_N_per_m);
         /* rows: n_steps / stride + 1 (t = 0 to t_end). */
-        assert_int_equal(c->response.rows,
-                         c->model.n_steps / (size_t)c->model.output_stride + 1);
-        gd_assert_rel(c->response.t_s[c->response.rows - 1], c->model.t_end_s, 1e-12);
+        assert_int_equal(c->response.rows, m->n_steps / (size_t)m->output_stride + 1);
+        gd_assert_rel(c->response.t_s[c->response.rows - 1], c->info.t_end_s, 1e-12);
 
         gd_summary again;
-        gd_summary_compute(&c->model, &c->response, &again);
+        gd_summary_compute(m, &c->response, &again);
         char path[1024];
         snprintf(path, sizeof path, "%s/%s/summary.json", dir, ids[i]);
         cJSON *j = read_json(path);
@@ -133,14 +149,16 @@ static void test_load_reproduces_summary(void **state)
         gd_assert_rel(c->spectrum[GD_SIG_F_Z][P], a1, 1e-9);
         cJSON_Delete(j);
 
-        /* Modes recomputed from case.ini equal modes.json's. */
+        /* derived.json's eigenvalues are modes.json's natural frequencies. */
         const cJSON *nat = cJSON_GetObjectItem(cJSON_GetObjectItem(c->modes_json, "campbell"),
                                                "natural_frequencies_Hz");
         assert_int_equal(cJSON_GetArraySize(nat), GD_DOF - 1);
+        assert_true(c->info.derived.modes_ok);
         for (int k = 1; k < GD_DOF; ++k)
-            gd_assert_rel(c->modes.frequency_Hz[k], cJSON_GetArrayItem(nat, k - 1)->valuedouble,
-                          1e-12);
+            gd_assert_rel(sqrt(c->info.derived.omega2_per_s2[k]) / (2.0 * 3.14159265358979323846),
+                          cJSON_GetArrayItem(nat, k - 1)->valuedouble, 1e-12);
     }
+    figures_models_free(models, nm);
     /* Optional files absent here. */
     assert_null(res.provenance);
     assert_null(res.audit);
@@ -168,9 +186,9 @@ static void test_missing_file_is_named(void **state)
 {
     (void)state;
     char a[1024], b[1100];
-    static const char *const files[5] = {"params.json", "response.csv", "summary.json",
-                                         "spectrum.csv", "modes.json"};
-    for (int i = 0; i < 5; ++i) {
+    static const char *const files[6] = {"params.json", "response.csv", "summary.json",
+                                         "spectrum.csv", "modes.json", "derived.json"};
+    for (int i = 0; i < 6; ++i) {
         snprintf(a, sizeof a, "%s/torque-200/%s", dir, files[i]);
         snprintf(b, sizeof b, "%s.hidden", a);
         assert_int_equal(rename(a, b), 0);
@@ -179,10 +197,10 @@ static void test_missing_file_is_named(void **state)
         expect_failure(GD_ERR_IO, needle);
         assert_int_equal(rename(b, a), 0);
     }
-    snprintf(a, sizeof a, "%s/case.ini", dir);
+    snprintf(a, sizeof a, "%s/cases.json", dir);
     snprintf(b, sizeof b, "%s.hidden", a);
     assert_int_equal(rename(a, b), 0);
-    expect_failure(GD_ERR_IO, "case.ini");
+    expect_failure(GD_ERR_IO, "cases.json");
     assert_int_equal(rename(b, a), 0);
 }
 
@@ -236,7 +254,18 @@ static void test_failed_case_loads_as_failed(void **state)
     snprintf(prov, sizeof prov, "%s/provenance.json", dir);
     assert_int_equal(rename(folder, hidden), 0);
 
-    /* Without the mark: a missing case folder is still an error. */
+    /* Without the folder: an error naming derived.json. */
+    expect_failure(GD_ERR_IO, "torque-200/derived.json");
+    /* The folder as the study leaves a failed case: derived.json alone,
+     * carrying "params". */
+    size_t nm = 0;
+    gd_model *models = figures_models(dir, &nm);
+    assert_non_null(models);
+    gd_error werr;
+    gd_error_init(&werr);
+    assert_int_equal(gd_study_write_derived(dir, &models[4], false, &werr), GD_OK);
+    figures_models_free(models, nm);
+    /* Without the mark: the missing params.json is an error. */
     expect_failure(GD_ERR_IO, "torque-200/params.json");
     write_text(prov, "{\"cases\": [{\"id\": \"torque-200\", \"written\": true}]}");
     expect_failure(GD_ERR_IO, "torque-200/params.json");
@@ -258,11 +287,11 @@ static void test_failed_case_loads_as_failed(void **state)
     assert_ptr_equal(c, &res.cases[4]);
     assert_true(c->failed);
     assert_string_equal(c->failure, msg);
-    /* the model is resolved from case.ini: the torque study's 10 deg, 200 N m */
-    gd_assert_rel(c->model.spec.pinion_torque_N_m, 200.0, 1e-15);
-    gd_assert_rel(c->model.spec.teeth.helix_angle_rad * 180.0 / 3.14159265358979323846, 10.0,
-                  1e-12);
-    assert_true(c->model.mesh_period_s > 0.0);
+    /* the info is derived.json's: the torque study's 10 deg, 200 N m, and
+     * its "params" (60 / (300 rpm * 28) s) */
+    gd_assert_rel(c->info.pinion_torque_N_m, 200.0, 1e-15);
+    gd_assert_rel(c->info.helix_angle_rad * 180.0 / 3.14159265358979323846, 10.0, 1e-12);
+    gd_assert_rel(c->info.mesh_period_s, 60.0 / (300.0 * 28.0), 1e-12);
     /* nothing read from the (absent) folder */
     assert_int_equal(c->response.rows, 0);
     assert_null(c->summary_json);
@@ -288,6 +317,7 @@ static void test_failed_case_loads_as_failed(void **state)
     gdr_results_fini(&res);
 
     assert_int_equal(remove(prov), 0);
+    assert_int_equal(gd_test_remove_dir(folder), 0);
     assert_int_equal(rename(hidden, folder), 0);
     assert_int_equal(gdr_results_load(dir, &res, &err), GD_OK);
     assert_int_equal(res.failed_count, 0);

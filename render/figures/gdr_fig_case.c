@@ -23,7 +23,7 @@
 
 static const char *cid(const gdr_case_results *c)
 {
-    return c->model.spec.id;
+    return c->info.id;
 }
 
 /* Per-mesh-period min and max of delta over the whole run, as two series
@@ -31,7 +31,7 @@ static const char *cid(const gdr_case_results *c)
 static gd_status delta_envelope(gdr_axes *a, const gdr_case_results *c, gd_error *err)
 {
     const gd_response *r = &c->response;
-    double rpp = c->model.mesh_period_s / r->dt_row_s;
+    double rpp = c->info.mesh_period_s / r->dt_row_s;
     size_t periods = (size_t)floor((double)(r->rows - 1) / rpp);
     if (periods == 0)
         return GD_OK;
@@ -64,7 +64,7 @@ static gd_status delta_envelope(gdr_axes *a, const gdr_case_results *c, gd_error
 gd_status gdr_fig_delta(gdr_fig_ctx *ctx, const gdr_case_results *c, gd_error *err)
 {
     const gd_response *r = &c->response;
-    const double D = c->model.backlash_half_m;
+    const double D = c->info.backlash_half_m;
     char title[256], name[GDR_FIGURE_NAME_MAX], caption[GDR_FIGURE_TEXT_MAX];
     snprintf(title, sizeof title, "%s: mesh deflection and the backlash band", cid(c));
     gdr_figure *f = gdr_fig_begin(ctx, 2, 1, 820, title, cid(c), err);
@@ -78,7 +78,7 @@ gd_status gdr_fig_delta(gdr_fig_ctx *ctx, const gdr_case_results *c, gd_error *e
     gdr_axes_add_band(a, GDR_AXIS_Y, -D, D, "backlash band |<i>δ</i>| ≤ <i>D</i> (no contact)",
                       -1, err);
     delta_envelope(a, c, err);
-    gdr_axes_add_refline(a, GDR_AXIS_X, c->model.t_steady_s, "steady from here", err);
+    gdr_axes_add_refline(a, GDR_AXIS_X, c->info.t_steady_s, "steady from here", err);
     gdr_axes_set_limits(a, GDR_AXIS_X, 0.0, r->t_s[r->rows - 1]);
     gdr_axes_set_legend(a, GDR_LEGEND_OUTSIDE); /* inside it would hide the band */
 
@@ -121,7 +121,7 @@ gd_status gdr_fig_delta(gdr_fig_ctx *ctx, const gdr_case_results *c, gd_error *e
 gd_status gdr_fig_phase(gdr_fig_ctx *ctx, const gdr_case_results *c, gd_error *err)
 {
     const gd_response *r = &c->response;
-    const double D = c->model.backlash_half_m;
+    const double D = c->info.backlash_half_m;
     char title[256], name[GDR_FIGURE_NAME_MAX], caption[GDR_FIGURE_TEXT_MAX];
     snprintf(title, sizeof title, "%s: phase portrait of the mesh deflection", cid(c));
     /* Central differences need a row on each side: interior rows only. */
@@ -144,7 +144,7 @@ gd_status gdr_fig_phase(gdr_fig_ctx *ctx, const gdr_case_results *c, gd_error *e
     }
     /* Once per mesh period (Poincare section) at the stored row nearest to
      * each period boundary of the steady window. */
-    double rpp = c->model.mesh_period_s / r->dt_row_s;
+    double rpp = c->info.mesh_period_s / r->dt_row_s;
     size_t np = 0;
     double px[64], py[64];
     for (double u = (double)r->steady_begin; np < 64; u += rpp) {
@@ -330,7 +330,7 @@ gd_status gdr_fig_campbell(gdr_fig_ctx *ctx, const gdr_case_results *c, gd_error
              "the mode strains the mesh; triangles: it does not, so the mesh cannot excite "
              "it). The vertical line is the operating speed, %.0f rpm; the nearest crossing "
              "of a mode that strains the mesh is at %.0f rpm.",
-             cid(c), c->model.spec.teeth.pinion.teeth, n_op, nearest);
+             cid(c), c->info.pinion.teeth, n_op, nearest);
     snprintf(name, sizeof name, "%s_campbell", cid(c));
     return gdr_fig_emit(ctx, f, name, title, caption, cid(c), GDR_SECTION_MODES, err);
 }

@@ -119,7 +119,7 @@ double gdr_fig_amplitude(const gdr_case_results *c, gd_signal s)
 size_t gdr_fig_tail_first(const gdr_case_results *c, double periods)
 {
     const gd_response *r = &c->response;
-    double rows = periods * c->model.mesh_period_s / r->dt_row_s;
+    double rows = periods * c->info.mesh_period_s / r->dt_row_s;
     size_t n = (size_t)ceil(rows - 1e-9) + 1;
     size_t first = n < r->rows ? r->rows - n : 0;
     return first < r->steady_begin ? r->steady_begin : first;
@@ -137,10 +137,10 @@ const char *gdr_fig_study_title(const char *study)
 static void case_label(const gdr_case_results *c, const char *study, bool markup, char *buf,
                        size_t n)
 {
-    const gd_case_spec *s = &c->model.spec;
+    const gdr_case_info *s = &c->info;
     if (strcmp(study, "helix") == 0)
         snprintf(buf, n, markup ? "<i>β</i> = %.4g°" : "beta = %.4g deg",
-                 s->teeth.helix_angle_rad * 180.0 / pi);
+                 s->helix_angle_rad * 180.0 / pi);
     else if (strcmp(study, "torque") == 0)
         snprintf(buf, n, markup ? "<i>T</i><sub>p</sub> = %.4g N·m" : "T_p = %.4g N m",
                  s->pinion_torque_N_m);
@@ -195,7 +195,7 @@ size_t gdr_fig_study_cases(const gdr_results *res, const char *study, size_t *id
 {
     size_t n = 0;
     for (size_t i = 0; i < res->count; ++i)
-        if (!res->cases[i].failed && strcmp(res->cases[i].model.spec.study, study) == 0)
+        if (!res->cases[i].failed && strcmp(res->cases[i].info.study, study) == 0)
             idx[n++] = i;
     return n;
 }

@@ -64,11 +64,11 @@ gd_status gdr_fig_histories(gdr_fig_ctx *ctx, const char *study, const size_t *i
     if (f == NULL)
         return err->status;
     const gdr_case_results *c0 = &ctx->res->cases[idx[0]];
-    size_t maxrows = (size_t)ceil(HISTORY_PERIODS * c0->model.mesh_period_s /
+    size_t maxrows = (size_t)ceil(HISTORY_PERIODS * c0->info.mesh_period_s /
                                   c0->response.dt_row_s) + 2;
     for (size_t i = 1; i < n; ++i) {
         const gdr_case_results *c = &ctx->res->cases[idx[i]];
-        size_t r = (size_t)ceil(HISTORY_PERIODS * c->model.mesh_period_s / c->response.dt_row_s)
+        size_t r = (size_t)ceil(HISTORY_PERIODS * c->info.mesh_period_s / c->response.dt_row_s)
                    + 2;
         if (r > maxrows)
             maxrows = r;
@@ -95,7 +95,7 @@ gd_status gdr_fig_histories(gdr_fig_ctx *ctx, const char *study, const size_t *i
             first = r->rows - m;
             double mean = c->summary.steady[sig[p]].mean;
             for (size_t j = 0; j < m; ++j) {
-                x[j] = r->t_s[first + j] / c->model.mesh_period_s;
+                x[j] = r->t_s[first + j] / c->info.mesh_period_s;
                 y[j] = r->signal[sig[p]][first + j] - mean;
             }
             char lab[256], cl[96], mv[64];

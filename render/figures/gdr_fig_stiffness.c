@@ -2,9 +2,10 @@
  * periods at each helix angle of the helix study, the model as solved
  * (Table 1's harmonic form) beside the two models of the geometry, the
  * exact contact-line length times c' and the ISO 6336-1 mean c_gamma_alpha b
- * (MODEL.md §5). The two are resolved here with gd_stiffness_resolve on the
- * case's own geometry and with the ISO low-load correction at the load per
- * width (T_p / r_p) / b, as gd_model.c does, so they are the solver's models.
+ * (MODEL.md §5). The study resolved the two on the case's own geometry,
+ * with the ISO low-load correction at the load per width (T_p / r_p) / b as
+ * gd_model.c does, and wrote the three curves to derived.json: drawn here
+ * as read.
  *
  * One panel per helix angle, all on one y axis: inside a panel the three
  * models of one geometry meet (how far Table 1 is from the geometry), and
@@ -12,66 +13,46 @@
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "gdr_fig_impl.h"
 
-#define PER_PERIOD 400 /* samples per mesh period: contact_line is piecewise linear */
-#define N_SAMPLES (2 * PER_PERIOD + 1)
 #define MAX_PANELS 6
 
 static const double pi = 3.14159265358979323846;
-
-typedef struct {
-    gd_stiffness line, iso;
-    double load_per_width_N_per_m;
-} geometry_models;
-
-static gd_status resolve_geometry_models(const gd_model *m, geometry_models *g, gd_error *err)
-{
-    memset(g, 0, sizeof *g);
-    const gd_pair_geometry *geo = &m->geometry;
-    const double b = geo->common_face_width_m;
-    g->load_per_width_N_per_m =
-        b > 0.0 ? fabs(m->spec.pinion_torque_N_m) / geo->pinion.pitch_radius_m / b : 0.0;
-    gd_stiffness_spec spec = m->spec.stiffness;
-    spec.model = GD_STIFFNESS_CONTACT_LINE;
-    spec.per_length_N_per_m2 = 0.0; /* c' = k_ISO / L_mean */
-    spec.table_path[0] = '\0';
-    gd_status st = gd_stiffness_resolve(&spec, geo, g->load_per_width_N_per_m, &g->line, err);
-    if (st != GD_OK)
-        return st;
-    spec.model = GD_STIFFNESS_ISO6336;
-    st = gd_stiffness_resolve(&spec, geo, g->load_per_width_N_per_m, &g->iso, err);
-    if (st != GD_OK)
-        gd_stiffness_fini(&g->line);
-    return st;
-}
 
 gd_status gdr_fig_stiffness(gdr_fig_ctx *ctx, const size_t *idx, size_t n, gd_error *err)
 {
     if (n > MAX_PANELS)
         n = MAX_PANELS;
-    static double tau[N_SAMPLES];
-    static double k[3][MAX_PANELS][N_SAMPLES];
-    geometry_models gm[MAX_PANELS];
-    size_t resolved = 0;
     gd_status st = GD_OK;
     double lo = INFINITY, hi = -INFINITY;
-    for (int i = 0; i < N_SAMPLES; ++i)
-        tau[i] = (double)i / PER_PERIOD;
+    /* every panel's curves, sampled alike (derived.json "stiffness") */
+    const gdr_derived *d0 = n > 0 ? &ctx->res->cases[idx[0]].info.derived : NULL;
+    const size_t ns = d0 != NULL ? d0->samples : 0;
+    double *tau = calloc(ns ? ns : 1, sizeof *tau);
+    if (tau == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "stiffness figure: out of memory");
+    for (size_t i = 0; i < ns; ++i)
+        tau[i] = (double)i / (double)d0->samples_per_period;
     for (size_t p = 0; p < n && st == GD_OK; ++p) {
-        const gd_model *m = &ctx->res->cases[idx[p]].model;
-        st = resolve_geometry_models(m, &gm[p], err);
-        if (st != GD_OK)
+        const gdr_case_info *m = &ctx->res->cases[idx[p]].info;
+        const gdr_derived *d = &m->derived;
+        const double *k[3] = {d->k_as_solved_N_per_m, d->k_contact_line_N_per_m,
+                              d->k_iso6336_N_per_m};
+        if (d->samples != ns || d->samples_per_period != d0->samples_per_period ||
+            k[0] == NULL || k[1] == NULL || k[2] == NULL) {
+            st = gd_error_set(err, GD_ERR_INPUT,
+                              "%s/%s/derived.json: the stiffness curves are missing or sampled "
+                              "unlike the other cases'",
+                              ctx->res->dir, m->id);
             break;
-        resolved++;
-        const gd_stiffness *models[3] = {&m->stiffness, &gm[p].line, &gm[p].iso};
+        }
         for (int j = 0; j < 3; ++j)
-            for (int i = 0; i < N_SAMPLES; ++i) {
-                k[j][p][i] = gd_stiffness_eval(models[j], tau[i]);
-                lo = fmin(lo, k[j][p][i]);
-                hi = fmax(hi, k[j][p][i]);
+            for (size_t i = 0; i < ns; ++i) {
+                lo = fmin(lo, k[j][i]);
+                hi = fmax(hi, k[j][i]);
             }
     }
     if (st != GD_OK)
@@ -96,11 +77,11 @@ gd_status gdr_fig_stiffness(gdr_fig_ctx *ctx, const size_t *idx, size_t n, gd_er
                      "with the low-load correction at the case's torque). Each model keeps "
                      "its own phase origin. Means:");
     for (size_t p = 0; p < n; ++p) {
-        const gd_model *m = &ctx->res->cases[idx[p]].model;
-        double beta = m->spec.teeth.helix_angle_rad * 180.0 / pi;
+        const gdr_case_info *m = &ctx->res->cases[idx[p]].info;
+        double beta = m->helix_angle_rad * 180.0 / pi;
         gdr_axes *a = gdr_figure_axes(f, (int)p / 3, (int)p % 3);
         char t[128];
-        snprintf(t, sizeof t, "<i>β</i> = %.4g°  (%s)", beta, m->spec.id);
+        snprintf(t, sizeof t, "<i>β</i> = %.4g°  (%s)", beta, m->id);
         gdr_axes_set_title(a, t, err);
         gdr_axes_set_label(a, GDR_AXIS_X, "<i>t</i>/<i>T</i><sub>m</sub>", "", err);
         gdr_axes_set_label(a, GDR_AXIS_Y, "<i>k</i>", "N/m", err);
@@ -117,9 +98,10 @@ gd_status gdr_fig_stiffness(gdr_fig_ctx *ctx, const size_t *idx, size_t n, gd_er
         gdr_series_style s2 = {.label = "ISO 6336 <i>c</i><sub>γα</sub><i>b</i>",
                                .color = GDR_OI_GREEN, .dash = GDR_DASH_DOTTED,
                                .line_width_pt = 1.8};
-        gdr_axes_add_series(a, tau, k[0][p], N_SAMPLES, &s0, err);
-        gdr_axes_add_series(a, tau, k[1][p], N_SAMPLES, &s1, err);
-        gdr_axes_add_series(a, tau, k[2][p], N_SAMPLES, &s2, err);
+        const gdr_derived *d = &m->derived;
+        gdr_axes_add_series(a, tau, d->k_as_solved_N_per_m, ns, &s0, err);
+        gdr_axes_add_series(a, tau, d->k_contact_line_N_per_m, ns, &s1, err);
+        gdr_axes_add_series(a, tau, d->k_iso6336_N_per_m, ns, &s2, err);
         /* One legend, in the first panel: the series are the same in all. */
         gdr_axes_set_legend(a, p == 0 ? GDR_LEGEND_OUTSIDE : GDR_LEGEND_NONE);
         if (w > 0 && (size_t)w < sizeof caption)
@@ -128,18 +110,15 @@ gd_status gdr_fig_stiffness(gdr_fig_ctx *ctx, const size_t *idx, size_t n, gd_er
                           "ISO mean), %.3g (contact line, %.3g to %.3g) and %.3g N/m (ISO)",
                           p ? ";" : "", beta, m->stiffness.mean_N_per_m,
                           m->stiffness.amplitude_N_per_m,
-                          100.0 * m->stiffness.mean_N_per_m / gm[p].iso.mean_N_per_m,
-                          gm[p].line.mean_N_per_m,
-                          gm[p].line.min_N_per_m, gm[p].line.max_N_per_m,
-                          gm[p].iso.mean_N_per_m);
+                          100.0 * m->stiffness.mean_N_per_m / d->iso6336_mean_N_per_m,
+                          d->contact_line_mean_N_per_m,
+                          d->contact_line_min_N_per_m, d->contact_line_max_N_per_m,
+                          d->iso6336_mean_N_per_m);
     }
     if (w > 0 && (size_t)w < sizeof caption)
         snprintf(caption + w, sizeof caption - (size_t)w, ".");
     st = gdr_fig_emit(ctx, f, "stiffness", title, caption, "", GDR_SECTION_STIFFNESS, err);
 done:
-    for (size_t p = 0; p < resolved; ++p) {
-        gd_stiffness_fini(&gm[p].line);
-        gd_stiffness_fini(&gm[p].iso);
-    }
+    free(tau);
     return st;
 }

@@ -118,7 +118,7 @@ gd_status gdr_fig_helix_trend(gdr_fig_ctx *ctx, const size_t *idx, size_t n, gd_
         mf[MAX_CASES];
     for (size_t i = 0; i < n; ++i) {
         const gdr_case_results *c = &ctx->res->cases[idx[i]];
-        beta[i] = c->model.spec.teeth.helix_angle_rad * 180.0 / pi;
+        beta[i] = c->info.helix_angle_rad * 180.0 / pi;
         az[i] = gdr_fig_amplitude(c, GD_SIG_Z_P);
         /* The paper speaks of the "peak" axial displacement: the model's
          * peak |z_p| (static deflection included) is drawn beside the
@@ -226,7 +226,7 @@ gd_status gdr_fig_torque_trend(gdr_fig_ctx *ctx, const size_t *idx, size_t n, gd
     double T[MAX_CASES], amp[3][MAX_CASES], mfz[MAX_CASES];
     for (size_t i = 0; i < n; ++i) {
         const gdr_case_results *c = &ctx->res->cases[idx[i]];
-        T[i] = c->model.spec.pinion_torque_N_m;
+        T[i] = c->info.pinion_torque_N_m;
         for (int k = 0; k < 3; ++k)
             amp[k][i] = gdr_fig_amplitude(c, sig[k]);
         mfz[i] = c->summary.steady[GD_SIG_F_Z].mean;
@@ -318,7 +318,7 @@ gd_status gdr_fig_generic_trend(gdr_fig_ctx *ctx, const char *study, const size_
                      study);
     for (size_t i = 0; i < n && w > 0 && (size_t)w < sizeof caption; ++i)
         w += snprintf(caption + w, sizeof caption - (size_t)w, "%s %zu = %s", i ? "," : "",
-                      i + 1, ctx->res->cases[idx[i]].model.spec.id);
+                      i + 1, ctx->res->cases[idx[i]].info.id);
     if (w > 0 && (size_t)w < sizeof caption)
         snprintf(caption + w, sizeof caption - (size_t)w, ".");
     snprintf(name, sizeof name, "%s_trend", study);

@@ -31,7 +31,7 @@ static size_t list_studies(const gdr_results *res, const char **names)
 {
     size_t n = 0;
     for (size_t i = 0; i < res->count; ++i) {
-        const char *s = res->cases[i].model.spec.study;
+        const char *s = res->cases[i].info.study;
         if (s[0] == '\0')
             continue;
         size_t k = 0;

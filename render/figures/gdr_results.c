@@ -1,18 +1,18 @@
 /* gdr_results.c — reads a results folder back (gdr_results.h): the case
- * file is loaded and every case resolved again (gd_casefile_load,
- * gd_model_resolve, gd_modes_compute: no solve), then each case folder's
- * response.csv, summary.json, spectrum.csv and modes.json are parsed. The
- * CSV files are parsed with strtod, which reads back the %.17g numbers the
- * writers print exactly, so a statistic recomputed here equals the one on
- * disk bit for bit. params.json must exist but is not parsed: the model
- * resolved from case.ini is the one the solver used.
+ * list from cases.json, each case's info from derived.json and params.json,
+ * then each case folder's response.csv, summary.json, spectrum.csv and
+ * modes.json. The CSV files are parsed with strtod, which reads back the
+ * %.17g numbers the writers print exactly (and the JSON numbers are printed
+ * to read back to the same bits, gd_json.h), so a number shown here equals
+ * the one the study computed bit for bit.
  *
  * A case that provenance.json marks "written": false is loaded as failed
- * (model only, and the message): issue 2's study goes on without it.
+ * (its info and the message): the study went on without it.
  *
- * Not here: any check that the folder was written from this case.ini
+ * Not here: any check that the folder was written from one case file
  * beyond the case ids and the row counts (provenance.json carries the
- * input's hash for that).
+ * input's hash for that), and any computation of the solver's (the study
+ * wrote what the report needs).
  */
 #include "gdr_results.h"
 
@@ -149,7 +149,7 @@ static gd_status csv_row(const char *path, size_t line, const char **pp, size_t 
     return GD_OK;
 }
 
-static gd_status load_response(const char *path, const gd_model *m, gd_response *r,
+static gd_status load_response(const char *path, const gdr_case_info *m, gd_response *r,
                                gd_error *err)
 {
     char *text = NULL;
@@ -186,7 +186,7 @@ static gd_status load_response(const char *path, const gd_model *m, gd_response 
     if (!(stride >= 1.0) || fabs(ratio - stride) > 1e-6 * stride) {
         st = gd_error_set(err, GD_ERR_INPUT,
                           "%s: rows are %.6g s apart, not a whole number of steps of dt = "
-                          "%.6g s: the folder does not belong to this case file",
+                          "%.6g s: the folder does not belong to its params.json",
                           path, r->t_s[1] - r->t_s[0], m->dt_s);
         gd_response_fini(r);
         return st;
@@ -289,6 +289,225 @@ static gd_status parse_summary(const char *path, const cJSON *j, const gd_respon
     return st;
 }
 
+/* ------------------------------------------------------------ JSON fields */
+
+/* The node at a dotted key path ("mesh.stiffness.mean_N_per_m"), or NULL. */
+static const cJSON *jpath(const cJSON *obj, const char *key)
+{
+    char part[96];
+    const char *p = key;
+    while (obj != NULL && *p) {
+        size_t n = strcspn(p, ".");
+        snprintf(part, sizeof part, "%.*s", (int)n, p);
+        obj = cJSON_GetObjectItemCaseSensitive(obj, part);
+        p += n + (p[n] == '.');
+    }
+    return obj;
+}
+
+/* A JSON file being read: its path for messages and the first error. */
+typedef struct {
+    const char *path;
+    const cJSON *root;
+    gd_error *err;
+    gd_status st;
+} jreader;
+
+/* A number; null_ok: JSON null gives NaN (a quantity the study could not
+ * compute). */
+static double jnum(jreader *r, const char *key, bool null_ok)
+{
+    const cJSON *v = jpath(r->root, key);
+    if (cJSON_IsNumber(v))
+        return v->valuedouble;
+    if (null_ok && cJSON_IsNull(v))
+        return NAN;
+    if (r->st == GD_OK)
+        r->st = gd_error_set(r->err, GD_ERR_INPUT, "%s: \"%s\" is missing or not a number",
+                             r->path, key);
+    return NAN;
+}
+
+static const char *jtext(jreader *r, const char *key)
+{
+    const char *s = cJSON_GetStringValue(jpath(r->root, key));
+    if (s == NULL && r->st == GD_OK)
+        r->st = gd_error_set(r->err, GD_ERR_INPUT, "%s: \"%s\" is missing or not a string",
+                             r->path, key);
+    return s != NULL ? s : "";
+}
+
+static bool jbool(jreader *r, const char *key)
+{
+    const cJSON *v = jpath(r->root, key);
+    if (!cJSON_IsBool(v) && r->st == GD_OK)
+        r->st = gd_error_set(r->err, GD_ERR_INPUT, "%s: \"%s\" is missing or not true/false",
+                             r->path, key);
+    return cJSON_IsTrue(v);
+}
+
+/* An array of exactly n numbers into a new buffer (caller frees); NULL
+ * without error when the node is null and null_ok. */
+static double *jarray(jreader *r, const char *key, size_t n, bool null_ok)
+{
+    const cJSON *v = jpath(r->root, key);
+    if (null_ok && (v == NULL || cJSON_IsNull(v)))
+        return NULL;
+    if (!cJSON_IsArray(v) || (size_t)cJSON_GetArraySize(v) != n) {
+        if (r->st == GD_OK)
+            r->st = gd_error_set(r->err, GD_ERR_INPUT, "%s: \"%s\" is not an array of %zu numbers",
+                                 r->path, key, n);
+        return NULL;
+    }
+    double *x = calloc(n ? n : 1, sizeof *x);
+    if (x == NULL) {
+        if (r->st == GD_OK)
+            r->st = gd_error_set(r->err, GD_ERR_NOMEM, "%s: out of memory", r->path);
+        return NULL;
+    }
+    size_t i = 0;
+    const cJSON *e;
+    cJSON_ArrayForEach(e, v)
+    {
+        if (!cJSON_IsNumber(e) && r->st == GD_OK)
+            r->st = gd_error_set(r->err, GD_ERR_INPUT, "%s: \"%s[%zu]\" is not a number", r->path,
+                                 key, i);
+        x[i++] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
+    }
+    return x;
+}
+
+static void read_body(jreader *r, const char *name, gdr_body *b)
+{
+    char key[64];
+#define BODY_NUM(field) (snprintf(key, sizeof key, "%s." #field, name), jnum(r, key, false))
+    b->teeth = (int)BODY_NUM(teeth);
+    b->mass_kg = BODY_NUM(mass_kg);
+    b->inertia_kg_m2 = BODY_NUM(inertia_kg_m2);
+    b->mesh_radius_m = BODY_NUM(mesh_radius_m);
+    b->k_y_N_per_m = BODY_NUM(k_y_N_per_m);
+    b->k_z_N_per_m = BODY_NUM(k_z_N_per_m);
+    b->c_y_N_s_per_m = BODY_NUM(c_y_N_s_per_m);
+    b->c_z_N_s_per_m = BODY_NUM(c_z_N_s_per_m);
+    b->torque_N_m = BODY_NUM(torque_N_m);
+#undef BODY_NUM
+}
+
+/* params.json's tree (or derived.json's "params"). */
+static void read_params(jreader *r, gdr_case_info *m)
+{
+    read_body(r, "pinion", &m->pinion);
+    read_body(r, "gear", &m->gear);
+    m->backlash_half_m = jnum(r, "mesh.backlash_half_m", false);
+    m->c_m_N_s_per_m = jnum(r, "mesh.c_m_N_s_per_m", false);
+    m->damping_in_backlash = jbool(r, "mesh.damping_in_backlash");
+    m->mesh_period_s = jnum(r, "mesh.period_s", false);
+    const char *model = jtext(r, "mesh.stiffness.model");
+    if (r->st == GD_OK && !gd_stiffness_model_parse(model, &m->stiffness.model))
+        r->st = gd_error_set(r->err, GD_ERR_INPUT, "%s: mesh.stiffness.model '%s' is unknown",
+                             r->path, model);
+    m->stiffness.mean_N_per_m = jnum(r, "mesh.stiffness.mean_N_per_m", false);
+    m->stiffness.amplitude_N_per_m = jnum(r, "mesh.stiffness.amplitude_N_per_m", false);
+    m->stiffness.phase_rad = jnum(r, "mesh.stiffness.phase_rad", false);
+    const char *method = jtext(r, "solver.method");
+    m->method = strcmp(method, "rk4") == 0 ? GD_METHOD_RK4 : GD_METHOD_ADAPTIVE;
+    m->dt_s = jnum(r, "solver.dt_s", false);
+    m->t_end_s = jnum(r, "solver.t_end_s", false);
+    m->t_steady_s = jnum(r, "solver.t_steady_s", false);
+}
+
+static void read_gear_geometry(jreader *r, const char *name, gdr_gear_geometry *g)
+{
+    char key[96];
+#define GEO_NUM(field) (snprintf(key, sizeof key, "geometry.%s." #field, name), jnum(r, key, false))
+    g->pitch_radius_m = GEO_NUM(pitch_radius_m);
+    g->base_radius_m = GEO_NUM(base_radius_m);
+    g->face_width_m = GEO_NUM(face_width_m);
+    g->profile_shift = GEO_NUM(profile_shift);
+    g->addendum_coeff = GEO_NUM(addendum_coeff);
+    g->dedendum_coeff = GEO_NUM(dedendum_coeff);
+#undef GEO_NUM
+}
+
+/* derived.json (README.md, "Output files"). */
+static void read_derived(jreader *r, gdr_case_info *m)
+{
+    m->pinion_torque_N_m = jnum(r, "inputs.pinion_torque_N_m", false);
+    m->pinion_speed_rpm = jnum(r, "inputs.pinion_speed_rpm", false);
+    m->helix_angle_rad = jnum(r, "inputs.helix_angle_rad", false);
+    m->normal_module_m = jnum(r, "inputs.normal_module_m", false);
+    m->normal_pressure_angle_rad = jnum(r, "inputs.normal_pressure_angle_rad", false);
+    m->pinion_face_width_m = jnum(r, "inputs.pinion_face_width_m", false);
+    m->gear_face_width_m = jnum(r, "inputs.gear_face_width_m", false);
+    m->pinion_density_kg_per_m3 = jnum(r, "inputs.pinion_density_kg_per_m3", false);
+    m->gear_density_kg_per_m3 = jnum(r, "inputs.gear_density_kg_per_m3", false);
+    m->backlash_m = jnum(r, "inputs.backlash_m", false);
+    m->mesh_damping_ratio = jnum(r, "inputs.mesh_damping_ratio", false);
+    m->support_damping_ratio = jnum(r, "inputs.support_damping_ratio", false);
+    m->projection = strcmp(jtext(r, "inputs.projection"), "pitch") == 0
+                        ? GD_PROJECTION_PITCH : GD_PROJECTION_LINE_OF_ACTION;
+    m->start = strcmp(jtext(r, "inputs.start"), "static") == 0 ? GD_START_STATIC : GD_START_ZERO;
+    m->steps_per_mesh_period = (int)jnum(r, "inputs.steps_per_mesh_period", false);
+
+    gdr_geometry *G = &m->geometry;
+    G->normal_module_m = jnum(r, "geometry.normal_module_m", false);
+    G->normal_pressure_angle_rad = jnum(r, "geometry.normal_pressure_angle_rad", false);
+    G->transverse_pressure_angle_rad = jnum(r, "geometry.transverse_pressure_angle_rad", false);
+    G->base_helix_angle_rad = jnum(r, "geometry.base_helix_angle_rad", false);
+    G->transverse_contact_ratio = jnum(r, "geometry.transverse_contact_ratio", false);
+    G->overlap_ratio = jnum(r, "geometry.overlap_ratio", false);
+    G->common_face_width_m = jnum(r, "geometry.common_face_width_m", false);
+    read_gear_geometry(r, "pinion", &G->pinion);
+    read_gear_geometry(r, "gear", &G->gear);
+
+    gdr_derived *d = &m->derived;
+    d->solid_disc_ok = cJSON_IsObject(jpath(r->root, "solid_disc"));
+    d->solid_pinion_mass_kg = d->solid_pinion_inertia_kg_m2 = NAN;
+    d->solid_gear_mass_kg = d->solid_gear_inertia_kg_m2 = NAN;
+    if (d->solid_disc_ok) {
+        d->solid_pinion_mass_kg = jnum(r, "solid_disc.pinion.mass_kg", false);
+        d->solid_pinion_inertia_kg_m2 = jnum(r, "solid_disc.pinion.inertia_kg_m2", false);
+        d->solid_gear_mass_kg = jnum(r, "solid_disc.gear.mass_kg", false);
+        d->solid_gear_inertia_kg_m2 = jnum(r, "solid_disc.gear.inertia_kg_m2", false);
+    }
+    double per = jnum(r, "stiffness.samples_per_mesh_period", false);
+    double periods = jnum(r, "stiffness.mesh_periods", false);
+    if (r->st == GD_OK && !(per >= 1 && per <= 1e5 && periods >= 1 && periods <= 100))
+        r->st = gd_error_set(r->err, GD_ERR_INPUT, "%s: \"stiffness\" sampling is out of range",
+                             r->path);
+    if (r->st != GD_OK)
+        return;
+    d->samples_per_period = (size_t)per;
+    d->samples = (size_t)per * (size_t)periods + 1;
+    d->k_as_solved_N_per_m = jarray(r, "stiffness.as_solved_N_per_m", d->samples, false);
+    d->contact_line_mean_N_per_m = d->contact_line_min_N_per_m = NAN;
+    d->contact_line_max_N_per_m = d->contact_line_iso_mesh_N_per_m = NAN;
+    d->iso6336_mean_N_per_m = NAN;
+    if (cJSON_IsObject(jpath(r->root, "stiffness.contact_line"))) {
+        d->contact_line_mean_N_per_m = jnum(r, "stiffness.contact_line.mean_N_per_m", false);
+        d->contact_line_min_N_per_m = jnum(r, "stiffness.contact_line.min_N_per_m", false);
+        d->contact_line_max_N_per_m = jnum(r, "stiffness.contact_line.max_N_per_m", false);
+        d->contact_line_iso_mesh_N_per_m =
+            jnum(r, "stiffness.contact_line.iso_mesh_stiffness_N_per_m", false);
+        d->k_contact_line_N_per_m =
+            jarray(r, "stiffness.contact_line.samples_N_per_m", d->samples, false);
+    }
+    if (cJSON_IsObject(jpath(r->root, "stiffness.iso6336"))) {
+        d->iso6336_mean_N_per_m = jnum(r, "stiffness.iso6336.mean_N_per_m", false);
+        d->k_iso6336_N_per_m = jarray(r, "stiffness.iso6336.samples_N_per_m", d->samples, false);
+    }
+    d->contact_line_unloaded_rel_fluct =
+        jnum(r, "stiffness.contact_line_unloaded_relative_fluctuation", true);
+    double *w2 = jarray(r, "modes.omega2_per_s2", 6, true);
+    d->modes_ok = w2 != NULL;
+    for (int i = 0; i < 6; i++)
+        d->omega2_per_s2[i] = w2 != NULL ? w2[i] : NAN;
+    free(w2);
+    d->printed_sign_min_eigenvalue_per_s2 = jnum(r, "printed_sign_min_eigenvalue_per_s2", true);
+}
+
+/* ------------------------------------------------------------- one case */
+
 /* provenance.json's entry for case id when it says "written": false, else
  * NULL (no provenance, no entry, or written). */
 static const cJSON *not_written_entry(const cJSON *prov, const char *id)
@@ -304,47 +523,76 @@ static const cJSON *not_written_entry(const cJSON *prov, const char *id)
     return NULL;
 }
 
-static gd_status load_case(const char *dir, const gd_case_spec *spec, const cJSON *prov,
+/* Reads path as JSON and fills m from it with fill; the tree is freed. */
+static gd_status read_info(const char *path, gdr_case_info *m, const char *sub,
+                           void (*fill)(jreader *, gdr_case_info *), gd_error *err)
+{
+    cJSON *j = NULL;
+    gd_status st = read_json(path, false, &j, err);
+    if (st != GD_OK)
+        return st;
+    jreader r = {path, j, err, GD_OK};
+    if (sub != NULL) {
+        r.root = cJSON_GetObjectItemCaseSensitive(j, sub);
+        if (!cJSON_IsObject(r.root))
+            r.st = gd_error_set(err, GD_ERR_INPUT, "%s: \"%s\" is missing", path, sub);
+    }
+    if (r.st == GD_OK)
+        fill(&r, m);
+    cJSON_Delete(j);
+    return r.st;
+}
+
+static gd_status load_case(const char *dir, const cJSON *entry, const cJSON *prov,
                            gdr_case_results *c, gd_error *err)
 {
     char path[GD_PATH_MAX + 96];
-    gd_status st = gd_model_resolve(spec, &c->model, err);
+    gdr_case_info *m = &c->info;
+    const char *id = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(entry, "id"));
+    const char *title = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(entry, "title"));
+    const char *study = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(entry, "study"));
+    if (id == NULL || title == NULL || study == NULL || id[0] == '\0' || strchr(id, '/') ||
+        strlen(id) >= sizeof m->id)
+        return gd_error_set(err, GD_ERR_INPUT,
+                            "%s/cases.json: a case lacks a valid \"id\", \"title\" or \"study\"",
+                            dir);
+    snprintf(m->id, sizeof m->id, "%s", id);
+    snprintf(m->title, sizeof m->title, "%s", title);
+    snprintf(m->study, sizeof m->study, "%s", study);
+    snprintf(path, sizeof path, "%s/%s/derived.json", dir, id);
+    gd_status st = read_info(path, m, NULL, read_derived, err);
     if (st != GD_OK)
         return st;
-    const cJSON *nw = not_written_entry(prov, spec->id);
+    const cJSON *nw = not_written_entry(prov, id);
     if (nw != NULL) {
-        /* Issue 2: the study went on without this case; the report says
-         * why instead of refusing the whole folder. */
+        /* The study went on without this case; the report says why
+         * instead of refusing the whole folder. */
         const char *msg = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(nw, "error"));
         c->failed = true;
         snprintf(c->failure, sizeof c->failure, "%s",
                  msg != NULL && msg[0] ? msg : "not written (no message recorded)");
-        return GD_OK;
+        return read_info(path, m, "params", read_params, err);
     }
-    st = gd_modes_compute(&c->model, &c->modes, err);
+    snprintf(path, sizeof path, "%s/%s/params.json", dir, id);
+    st = read_info(path, m, NULL, read_params, err);
     if (st != GD_OK)
         return st;
-    snprintf(path, sizeof path, "%s/%s/params.json", dir, spec->id);
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL)
-        return gd_error_set(err, GD_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    fclose(fp);
 
-    snprintf(path, sizeof path, "%s/%s/response.csv", dir, spec->id);
-    st = load_response(path, &c->model, &c->response, err);
+    snprintf(path, sizeof path, "%s/%s/response.csv", dir, id);
+    st = load_response(path, m, &c->response, err);
     if (st != GD_OK)
         return st;
-    snprintf(path, sizeof path, "%s/%s/summary.json", dir, spec->id);
+    snprintf(path, sizeof path, "%s/%s/summary.json", dir, id);
     st = read_json(path, false, &c->summary_json, err);
     if (st == GD_OK)
         st = parse_summary(path, c->summary_json, &c->response, &c->summary, err);
     if (st != GD_OK)
         return st;
-    snprintf(path, sizeof path, "%s/%s/spectrum.csv", dir, spec->id);
+    snprintf(path, sizeof path, "%s/%s/spectrum.csv", dir, id);
     st = load_spectrum(path, c, err);
     if (st != GD_OK)
         return st;
-    snprintf(path, sizeof path, "%s/%s/modes.json", dir, spec->id);
+    snprintf(path, sizeof path, "%s/%s/modes.json", dir, id);
     st = read_json(path, false, &c->modes_json, err);
     if (st == GD_OK && !cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(c->modes_json,
                                                                          "campbell")))
@@ -354,7 +602,9 @@ static gd_status load_case(const char *dir, const gd_case_spec *spec, const cJSO
 
 static void case_fini(gdr_case_results *c)
 {
-    gd_model_fini(&c->model);
+    free(c->info.derived.k_as_solved_N_per_m);
+    free(c->info.derived.k_contact_line_N_per_m);
+    free(c->info.derived.k_iso6336_N_per_m);
     gd_response_fini(&c->response);
     cJSON_Delete(c->summary_json);
     cJSON_Delete(c->modes_json);
@@ -366,41 +616,43 @@ gd_status gdr_results_load(const char *dir, gdr_results *out, gd_error *err)
 {
     assert(dir != NULL && out != NULL);
     memset(out, 0, sizeof *out);
-    gd_case_list list = {0};
+    cJSON *list = NULL;
     gd_status st = GD_OK;
     if (strlen(dir) >= sizeof out->dir - 16)
         return gd_error_set(err, GD_ERR_INPUT, "%s: results folder path too long", dir);
     snprintf(out->dir, sizeof out->dir, "%s", dir);
-    snprintf(out->casefile_path, sizeof out->casefile_path, "%s/case.ini", dir);
 
-    FILE *fp = fopen(out->casefile_path, "rb");
-    if (fp == NULL) {
-        st = gd_error_set(err, GD_ERR_IO, "%s: cannot open: %s", out->casefile_path,
-                          strerror(errno));
-        goto fail;
-    }
-    fclose(fp);
-    st = gd_casefile_load(out->casefile_path, &list, err);
+    char path[GD_PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/cases.json", dir);
+    st = read_json(path, false, &list, err);
     if (st != GD_OK)
         goto fail;
-    out->cases = calloc(list.count ? list.count : 1, sizeof *out->cases);
+    const cJSON *cases = cJSON_GetObjectItemCaseSensitive(list, "cases");
+    if (!cJSON_IsArray(cases)) {
+        st = gd_error_set(err, GD_ERR_INPUT, "%s: \"cases\" is missing or not an array", path);
+        goto fail;
+    }
+    size_t count = (size_t)cJSON_GetArraySize(cases);
+    out->cases = calloc(count ? count : 1, sizeof *out->cases);
     if (out->cases == NULL) {
-        st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory for %zu cases", dir,
-                          list.count);
+        st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory for %zu cases", dir, count);
         goto fail;
     }
     /* provenance.json first: it says which cases were not written */
-    char path[GD_PATH_MAX + 32];
     snprintf(path, sizeof path, "%s/provenance.json", dir);
     st = read_json(path, true, &out->provenance, err);
     if (st != GD_OK)
         goto fail;
-    for (size_t i = 0; i < list.count; ++i) {
+    size_t i = 0;
+    const cJSON *entry;
+    cJSON_ArrayForEach(entry, cases)
+    {
         out->count = i + 1; /* so that fini frees a partly loaded case */
-        st = load_case(dir, &list.cases[i], out->provenance, &out->cases[i], err);
+        st = load_case(dir, entry, out->provenance, &out->cases[i], err);
         if (st != GD_OK)
             goto fail;
         out->failed_count += out->cases[i].failed;
+        i++;
     }
     snprintf(path, sizeof path, "%s/audit.json", dir);
     st = read_json(path, true, &out->audit, err);
@@ -410,10 +662,10 @@ gd_status gdr_results_load(const char *dir, gdr_results *out, gd_error *err)
     st = read_json(path, true, &out->sensitivity, err);
     if (st != GD_OK)
         goto fail;
-    gd_case_list_fini(&list);
+    cJSON_Delete(list);
     return GD_OK;
 fail:
-    gd_case_list_fini(&list);
+    cJSON_Delete(list);
     gdr_results_fini(out);
     return st;
 }
@@ -442,7 +694,7 @@ const gdr_case_results *gdr_results_first_solved(const gdr_results *res)
 const gdr_case_results *gdr_results_find(const gdr_results *res, const char *id)
 {
     for (size_t i = 0; i < res->count; ++i)
-        if (strcmp(res->cases[i].model.spec.id, id) == 0)
+        if (strcmp(res->cases[i].info.id, id) == 0)
             return &res->cases[i];
     return NULL;
 }

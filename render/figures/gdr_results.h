@@ -1,24 +1,28 @@
-/* gdr_results.h — a results folder read back from disk: what `geardyn run`
- * and `geardyn report` wrote, so that figures and the report are drawn from
- * files alone (`geardyn report --from DIR` redraws without solving).
+/* gdr_results.h — a results folder read back from disk: what `geardyn
+ * report` wrote (gd_study_run, geardyn/study.h), so that figures and the
+ * report are drawn from files alone (`geardyn report --from DIR` redraws
+ * without solving, without the case file and without its table file).
  *
- * The folder (written by the CLI, read here):
- *   DIR/case.ini                 a byte copy of the input case file
+ * The folder (written by the study, read here):
+ *   DIR/case.ini                 a byte copy of the input case file (not read)
+ *   DIR/cases.json               the case list: [{"id", "title", "study"}]
  *   DIR/provenance.json          {"geardyn_version", "input_path", "input_sha256",
  *                                 "date_utc", "cases": [{"id", "written",
  *                                 "error" (only when not written), "solve_s",
  *                                 "analysis_s", "write_s"}], "timings": {...}}
- *   DIR/audit.json               numerics audit (src/gd_audit.h documents it)
- *   DIR/sensitivity.json         one-at-a-time sensitivity (src/gd_sensitivity.h)
+ *   DIR/audit.json               numerics audit (src/analysis/gd_audit.h documents it)
+ *   DIR/sensitivity.json         one-at-a-time sensitivity (src/analysis/gd_sensitivity.h)
  *   DIR/<id>/params.json, response.csv, summary.json      the contract
- *   DIR/<id>/spectrum.csv, modes.json                     the analysis (issue 3)
+ *   DIR/<id>/spectrum.csv, modes.json                     the analysis
+ *   DIR/<id>/derived.json        inputs, geometry, solid discs, stiffness
+ *                                curves, eigenvalues (README.md, "Output files")
  *   DIR/figures/<name>.png|.svg|.pdf|.csv                 drawn by gdr_figures
  *   DIR/index.html, DIR/report.css                        written by gdr_report
  *
- * The models are resolved again from DIR/case.ini (cheap: no solve), so the
- * geometry, stiffness models and modes are the solver library's own.
- * Ownership: gdr_results_load fills caller storage that owns its memory;
- * gdr_results_fini frees it (safe on a zeroed struct).
+ * Nothing is resolved or computed again here: every number the report
+ * shows is one of these files'. Ownership: gdr_results_load fills caller
+ * storage that owns its memory; gdr_results_fini frees it (safe on a
+ * zeroed struct).
  */
 #ifndef GDR_RESULTS_H
 #define GDR_RESULTS_H
@@ -26,25 +30,97 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "geardyn/casefile.h"
-#include "geardyn/model.h"
-#include "geardyn/modes.h"
+#include "geardyn/case.h"
 #include "geardyn/response.h"
 #include "geardyn/status.h"
+#include "geardyn/stiffness.h"
 #include "geardyn/summary.h"
 
 struct cJSON;
 
-/* One case's files, parsed. A case that provenance.json marks
- * "written": false (it failed while solving or writing: issue 2) is loaded
- * as failed: its model is resolved, everything read from its folder is
- * left zero (no response, summary, spectrum, modes) and failure holds
- * provenance.json's "error" message. */
+/* One body of params.json ("pinion", "gear"). */
 typedef struct {
-    bool failed;                    /* not written: only model and failure are set */
+    int teeth;
+    double mass_kg, inertia_kg_m2, mesh_radius_m;
+    double k_y_N_per_m, k_z_N_per_m, c_y_N_s_per_m, c_z_N_s_per_m;
+    double torque_N_m;
+} gdr_body;
+
+/* One gear of derived.json's "geometry". */
+typedef struct {
+    double pitch_radius_m, base_radius_m, face_width_m;
+    double profile_shift, addendum_coeff, dedendum_coeff;
+} gdr_gear_geometry;
+
+/* derived.json's "geometry": the pair as resolved (ISO 21771). */
+typedef struct {
+    double normal_module_m, normal_pressure_angle_rad;
+    double transverse_pressure_angle_rad, base_helix_angle_rad;
+    double transverse_contact_ratio, overlap_ratio, common_face_width_m;
+    gdr_gear_geometry pinion, gear;
+} gdr_geometry;
+
+/* derived.json's computed numbers. NaN (and ok false) where the study
+ * could not compute one (JSON null). */
+typedef struct {
+    bool solid_disc_ok;                 /* solid-disc masses and inertias */
+    double solid_pinion_mass_kg, solid_pinion_inertia_kg_m2;
+    double solid_gear_mass_kg, solid_gear_inertia_kg_m2;
+    /* stiffness curves at tau = i / samples_per_period, i < samples */
+    size_t samples, samples_per_period;
+    double *k_as_solved_N_per_m;        /* [samples], owned */
+    double *k_contact_line_N_per_m;     /* [samples] or NULL (not resolved) */
+    double *k_iso6336_N_per_m;          /* [samples] or NULL */
+    double contact_line_mean_N_per_m, contact_line_min_N_per_m, contact_line_max_N_per_m;
+    double contact_line_iso_mesh_N_per_m;   /* the contact-line model's ISO c_gamma_alpha b */
+    double iso6336_mean_N_per_m;
+    double contact_line_unloaded_rel_fluct; /* (max - min) / (2 mean) without load */
+    bool modes_ok;
+    double omega2_per_s2[6];            /* the modes' eigenvalues, ascending */
+    double printed_sign_min_eigenvalue_per_s2;
+} gdr_derived;
+
+/* What the report needs of one case's resolved model, filled from
+ * cases.json (id, title, study), derived.json ("inputs", "geometry" and
+ * the rest) and params.json (bodies, mesh, stiffness, solver; derived.json's
+ * "params" for a case that was not written). */
+typedef struct {
+    char id[GD_CASE_ID_MAX];
+    char title[GD_CASE_TITLE_MAX];
+    char study[GD_CASE_ID_MAX];         /* "" for the base case */
+    /* derived.json "inputs": the case file's values */
+    double pinion_torque_N_m, pinion_speed_rpm, helix_angle_rad;
+    double normal_module_m, normal_pressure_angle_rad;
+    double pinion_face_width_m, gear_face_width_m;
+    double pinion_density_kg_per_m3, gear_density_kg_per_m3;
+    double backlash_m, mesh_damping_ratio, support_damping_ratio;
+    gd_projection projection;
+    gd_start start;
+    int steps_per_mesh_period;
+    /* params.json */
+    gdr_body pinion, gear;
+    double mesh_period_s, backlash_half_m, c_m_N_s_per_m;
+    bool damping_in_backlash;
+    struct {
+        gd_stiffness_model model;
+        double mean_N_per_m, amplitude_N_per_m, phase_rad;
+    } stiffness;
+    gd_method method;
+    double dt_s, t_end_s, t_steady_s;
+    /* derived.json */
+    gdr_geometry geometry;
+    gdr_derived derived;
+} gdr_case_info;
+
+/* One case's files, parsed. A case that provenance.json marks
+ * "written": false (it failed while solving or writing) is loaded as
+ * failed: its info is read (derived.json), everything of the solved
+ * response is left zero (no response, summary, spectrum, modes.json) and
+ * failure holds provenance.json's "error" message. */
+typedef struct {
+    bool failed;                    /* not written: only info and failure are set */
     char failure[GD_ERROR_MESSAGE_MAX]; /* why, from provenance.json ("" if not failed) */
-    gd_model model;                 /* resolved again from case.ini */
-    gd_modes modes;
+    gdr_case_info info;
     gd_response response;           /* response.csv */
     gd_summary summary;             /* summary.json's contract keys */
     struct cJSON *summary_json;     /* the whole summary.json (harmonics, periodicity) */
@@ -57,7 +133,6 @@ typedef struct {
 
 typedef struct {
     char dir[GD_PATH_MAX];
-    char casefile_path[GD_PATH_MAX];   /* DIR/case.ini */
     size_t count;
     gdr_case_results *cases;           /* in case-file order */
     size_t failed_count;               /* cases with .failed set */
@@ -66,10 +141,11 @@ typedef struct {
     struct cJSON *sensitivity;         /* sensitivity.json, or NULL if absent */
 } gdr_results;
 
-/* Reads DIR. Fails (GD_ERR_IO / GD_ERR_INPUT, naming the file) when a case
- * folder or one of its five files is missing or malformed, unless
+/* Reads DIR. Fails (GD_ERR_IO / GD_ERR_INPUT, naming the file and key)
+ * when cases.json, a case folder or one of its six files is missing or
+ * malformed, unless
  * provenance.json marks that case "written": false (then it is loaded as
- * failed, see gdr_case_results). */
+ * failed, see gdr_case_results: derived.json alone is read). */
 gd_status gdr_results_load(const char *dir, gdr_results *out, gd_error *err);
 void gdr_results_fini(gdr_results *res);
 

@@ -16,7 +16,6 @@
 #include <cjson/cJSON.h>
 
 #include "gd_atomic_file.h"
-#include "geardyn/modes.h"
 #include "geardyn/version.h"
 #include "gdr_report_impl.h"
 
@@ -68,7 +67,7 @@ static bool failed_finding(gdr_report_ctx *ctx, gdr_buf *b, const char *id, cons
     if (f == NULL)
         return false;
     gdr_buf_printf(b, "<li>%s: <strong>not evaluated (case <span class=\"caseid\">", what_html);
-    gdr_buf_escape(b, f->model.spec.id);
+    gdr_buf_escape(b, f->info.id);
     gdr_buf_printf(b, "</span> failed)</strong> (<a href=\"#claim-%s\">claim</a>).</li>\n", id);
     return true;
 }
@@ -177,10 +176,9 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
         gdr_buf_append(b, " ms at 300 rpm for every β (<a href=\"#note-3\">Note 3</a>).</li>\n");
     }
     if (res->count > 0) {
-        double lam = NAN;
-        gd_error err;
-        gd_error_init(&err);
-        if (gd_modes_printed_sign_min_eigenvalue(&res->cases[0].model, &lam, &err) == GD_OK) {
+        /* derived.json: gd_modes_printed_sign_min_eigenvalue of the case */
+        double lam = res->cases[0].info.derived.printed_sign_min_eigenvalue_per_s2;
+        if (isfinite(lam)) {
             gdr_buf_append(b, "<li>The paper's printed rotational equations are unstable: their linearised "
                               "system has the eigenvalue λ = ");
             gdr_buf_number(b, lam, 3);
@@ -197,13 +195,13 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
     for (size_t i = 0; i < res->count; i++) {
         const gdr_case_results *c = &res->cases[i];
         gdr_buf_append(b, "<tr><th scope=\"row\"><span class=\"caseid\">");
-        gdr_buf_escape(b, c->model.spec.id);
+        gdr_buf_escape(b, c->info.id);
         gdr_buf_append(b, "</span></th>");
-        gdr_rep_td_text(b, c->model.spec.title);
-        gdr_rep_td_text(b, c->model.spec.study[0] ? c->model.spec.study : "—");
+        gdr_rep_td_text(b, c->info.title);
+        gdr_rep_td_text(b, c->info.study[0] ? c->info.study : "—");
         gdr_rep_td_value(b, gdr_rep_helix_deg(c));
-        gdr_rep_td_value(b, c->model.spec.pinion_torque_N_m);
-        gdr_rep_td_value(b, c->model.spec.pinion_speed_rpm);
+        gdr_rep_td_value(b, c->info.pinion_torque_N_m);
+        gdr_rep_td_value(b, c->info.pinion_speed_rpm);
         if (c->failed) {
             gdr_buf_append(b, "<td class=\"num\">—</td><td class=\"failed\"><strong>failed</strong>: ");
             gdr_buf_escape(b, c->failure);

@@ -65,4 +65,38 @@ const char *gdr_report_css(size_t *len);
 gd_status gdr_report_write(const gdr_results *res, const gdr_figure_list *figs,
                            const gdr_report_options *opt, gd_error *err);
 
+/* The stages of gdr_report_build, for a progress line. */
+typedef enum {
+    GDR_BUILD_READING, GDR_BUILD_DRAWING, GDR_BUILD_WAITING, GDR_BUILD_WRITING
+} gdr_build_stage;
+
+typedef struct {
+    /* A folder under DIR (relative) that may hold an animation. */
+    const char *animation_rel_dir;
+    /* Called once the figures are drawn and before the page is written,
+     * or NULL. Work running beside the report finishes there (the CLI
+     * waits for its animation process); it returns whether the animation
+     * folder holds a fresh animation and sets *animation_s to the time it
+     * took (< 0: not shown). Without it the animation is shown when
+     * DIR/<animation_rel_dir>/frames.json exists (no time shown). */
+    bool (*before_page)(void *user, double *animation_s);
+    /* Told each stage as it starts, or NULL. */
+    void (*stage)(gdr_build_stage stage, const char *dir, void *user);
+    void *user;
+} gdr_build_options;
+
+/* What gdr_report_build did (wall seconds). */
+typedef struct {
+    double load_s, draw_s, wait_s, report_s;
+    size_t failed_cases;   /* cases the folder records as failed (0 if not read) */
+} gdr_build_outcome;
+
+/* Reads the results folder dir (gdr_results_load), draws every figure
+ * into dir/figures (gdr_figures_draw_all) and writes dir/index.html and
+ * dir/report.css (gdr_report_write): from the folder's files alone. opt
+ * NULL: no animation. *out (may be NULL) is filled on every return. On
+ * failure err says what was not written. The caller owns opt, out, err. */
+gd_status gdr_report_build(const char *dir, const gdr_build_options *opt,
+                           gdr_build_outcome *out, gd_error *err);
+
 #endif

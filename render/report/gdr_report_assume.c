@@ -95,8 +95,8 @@ static const char *study_of(param_id id)
 static bool has_paper_studies(const gdr_results *res)
 {
     for (size_t i = 0; i < res->count; i++)
-        if (strcmp(res->cases[i].model.spec.study, "helix") == 0 ||
-            strcmp(res->cases[i].model.spec.study, "torque") == 0)
+        if (strcmp(res->cases[i].info.study, "helix") == 0 ||
+            strcmp(res->cases[i].info.study, "torque") == 0)
             return true;
     return false;
 }
@@ -108,7 +108,7 @@ static bool row_takes(const gdr_results *res, param_id id, const gdr_case_result
         return true;
     if (!has_paper_studies(res))
         return id == P_HELIX || id == P_TORQUE;
-    return strcmp(c->model.spec.study, study) == 0;
+    return strcmp(c->info.study, study) == 0;
 }
 
 static void fmt2(gdr_buf *b, double a, double c, int sig)
@@ -126,16 +126,15 @@ static void fmt2(gdr_buf *b, double a, double c, int sig)
 
 static void value_of(param_id id, const gdr_case_results *cr, gdr_buf *b)
 {
-    const gd_model *m = &cr->model;
-    const gd_case_spec *s = &m->spec;
+    const gdr_case_info *m = &cr->info, *s = m;
     switch (id) {
     case P_TEETH: gdr_buf_printf(b, "%d / %d", m->pinion.teeth, m->gear.teeth); break;
-    case P_MODULE: gdr_buf_value(b, s->teeth.normal_module_m * 1e3); break;
-    case P_PRESSURE: gdr_buf_value(b, s->teeth.normal_pressure_angle_rad * DEG); break;
+    case P_MODULE: gdr_buf_value(b, s->normal_module_m * 1e3); break;
+    case P_PRESSURE: gdr_buf_value(b, s->normal_pressure_angle_rad * DEG); break;
     case P_HELIX:
-    case P_HELIX_TORQUE: gdr_buf_value(b, s->teeth.helix_angle_rad * DEG); break;
-    case P_WIDTH: fmt2(b, s->teeth.pinion.face_width_m * 1e3, s->teeth.gear.face_width_m * 1e3, 0); break;
-    case P_DENSITY: gdr_buf_value(b, s->pinion.density_kg_per_m3); break;
+    case P_HELIX_TORQUE: gdr_buf_value(b, s->helix_angle_rad * DEG); break;
+    case P_WIDTH: fmt2(b, s->pinion_face_width_m * 1e3, s->gear_face_width_m * 1e3, 0); break;
+    case P_DENSITY: gdr_buf_value(b, s->pinion_density_kg_per_m3); break;
     case P_MASS: fmt2(b, m->pinion.mass_kg, m->gear.mass_kg, 0); break;
     case P_INERTIA: fmt2(b, m->pinion.inertia_kg_m2, m->gear.inertia_kg_m2, 0); break;
     case P_SPEED: gdr_buf_value(b, s->pinion_speed_rpm); break;
@@ -384,15 +383,15 @@ void gdr_report_sec_provenance(gdr_report_ctx *ctx, gdr_buf *b)
                       "<th>files</th></tr></thead><tbody>\n");
     for (size_t i = 0; i < ctx->res->count; i++) {
         const gdr_case_results *c = &ctx->res->cases[i];
-        const gd_model *m = &c->model;
+        const gdr_case_info *m = &c->info;
         char id[3 * GD_CASE_ID_MAX * 6];
-        gdr_html_escape(m->spec.id, id, sizeof id);
+        gdr_html_escape(m->id, id, sizeof id);
         gdr_buf_printf(b, "<tr><th scope=\"row\"><span class=\"caseid\">%s</span></th>", id);
-        gdr_rep_td_text(b, m->spec.title);
+        gdr_rep_td_text(b, m->title);
         gdr_buf_printf(b, "<td>%s</td>", m->method == GD_METHOD_RK4 ? "RK4" : "adaptive");
         gdr_buf_printf(b, "<td class=\"num\">%d</td>", m->steps_per_mesh_period);
         if (c->failed) {
-            /* no params.json to cite: the values of the resolved model */
+            /* no params.json to cite: derived.json's copy of the resolved model */
             gdr_rep_td_num(b, m->dt_s * 1e6, 4);
             gdr_rep_td_value(b, m->t_end_s);
             gdr_rep_td_value(b, m->t_steady_s);

@@ -17,7 +17,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "geardyn/stiffness.h"
 #include "gdr_report_impl.h"
 
 const char *gdr_report_verdict_name(gdr_verdict v)
@@ -33,21 +32,12 @@ static const char *verdict_class(gdr_verdict v)
 }
 
 /* Relative fluctuation (max - min) / (2 mean) of the exact contact-line
- * stiffness for the case's geometry (MODEL.md §5.2); NaN if it cannot be
- * resolved. Scale-free, so c' (from ISO 6336) does not matter. */
+ * stiffness for the case's geometry (MODEL.md §5.2), as the study wrote it
+ * to derived.json; NaN if it could not be resolved. Scale-free, so c'
+ * (from ISO 6336) does not matter. */
 static double contact_line_rel_fluct(const gdr_case_results *c)
 {
-    gd_stiffness_spec spec = c->model.spec.stiffness;
-    spec.model = GD_STIFFNESS_CONTACT_LINE;
-    spec.per_length_N_per_m2 = 0.0;
-    gd_stiffness s;
-    gd_error err;
-    gd_error_init(&err);
-    if (gd_stiffness_resolve(&spec, &c->model.geometry, 0.0, &s, &err) != GD_OK)
-        return NAN;
-    double v = (s.max_N_per_m - s.min_N_per_m) / (2.0 * s.mean_N_per_m);
-    gd_stiffness_fini(&s);
-    return v;
+    return c->info.derived.contact_line_unloaded_rel_fluct;
 }
 
 static double measure_one(const gdr_paper_claim *cl, const gdr_case_results *c)
@@ -56,11 +46,11 @@ static double measure_one(const gdr_paper_claim *cl, const gdr_case_results *c)
     case GDR_MEASURE_AMP: return gdr_rep_stat(c, (gd_signal)cl->signal, GDR_STAT_AMP);
     case GDR_MEASURE_PEAK: return gdr_rep_stat(c, (gd_signal)cl->signal, GDR_STAT_ABSMAX);
     case GDR_MEASURE_MEAN: return gdr_rep_stat(c, (gd_signal)cl->signal, GDR_STAT_MEAN);
-    case GDR_MEASURE_MESH_PERIOD: return c->model.mesh_period_s;
+    case GDR_MEASURE_MESH_PERIOD: return c->info.mesh_period_s;
     case GDR_MEASURE_CL_REL_FLUCT: return contact_line_rel_fluct(c);
     case GDR_MEASURE_FY_OVER_STATIC:
         return gdr_rep_stat(c, GD_SIG_F_Y, GDR_STAT_MEAN) /
-               (c->model.pinion.torque_N_m / c->model.pinion.mesh_radius_m);
+               (c->info.pinion.torque_N_m / c->info.pinion.mesh_radius_m);
     default: return NAN;
     }
 }
@@ -240,7 +230,7 @@ void gdr_report_sec_claims(gdr_report_ctx *ctx, gdr_buf *b)
                 gdr_buf_printf(b, "<td rowspan=\"%zu\"><span class=\"verdict %s\">not evaluated "
                                   "(case <span class=\"caseid\">",
                                n, verdict_class(r->verdict));
-                gdr_buf_escape(b, r->failed_case->model.spec.id);
+                gdr_buf_escape(b, r->failed_case->info.id);
                 gdr_buf_append(b, "</span> failed)</span></td>");
             } else if (i == 0)
                 gdr_buf_printf(b, "<td rowspan=\"%zu\"><span class=\"verdict %s\">%s</span></td>", n,
@@ -250,7 +240,7 @@ void gdr_report_sec_claims(gdr_report_ctx *ctx, gdr_buf *b)
         gdr_buf_append(b, "<tr class=\"reason\"><td></td><td colspan=\"6\">");
         if (r->failed_case != NULL) {
             gdr_buf_append(b, "<strong>Not evaluated (case <span class=\"caseid\">");
-            gdr_buf_escape(b, r->failed_case->model.spec.id);
+            gdr_buf_escape(b, r->failed_case->info.id);
             gdr_buf_append(b, "</span> failed):</strong> ");
             gdr_buf_escape(b, r->failed_case->failure);
             gdr_buf_append(b, " ");

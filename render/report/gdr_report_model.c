@@ -10,7 +10,6 @@
 
 #include <cjson/cJSON.h>
 
-#include "geardyn/modes.h"
 #include "gdr_report_impl.h"
 
 #define MAX_CASES 64
@@ -70,11 +69,11 @@ static const char equations_html[] =
 static void model_options(gdr_report_ctx *ctx, gdr_buf *b)
 {
     if (ctx->res->count > 0) {
-        const gd_model *m = &ctx->res->cases[0].model;
+        const gdr_case_info *m = &ctx->res->cases[0].info;
         gdr_buf_printf(b, "<p>Options of this run: projection <strong>%s</strong> "
                           "(<a href=\"#note-8\">Note 8</a>), mesh damping <strong>%s</strong>, stiffness model "
                           "<strong>%s</strong>, integrator <strong>%s</strong>.</p>\n",
-                       m->spec.projection == GD_PROJECTION_PITCH ? "pitch radius and β (the paper's)"
+                       m->projection == GD_PROJECTION_PITCH ? "pitch radius and β (the paper's)"
                                                                  : "base radius and β<sub>b</sub> (line of action)",
                        m->damping_in_backlash ? "at all times (the paper's form)" : "only in contact",
                        gd_stiffness_model_name(m->stiffness.model),
@@ -104,11 +103,8 @@ void gdr_report_sec_model(gdr_report_ctx *ctx, gdr_buf *b)
                       "<th class=\"num\">corrected: λ<sub>min</sub> (s<sup>−2</sup>)</th><th class=\"num\">corrected: next λ (s<sup>−2</sup>)</th></tr></thead><tbody>\n");
     for (size_t k = 0; k < n; k++) {
         const gdr_case_results *c = &ctx->res->cases[idx[k]];
-        double lam = NAN;
-        gd_error err;
-        gd_error_init(&err);
-        if (gd_modes_printed_sign_min_eigenvalue(&c->model, &lam, &err) != GD_OK)
-            lam = NAN;
+        /* derived.json: gd_modes_printed_sign_min_eigenvalue, gd_modes_compute */
+        double lam = c->info.derived.printed_sign_min_eigenvalue_per_s2;
         gdr_buf_append(b, "<tr>");
         gdr_rep_td_value(b, gdr_rep_helix_deg(c));
         gdr_buf_append(b, "<td class=\"num\" data-printed-lambda=\"");
@@ -120,7 +116,7 @@ void gdr_report_sec_model(gdr_report_ctx *ctx, gdr_buf *b)
         /* The rigid-body rotation's eigenvalue is zero; dsygv returns it as
          * round-off (|λ0| ~ 1e-15 of the next). Below 1e-12 of the next
          * eigenvalue it is shown as ≈ 0, its computed value in the title. */
-        double l0 = c->modes.omega2[0], l1 = c->modes.omega2[1];
+        double l0 = c->info.derived.omega2_per_s2[0], l1 = c->info.derived.omega2_per_s2[1];
         if (fabs(l0) < GDR_EIG_ZERO_REL * fabs(l1))
             gdr_buf_printf(b, "<td class=\"num\" data-lambda0=\"%.6e\" title=\"%.2e: round-off\">≈&#8239;0</td>",
                            l0, l0);
@@ -180,7 +176,7 @@ void gdr_report_sec_modes(gdr_report_ctx *ctx, gdr_buf *b)
         snprintf(cap, sizeof cap, "Modes at β = %g° (case <span class=\"caseid\">", gdr_rep_helix_deg(c));
         gdr_buf capb = {0};
         gdr_buf_append(&capb, cap);
-        gdr_buf_escape(&capb, c->model.spec.id);
+        gdr_buf_escape(&capb, c->info.id);
         gdr_buf_append(&capb, "</span>, modes.json) and the pinion speeds of their mesh resonances.");
         gdr_rep_table_open(ctx, b, gdr_buf_str(&capb));
         gdr_buf_fini(&capb);
@@ -308,7 +304,7 @@ void gdr_report_sec_spectra(gdr_report_ctx *ctx, gdr_buf *b)
             continue;
         const cJSON *sig = jget(jget(c->summary_json, "harmonics"), "signals");
         gdr_buf_append(b, "<tr><th scope=\"row\"><span class=\"caseid\">");
-        gdr_buf_escape(b, c->model.spec.id);
+        gdr_buf_escape(b, c->info.id);
         gdr_buf_append(b, "</span></th>");
         for (size_t j = 0; j < 3; j++) {
             const cJSON *amp = jget(jget(sig, gd_signal_name(cols[j].s)), "amplitude");

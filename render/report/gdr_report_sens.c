@@ -142,7 +142,7 @@ void gdr_report_sensitivity_cell(gdr_report_ctx *ctx, gdr_buf *b, const char *ke
         if (study != NULL) {
             const char *cid = jstr(c, "id");
             const gdr_case_results *cr = cid ? gdr_results_find(ctx->res, cid) : NULL;
-            if (cr == NULL || strcmp(cr->model.spec.study, study) != 0)
+            if (cr == NULL || strcmp(cr->info.study, study) != 0)
                 continue;
         }
         const cJSON *v;

@@ -13,8 +13,6 @@
 
 #include <cjson/cJSON.h>
 
-#include "geardyn/model.h"
-#include "geardyn/stiffness.h"
 #include "gdr_report_impl.h"
 
 #define DEG (180.0 / GDR_PI)
@@ -55,21 +53,18 @@ static void study_missing(const gdr_results *res, gdr_buf *b, const char *study)
 /* ------------------------------------------------------------ parameters */
 
 /* A solid-disc mass and inertia for the case's geometry: the model
- * resolved again with the given values removed ("0: derive"). */
-static bool derived_bodies(const gdr_case_results *c, gd_body *p, gd_body *g)
+ * resolved again with the given values removed ("0: derive"), as the study
+ * wrote them to derived.json. */
+typedef struct {
+    double mass_kg, inertia_kg_m2;
+} disc;
+
+static bool derived_bodies(const gdr_case_results *c, disc *p, disc *g)
 {
-    gd_case_spec spec = c->model.spec;
-    spec.pinion.mass_kg = spec.pinion.inertia_kg_m2 = 0.0;
-    spec.gear.mass_kg = spec.gear.inertia_kg_m2 = 0.0;
-    gd_model m;
-    gd_error err;
-    gd_error_init(&err);
-    if (gd_model_resolve(&spec, &m, &err) != GD_OK)
-        return false;
-    *p = m.pinion;
-    *g = m.gear;
-    gd_model_fini(&m);
-    return true;
+    const gdr_derived *d = &c->info.derived;
+    *p = (disc){d->solid_pinion_mass_kg, d->solid_pinion_inertia_kg_m2};
+    *g = (disc){d->solid_gear_mass_kg, d->solid_gear_inertia_kg_m2};
+    return d->solid_disc_ok;
 }
 
 static void row_text(gdr_buf *b, const char *name_html, const char *paper_p, const char *paper_g,
@@ -94,7 +89,7 @@ void gdr_report_sec_parameters(gdr_report_ctx *ctx, gdr_buf *b)
     const gdr_case_results *c0 = gdr_results_first_solved(res);
     if (c0 == NULL)
         c0 = &res->cases[0];
-    const gd_model *m = &c0->model;
+    const gdr_case_info *m = &c0->info;
     char p[160], g[160], hp[160], hg[160];
 
     gdr_rep_table_open(ctx, b, "The paper's Table 2 as printed, and the values the model used "
@@ -131,8 +126,8 @@ void gdr_report_sec_parameters(gdr_report_ctx *ctx, gdr_buf *b)
              gdr_html_value(m->geometry.pinion.face_width_m * 1e3, hp, sizeof hp),
              gdr_html_value(m->geometry.gear.face_width_m * 1e3, hg, sizeof hg));
     row_text(b, t2[5].parameter_html, t2[5].pinion, t2[5].gear,
-             gdr_html_value(m->spec.pinion.density_kg_per_m3 * 1e-3, hp, sizeof hp),
-             gdr_html_value(m->spec.gear.density_kg_per_m3 * 1e-3, hg, sizeof hg));
+             gdr_html_value(m->pinion_density_kg_per_m3 * 1e-3, hp, sizeof hp),
+             gdr_html_value(m->gear_density_kg_per_m3 * 1e-3, hg, sizeof hg));
     gdr_buf_printf(b, "<tr><th scope=\"row\">%s</th>", t2[6].parameter_html);
     gdr_buf_printf(b, "<td>%s</td>", t2[6].pinion);
     gdr_buf_printf(b, "<td>%s</td>", t2[6].gear);
@@ -145,7 +140,7 @@ void gdr_report_sec_parameters(gdr_report_ctx *ctx, gdr_buf *b)
     gdr_rep_td_src(b, c0, "params", "gear.inertia_kg_m2", m->gear.inertia_kg_m2, 1.0, 0);
     gdr_buf_append(b, "</tr>\n");
     row_text(b, t2[8].parameter_html, t2[8].pinion, t2[8].gear,
-             gdr_html_value(m->spec.pinion_speed_rpm, hp, sizeof hp), "—");
+             gdr_html_value(m->pinion_speed_rpm, hp, sizeof hp), "—");
     gdr_buf_printf(b, "<tr><th scope=\"row\">%s</th>", t2[9].parameter_html);
     gdr_buf_printf(b, "<td>%s</td>", t2[9].pinion);
     gdr_buf_printf(b, "<td>%s</td>", t2[9].gear);
@@ -182,8 +177,8 @@ void gdr_report_sec_parameters(gdr_report_ctx *ctx, gdr_buf *b)
                       "<th class=\"num\">Δ<var>m<sub>p</sub></var></th><th class=\"num\">Δ<var>I<sub>p</sub></var></th></tr></thead><tbody>\n");
     for (size_t k = 0; k < n; k++) {
         const gdr_case_results *c = &res->cases[idx[k]];
-        const gd_pair_geometry *G = &c->model.geometry;
-        gd_body dp, dg;
+        const gdr_geometry *G = &c->info.geometry;
+        disc dp, dg;
         bool ok = derived_bodies(c, &dp, &dg);
         gdr_buf_append(b, "<tr>");
         gdr_rep_td_value(b, gdr_rep_helix_deg(c));
@@ -201,8 +196,8 @@ void gdr_report_sec_parameters(gdr_report_ctx *ctx, gdr_buf *b)
         gdr_rep_td_num(b, ok ? dg.mass_kg : NAN, 5);
         gdr_rep_td_num(b, ok ? dp.inertia_kg_m2 : NAN, 4);
         gdr_rep_td_num(b, ok ? dg.inertia_kg_m2 : NAN, 4);
-        gdr_rep_td_diff(b, c->model.pinion.mass_kg, ok ? dp.mass_kg : NAN);
-        gdr_rep_td_diff(b, c->model.pinion.inertia_kg_m2, ok ? dp.inertia_kg_m2 : NAN);
+        gdr_rep_td_diff(b, c->info.pinion.mass_kg, ok ? dp.mass_kg : NAN);
+        gdr_rep_td_diff(b, c->info.pinion.inertia_kg_m2, ok ? dp.inertia_kg_m2 : NAN);
         gdr_buf_append(b, "</tr>\n");
     }
     gdr_buf_append(b, "</tbody></table></div>\n<p>Δ columns: (used − solid disc) / solid disc. "
@@ -239,7 +234,7 @@ void gdr_report_sec_stiffness(gdr_report_ctx *ctx, gdr_buf *b)
                       "<th class=\"num\">paper</th><th class=\"num\">model</th><th class=\"num\">Δ</th></tr></thead><tbody>\n");
     for (size_t k = 0; k < n; k++) {
         const gdr_case_results *c = &res->cases[idx[k]];
-        const gd_model *m = &c->model;
+        const gdr_case_info *m = &c->info;
         double beta = gdr_rep_helix_deg(c);
         const gdr_paper_table1_row *row = NULL;
         for (int i = 0; i < GDR_PAPER_TABLE1_ROWS; i++)
@@ -283,17 +278,17 @@ void gdr_report_sec_stiffness(gdr_report_ctx *ctx, gdr_buf *b)
     double iso_ratio_min = 0, iso_ratio_max = 0, cl_min = 0, cl_max = 0, t1_min = 0, t1_max = 0;
     for (size_t k = 0; k < n; k++) {
         const gdr_case_results *c = &res->cases[idx[k]];
-        const gd_model *m = &c->model;
-        const gd_pair_geometry *G = &m->geometry;
-        gd_stiffness_spec spec = m->spec.stiffness;
-        spec.model = GD_STIFFNESS_CONTACT_LINE;
-        spec.per_length_N_per_m2 = 0.0;
-        double b_common = G->common_face_width_m;
-        double w = b_common > 0.0 ? fabs(m->spec.pinion_torque_N_m) / G->pinion.pitch_radius_m / b_common : 0.0;
-        gd_stiffness s;
-        gd_error err;
-        gd_error_init(&err);
-        bool ok = gd_stiffness_resolve(&spec, G, w, &s, &err) == GD_OK;
+        const gdr_case_info *m = &c->info;
+        /* the contact-line model at the case's load per width, from derived.json */
+        const gdr_derived *d = &m->derived;
+        struct {
+            double mean_N_per_m, min_N_per_m, max_N_per_m;
+            struct {
+                double mesh_stiffness_N_per_m;
+            } iso;
+        } s = {d->contact_line_mean_N_per_m, d->contact_line_min_N_per_m,
+               d->contact_line_max_N_per_m, {d->contact_line_iso_mesh_N_per_m}};
+        bool ok = d->k_contact_line_N_per_m != NULL;
         gdr_buf_append(b, "<tr>");
         gdr_rep_td_value(b, gdr_rep_helix_deg(c));
         gdr_rep_td_num(b, ok ? s.mean_N_per_m * 1e-8 : NAN, 3);
@@ -321,8 +316,6 @@ void gdr_report_sec_stiffness(gdr_report_ctx *ctx, gdr_buf *b)
             t1_min = fmin(t1_min, tf);
             t1_max = fmax(t1_max, tf);
         }
-        if (ok)
-            gd_stiffness_fini(&s);
     }
     gdr_buf_append(b, "</tbody></table></div>\n");
     if (n > 0 && cl_n > 0) {
@@ -355,12 +348,12 @@ static void case_figures(gdr_report_ctx *ctx, gdr_buf *b, const size_t *idx, siz
     for (size_t k = 0; k < n && ctx->figs; k++)
         for (size_t i = 0; i < ctx->figs->count; i++)
             any = any || (ctx->figs->items[i].section == GDR_SECTION_CASES &&
-                          strcmp(ctx->figs->items[i].case_id, ctx->res->cases[idx[k]].model.spec.id) == 0);
+                          strcmp(ctx->figs->items[i].case_id, ctx->res->cases[idx[k]].info.id) == 0);
     if (!any)
         return;
     gdr_buf_append(b, "<h3>Per-case figures</h3>\n");
     for (size_t k = 0; k < n; k++)
-        gdr_rep_figures(ctx, b, GDR_SECTION_CASES, ctx->res->cases[idx[k]].model.spec.id);
+        gdr_rep_figures(ctx, b, GDR_SECTION_CASES, ctx->res->cases[idx[k]].info.id);
 }
 
 static void id_cell(gdr_buf *b, const gdr_case_results *c, const char *first_html)
@@ -368,7 +361,7 @@ static void id_cell(gdr_buf *b, const gdr_case_results *c, const char *first_htm
     gdr_buf_append(b, "<tr><th scope=\"row\">");
     gdr_buf_append(b, first_html);
     gdr_buf_append(b, " <span class=\"caseid\">");
-    gdr_buf_escape(b, c->model.spec.id);
+    gdr_buf_escape(b, c->info.id);
     gdr_buf_append(b, "</span></th>");
 }
 
@@ -390,7 +383,7 @@ static void response_tables(gdr_report_ctx *ctx, gdr_buf *b, const size_t *idx, 
     for (size_t k = 0; k < n; k++) {
         const gdr_case_results *c = &ctx->res->cases[idx[k]];
         char lbl[64];
-        gdr_html_value(helix ? gdr_rep_helix_deg(c) : c->model.spec.pinion_torque_N_m, lbl, sizeof lbl);
+        gdr_html_value(helix ? gdr_rep_helix_deg(c) : c->info.pinion_torque_N_m, lbl, sizeof lbl);
         id_cell(b, c, lbl);
         gdr_rep_td_stat(b, c, GD_SIG_Y_P, GDR_STAT_AMP, 1e6, 3);
         gdr_rep_td_stat(b, c, GD_SIG_Y_P, GDR_STAT_ABSMAX, 1e6, 3);
@@ -417,13 +410,13 @@ static void response_tables(gdr_report_ctx *ctx, gdr_buf *b, const size_t *idx, 
     for (size_t k = 0; k < n; k++) {
         const gdr_case_results *c = &ctx->res->cases[idx[k]];
         char lbl[64];
-        gdr_html_value(helix ? gdr_rep_helix_deg(c) : c->model.spec.pinion_torque_N_m, lbl, sizeof lbl);
+        gdr_html_value(helix ? gdr_rep_helix_deg(c) : c->info.pinion_torque_N_m, lbl, sizeof lbl);
         id_cell(b, c, lbl);
         gdr_rep_td_stat(b, c, GD_SIG_F_Z, GDR_STAT_MEAN, 1.0, 4);
         gdr_rep_td_stat(b, c, GD_SIG_F_Z, GDR_STAT_AMP, 1.0, 3);
         gdr_rep_td_stat(b, c, GD_SIG_F_Y, GDR_STAT_MEAN, 1.0, 4);
         gdr_rep_td_stat(b, c, GD_SIG_F_Y, GDR_STAT_AMP, 1.0, 3);
-        gdr_rep_td_num(b, c->model.pinion.torque_N_m / c->model.pinion.mesh_radius_m, 4);
+        gdr_rep_td_num(b, c->info.pinion.torque_N_m / c->info.pinion.mesh_radius_m, 4);
         gdr_rep_td_src(b, c, "summary", "dynamic_factor", c->summary.dynamic_factor, 1.0, 4);
         gdr_rep_td_src(b, c, "summary", "contact.loss_fraction", c->summary.loss_fraction, 1.0, 3);
         gdr_rep_td_text(b, periodicity_class(c));
@@ -445,9 +438,9 @@ void gdr_report_sec_helix(gdr_report_ctx *ctx, gdr_buf *b)
     gdr_rep_failed_notes(ctx->res, b, "helix", "this study's tables and figures");
     const gdr_case_results *c0 = &ctx->res->cases[idx[0]];
     gdr_buf_printf(b, "<p>%zu cases at <var>T<sub>p</sub></var> = ", n);
-    gdr_buf_value(b, c0->model.spec.pinion_torque_N_m);
+    gdr_buf_value(b, c0->info.pinion_torque_N_m);
     gdr_buf_append(b, " N&#8239;m and ");
-    gdr_buf_value(b, c0->model.spec.pinion_speed_rpm);
+    gdr_buf_value(b, c0->info.pinion_speed_rpm);
     gdr_buf_append(b, " rpm. The paper does not state the helix study's torque; 100 N&#8239;m is the "
                       "value its axial forces fit (<a href=\"#note-6\">Note 6</a>). The paper's own "
                       "numbers for this study are compared in the <a href=\"#claims\">claims check</a> "
@@ -486,7 +479,7 @@ void gdr_report_sec_torque(gdr_report_ctx *ctx, gdr_buf *b)
                       "<th class=\"num\">paper</th><th class=\"num\">model</th><th class=\"num\">Δ</th></tr></thead><tbody>\n");
     for (size_t k = 0; k < n; k++) {
         const gdr_case_results *c = &ctx->res->cases[idx[k]];
-        double T = c->model.spec.pinion_torque_N_m;
+        double T = c->info.pinion_torque_N_m;
         const gdr_paper_table3_row *row = NULL;
         for (int i = 0; i < GDR_PAPER_TABLE3_ROWS; i++)
             if (fabs(gdr_paper_table3[i].torque_N_m - T) < 1e-6 * T)

@@ -35,7 +35,7 @@ size_t gdr_rep_study_cases(const gdr_results *res, const char *study_name, size_
 {
     size_t n = 0;
     for (size_t i = 0; i < res->count && n < max; i++)
-        if (!res->cases[i].failed && strcmp(res->cases[i].model.spec.study, study_name) == 0)
+        if (!res->cases[i].failed && strcmp(res->cases[i].info.study, study_name) == 0)
             idx[n++] = i;
     return n;
 }
@@ -45,7 +45,7 @@ size_t gdr_rep_failed_cases(const gdr_results *res, const char *study_name)
     size_t n = 0;
     for (size_t i = 0; i < res->count; i++)
         n += res->cases[i].failed &&
-             (study_name == NULL || strcmp(res->cases[i].model.spec.study, study_name) == 0);
+             (study_name == NULL || strcmp(res->cases[i].info.study, study_name) == 0);
     return n;
 }
 
@@ -55,12 +55,12 @@ void gdr_rep_failed_notes(const gdr_results *res, gdr_buf *b, const char *study_
     for (size_t i = 0; i < res->count; i++) {
         const gdr_case_results *c = &res->cases[i];
         if (!c->failed ||
-            (study_name != NULL && strcmp(c->model.spec.study, study_name) != 0))
+            (study_name != NULL && strcmp(c->info.study, study_name) != 0))
             continue;
         gdr_buf_append(b, "<p class=\"failed\" data-failed-case=\"");
-        gdr_buf_escape(b, c->model.spec.id);
+        gdr_buf_escape(b, c->info.id);
         gdr_buf_append(b, "\"><strong>Case <span class=\"caseid\">");
-        gdr_buf_escape(b, c->model.spec.id);
+        gdr_buf_escape(b, c->info.id);
         gdr_buf_printf(b, "</span> failed</strong> and is left out of %s: ", left_out_of);
         gdr_buf_escape(b, c->failure);
         gdr_buf_append(b, "</p>\n");
@@ -74,7 +74,7 @@ const char *gdr_rep_study_name(gdr_study_kind kind)
 
 double gdr_rep_helix_deg(const gdr_case_results *c)
 {
-    return c->model.spec.teeth.helix_angle_rad * 180.0 / GDR_PI;
+    return c->info.helix_angle_rad * 180.0 / GDR_PI;
 }
 
 const gdr_case_results *gdr_rep_study_case(const gdr_results *res, gdr_study_kind kind,
@@ -83,9 +83,9 @@ const gdr_case_results *gdr_rep_study_case(const gdr_results *res, gdr_study_kin
     const char *name = gdr_rep_study_name(kind);
     for (size_t i = 0; i < res->count; i++) {
         const gdr_case_results *c = &res->cases[i];
-        if (strcmp(c->model.spec.study, name) != 0)
+        if (strcmp(c->info.study, name) != 0)
             continue; /* a failed case is returned too: the claim names it */
-        double v = kind == GDR_STUDY_HELIX ? gdr_rep_helix_deg(c) : c->model.spec.pinion_torque_N_m;
+        double v = kind == GDR_STUDY_HELIX ? gdr_rep_helix_deg(c) : c->info.pinion_torque_N_m;
         /* Case files state these to a few digits; 1e-6 relative tells
          * 10 from 10.5 and survives the degree-radian round trip. */
         if (fabs(v - value) <= 1e-6 * fabs(value))
@@ -112,7 +112,7 @@ void gdr_rep_td_src(gdr_buf *b, const gdr_case_results *c, const char *file, con
                     double value, double scale, int sig)
 {
     gdr_buf_append(b, "<td class=\"num\" data-case=\"");
-    gdr_buf_escape(b, c->model.spec.id);
+    gdr_buf_escape(b, c->info.id);
     gdr_buf_printf(b, "\" data-file=\"%s\" data-key=\"", file);
     gdr_buf_escape(b, key);
     gdr_buf_printf(b, "\" data-scale=\"%.17g\">", scale);

@@ -306,6 +306,21 @@ static gd_status stage_response(const char *path, const gd_response *r, gd_atomi
 
 /* ---------------------------------------------------------- public API */
 
+struct cJSON *gd_output_params_json(const gd_model *m, gd_error *err)
+{
+    builder b = {"params.json", err, GD_OK};
+    cJSON *root = cJSON_CreateObject();
+    if (root == NULL)
+        fail_nomem(&b);
+    else
+        build_params(&b, root, m);
+    if (b.st != GD_OK) {
+        cJSON_Delete(root);
+        return NULL;
+    }
+    return root;
+}
+
 gd_status gd_output_write_params(const char *path, const gd_model *m, gd_error *err)
 {
     assert(path != NULL && m != NULL);

@@ -47,4 +47,9 @@ gd_status gd_output_write_summary(const char *path, const gd_model *m, const gd_
                                   gd_output_summary_extend_fn extend, void *extend_ctx,
                                   gd_error *err);
 
+/* params.json's tree of m (the caller cJSON_Deletes it), for a file that
+ * carries it for a case without params.json; NULL (err set) when out of
+ * memory. */
+struct cJSON *gd_output_params_json(const gd_model *m, gd_error *err);
+
 #endif

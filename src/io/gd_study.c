@@ -1,0 +1,385 @@
+/* gd_study.c — gd_study_run (geardyn/study.h): a case file's whole study
+ * into a results folder. Every case is resolved first (bad input: an error,
+ * nothing written); the case file is copied byte for byte to DIR/case.ini
+ * and the case list written (DIR/cases.json); each case is solved, analysed
+ * and written (gd_pipeline_run_case) and its derived.json written; a failed
+ * case is reported, its message kept for provenance.json, and the others go
+ * on. Each written case is audited (gd_audit_case: solved once more with
+ * velocities stored, so the energy balance needs no further solve) and each
+ * study's middle case gets the one-at-a-time sensitivity of the file's
+ * [sensitivity] sections; audit.json, sensitivity.json (only with a
+ * [sensitivity] section) and provenance.json are written last.
+ *
+ * Not here: printing (the progress callback says what happens), figures,
+ * the report and the animation (render/, driven by the CLI).
+ */
+#define _XOPEN_SOURCE 700 /* realpath, gmtime_r */
+
+#include "geardyn/study.h"
+
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <cjson/cJSON.h>
+
+#include "gd_atomic_file.h"
+#include "gd_audit.h"
+#include "gd_clock.h"
+#include "gd_json.h"
+#include "gd_pipeline.h"
+#include "gd_sensitivity.h"
+#include "gd_sha256.h"
+#include "gd_study_derived.h"
+#include "geardyn/casefile.h"
+#include "geardyn/solve.h"
+#include "geardyn/version.h"
+
+typedef struct {
+    gd_study_progress_fn fn;
+    void *user;
+} reporter;
+
+static void tell(const reporter *r, gd_study_event_kind kind, size_t index, size_t count,
+                 const char *case_id, const char *message)
+{
+    if (r->fn == NULL)
+        return;
+    gd_study_event ev = {kind, index, count, case_id, message};
+    r->fn(&ev, r->user);
+}
+
+void gd_study_options_default(gd_study_options *opt)
+{
+    opt->stride = 0;
+    opt->window = GD_WINDOW_RECT;
+}
+
+/* Every case of the file resolved (with the stride override). */
+static gd_status load_models(const char *casefile, const gd_study_options *opt,
+                             gd_model **models, size_t *count, gd_error *err)
+{
+    gd_case_list list = {0};
+    *models = NULL;
+    *count = 0;
+    gd_status st = gd_casefile_load(casefile, &list, err);
+    if (st != GD_OK)
+        return st;
+    gd_model *m = calloc(list.count ? list.count : 1, sizeof *m);
+    if (m == NULL) {
+        gd_case_list_fini(&list);
+        return gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", casefile);
+    }
+    for (size_t i = 0; i < list.count; i++) {
+        gd_case_spec spec = list.cases[i];
+        if (opt->stride > 0)
+            spec.output_stride = opt->stride;
+        st = gd_model_resolve(&spec, &m[i], err);
+        if (st != GD_OK) {
+            char msg[GD_ERROR_MESSAGE_MAX];
+            snprintf(msg, sizeof msg, "%s", err->message);
+            gd_error_set(err, st, "%s: case '%s': %s", casefile, spec.id, msg);
+            for (size_t j = 0; j < i; j++)
+                gd_model_fini(&m[j]);
+            free(m);
+            gd_case_list_fini(&list);
+            return st;
+        }
+    }
+    *models = m;
+    *count = list.count;
+    gd_case_list_fini(&list);
+    return GD_OK;
+}
+
+static gd_status copy_file(const char *from, const char *to, gd_error *err)
+{
+    FILE *f = fopen(from, "rb");
+    if (f == NULL)
+        return gd_error_set(err, GD_ERR_IO, "%s: cannot open", from);
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    bool ok = buf != NULL;
+    while (ok) {
+        if (n == cap) {
+            char *p = realloc(buf, cap * 2);
+            if (p == NULL) {
+                ok = false;
+                break;
+            }
+            buf = p;
+            cap *= 2;
+        }
+        size_t k = fread(buf + n, 1, cap - n, f);
+        n += k;
+        if (k == 0)
+            break;
+    }
+    ok = ok && !ferror(f);
+    fclose(f);
+    gd_status st = ok ? gd_atomic_file_write_all(to, buf, n, err)
+                      : gd_error_set(err, GD_ERR_IO, "%s: read failed", from);
+    free(buf);
+    return st;
+}
+
+/* provenance.json (README.md, "Output files"). */
+static cJSON *provenance_json(const char *input, const gd_model *models, size_t n,
+                              const gd_pipeline_timing *t, const bool *ok,
+                              const gd_error *case_err, const double *audit_s,
+                              const gd_study_outcome *o)
+{
+    cJSON *root = cJSON_CreateObject();
+    char real[PATH_MAX];
+    const char *path = realpath(input, real) ? real : input;
+    char hex[GD_SHA256_HEX_SIZE] = "";
+    gd_error err;
+    gd_error_init(&err);
+    cJSON_AddStringToObject(root, "geardyn_version", GD_VERSION);
+    cJSON_AddStringToObject(root, "input_path", path);
+    if (gd_sha256_file_hex(input, hex, &err) == GD_OK)
+        cJSON_AddStringToObject(root, "input_sha256", hex);
+    else
+        cJSON_AddNullToObject(root, "input_sha256");
+    char date[32];
+    time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    cJSON_AddStringToObject(root, "date_utc", date);
+    cJSON *cases = cJSON_AddArrayToObject(root, "cases");
+    for (size_t i = 0; i < n; i++) {
+        cJSON *c = cJSON_CreateObject();
+        const gd_model *m = &models[i];
+        cJSON_AddStringToObject(c, "id", m->spec.id);
+        cJSON_AddBoolToObject(c, "written", ok[i]);
+        if (!ok[i]) /* why: the report names it */
+            cJSON_AddStringToObject(c, "error", case_err[i].message);
+        cJSON *s = cJSON_AddObjectToObject(c, "solver");
+        cJSON_AddStringToObject(s, "method", gd_solve_method_name(m->method));
+        cJSON_AddNumberToObject(s, "steps_per_mesh_period", m->steps_per_mesh_period);
+        cJSON_AddNumberToObject(s, "dt_s", m->dt_s);
+        cJSON_AddNumberToObject(s, "t_end_s", m->t_end_s);
+        cJSON_AddNumberToObject(s, "t_steady_s", m->t_steady_s);
+        cJSON_AddNumberToObject(s, "output_stride", m->output_stride);
+        if (m->method == GD_METHOD_ADAPTIVE) {
+            cJSON_AddNumberToObject(s, "rtol", m->rtol);
+            cJSON_AddNumberToObject(s, "atol", m->atol);
+        }
+        cJSON_AddNumberToObject(c, "steps", (double)t[i].steps);
+        cJSON_AddNumberToObject(c, "rows", (double)t[i].rows);
+        cJSON_AddNumberToObject(c, "solve_s", t[i].solve_s);
+        cJSON_AddNumberToObject(c, "analysis_s", t[i].analysis_s);
+        cJSON_AddNumberToObject(c, "write_s", t[i].write_s);
+        cJSON_AddNumberToObject(c, "audit_s", audit_s[i]);
+        cJSON_AddItemToArray(cases, c);
+    }
+    cJSON *tm_ = cJSON_AddObjectToObject(root, "timings");
+    cJSON_AddNumberToObject(tm_, "solve_s", o->solve_s);
+    cJSON_AddNumberToObject(tm_, "analysis_s", o->analysis_s);
+    cJSON_AddNumberToObject(tm_, "write_s", o->write_s);
+    cJSON_AddNumberToObject(tm_, "audit_s", o->audit_s);
+    cJSON_AddNumberToObject(tm_, "sensitivity_s", o->sensitivity_s);
+    return root;
+}
+
+/* Audits every written case into DIR/audit.json. */
+static bool run_audit(const reporter *rep, const char *dir, const gd_model *models, size_t n,
+                      const bool *ok, double *audit_s)
+{
+    gd_audit_result *res = calloc(n ? n : 1, sizeof *res);
+    if (res == NULL)
+        return false;
+    size_t k = 0;
+    bool all = true;
+    for (size_t i = 0; i < n; i++) {
+        audit_s[i] = 0.0;
+        if (!ok[i])
+            continue;
+        tell(rep, GD_STUDY_AUDIT, i, n, models[i].spec.id, NULL);
+        double t0 = gd_clock_seconds();
+        gd_error err;
+        gd_error_init(&err);
+        gd_response r = {0};
+        gd_solve_options so;
+        gd_solve_options_default(&so);
+        so.store_velocity = true;
+        gd_status st = gd_solve_ex(&models[i], &so, &r, &err);
+        if (st == GD_OK)
+            st = gd_audit_case(&models[i], &r, &res[k], &err);
+        gd_response_fini(&r);
+        audit_s[i] = gd_clock_seconds() - t0;
+        if (st != GD_OK) {
+            tell(rep, GD_STUDY_AUDIT_FAILED, i, n, models[i].spec.id, err.message);
+            all = false;
+            continue;
+        }
+        k++;
+    }
+    gd_error err;
+    gd_error_init(&err);
+    if (gd_audit_write_json(dir, res, k, &err) != GD_OK) {
+        tell(rep, GD_STUDY_FILE_FAILED, 0, n, NULL, err.message);
+        all = false;
+    }
+    free(res);
+    return all;
+}
+
+/* Sensitivity of each study's middle case (the base case when the file
+ * has no study). Nothing is written when the file has no [sensitivity]. */
+static bool run_sensitivity(const reporter *rep, const char *dir, const char *casefile,
+                            const gd_model *models, size_t n, const bool *ok)
+{
+    gd_case_list list = {0};
+    gd_error err;
+    gd_error_init(&err);
+    if (gd_casefile_load(casefile, &list, &err) != GD_OK) {
+        tell(rep, GD_STUDY_FILE_FAILED, 0, n, NULL, err.message);
+        return false;
+    }
+    if (list.n_sensitivity == 0) {
+        gd_case_list_fini(&list);
+        return true;
+    }
+    gd_sensitivity_result *res = calloc(n ? n : 1, sizeof *res);
+    size_t k = 0;
+    bool all = res != NULL;
+    for (size_t i = 0; i < n && res; i++) {
+        /* only the middle case of each study (the base case has study "") */
+        const char *study = models[i].spec.study;
+        size_t count = 0, pos = 0;
+        for (size_t j = 0; j < n; j++) {
+            if (strcmp(models[j].spec.study, study) != 0)
+                continue;
+            pos += j < i;
+            count++;
+        }
+        if (pos != count / 2 || !ok[i])
+            continue;
+        tell(rep, GD_STUDY_SENSITIVITY, i, list.n_sensitivity, models[i].spec.id, NULL);
+        gd_error_init(&err);
+        if (gd_sensitivity_run_case(&list, models[i].spec.id, &res[k], &err) != GD_OK) {
+            tell(rep, GD_STUDY_SENSITIVITY_FAILED, i, list.n_sensitivity, models[i].spec.id,
+                 err.message);
+            all = false;
+            continue;
+        }
+        k++;
+    }
+    gd_error_init(&err);
+    if (res && gd_sensitivity_write_json(dir, res, k, &err) != GD_OK) {
+        tell(rep, GD_STUDY_FILE_FAILED, 0, n, NULL, err.message);
+        all = false;
+    }
+    for (size_t j = 0; j < k; j++)
+        gd_sensitivity_result_fini(&res[j]);
+    free(res);
+    gd_case_list_fini(&list);
+    return all;
+}
+
+/* Solves and writes every case, then the audit, the sensitivity and
+ * provenance.json. */
+static gd_status run_cases(const reporter *rep, const char *casefile,
+                           const gd_study_options *opt, const char *dir,
+                           const gd_model *models, size_t n, gd_study_outcome *o,
+                           gd_error *err)
+{
+    gd_pipeline_timing *t = calloc(n ? n : 1, sizeof *t);
+    bool *ok = calloc(n ? n : 1, sizeof *ok);
+    double *audit_s = calloc(n ? n : 1, sizeof *audit_s);
+    gd_error *case_err = calloc(n ? n : 1, sizeof *case_err);
+    gd_status st = GD_OK;
+    if (t == NULL || ok == NULL || audit_s == NULL || case_err == NULL) {
+        st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", dir);
+        goto done;
+    }
+    gd_spectrum *ws = NULL;
+    for (size_t i = 0; i < n; i++) {
+        gd_error_init(&case_err[i]);
+        ok[i] = gd_pipeline_run_case(&models[i], dir, opt->window, &ws, &t[i], &case_err[i]) ==
+                GD_OK;
+        if (!ok[i]) {
+            o->failed++;
+            tell(rep, GD_STUDY_CASE_FAILED, i, n, models[i].spec.id, case_err[i].message);
+        }
+        o->solve_s += t[i].solve_s;
+        o->analysis_s += t[i].analysis_s;
+        o->write_s += t[i].write_s;
+        gd_error derr;
+        gd_error_init(&derr);
+        if (gd_study_write_derived(dir, &models[i], ok[i], &derr) != GD_OK) {
+            tell(rep, GD_STUDY_FILE_FAILED, i, n, models[i].spec.id, derr.message);
+            o->side_ok = false;
+        }
+    }
+    gd_spectrum_free(ws);
+
+    double ta = gd_clock_seconds();
+    bool side = run_audit(rep, dir, models, n, ok, audit_s);
+    double tb = gd_clock_seconds();
+    side = run_sensitivity(rep, dir, casefile, models, n, ok) && side;
+    double tc = gd_clock_seconds();
+    o->audit_s = tb - ta;
+    o->sensitivity_s = tc - tb;
+
+    cJSON *prov = provenance_json(casefile, models, n, t, ok, case_err, audit_s, o);
+    char path[GD_PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/provenance.json", dir);
+    gd_error perr;
+    gd_error_init(&perr);
+    if (prov == NULL)
+        gd_error_set(&perr, GD_ERR_NOMEM, "%s: out of memory", path);
+    if (prov == NULL || gd_json_write_file(path, prov, &perr) != GD_OK) {
+        tell(rep, GD_STUDY_FILE_FAILED, 0, n, NULL, perr.message);
+        side = false;
+    }
+    cJSON_Delete(prov);
+    o->side_ok = o->side_ok && side;
+done:
+    free(t);
+    free(ok);
+    free(audit_s);
+    free(case_err);
+    return st;
+}
+
+gd_status gd_study_run(const char *casefile, const gd_study_options *opt,
+                       const char *results_dir, gd_study_progress_fn progress, void *user,
+                       gd_study_outcome *out, gd_error *err)
+{
+    gd_study_options defaults;
+    gd_study_options_default(&defaults);
+    if (opt == NULL)
+        opt = &defaults;
+    memset(out, 0, sizeof *out);
+    out->side_ok = true;
+    reporter rep = {progress, user};
+    gd_model *models = NULL;
+    size_t n = 0;
+    gd_status st = load_models(casefile, opt, &models, &n, err);
+    if (st != GD_OK)
+        return st;
+    out->cases = n;
+    char path[GD_PATH_MAX + 16];
+    snprintf(path, sizeof path, "%s/case.ini", results_dir);
+    st = gd_atomic_file_mkdirs(results_dir, err);
+    if (st == GD_OK)
+        st = copy_file(casefile, path, err);
+    if (st == GD_OK) {
+        gd_error cerr;
+        gd_error_init(&cerr);
+        if (gd_study_write_cases(results_dir, models, n, &cerr) != GD_OK) {
+            tell(&rep, GD_STUDY_FILE_FAILED, 0, n, NULL, cerr.message);
+            out->side_ok = false;
+        }
+        st = run_cases(&rep, casefile, opt, results_dir, models, n, out, err);
+    }
+    for (size_t i = 0; i < n; i++)
+        gd_model_fini(&models[i]);
+    free(models);
+    return st;
+}
