@@ -8,3 +8,6 @@ gd_add_test(test_report_browser SLOW LIBS geardyn_report)
 add_dependencies(test_report_browser geardyn)
 target_compile_definitions(test_report_browser PRIVATE
   GDR_ARTEFACT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+# The study runner (library) and a results folder that stands alone.
+gd_add_test(test_study SLOW LIBS geardyn_report)
+add_dependencies(test_study geardyn)
