@@ -8,7 +8,7 @@ add_executable(geardyn
   gd_cli_run.c
   gd_cli_modes.c
   gd_cli_animate.c
-  gd_cli_report.c
+  gd_cli_report.c gd_cli_report_anim.c
 )
 target_compile_options(geardyn PRIVATE ${GD_WARNINGS})
 target_link_libraries(geardyn PRIVATE geardyn_core geardyn_gears3d geardyn_report)

@@ -9,6 +9,7 @@
 #define GD_CLI_H
 
 #include <stdbool.h>
+#include <sys/types.h>
 
 #include "geardyn/casefile.h"
 #include "geardyn/model.h"
@@ -52,6 +53,24 @@ void gd_cli_models_free(gd_model *models, size_t count);
  * report's provenance) and returns false. */
 bool gd_cli_solve_case(const gd_cli_options *opt, const gd_model *m, gd_spectrum **ws,
                        gd_cli_case_timing *timing, gd_error *err);
+
+/* The report's animation (gd_cli_report_anim.c): rendered into
+ * DIR/GD_CLI_ANIM_REL_DIR by a child process that gd_cli_anim_start forks
+ * (or, when it cannot, at the join); gd_cli_anim_join waits for it, sets
+ * *seconds to the time it took and says (printing why not) whether it was
+ * written. models must live until the join. */
+#define GD_CLI_ANIM_REL_DIR "animation"
+typedef struct {
+    const gd_model *m;
+    size_t index;                /* the animated case */
+    char dir[GD_PATH_MAX + 16];
+    struct { gd_status st; double seconds; gd_error err; } res; /* through the pipe */
+    pid_t child;                 /* > 0: rendering there; else rendered at the join */
+    int fd;                      /* read end of its result pipe */
+    bool case_failed, ok;        /* the animated case failed; the animation was written */
+} gd_cli_anim;
+void gd_cli_anim_start(gd_cli_anim *job, const char *dir, const gd_model *models, size_t n);
+bool gd_cli_anim_join(void *job, double *seconds);
 
 int gd_cli_run(int argc, char **argv);
 int gd_cli_report(int argc, char **argv);

@@ -1,0 +1,98 @@
+/* gd_cli_report_anim.c — the report's tooth-contact animation, rendered
+ * by a child process (gd_cli.h): the helix study's middle case (else the
+ * first) solved again (gd_solve) and drawn into DIR/animation/
+ * (gdr_animate_case), its status and time sent back through a pipe. It is
+ * forked once the models are resolved and joined just before the page is
+ * written, so it runs beside the study and the figures on the second core
+ * (24 frames at 640 x 480: about 1.6 s, under the paper report's 2 s of
+ * solves and figures; 48 at 800 x 600, the animate defaults, would make
+ * the page wait). A process rather than a thread: cairo numbers every
+ * surface from one process-wide counter and writes that number into each
+ * SVG, so the animation's surfaces drawn beside the figures in one process
+ * would make the SVGs differ from run to run and from `--from`; a separate
+ * process also keeps OSMesa's memory out of the report's.
+ */
+#define _XOPEN_SOURCE 700 /* fork, pipe */
+
+#include <stdio.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "gd_cli.h"
+#include "gd_clock.h"
+#include "gdr_animation.h"
+#include "geardyn/solve.h"
+
+enum { ANIM_FRAMES = 24, ANIM_WIDTH = 640, ANIM_HEIGHT = 480 };
+
+static void anim_render(gd_cli_anim *job)
+{
+    double t0 = gd_clock_seconds();
+    gd_error_init(&job->res.err);
+    gd_response r = {0};
+    gdr_animate_options ao;
+    gdr_animate_options_default(&ao);
+    ao.frames = ANIM_FRAMES, ao.width = ANIM_WIDTH, ao.height = ANIM_HEIGHT;
+    job->res.st = gd_solve(job->m, &r, &job->res.err);
+    if (job->res.st == GD_OK)
+        job->res.st = gdr_animate_case(job->m, &r, &ao, job->dir, &job->res.err);
+    gd_response_fini(&r);
+    job->res.seconds = gd_clock_seconds() - t0;
+}
+
+/* Picks the case (the helix study's middle one, else the first) and forks. */
+void gd_cli_anim_start(gd_cli_anim *job, const char *dir, const gd_model *models, size_t n)
+{
+    size_t count = 0, k = 0;
+    *job = (gd_cli_anim){.child = -1, .fd = -1};
+    for (size_t i = 0; i < n; i++)
+        count += strcmp(models[i].spec.study, "helix") == 0;
+    for (size_t i = 0; i < n && job->index == 0; i++)
+        if (strcmp(models[i].spec.study, "helix") == 0 && k++ == count / 2)
+            job->index = i;
+    job->m = &models[job->index];
+    snprintf(job->dir, sizeof job->dir, "%s/%s", dir, GD_CLI_ANIM_REL_DIR);
+    int fds[2];
+    if (pipe(fds) != 0)
+        return;     /* rendered at the join instead */
+    fflush(NULL);   /* nothing buffered is written twice */
+    pid_t pid = fork();
+    if (pid == 0) {
+        close(fds[0]);
+        anim_render(job);
+        _exit(write(fds[1], &job->res, sizeof job->res) == (ssize_t)sizeof job->res ? 0 : 1);
+    }
+    close(fds[1]);
+    if (pid < 0)
+        close(fds[0]);
+    else
+        job->child = pid, job->fd = fds[0];
+}
+
+/* Waits for the animation (or renders it now); whether it was written. */
+bool gd_cli_anim_join(void *user, double *seconds)
+{
+    gd_cli_anim *job = user;
+    if (job->child > 0) {
+        size_t got = 0;
+        for (ssize_t k = 1; got < sizeof job->res && k > 0; got += k > 0 ? (size_t)k : 0)
+            k = read(job->fd, (char *)&job->res + got, sizeof job->res - got);
+        close(job->fd);
+        int status = 0;
+        waitpid(job->child, &status, 0);
+        job->child = -1;
+        if (got != sizeof job->res) {
+            gd_error_init(&job->res.err);
+            job->res.st = gd_error_set(&job->res.err, GD_ERR_IO, "the animation process "
+                                       "ended without a result (wait status %d)", status);
+        }
+    } else {
+        anim_render(job);
+    }
+    *seconds = job->res.seconds;
+    if (!(job->ok = job->res.st == GD_OK))
+        fprintf(stderr, "geardyn report: %s: animation not written: %s\n", job->m->spec.id,
+                job->res.err.message);
+    return job->ok;
+}
