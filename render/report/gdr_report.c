@@ -176,7 +176,7 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
         gdr_buf_append(b, " ms at 300 rpm for every β (<a href=\"#note-3\">Note 3</a>).</li>\n");
     }
     if (res->count > 0) {
-        /* derived.json: gd_modes_printed_sign_min_eigenvalue of the case */
+        /* derived.json: the printed-sign eigenvalue the study computed */
         double lam = res->cases[0].info.derived.printed_sign_min_eigenvalue_per_s2;
         if (isfinite(lam)) {
             gdr_buf_append(b, "<li>The paper's printed rotational equations are unstable: their linearised "

@@ -103,7 +103,7 @@ void gdr_report_sec_model(gdr_report_ctx *ctx, gdr_buf *b)
                       "<th class=\"num\">corrected: λ<sub>min</sub> (s<sup>−2</sup>)</th><th class=\"num\">corrected: next λ (s<sup>−2</sup>)</th></tr></thead><tbody>\n");
     for (size_t k = 0; k < n; k++) {
         const gdr_case_results *c = &ctx->res->cases[idx[k]];
-        /* derived.json: gd_modes_printed_sign_min_eigenvalue, gd_modes_compute */
+        /* derived.json: the eigenvalues the study computed */
         double lam = c->info.derived.printed_sign_min_eigenvalue_per_s2;
         gdr_buf_append(b, "<tr>");
         gdr_rep_td_value(b, gdr_rep_helix_deg(c));
