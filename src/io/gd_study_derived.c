@@ -5,8 +5,9 @@
  * case-file inputs, the pair geometry, solid-disc masses and inertias (the
  * model resolved again with the given ones removed), the stiffness as
  * solved beside the contact-line and ISO 6336-1 models of the same
- * geometry, the modes' eigenvalues and the printed-sign eigenvalue
- * (the equations as the paper prints them: README, Where the paper is wrong, and what geardyn does).
+ * geometry, the modes' eigenvalues and the printed-sign eigenvalue (the
+ * equations as the paper prints them: README, Where the paper is wrong,
+ * and what geardyn does).
  *
  * A quantity that cannot be computed for the case (a model that does not
  * resolve) is null. Not here: anything that needs the solved response.
