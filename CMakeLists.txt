@@ -1,4 +1,5 @@
-cmake_minimum_required(VERSION 3.18)
+# 3.24: $<LINK_LIBRARY:WHOLE_ARCHIVE> for the shared libgeardyn.
+cmake_minimum_required(VERSION 3.24)
 project(geardyn VERSION 0.1.0 LANGUAGES C)
 
 set(CMAKE_C_STANDARD 17)
@@ -18,11 +19,16 @@ set(GD_WARNINGS -Wall -Wextra -Wshadow -Wundef -Wconversion
 if(GD_WERROR)
   list(APPEND GD_WARNINGS -Werror)
 endif()
+# GD_SANITIZE_FLAGS: also what a program compiled by hand against this
+# build's libgeardyn.so needs (tests/library.cmake).
+set(GD_SANITIZE_FLAGS "")
 if(GD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=all)
+  set(GD_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=all)
+  add_compile_options(${GD_SANITIZE_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
+string(REPLACE ";" " " GD_SANITIZE_FLAGS_STRING "${GD_SANITIZE_FLAGS}")
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
@@ -46,6 +52,13 @@ pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebpmux libwebp)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_C_VISIBILITY_PRESET hidden)
 
+include(GNUInstallDirs)
+
+# The public API: what libgeardyn exports and `cmake --install` installs
+# (README.md, "Using geardyn as a library"); everything else is internal.
+file(GLOB GD_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/geardyn/*.h)
+list(APPEND GD_PUBLIC_HEADERS ${PROJECT_BINARY_DIR}/generated/geardyn/version.h)
+
 # The version string is the one place geardyn's version is defined.
 configure_file(include/geardyn/version.h.in
                ${CMAKE_BINARY_DIR}/generated/geardyn/version.h @ONLY)
@@ -55,6 +68,28 @@ add_subdirectory(src)      # the solver library
 add_subdirectory(render)   # figures, 3D frames, the report
 add_subdirectory(cli)      # the command line
 add_subdirectory(bench)    # programs that print speed figures
+
+# Installed: bin/geardyn (cli/CMakeLists.txt), lib/libgeardyn.so*, the
+# public headers, geardyn.pc and the CMake package geardyn::geardyn.
+install(FILES ${GD_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/geardyn)
+file(RELATIVE_PATH GD_PC_PREFIX_FROM_PCDIR
+     /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" GD_PC_PREFIX_FROM_PCDIR "${GD_PC_PREFIX_FROM_PCDIR}")
+configure_file(cmake/geardyn.pc.in ${PROJECT_BINARY_DIR}/geardyn.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/geardyn.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+include(CMakePackageConfigHelpers)
+set(GD_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/geardyn)
+install(EXPORT geardynTargets NAMESPACE geardyn:: DESTINATION ${GD_CMAKE_DIR})
+configure_package_config_file(cmake/geardynConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/geardynConfig.cmake INSTALL_DESTINATION ${GD_CMAKE_DIR})
+# 0.x: a new minor version may change the API (the soname is 0 throughout).
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/geardynConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/geardynConfig.cmake
+              ${PROJECT_BINARY_DIR}/geardynConfigVersion.cmake
+        DESTINATION ${GD_CMAKE_DIR})
 
 enable_testing()
 add_subdirectory(tests)

@@ -12,4 +12,4 @@ add_executable(geardyn
 )
 target_compile_options(geardyn PRIVATE ${GD_WARNINGS})
 target_link_libraries(geardyn PRIVATE geardyn_core geardyn_gears3d geardyn_report)
-install(TARGETS geardyn RUNTIME DESTINATION bin)
+install(TARGETS geardyn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -3,7 +3,7 @@
 # #include does not compile, and an upward call does not link.
 # (tests/check_layers.sh checks the same from the sources.)
 #
-#   base      status, clock, JSON writer, atomic files, SHA-256, number formatter
+#   base      status, version, clock, JSON writer, atomic files, SHA-256, number formatter
 #   gear      ISO 21771 geometry, contact line, ISO 6336 stiffness, stiffness models
 #   case      the case-file reader, its keys, studies, [sensitivity]
 #   model     the resolved 6-DOF model, modes, the time grid
@@ -24,7 +24,7 @@ endfunction()
 
 gd_add_layer(base
   SOURCES base/gd_status.c base/gd_clock.c base/gd_atomic_file.c base/gd_json.c
-          base/gd_format.c base/gd_sha256.c
+          base/gd_format.c base/gd_sha256.c base/gd_version.c
   LINKS PkgConfig::CJSON m)
 target_include_directories(geardyn_base PUBLIC ${PROJECT_SOURCE_DIR}/include
                            ${PROJECT_BINARY_DIR}/generated)
@@ -61,3 +61,35 @@ gd_add_layer(io
 # (the command line, tests, benchmarks).
 add_library(geardyn_core INTERFACE)
 target_link_libraries(geardyn_core INTERFACE geardyn_io)
+
+# The shared libgeardyn: every layer's archive linked whole into one .so.
+# The objects are compiled with hidden visibility, so its dynamic symbol
+# table holds exactly the GD_API functions of include/geardyn/ (the test
+# libgeardyn_exports checks it); the dependencies stay shared libraries of
+# their own, linked PRIVATE (no public header includes theirs).
+# Its only "sources" are the public headers: the code is in the archives.
+set(GD_LAYERS base gear case model solve analysis io)
+add_library(geardyn_shared SHARED ${GD_PUBLIC_HEADERS})
+add_library(geardyn::geardyn ALIAS geardyn_shared)
+list(TRANSFORM GD_LAYERS PREPEND geardyn_ OUTPUT_VARIABLE gd_layer_targets)
+# Each layer also reaches the link as a dependency of the one above it:
+# the override makes every occurrence whole-archive, not only the top one.
+target_link_libraries(geardyn_shared PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,geardyn_io>")
+string(REPLACE ";" "," gd_layer_list "${gd_layer_targets}")
+set_target_properties(geardyn_shared PROPERTIES
+  OUTPUT_NAME geardyn
+  EXPORT_NAME geardyn
+  LINKER_LANGUAGE C
+  VERSION ${PROJECT_VERSION}
+  SOVERSION 0
+  LINK_LIBRARY_OVERRIDE "WHOLE_ARCHIVE,${gd_layer_list}")
+# Every symbol the layers use must be resolved by the libraries named here.
+target_link_options(geardyn_shared PRIVATE -Wl,--no-undefined)
+target_include_directories(geardyn_shared PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+install(TARGETS geardyn_shared EXPORT geardynTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

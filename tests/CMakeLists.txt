@@ -35,3 +35,4 @@ include(figures.cmake)     # render: results folder, the report's figures
 include(gears3d.cmake)     # render: 3D frames, plane of action
 include(cli.cmake)         # the command-line program end to end
 include(report.cmake)      # render: the HTML report, `geardyn report`
+include(library.cmake)     # public headers, libgeardyn.so exports, install

@@ -1,15 +1,16 @@
-/* gd_case.h — one case as the case file states it (SI inside), before the
+/* geardyn/case.h — one case as the case file states it (SI inside), before the
  * model is resolved. Plain data: copyable by assignment, owns no memory.
  *
  * A value of 0 in a "0: derive" field means "not given": the model derives
  * it (masses from density and geometry, damping from the ratios, the step
  * from the modal analysis).
  */
-#ifndef GD_CASE_H
-#define GD_CASE_H
+#ifndef GEARDYN_CASE_H
+#define GEARDYN_CASE_H
 
 #include <stdbool.h>
 
+#include "geardyn/export.h"
 #include "geardyn/geometry.h"
 #include "geardyn/stiffness.h"
 
@@ -52,13 +53,13 @@ typedef struct {
 
     gd_stiffness_spec stiffness;
 
-    double mesh_damping_ratio;             /* zeta_m (MODEL.md §4) */
+    double mesh_damping_ratio;             /* zeta_m (README.md, "The model", Damping) */
     double support_damping_ratio;          /* zeta_b */
     double mesh_damping_N_s_per_m;         /* < 0: from mesh_damping_ratio */
     bool damping_in_backlash;              /* true: c_m delta' always (the paper's form) */
 
     gd_method method;
-    int steps_per_mesh_period;             /* 0: from the modal analysis (MODEL.md §6) */
+    int steps_per_mesh_period;             /* 0: from the modal analysis (README.md, "The model", Modes) */
     double t_end_s;
     double t_steady_s;
     double rtol, atol;                     /* adaptive method */
@@ -66,7 +67,8 @@ typedef struct {
     int output_stride;                     /* 0: automatic; rows every stride steps */
 } gd_case_spec;
 
-/* Fills the defaults the case-file reference documents. */
-void gd_case_spec_defaults(gd_case_spec *spec);
+/* Fills every field of *spec with the defaults the case-file reference
+ * (README.md) documents; the id, title and paths are "". Cannot fail. */
+GD_API void gd_case_spec_defaults(gd_case_spec *spec);
 
 #endif

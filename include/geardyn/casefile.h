@@ -1,4 +1,4 @@
-/* gd_casefile.h — reads an INI case file (inih) into the list of cases it
+/* geardyn/casefile.h — reads an INI case file (inih) into the list of cases it
  * defines: the base case, or, when the file has studies, one case per study
  * value (several studies per file).
  *
@@ -10,13 +10,14 @@
  * lists one-at-a-time variations of the cases' assumptions; each is checked
  * at load time against a copy of every case it applies to.
  */
-#ifndef GD_CASEFILE_H
-#define GD_CASEFILE_H
+#ifndef GEARDYN_CASEFILE_H
+#define GEARDYN_CASEFILE_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
 #include "geardyn/case.h"
+#include "geardyn/export.h"
 #include "geardyn/status.h"
 
 /* One entry of a [sensitivity] section (README.md's case-file reference): one or more
@@ -47,11 +48,17 @@ typedef struct {
     gd_sensitivity_variation *sensitivity;   /* owned; in file order */
 } gd_case_list;
 
-gd_status gd_casefile_load(const char *path, gd_case_list *out, gd_error *err);
-void gd_case_list_fini(gd_case_list *list);
+/* Reads the case file at path into *out (overwritten; at least one case;
+ * the caller owns the arrays: gd_case_list_fini). GD_ERR_IO when the file cannot be read,
+ * GD_ERR_INPUT on any bad line, key or value (err->message names the file,
+ * line and key), GD_ERR_NOMEM; *out is then empty and needs no fini. */
+GD_API gd_status gd_casefile_load(const char *path, gd_case_list *out, gd_error *err);
+/* Frees what gd_casefile_load allocated and empties *list; safe on an
+ * empty or finalised list and on NULL. */
+GD_API void gd_case_list_fini(gd_case_list *list);
 
 /* The index of the case with this id, or -1. */
-long gd_case_list_find(const gd_case_list *list, const char *id);
+GD_API long gd_case_list_find(const gd_case_list *list, const char *id);
 
 /* Where the value of key section_dot_key ("pinion.teeth") of case i came
  * from, for messages about errors found after loading (when the model is
@@ -59,8 +66,8 @@ long gd_case_list_find(const gd_case_list *list, const char *id);
  * written (its default, or a list without origins); *from_study is true when
  * the line is a list of the case's study (list->cases[i].study). Returns
  * false for an unknown key. */
-bool gd_case_list_origin(const gd_case_list *list, size_t i, const char *section_dot_key,
-                         int *line, bool *from_study);
+GD_API bool gd_case_list_origin(const gd_case_list *list, size_t i, const char *section_dot_key,
+                                int *line, bool *from_study);
 
 /* Sets one key of spec as a case file would: section_dot_key is
  * "section.key" ("damping.mesh_ratio"), value the text after '='. The same
@@ -68,16 +75,16 @@ bool gd_case_list_origin(const gd_case_list *list, size_t i, const char *section
  * table_file path is taken from spec->source_path's folder). On error spec
  * is unchanged and err says "section.key = value: reason" (with
  * spec->source_path in front when it has one). case.id cannot be set. */
-gd_status gd_casefile_apply_override(gd_case_spec *spec, const char *section_dot_key,
-                                     const char *value, gd_error *err);
+GD_API gd_status gd_casefile_apply_override(gd_case_spec *spec, const char *section_dot_key,
+                                            const char *value, gd_error *err);
 
 /* The value of a key in spec as case-file text, in the key's unit
  * ("0.05", "pitch", "true", "auto", "derived" for a mass, inertia or damper
  * left to be derived), into buf[size]. GD_ERR_INPUT for an unknown key. */
-gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *section_dot_key,
-                                   char *buf, size_t size, gd_error *err);
+GD_API gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *section_dot_key,
+                                          char *buf, size_t size, gd_error *err);
 
 /* Whether variation v applies to case c (v->study empty, or c's study). */
-bool gd_sensitivity_variation_applies(const gd_sensitivity_variation *v, const gd_case_spec *c);
+GD_API bool gd_sensitivity_variation_applies(const gd_sensitivity_variation *v, const gd_case_spec *c);
 
 #endif

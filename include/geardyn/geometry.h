@@ -1,12 +1,12 @@
-/* gd_geometry.h — helical gear pair geometry after ISO 21771
- * (shared/design/MODEL.md §1 carries the formulas; the project's copy of
- * them is the comment block of gd_geometry.c).
+/* geardyn/geometry.h — helical gear pair geometry after ISO 21771
+ * (the formulas are in the comment block of gd_geometry.c).
  *
  * Pure functions of the tooth data: no allocation, no state.
  */
-#ifndef GD_GEOMETRY_H
-#define GD_GEOMETRY_H
+#ifndef GEARDYN_GEOMETRY_H
+#define GEARDYN_GEOMETRY_H
 
+#include "geardyn/export.h"
 #include "geardyn/status.h"
 
 /* One gear's tooth data (SI; angles in radians). */
@@ -70,12 +70,12 @@ typedef struct {
  * wants). An addendum or dedendum coefficient of 0 means the default (1.0,
  * 1.25). Tips are not shortened: r_a = r + m_n (h_a + x). *out is written
  * only on success. */
-gd_status gd_geometry_resolve(const gd_pair_teeth *in, gd_pair_geometry *out,
-                              gd_error *err);
+GD_API gd_status gd_geometry_resolve(const gd_pair_teeth *in, gd_pair_geometry *out,
+                                     gd_error *err);
 
 /* inv(a) = tan(a) - a, and its inverse by Newton iteration (a in [0, pi/2));
  * the inverse returns NaN for a negative or non-finite argument. */
-double gd_geometry_involute(double a_rad);
-double gd_geometry_involute_inverse(double inv_value);
+GD_API double gd_geometry_involute(double a_rad);
+GD_API double gd_geometry_involute_inverse(double inv_value);
 
 #endif

@@ -1,18 +1,19 @@
-/* gd_model.h — the resolved 6-DOF bending–torsion–axial model of one
- * helical pair (shared/spec/outputs.md gives the equations), built from a
+/* geardyn/model.h — the resolved 6-DOF bending–torsion–axial model of one
+ * helical pair (README.md, "The model", gives the equations), built from a
  * gd_case_spec: geometry, masses, supports, damping, stiffness, time step
  * and initial state, exactly as solved and as params.json records it.
  *
  * State vector (GD_STATE_DIM = 12): q = (y_p, z_p, th_p, y_g, z_g, th_g),
  * then their velocities in the same order.
  */
-#ifndef GD_MODEL_H
-#define GD_MODEL_H
+#ifndef GEARDYN_MODEL_H
+#define GEARDYN_MODEL_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
 #include "geardyn/case.h"
+#include "geardyn/export.h"
 #include "geardyn/geometry.h"
 #include "geardyn/stiffness.h"
 #include "geardyn/status.h"
@@ -61,34 +62,40 @@ typedef struct {
 } gd_model;
 
 /* Resolves spec into *out (which then owns memory: gd_model_fini). Runs the
- * modal analysis for the default step and the damping ratios. */
-gd_status gd_model_resolve(const gd_case_spec *spec, gd_model *out, gd_error *err);
-void gd_model_fini(gd_model *m);
+ * modal analysis for the default step and the damping ratios. Fails with
+ * GD_ERR_INPUT (err->key, when set, names the case-file key at fault),
+ * GD_ERR_STIFFNESS, GD_ERR_IO (a stiffness table) or GD_ERR_NUMERIC (the
+ * eigenproblem); *out then owns nothing (gd_model_fini is harmless). */
+GD_API gd_status gd_model_resolve(const gd_case_spec *spec, gd_model *out, gd_error *err);
+/* Frees what *m owns (the stiffness table; m->stiffness is zeroed); safe on
+ * a zeroed or finalised model and on NULL. */
+GD_API void gd_model_fini(gd_model *m);
 
 /* v = d(delta)/dq: (cos b, sin b, R_p cos b, -cos b, -sin b, -R_g cos b). */
-void gd_model_mesh_direction(const gd_model *m, double v[GD_DOF]);
+GD_API void gd_model_mesh_direction(const gd_model *m, double v[GD_DOF]);
 
 /* delta of a state, the backlash function f(delta), and the mesh forces. */
-double gd_model_delta(const gd_model *m, const double *state);
-double gd_model_backlash(double delta, double D);
+GD_API double gd_model_delta(const gd_model *m, const double *state);
+GD_API double gd_model_backlash(double delta, double D);
 /* Phi(delta) = 1/2 (|delta| - D)^2 outside the clearance, else 0: the mesh
- * potential per unit stiffness, Phi' = f (MODEL.md §2). */
-double gd_model_backlash_potential(double delta, double D);
+ * potential per unit stiffness, Phi' = f. */
+GD_API double gd_model_backlash_potential(double delta, double D);
 /* F_n = k f(delta) + c_m delta' (c_m term only in contact when
  * damping_in_backlash is false). */
-double gd_model_mesh_force(const gd_model *m, double k, double delta, double delta_dot);
+GD_API double gd_model_mesh_force(const gd_model *m, double k, double delta, double delta_dot);
 
 /* The generic right-hand side (gd_ode_rhs signature; params is the gd_model),
  * with k from gd_stiffness_eval at t / T_m. Returns 0. */
-int gd_model_rhs(double t, const double *y, double *dydt, void *params);
+GD_API int gd_model_rhs(double t, const double *y, double *dydt, void *params);
 
-/* Static equilibrium (MODEL.md §2) into state[12]. */
-void gd_model_static_state(const gd_model *m, double state[GD_STATE_DIM]);
+/* Static equilibrium into state[12], velocities 0: delta = D + F_n static /
+ * k_mean, the supports deflected by F_y and F_z, th_g = 0. */
+GD_API void gd_model_static_state(const gd_model *m, double state[GD_STATE_DIM]);
 
 /* Diagonal mass and the linearised stiffness K = K_supports + k_mean v v^T
  * (row-major 6x6). printed_signs: the paper's printed rotational rows. */
-void gd_model_mass_diagonal(const gd_model *m, double mass[GD_DOF]);
-void gd_model_stiffness_matrix(const gd_model *m, bool printed_signs,
-                               double K[GD_DOF * GD_DOF]);
+GD_API void gd_model_mass_diagonal(const gd_model *m, double mass[GD_DOF]);
+GD_API void gd_model_stiffness_matrix(const gd_model *m, bool printed_signs,
+                                      double K[GD_DOF * GD_DOF]);
 
 #endif

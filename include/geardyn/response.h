@@ -1,13 +1,14 @@
-/* gd_response.h — the solved time series of one case: the rows of
+/* geardyn/response.h — the solved time series of one case: the rows of
  * response.csv held in memory, column by column (so that each signal is one
  * contiguous array for statistics and FFTs).
  */
-#ifndef GD_RESPONSE_H
-#define GD_RESPONSE_H
+#ifndef GEARDYN_RESPONSE_H
+#define GEARDYN_RESPONSE_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "geardyn/export.h"
 #include "geardyn/status.h"
 
 /* The number of generalised coordinates, as gd_model.h's GD_DOF (this header
@@ -36,7 +37,7 @@ typedef enum {
 } gd_signal;
 
 /* The column name of a signal ("y_p_m" ...); a static string. */
-const char *gd_signal_name(gd_signal s);
+GD_API const char *gd_signal_name(gd_signal s);
 
 typedef struct {
     size_t rows;                      /* stored samples, t = 0 first */
@@ -59,10 +60,11 @@ typedef struct {
  * its start; signal[c] = t_s + (c + 1) rows) and sets rows = capacity =
  * `rows`; the statistics are zero. On failure *r is empty (zeroed).
  * Owned: gd_response_fini. */
-gd_status gd_response_init(gd_response *r, size_t rows, gd_error *err);
-/* The same, with room for the six velocity columns too when `velocities`. */
-gd_status gd_response_init_ex(gd_response *r, size_t rows, bool velocities, gd_error *err);
+GD_API gd_status gd_response_init(gd_response *r, size_t rows, gd_error *err);
+/* The same, with room for the six velocity columns too when `velocities`.
+ * Both fail only with GD_ERR_NOMEM (or GD_ERR_INPUT for rows = 0). */
+GD_API gd_status gd_response_init_ex(gd_response *r, size_t rows, bool velocities, gd_error *err);
 /* Releases the block and zeroes *r; safe on a zeroed or finalised struct. */
-void gd_response_fini(gd_response *r);
+GD_API void gd_response_fini(gd_response *r);
 
 #endif

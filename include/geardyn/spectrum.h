@@ -1,4 +1,4 @@
-/* gd_spectrum.h — single-sided amplitude spectra of the response signals
+/* geardyn/spectrum.h — single-sided amplitude spectra of the response signals
  * (FFTW3 real-to-complex transforms) and the mesh-harmonics table.
  *
  * Conventions (each one what a gear engineer reads off a spectrum):
@@ -26,26 +26,27 @@
  * The workspace never allocates while a transform executes; it allocates
  * only when a signal length is seen for the first time (the plan for it).
  */
-#ifndef GD_SPECTRUM_H
-#define GD_SPECTRUM_H
+#ifndef GEARDYN_SPECTRUM_H
+#define GEARDYN_SPECTRUM_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "geardyn/export.h"
 #include "geardyn/response.h"
 #include "geardyn/status.h"
 
 typedef enum { GD_WINDOW_RECT, GD_WINDOW_HANN, GD_WINDOW_FLATTOP, GD_WINDOW_COUNT } gd_window;
 
 /* "rectangular", "hann", "flattop"; a static string. */
-const char *gd_window_name(gd_window w);
+GD_API const char *gd_window_name(gd_window w);
 /* Parses the names above (and "none" for rectangular); false if unknown. */
-bool gd_window_parse(const char *name, gd_window *out);
+GD_API bool gd_window_parse(const char *name, gd_window *out);
 
 /* |W(delta)| / W(0): the amplitude a window reads for a sinusoid delta bins
  * off the bin centre (large-N closed form of the cosine-sum window's
  * transform). 1 at delta = 0. Used to correct the scalloping loss. */
-double gd_window_response(gd_window w, double delta_bins);
+GD_API double gd_window_response(gd_window w, double delta_bins);
 
 /* Opaque workspace: aligned buffers of max_n samples and plans cached per
  * transform length (a few lengths; FFTW_ESTIMATE, so planning is quick and
@@ -54,24 +55,28 @@ typedef struct gd_spectrum gd_spectrum;
 
 /* NULL with GD_ERR_NOMEM (or GD_ERR_INPUT for max_n < 2) on failure.
  * Owned: gd_spectrum_free. */
-gd_spectrum *gd_spectrum_alloc(size_t max_n, gd_error *err);
-void gd_spectrum_free(gd_spectrum *ws);
-size_t gd_spectrum_max_n(const gd_spectrum *ws);
+GD_API gd_spectrum *gd_spectrum_alloc(size_t max_n, gd_error *err);
+/* Frees the workspace, its buffers and plans; ws may be NULL. */
+GD_API void gd_spectrum_free(gd_spectrum *ws);
+/* The largest transform length ws takes (its max_n). */
+GD_API size_t gd_spectrum_max_n(const gd_spectrum *ws);
 
 /* Makes (or finds) the plan and window tables for length n ahead of the
- * transforms, so that gd_spectrum_amplitude never allocates afterwards. */
-gd_status gd_spectrum_prepare(gd_spectrum *ws, size_t n, gd_error *err);
+ * transforms, so that gd_spectrum_amplitude never allocates afterwards.
+ * GD_ERR_INPUT for n outside [2, max_n], GD_ERR_NOMEM or GD_ERR_NUMERIC
+ * when FFTW cannot make the plan. */
+GD_API gd_status gd_spectrum_prepare(gd_spectrum *ws, size_t n, gd_error *err);
 
 /* Number of single-sided bins for n samples: n / 2 + 1. */
-size_t gd_spectrum_bins(size_t n);
+GD_API size_t gd_spectrum_bins(size_t n);
 
 /* Amplitude spectrum of x[0..n-1] (2 <= n <= max_n), mean removed, window
  * w, into amp[gd_spectrum_bins(n)] (units of x); phase_rad may be NULL,
  * else receives the cosine phase of each bin at x[0] (0 where the
  * amplitude is 0). Bin k is at frequency k / (n dt). Fails with
  * GD_ERR_INPUT on a non-finite sample (naming its index). */
-gd_status gd_spectrum_amplitude(gd_spectrum *ws, const double *x, size_t n, gd_window w,
-                                double *amp, double *phase_rad, gd_error *err);
+GD_API gd_status gd_spectrum_amplitude(gd_spectrum *ws, const double *x, size_t n, gd_window w,
+                                       double *amp, double *phase_rad, gd_error *err);
 
 /* The largest bin of amp within [k_lo, k_hi] (clamped to the spectrum),
  * refined to a frequency between bins and the amplitude corrected for
@@ -79,8 +84,8 @@ gd_status gd_spectrum_amplitude(gd_spectrum *ws, const double *x, size_t n, gd_w
  * the window's transform (closed forms for rectangular and Hann, bisection
  * for the flat-top).
  * *k_peak the bin, *bin_offset in [-0.5, 0.5], *amplitude corrected. */
-void gd_spectrum_peak(const double *amp, size_t bins, gd_window w, size_t k_lo, size_t k_hi,
-                      size_t *k_peak, double *bin_offset, double *amplitude);
+GD_API void gd_spectrum_peak(const double *amp, size_t bins, gd_window w, size_t k_lo, size_t k_hi,
+                             size_t *k_peak, double *bin_offset, double *amplitude);
 
 /* ---- The steady window of a response, trimmed to whole mesh periods. ---- */
 
@@ -98,9 +103,9 @@ typedef struct {
  * row; N = round(P T_m / dt) (exactly P rows_per_mesh_period when that is
  * given > 0). Fails with GD_ERR_INPUT when not even one period (and 2 rows)
  * fits, naming the steady time span. */
-gd_status gd_spectrum_steady_window(const gd_response *r, double mesh_period_s,
-                                    int rows_per_mesh_period, gd_spectrum_window *out,
-                                    gd_error *err);
+GD_API gd_status gd_spectrum_steady_window(const gd_response *r, double mesh_period_s,
+                                           int rows_per_mesh_period, gd_spectrum_window *out,
+                                           gd_error *err);
 
 /* ---- Mesh-harmonics table. ---- */
 
@@ -121,8 +126,8 @@ typedef struct {
 
 /* Needs ws with max_n >= the window's N; amp_scratch and phase_scratch of
  * gd_spectrum_bins(N) doubles each (caller storage, so nothing allocates). */
-gd_status gd_spectrum_harmonics(gd_spectrum *ws, const gd_response *r, double mesh_period_s,
-                                int rows_per_mesh_period, gd_window w, double *amp_scratch,
-                                double *phase_scratch, gd_harmonics *out, gd_error *err);
+GD_API gd_status gd_spectrum_harmonics(gd_spectrum *ws, const gd_response *r, double mesh_period_s,
+                                       int rows_per_mesh_period, gd_window w, double *amp_scratch,
+                                       double *phase_scratch, gd_harmonics *out, gd_error *err);
 
 #endif

@@ -1,4 +1,4 @@
-/* gd_status.h — the one status type of the solver library and the one place
+/* geardyn/status.h — the one status type of the solver library and the one place
  * that records an error with its context.
  *
  * Every fallible library function returns gd_status and, on failure, fills a
@@ -8,8 +8,8 @@
  * the root cause is what the user reads. The library never prints and never
  * aborts on data errors; programmer errors are assert()s.
  */
-#ifndef GD_STATUS_H
-#define GD_STATUS_H
+#ifndef GEARDYN_STATUS_H
+#define GEARDYN_STATUS_H
 
 #include <stddef.h>
 
@@ -53,14 +53,15 @@ typedef struct {
 } gd_error;
 
 /* The short generic message of a status; a static string. */
-const char *gd_status_string(gd_status s);
+GD_API const char *gd_status_string(gd_status s);
 
-void gd_error_init(gd_error *err);
+/* Sets *err to "no error": GD_OK, empty message and key. */
+GD_API void gd_error_init(gd_error *err);
 
 /* Records status s with a printf-style message unless err already holds an
  * error (the first one wins). err may be NULL. Returns s, so that callers
  * can write `return gd_error_set(err, GD_ERR_INPUT, "...", ...);`. */
-gd_status gd_error_set(gd_error *err, gd_status s, const char *fmt, ...)
+GD_API gd_status gd_error_set(gd_error *err, gd_status s, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
@@ -70,7 +71,7 @@ gd_status gd_error_set(gd_error *err, gd_status s, const char *fmt, ...)
  * for the error err holds; call it right after the gd_error_set of that
  * error. Does nothing when err is NULL, holds no error, or already has a key
  * (the innermost, most specific caller wins, like the message). */
-void gd_error_set_key(gd_error *err, const char *fmt, ...)
+GD_API void gd_error_set_key(gd_error *err, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
@@ -79,7 +80,7 @@ void gd_error_set_key(gd_error *err, const char *fmt, ...)
 /* The same, for a message whose text before its first ": " only restates
  * the first key's value ("stiffness model paper_literal: k <= 0 ..."), so
  * that gd_error_detail can leave it out where "key = value" is printed. */
-void gd_error_set_key_restated(gd_error *err, const char *fmt, ...)
+GD_API void gd_error_set_key_restated(gd_error *err, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
@@ -87,6 +88,6 @@ void gd_error_set_key_restated(gd_error *err, const char *fmt, ...)
 
 /* err's message without the restated subject (the whole message when
  * there is none). */
-const char *gd_error_detail(const gd_error *err);
+GD_API const char *gd_error_detail(const gd_error *err);
 
 #endif

@@ -1,32 +1,33 @@
-/* gd_stiffness.h — mesh stiffness models k(t) of a helical pair
- * (shared/design/MODEL.md §5): the paper's harmonic form (Table 1), the
+/* geardyn/stiffness.h — mesh stiffness models k(t) of a helical pair
+ * (README.md, "The model"): the paper's harmonic form (Table 1), the
  * exact total contact-line length times a stiffness per unit length, the
  * ISO 6336-1 mean stiffness, a table over one mesh period, and the paper's
  * literal contact-line formula (kept so it can be refused with a reason).
  *
  * k is a function of the mesh phase tau = t / T_m (periodic with period 1).
  */
-#ifndef GD_STIFFNESS_H
-#define GD_STIFFNESS_H
+#ifndef GEARDYN_STIFFNESS_H
+#define GEARDYN_STIFFNESS_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "geardyn/export.h"
 #include "geardyn/geometry.h"
 #include "geardyn/status.h"
 
 typedef enum {
     GD_STIFFNESS_HARMONIC,      /* k_mean + k_amp cos(2 pi tau + phase) */
-    GD_STIFFNESS_CONTACT_LINE,  /* c' L(tau), L exact (MODEL.md §5.2) */
-    GD_STIFFNESS_ISO6336,       /* c_gamma_alpha b, constant (MODEL.md §5.3) */
+    GD_STIFFNESS_CONTACT_LINE,  /* c' L(tau), L exact (gd_contact_length) */
+    GD_STIFFNESS_ISO6336,       /* c_gamma_alpha b, constant (ISO 6336-1 §9) */
     GD_STIFFNESS_TABLE,         /* samples over one period, periodic linear */
     GD_STIFFNESS_PAPER_LITERAL  /* k0 b (1 + eps_alpha cos 2 pi tau): refused when <= 0 */
 } gd_stiffness_model;
 
 /* Returns "harmonic", "contact_line", "iso6336", "table", "paper_literal". */
-const char *gd_stiffness_model_name(gd_stiffness_model m);
+GD_API const char *gd_stiffness_model_name(gd_stiffness_model m);
 /* Parses a model name; returns false if unknown. */
-bool gd_stiffness_model_parse(const char *name, gd_stiffness_model *out);
+GD_API bool gd_stiffness_model_parse(const char *name, gd_stiffness_model *out);
 
 /* ISO 6336-1 §9 single-pair and mesh stiffness (method B). */
 typedef struct {
@@ -52,21 +53,23 @@ typedef struct {
     double mesh_stiffness_N_per_m;            /* c_gamma_alpha b */
 } gd_iso6336_result;
 
-void gd_iso6336_compute(const gd_iso6336_input *in, gd_iso6336_result *out);
+/* Fills *out from *in (pure arithmetic; cannot fail). */
+GD_API void gd_iso6336_compute(const gd_iso6336_input *in, gd_iso6336_result *out);
 
 /* Exact total contact-line length of a helical pair at mesh phase tau
- * (MODEL.md §5.2); the origin is where a new line's leading corner enters
+ * (Maatar & Velex, J. Mech. Des. 118 (1996) 586; the formulas are in the
+ * comment block of gd_contact_line.c); the origin is where a new line's leading corner enters
  * the field of action. eps_beta = 0 gives the spur form. Units of face_width. */
-double gd_contact_length(double eps_alpha, double eps_beta, double face_width_m,
-                         double base_helix_rad, double tau);
+GD_API double gd_contact_length(double eps_alpha, double eps_beta, double face_width_m,
+                                double base_helix_rad, double tau);
 /* The Fourier series of the same function with n_terms harmonics. */
-double gd_contact_length_fourier(double eps_alpha, double eps_beta,
-                                 double face_width_m, double base_helix_rad,
-                                 double tau, int n_terms);
+GD_API double gd_contact_length_fourier(double eps_alpha, double eps_beta,
+                                        double face_width_m, double base_helix_rad,
+                                        double tau, int n_terms);
 /* Closed forms of mean, minimum and maximum over a period. */
-void gd_contact_length_extrema(double eps_alpha, double eps_beta,
-                               double face_width_m, double base_helix_rad,
-                               double *mean, double *min, double *max);
+GD_API void gd_contact_length_extrema(double eps_alpha, double eps_beta,
+                                      double face_width_m, double base_helix_rad,
+                                      double *mean, double *min, double *max);
 
 /* What the case file says about stiffness (SI). */
 typedef struct {
@@ -99,23 +102,28 @@ typedef struct {
  * a stiffness that is <= 0 at any phase, naming the phase; fails with
  * GD_ERR_IO/GD_ERR_INPUT on a table file that cannot be read. On success
  * *out owns memory: release with gd_stiffness_fini. */
-gd_status gd_stiffness_resolve(const gd_stiffness_spec *spec,
-                               const gd_pair_geometry *g,
-                               double load_per_width_N_per_m,
-                               gd_stiffness *out, gd_error *err);
-void gd_stiffness_fini(gd_stiffness *s);
-/* Deep copy (the table too). */
-gd_status gd_stiffness_copy(gd_stiffness *dst, const gd_stiffness *src, gd_error *err);
+GD_API gd_status gd_stiffness_resolve(const gd_stiffness_spec *spec,
+                                      const gd_pair_geometry *g,
+                                      double load_per_width_N_per_m,
+                                      gd_stiffness *out, gd_error *err);
+/* Frees the table (table_N_per_m = NULL, table_count = 0); safe on a zeroed
+ * or finalised struct and on NULL. */
+GD_API void gd_stiffness_fini(gd_stiffness *s);
+/* Deep copy (the table too) into *dst, which then owns its own table
+ * (gd_stiffness_fini); GD_ERR_NOMEM on failure, *dst then owning no table. */
+GD_API gd_status gd_stiffness_copy(gd_stiffness *dst, const gd_stiffness *src, gd_error *err);
 
 /* k at mesh phase tau (any real; periodic). No allocation. */
-double gd_stiffness_eval(const gd_stiffness *s, double tau);
+GD_API double gd_stiffness_eval(const gd_stiffness *s, double tau);
 
 /* k at tau = i/n, i = 0..n-1, into out[n]. */
-void gd_stiffness_sample(const gd_stiffness *s, size_t n, double *out);
+GD_API void gd_stiffness_sample(const gd_stiffness *s, size_t n, double *out);
 
 /* Reads a table CSV: optional header, one k value per row in N/m, or rows
- * "phase,k" with phase in [0, 1). Allocates *values (caller frees). */
-gd_status gd_stiffness_table_load(const char *path, double **values, size_t *count,
-                                  gd_error *err);
+ * "phase,k" with phase in [0, 1). Allocates *values (caller frees with
+ * free()). GD_ERR_IO when the file cannot be read, GD_ERR_INPUT naming the
+ * line of a bad row; *values is then NULL. */
+GD_API gd_status gd_stiffness_table_load(const char *path, double **values, size_t *count,
+                                         gd_error *err);
 
 #endif

@@ -1,10 +1,13 @@
-/* gd_summary.h — steady-state figures of a response (summary.json):
+/* geardyn/summary.h — steady-state figures of a response (summary.json):
  * per-signal mean, rms = sqrt(mean(x^2)), p2p = max - min, min, max over
  * t >= t_steady; contact-loss and back-side fractions; dynamic factor.
  */
-#ifndef GD_SUMMARY_H
-#define GD_SUMMARY_H
+#ifndef GEARDYN_SUMMARY_H
+#define GEARDYN_SUMMARY_H
 
+#include <stddef.h>
+
+#include "geardyn/export.h"
 #include "geardyn/model.h"
 #include "geardyn/response.h"
 
@@ -21,10 +24,10 @@ typedef struct {
     size_t steady_rows;
 } gd_summary;
 
-/* Fills *out from rows r->steady_begin .. r->rows - 1 (outputs.md). With no
+/* Fills caller storage *out (nothing allocated; cannot fail) from rows r->steady_begin .. r->rows - 1 (README.md, "Output files"). With no
  * steady rows every figure but mesh_frequency_Hz is NaN (steady_rows = 0);
  * with T_p = 0 dynamic_factor is not finite. gd_output_write_summary refuses
  * both with a message. Deterministic: compensated sums in row order. */
-void gd_summary_compute(const gd_model *m, const gd_response *r, gd_summary *out);
+GD_API void gd_summary_compute(const gd_model *m, const gd_response *r, gd_summary *out);
 
 #endif
