@@ -59,7 +59,8 @@ typedef struct {
     bool damping_in_backlash;              /* true: c_m delta' always (the paper's form) */
 
     gd_method method;
-    int steps_per_mesh_period;             /* 0: from the modal analysis (README.md, "The model", Modes) */
+    int steps_per_mesh_period;             /* 0: from the modal analysis (README.md,
+                                              "The model", Modes) */
     double t_end_s;
     double t_steady_s;
     double rtol, atol;                     /* adaptive method */

@@ -85,6 +85,7 @@ GD_API gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *
                                           char *buf, size_t size, gd_error *err);
 
 /* Whether variation v applies to case c (v->study empty, or c's study). */
-GD_API bool gd_sensitivity_variation_applies(const gd_sensitivity_variation *v, const gd_case_spec *c);
+GD_API bool gd_sensitivity_variation_applies(const gd_sensitivity_variation *v,
+                                             const gd_case_spec *c);
 
 #endif

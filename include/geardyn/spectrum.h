@@ -125,7 +125,9 @@ typedef struct {
 } gd_harmonics;
 
 /* Needs ws with max_n >= the window's N; amp_scratch and phase_scratch of
- * gd_spectrum_bins(N) doubles each (caller storage, so nothing allocates). */
+ * gd_spectrum_bins(N) doubles each (caller storage, so nothing allocates).
+ * Fills caller storage *out; fails as gd_spectrum_steady_window and
+ * gd_spectrum_amplitude do. */
 GD_API gd_status gd_spectrum_harmonics(gd_spectrum *ws, const gd_response *r, double mesh_period_s,
                                        int rows_per_mesh_period, gd_window w, double *amp_scratch,
                                        double *phase_scratch, gd_harmonics *out, gd_error *err);

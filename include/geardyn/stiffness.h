@@ -24,7 +24,8 @@ typedef enum {
     GD_STIFFNESS_PAPER_LITERAL  /* k0 b (1 + eps_alpha cos 2 pi tau): refused when <= 0 */
 } gd_stiffness_model;
 
-/* Returns "harmonic", "contact_line", "iso6336", "table", "paper_literal". */
+/* Returns "harmonic", "contact_line", "iso6336", "table", "paper_literal";
+ * a static string. */
 GD_API const char *gd_stiffness_model_name(gd_stiffness_model m);
 /* Parses a model name; returns false if unknown. */
 GD_API bool gd_stiffness_model_parse(const char *name, gd_stiffness_model *out);

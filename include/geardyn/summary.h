@@ -24,10 +24,11 @@ typedef struct {
     size_t steady_rows;
 } gd_summary;
 
-/* Fills caller storage *out (nothing allocated; cannot fail) from rows r->steady_begin .. r->rows - 1 (README.md, "Output files"). With no
+/* Fills caller storage *out (nothing allocated; cannot fail) from rows
+ * r->steady_begin .. r->rows - 1 (README.md, "Output files"). With no
  * steady rows every figure but mesh_frequency_Hz is NaN (steady_rows = 0);
- * with T_p = 0 dynamic_factor is not finite. gd_output_write_summary refuses
- * both with a message. Deterministic: compensated sums in row order. */
+ * with T_p = 0 dynamic_factor is not finite (`geardyn run` refuses to
+ * write either into summary.json). Deterministic: compensated sums in row order. */
 GD_API void gd_summary_compute(const gd_model *m, const gd_response *r, gd_summary *out);
 
 #endif
