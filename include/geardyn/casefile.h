@@ -49,9 +49,10 @@ typedef struct {
 } gd_case_list;
 
 /* Reads the case file at path into *out (overwritten; at least one case;
- * the caller owns the arrays: gd_case_list_fini). GD_ERR_IO when the file cannot be read,
- * GD_ERR_INPUT on any bad line, key or value (err->message names the file,
- * line and key), GD_ERR_NOMEM; *out is then empty and needs no fini. */
+ * the caller owns the arrays: gd_case_list_fini). GD_ERR_IO when the file
+ * cannot be read, GD_ERR_INPUT on any bad line, key or value (err->message
+ * names the file, line and key), GD_ERR_NOMEM; *out is then empty and needs
+ * no fini. */
 GD_API gd_status gd_casefile_load(const char *path, gd_case_list *out, gd_error *err);
 /* Frees what gd_casefile_load allocated and empties *list; safe on an
  * empty or finalised list and on NULL. */
