@@ -38,3 +38,4 @@ include(cli.cmake)         # the command-line program end to end
 include(report.cmake)      # render: the HTML report, `geardyn report`
 include(hygiene.cmake)     # the sources: comments cite nothing a clone lacks
 include(reference.cmake)   # render: figures and a 3D frame against reference PNGs
+include(library.cmake)     # public headers, libgeardyn.so exports, install
