@@ -17,9 +17,12 @@
 
 #include <assert.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "geardyn/modes.h"
+
+#include "gd_step.h"
 
 static const double pi = 3.14159265358979323846;
 
@@ -179,6 +182,55 @@ static void resolve_support_damping(const gd_body_spec *bs, double zeta_b, gd_bo
  * (FFT-friendly) and at the same phases in every period. */
 enum { ROWS_PER_PERIOD = 128, MIN_STEPS_PER_PERIOD = 100 };
 
+/* The case-file key of the stiffness (stiff = true) or the damping that
+ * contributes most to the fastest motion: of the mesh, k v^T M^-1 v; of a
+ * support direction, k / m (likewise c). A damping given as a ratio is
+ * blamed on the ratio. Written as "section.key" into key. */
+static void dominant_key(const gd_model *m, bool stiff, char *key, size_t size)
+{
+    double v[GD_DOF], mass[GD_DOF];
+    gd_model_mesh_direction(m, v);
+    gd_model_mass_diagonal(m, mass);
+    double vmv = 0.0;
+    for (int i = 0; i < GD_DOF; i++)
+        vmv += v[i] * v[i] / mass[i];
+    const gd_case_spec *s = &m->spec;
+    const char *mesh_key;
+    if (!stiff)
+        mesh_key = s->mesh_damping_N_s_per_m >= 0.0 ? "damping.mesh_N_s_per_m"
+                                                     : "damping.mesh_ratio";
+    else if (s->stiffness.model == GD_STIFFNESS_HARMONIC)
+        mesh_key = "stiffness.mean_N_per_m";
+    else if (s->stiffness.model == GD_STIFFNESS_TABLE)
+        mesh_key = "stiffness.table_file";
+    else if (s->stiffness.model == GD_STIFFNESS_ISO6336)
+        mesh_key = "pair.normal_module_mm";
+    else
+        mesh_key = "stiffness.per_length_N_per_m2";
+    double best = (stiff ? m->stiffness.max_N_per_m : m->c_m_N_s_per_m) * vmv;
+    snprintf(key, size, "%s", mesh_key);
+    const gd_body *b[2] = {&m->pinion, &m->gear};
+    const gd_body_spec *bs[2] = {&s->pinion, &s->gear};
+    const char *name[2] = {"pinion", "gear"};
+    for (int i = 0; i < 2; i++)
+        for (int dir = 0; dir < 2; dir++) {
+            const double k = dir == 0 ? b[i]->k_y_N_per_m : b[i]->k_z_N_per_m;
+            const double c = dir == 0 ? b[i]->c_y_N_s_per_m : b[i]->c_z_N_s_per_m;
+            const double given = dir == 0 ? bs[i]->support_c_y_N_s_per_m
+                                          : bs[i]->support_c_z_N_s_per_m;
+            const double x = (stiff ? k : c) / b[i]->mass_kg;
+            if (!(x > best))
+                continue;
+            best = x;
+            if (stiff)
+                snprintf(key, size, "%s.support_stiffness_%c_N_per_m", name[i], "yz"[dir]);
+            else if (given >= 0.0)
+                snprintf(key, size, "%s.support_damping_%c_N_s_per_m", name[i], "yz"[dir]);
+            else
+                snprintf(key, size, "damping.support_ratio");
+        }
+}
+
 static gd_status resolve_grid(gd_model *m, gd_error *err)
 {
     const gd_case_spec *s = &m->spec;
@@ -186,17 +238,53 @@ static gd_status resolve_grid(gd_model *m, gd_error *err)
     long N = s->steps_per_mesh_period;
     long stride = s->output_stride;
 
+    /* RK4's stability limit (gd_step.h); the adaptive method controls its
+     * own step and needs none. */
+    const bool rk4 = m->method == GD_METHOD_RK4;
+    double dt_stable = INFINITY;
+    if (rk4) {
+        gd_status st = gd_step_rk4_dt_max(m, &dt_stable, err);
+        if (st != GD_OK)
+            return st;
+    }
+    /* The fewest whole steps per mesh period that are stable. */
+    const double n_stable = ceil(T / dt_stable);
+
     if (N == 0) {
         /* 50 steps per shortest natural period (RK4 accuracy and the
-         * backlash kinks), at least 100 per mesh period. */
+         * backlash kinks), at least 100 per mesh period, and every
+         * eigenvalue at GD_STEP_RK4_MARGIN of the way to the boundary of
+         * RK4's stability region at most. */
         const double f_max = m->natural_frequencies_Hz[GD_DOF - 1];
-        const double need_d = fmax((double)MIN_STEPS_PER_PERIOD, ceil(50.0 * f_max * T));
-        if (!(need_d <= max_steps_per_period))
-            return gd_error_set(err, GD_ERR_INPUT,
-                                "highest natural frequency %g Hz with mesh period %g s "
-                                "needs %g steps per mesh period (more than %g): check "
-                                "the stiffnesses and masses", f_max, T, need_d,
-                                max_steps_per_period);
+        const double need_accuracy = fmax((double)MIN_STEPS_PER_PERIOD, ceil(50.0 * f_max * T));
+        const double need_stable = ceil(T / (GD_STEP_RK4_MARGIN * dt_stable));
+        const double need_d = fmax(need_accuracy, need_stable);
+        if (!(need_d <= max_steps_per_period)) {
+            /* One key, as a study's varied key would otherwise be blamed
+             * first: the slow pinion while the highest mode is one a gear
+             * pair can have (below 100 kHz), else the stiffness or the
+             * damping that makes the fastest motion. */
+            char culprit[64];
+            const bool by_damping = need_stable > need_accuracy;
+            dominant_key(m, !by_damping, culprit, sizeof culprit);
+            gd_status st;
+            if (by_damping)
+                st = gd_error_set(err, GD_ERR_INPUT,
+                                  "RK4 stability with this damping needs a step of at most "
+                                  "%g s: %g steps per mesh period of %g s (more than %g): "
+                                  "check the dampings, or use solver.method = adaptive",
+                                  GD_STEP_RK4_MARGIN * dt_stable, need_d, T,
+                                  max_steps_per_period);
+            else
+                st = gd_error_set(err, GD_ERR_INPUT,
+                                  "highest natural frequency %g Hz with mesh period %g s "
+                                  "needs %g steps per mesh period (more than %g): check "
+                                  "the speed, the stiffnesses and the masses", f_max, T,
+                                  need_d, max_steps_per_period);
+            const bool plausible = f_max < 1e5 && !by_damping;
+            gd_error_set_key(err, "%s", plausible ? "operation.pinion_speed_rpm" : culprit);
+            return st;
+        }
         const long need = (long)need_d;
         /* The default grid: a multiple of the rows per period. A given
          * stride only thins (or thickens) the rows: it keeps this grid,
@@ -217,14 +305,37 @@ static gd_status resolve_grid(gd_model *m, gd_error *err)
             gd_error_set_key(err, "solver.output_stride");
             return st;
         }
-    } else if (stride == 0) {
-        /* The largest divisor that still leaves 100 rows per period. */
-        stride = 1;
-        for (long d = N / MIN_STEPS_PER_PERIOD; d > 1; d--)
-            if (N % d == 0) {
-                stride = d;
-                break;
-            }
+    } else {
+        /* A given step: refused when it cannot be stored or is unstable
+         * (at the boundary itself, no margin: the user chose it). */
+        if (!((double)N <= max_steps_per_period)) {
+            gd_status st = gd_error_set(
+                err, GD_ERR_INPUT,
+                "steps per mesh period %ld: more than %g (k(t) at the stage times alone "
+                "would take %.3g GB)", N, max_steps_per_period,
+                (2.0 * (double)N + 1.0) * (double)sizeof(double) / 1e9);
+            gd_error_set_key_restated(err, "solver.steps_per_mesh_period");
+            return st;
+        }
+        if (rk4 && (double)N < n_stable) {
+            gd_status st = gd_error_set(
+                err, GD_ERR_INPUT,
+                "steps per mesh period %ld (dt = %g s): needs at least %.0f steps per "
+                "mesh period for RK4 stability (dt <= %g s, from the eigenvalues of the "
+                "damped pair), or solver.method = adaptive", N, T / (double)N, n_stable,
+                dt_stable);
+            gd_error_set_key_restated(err, "solver.steps_per_mesh_period");
+            return st;
+        }
+        if (stride == 0) {
+            /* The largest divisor that still leaves 100 rows per period. */
+            stride = 1;
+            for (long d = N / MIN_STEPS_PER_PERIOD; d > 1; d--)
+                if (N % d == 0) {
+                    stride = d;
+                    break;
+                }
+        }
     }
     m->steps_per_mesh_period = (int)N;
     m->output_stride = (int)stride;

@@ -1,0 +1,132 @@
+/* gd_step.c — the stability limit of classical RK4 on the resolved model
+ * (gd_step.h): the eigenvalues of the damped first-order system, linearised
+ * with frozen coefficients, and the boundary of RK4's stability region along
+ * each eigenvalue's ray.
+ *
+ * A = [[0, I], [-M^-1 K, -M^-1 C]] with K = K_supports + k v v^T and
+ * C = C_supports + c_m v v^T, exactly as gd_model_rhs applies them (the mesh
+ * force F_n = k f(delta) + c_m delta' acts along v = d delta / dq; the
+ * supports act on y and z of each body; nothing damps the rotations but the
+ * mesh). The general eigensolver LAPACKE_dgeev gives its eigenvalues.
+ *
+ * What it deliberately does not do: choose the step (gd_model_resolve.c
+ * combines this limit with the accuracy rule), or say anything about the
+ * adaptive integrator, which controls its own step.
+ */
+#include "gd_step.h"
+
+#include <assert.h>
+#include <math.h>
+#include <string.h>
+
+#include <lapacke.h>
+
+double gd_step_rk4_amplification(double complex z)
+{
+    /* Horner: 1 + z (1 + z/2 (1 + z/3 (1 + z/4))) */
+    const double complex r = 1.0 + z * (1.0 + z / 2.0 * (1.0 + z / 3.0 * (1.0 + z / 4.0)));
+    return cabs(r);
+}
+
+double gd_step_rk4_boundary(double complex d)
+{
+    assert(cabs(d) > 0.0);
+    /* A direction right of the imaginary axis can only come from round-off
+     * (K and C are positive semi-definite): take it on the axis. */
+    double re = creal(d), im = cimag(d);
+    if (re > 0.0)
+        re = 0.0;
+    const double n = hypot(re, im);
+    if (n == 0.0)
+        return 2.0 * sqrt(2.0);   /* a round-off eigenvalue +eps: the imaginary axis */
+    const double complex u = CMPLX(re / n, im / n);
+    /* Scan outward for the first point outside, then bisect. The scan starts
+     * at 0.01: close to the origin |R| is 1 - O(r^6) on the imaginary axis,
+     * which round-off could not tell from 1. Every ray of the closed left
+     * half-plane leaves the region before r = 3. */
+    const double h = 0.01;
+    double lo = h, hi = 0.0;
+    for (double r = h; r <= 4.0; r += h) {
+        if (gd_step_rk4_amplification(r * u) > 1.0) {
+            hi = r;
+            break;
+        }
+        lo = r;
+    }
+    assert(hi > 0.0);
+    for (int i = 0; i < 60 && hi - lo > 1e-12 * hi; i++) {
+        const double mid = 0.5 * (lo + hi);
+        if (gd_step_rk4_amplification(mid * u) > 1.0)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    return lo;
+}
+
+gd_status gd_step_eigenvalues(const gd_model *m, double k_N_per_m, double c_N_s_per_m,
+                              double complex lambda[GD_STATE_DIM], gd_error *err)
+{
+    assert(m != NULL && lambda != NULL);
+    enum { N = GD_STATE_DIM, D = GD_DOF };
+    double v[D], mass[D], A[N * N] = {0};
+    gd_model_mesh_direction(m, v);
+    gd_model_mass_diagonal(m, mass);
+    const double ks[D] = {m->pinion.k_y_N_per_m, m->pinion.k_z_N_per_m, 0.0,
+                          m->gear.k_y_N_per_m, m->gear.k_z_N_per_m, 0.0};
+    const double cs[D] = {m->pinion.c_y_N_s_per_m, m->pinion.c_z_N_s_per_m, 0.0,
+                          m->gear.c_y_N_s_per_m, m->gear.c_z_N_s_per_m, 0.0};
+    for (int i = 0; i < D; i++) {
+        A[i * N + D + i] = 1.0;
+        for (int j = 0; j < D; j++) {
+            const double K = k_N_per_m * v[i] * v[j] + (i == j ? ks[i] : 0.0);
+            const double C = c_N_s_per_m * v[i] * v[j] + (i == j ? cs[i] : 0.0);
+            A[(D + i) * N + j] = -K / mass[i];
+            A[(D + i) * N + D + j] = -C / mass[i];
+        }
+    }
+    double wr[N], wi[N], unused[1];
+    const lapack_int info =
+        LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', N, A, N, wr, wi, unused, 1, unused, 1);
+    if (info != 0)
+        return gd_error_set(err, GD_ERR_NUMERIC,
+                            "RK4 stability: LAPACKE_dgeev returned info = %d (k = %g N/m, "
+                            "c_m = %g N s/m)", (int)info, k_N_per_m, c_N_s_per_m);
+    for (int i = 0; i < N; i++)
+        lambda[i] = CMPLX(wr[i], wi[i]);
+    return GD_OK;
+}
+
+gd_status gd_step_rk4_dt_max(const gd_model *m, double *dt_max_s, gd_error *err)
+{
+    assert(m != NULL && dt_max_s != NULL);
+    /* The mesh at both ends of its stiffness range, and the open clearance
+     * (damped by the mesh only with damping_in_backlash). */
+    const double k[3] = {m->stiffness.max_N_per_m, m->stiffness.min_N_per_m, 0.0};
+    const double c[3] = {m->c_m_N_s_per_m, m->c_m_N_s_per_m,
+                         m->damping_in_backlash ? m->c_m_N_s_per_m : 0.0};
+    const int states = m->backlash_half_m > 0.0 ? 3 : 2;
+    double complex lambda[3][GD_STATE_DIM];
+    double scale = 0.0;
+    for (int s = 0; s < states; s++) {
+        gd_status st = gd_step_eigenvalues(m, k[s], c[s], lambda[s], err);
+        if (st != GD_OK)
+            return st;
+        for (int i = 0; i < GD_STATE_DIM; i++)
+            scale = fmax(scale, cabs(lambda[s][i]));
+    }
+    if (!(scale > 0.0) || !isfinite(scale))
+        return gd_error_set(err, GD_ERR_NUMERIC,
+                            "RK4 stability: the eigenvalues of the linearised pair are not "
+                            "finite (largest modulus %g s^-1)", scale);
+    double dt = INFINITY;
+    for (int s = 0; s < states; s++)
+        for (int i = 0; i < GD_STATE_DIM; i++) {
+            const double a = cabs(lambda[s][i]);
+            if (a < 1e-6 * scale)
+                continue;
+            dt = fmin(dt, gd_step_rk4_boundary(lambda[s][i]) / a);
+        }
+    *dt_max_s = dt;
+    return GD_OK;
+}
