@@ -1,3 +1,5 @@
 # Model and modes (issue 2).
 gd_add_test(test_model)
 gd_add_test(test_modes)
+# The RK4 step against its stability region.
+gd_add_test(test_step)
