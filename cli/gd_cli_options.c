@@ -21,6 +21,17 @@ static bool parse_positive_int(const char *text, int *out)
     return true;
 }
 
+/* The frame sizes `animate` can draw, checked here so that a bad --size is
+ * refused before any case is solved or any folder made. The top is the 3D
+ * frame's own limit (gdr_gl_alloc takes 4096 a side; llvmpipe itself would
+ * go to 16384, its GL_MAX_RENDERBUFFER_SIZE and OSMESA_MAX_WIDTH; a
+ * 4096x4096 frame renders in about 6 s and 1.4 GB). The bottom is where
+ * the plane-of-action frame's text stops fitting: it scales its font with
+ * min(W/800, H/600) down to an 8 px floor, reached at 480x360; at 400x300
+ * the labels overlap and run off the frame. */
+enum { SIZE_MIN_W = 480, SIZE_MIN_H = 360, SIZE_MAX = 4096 };
+
+/* "WxH" with both whole numbers; the range is checked by the caller. */
 static bool parse_size(const char *text, int *w, int *h)
 {
     char buf[64];
@@ -31,8 +42,7 @@ static bool parse_size(const char *text, int *w, int *h)
     if (x == NULL)
         return false;
     *x = '\0';
-    return parse_positive_int(buf, w) && parse_positive_int(x + 1, h) && *w <= 8192 &&
-           *h <= 8192;
+    return parse_positive_int(buf, w) && parse_positive_int(x + 1, h);
 }
 
 bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
@@ -105,9 +115,12 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
             }
             break;
         case 'S':
-            if (!parse_size(value, &opt->width, &opt->height)) {
-                fprintf(stderr, "geardyn %s: --size %s: must be WxH, e.g. 800x600 (at most 8192)\n",
-                        command, value);
+            if (!parse_size(value, &opt->width, &opt->height) || opt->width < SIZE_MIN_W ||
+                opt->height < SIZE_MIN_H || opt->width > SIZE_MAX || opt->height > SIZE_MAX) {
+                fprintf(stderr,
+                        "geardyn %s: --size %s: must be WxH with W in [%d, %d] and H in "
+                        "[%d, %d] pixels, e.g. 800x600\n", command, value, SIZE_MIN_W, SIZE_MAX,
+                        SIZE_MIN_H, SIZE_MAX);
                 return false;
             }
             break;

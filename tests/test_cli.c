@@ -280,18 +280,19 @@ static void test_unknown_case_id(void **state)
     free(err);
 }
 
-/* Supports of 1e13 N/m put a mode near 200 kHz; at 100 steps per mesh
- * period (dt = 71 us) RK4 is far outside its stability limit and diverges.
- * The study must still write its good case, and exit 1. */
+/* Supports of 1e17 N/m put a mode near 20 MHz: the adaptive method (which
+ * takes any given step) runs into its step limit on that case. The study
+ * must still write its good case, and exit 1. (With RK4 the same step is
+ * refused up front, before anything runs: test_unstable_step_refused.) */
 static void test_study_continues_after_divergence(void **state)
 {
     (void)state;
     char tail[1024];
     snprintf(tail, sizeof tail,
-             "%s[solver]\nsteps_per_mesh_period = 128\n"
+             "%s[solver]\nsteps_per_mesh_period = 128\nmethod = adaptive\n"
              "[study stiff]\n"
              "ids = soft, rigid\n"
-             "pinion.support_stiffness_y_N_per_m = 7.6e8, 1e13\n",
+             "pinion.support_stiffness_y_N_per_m = 7.6e8, 1e17\n",
              harmonic);
     write_case("study.ini", "", tail);
     char *err;
@@ -302,6 +303,7 @@ static void test_study_continues_after_divergence(void **state)
     assert_false(exists("o/rigid/response.csv"));
     assert_non_null(strstr(err, "rigid"));
     assert_non_null(strstr(err, "t = "));
+    assert_non_null(strstr(err, "step limit"));
     free(err);
 }
 
@@ -334,8 +336,8 @@ static void test_animate_writes_frames(void **state)
     (void)state;
     write_case("anim.ini", "", harmonic);
     char *err;
-    assert_int_equal(run_geardyn("animate anim.ini --frames 2 --size 160x120 --out o", &err), 0);
-    assert_non_null(strstr(err, "2 frames 160x120"));
+    assert_int_equal(run_geardyn("animate anim.ini --frames 2 --size 480x360 --out o", &err), 0);
+    assert_non_null(strstr(err, "2 frames 480x360"));
     free(err);
     const char *files[] = {"frame_0000.png", "frame_0001.png", "poa_0000.png", "poa_0001.png",
                            "contact.webp", "frames.json"};
@@ -347,6 +349,93 @@ static void test_animate_writes_frames(void **state)
     assert_false(exists("o/anim/animation/frame_0002.png"));
     assert_int_equal(run_geardyn("animate anim.ini --size 160 --out o", &err), 2);
     assert_non_null(strstr(err, "--size 160: must be WxH"));
+    free(err);
+}
+
+/* A --size outside what the renderer draws is refused before any case is
+ * solved: exit 2, one line naming the range, no folder made. */
+static void test_animate_size_checked_first(void **state)
+{
+    (void)state;
+    write_case("size.ini", "", harmonic);
+    const char *bad[] = {"1x1", "8x8", "15x15", "479x360", "480x359", "4097x100", "100x4097",
+                         "8192x8192", "0x600", "800x600x", "-800x600", "800"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char args[256], want[256];
+        snprintf(args, sizeof args, "animate size.ini --size %s --out o_size", bad[i]);
+        snprintf(want, sizeof want,
+                 "geardyn animate: --size %s: must be WxH with W in [480, 4096] and H in "
+                 "[360, 4096] pixels, e.g. 800x600\n", bad[i]);
+        char *err;
+        assert_int_equal(run_geardyn(args, &err), 2);
+        if (strcmp(err, want) != 0)
+            print_error("got      %sexpected %s", err, want);
+        assert_string_equal(err, want);
+        assert_false(exists("o_size"));
+        free(err);
+    }
+}
+
+/* Heavy mesh damping (1e6 N s/m): the automatic step solves (it diverged
+ * at t = 0.17 ms before the step accounted for damping), and a given step
+ * outside RK4's stability region is refused with file:line:key and the
+ * fewest stable steps, nothing written. */
+static void test_unstable_step_refused(void **state)
+{
+    (void)state;
+    char tail[1024];
+    snprintf(tail, sizeof tail, "%s[damping]\nmesh_N_s_per_m = 1e6\n", harmonic);
+    write_case("damped.ini", "", tail);
+    char *err;
+    assert_int_equal(run_geardyn("run damped.ini --out ok --quiet", &err), 0);
+    assert_true(exists("ok/damped/response.csv"));
+    free(err);
+    snprintf(tail, sizeof tail, "%s[damping]\nmesh_N_s_per_m = 1e6\n"
+             "[solver]\nsteps_per_mesh_period = 1000\n", harmonic);
+    write_case("coarse.ini", "", tail);
+    assert_int_equal(run_geardyn("run coarse.ini --out o_bad", &err), 2);
+    const char *want = "coarse.ini:35: steps_per_mesh_period = 1000: needs at least ";
+    if (strncmp(err, want, strlen(want)) != 0)
+        print_error("got      %sexpected %s...\n", err, want);
+    assert_true(strncmp(err, want, strlen(want)) == 0);
+    assert_non_null(strstr(err, " steps per mesh period for RK4 stability"));
+    assert_int_equal(count_lines(err), 1);
+    assert_false(exists("o_bad"));
+    free(err);
+    /* Too many steps per period: refused up front, with the size. */
+    snprintf(tail, sizeof tail, "%s[solver]\nsteps_per_mesh_period = 500000000\n", harmonic);
+    write_case("huge.ini", "", tail);
+    assert_int_equal(run_geardyn("run huge.ini --out o_bad", &err), 2);
+    assert_string_equal(err, "huge.ini:33: steps_per_mesh_period = 500000000: more than 1e+07 "
+                             "(k(t) at the stage times alone would take 8 GB)\n");
+    assert_false(exists("o_bad"));
+    free(err);
+}
+
+/* Too many automatic steps name file:line:key: the speed of a slow pinion,
+ * the stiffness of an absurdly stiff mesh. */
+static void test_too_many_steps_names_key(void **state)
+{
+    (void)state;
+    write_case("crawl.ini", "", harmonic);
+    replace_line("crawl.ini", "pinion_speed_rpm = 300", "pinion_speed_rpm = 0.001");
+    char *err;
+    assert_int_equal(run_geardyn("run crawl.ini --out o_bad", &err), 2);
+    const char *want = "crawl.ini:23: pinion_speed_rpm = 0.001: highest natural frequency ";
+    if (strncmp(err, want, strlen(want)) != 0)
+        print_error("got      %sexpected %s...\n", err, want);
+    assert_true(strncmp(err, want, strlen(want)) == 0);
+    assert_non_null(strstr(err, "steps per mesh period (more than 1e+07)"));
+    assert_false(exists("o_bad"));
+    free(err);
+    write_case("rigid.ini", "", "[stiffness]\nmodel = harmonic\nmean_N_per_m = 1e20\n"
+                                "amplitude_N_per_m = 1.2e8\n");
+    assert_int_equal(run_geardyn("run rigid.ini --out o_bad", &err), 2);
+    want = "rigid.ini:30: mean_N_per_m = 1e+20: highest natural frequency ";
+    if (strncmp(err, want, strlen(want)) != 0)
+        print_error("got      %sexpected %s...\n", err, want);
+    assert_true(strncmp(err, want, strlen(want)) == 0);
+    assert_false(exists("o_bad"));
     free(err);
 }
 
@@ -365,6 +454,9 @@ int main(void)
         cmocka_unit_test(test_study_continues_after_divergence),
         cmocka_unit_test(test_identical_input_gives_identical_files),
         cmocka_unit_test(test_animate_writes_frames),
+        cmocka_unit_test(test_animate_size_checked_first),
+        cmocka_unit_test(test_unstable_step_refused),
+        cmocka_unit_test(test_too_many_steps_names_key),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
