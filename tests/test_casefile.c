@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "geardyn/casefile.h"
+#include "gd_text_file.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -600,7 +601,7 @@ static void test_bad_lines(void **state)
     longline[199] = '\0';
     const bad_case cases[] = {
         {"title = test pair\n", longline, NULL,
-         "bad.ini:2: line is 198 characters long; at most 197 are allowed"},
+         "bad.ini:2: line is longer than the 197 characters allowed"},
         {NULL, NULL, "no equals sign\n",
          "bad.ini:24: no equals sign: expected key = value, a [section] or a comment"},
         {NULL, NULL, "[solver\n", "bad.ini:24: [solver: missing ']' of the section header"},
@@ -695,7 +696,7 @@ static void test_files(void **state)
     (void)state;
     expect_error("nope.ini", GD_ERR_IO, "nope.ini: cannot open: No such file or directory");
     assert_int_equal(mkdir("folder.ini", 0700), 0);
-    expect_error("folder.ini", GD_ERR_IO, "folder.ini: cannot read: Is a directory");
+    expect_error("folder.ini", GD_ERR_INPUT, "folder.ini: is a directory, not a regular file");
     /* A missing or unreadable stiffness table is a case-file error. */
     write_case("bad.ini", "model = harmonic", "model = table\ntable_file = k.csv", NULL);
     expect_error("bad.ini", GD_ERR_INPUT,
@@ -703,7 +704,7 @@ static void test_files(void **state)
     assert_int_equal(mkdir("sub", 0700), 0);
     write_case("sub/t.ini", "model = harmonic", "model = table\ntable_file = .", NULL);
     expect_error("sub/t.ini", GD_ERR_INPUT,
-                 "sub/t.ini:22: table_file = .: cannot read 'sub/.': Is a directory");
+                 "sub/t.ini:22: table_file = .: 'sub/.' is a directory, not a regular file");
     /* The id from a file name that is not a valid id. */
     write_case("my case.ini", NULL, NULL, NULL);
     expect_error("my case.ini", GD_ERR_INPUT,
@@ -917,6 +918,95 @@ static void test_origins(void **state)
     assert_false(from_study);
 }
 
+/* Writes n bytes (NULs allowed) to name. */
+static void write_bytes(const char *name, const char *bytes, size_t n)
+{
+    FILE *f = fopen(name, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(bytes, 1, n, f), n);
+    fclose(f);
+}
+
+/* Only regular files of at most 1 MiB are read, every line UTF-8 without
+ * NUL bytes; each refusal is one line naming the file (and the line). */
+static void test_not_text_files(void **state)
+{
+    (void)state;
+    expect_error("/dev/null", GD_ERR_INPUT, "/dev/null: is a character device, not a regular file");
+    expect_error("/dev/zero", GD_ERR_INPUT, "/dev/zero: is a character device, not a regular file");
+    /* A FIFO without a writer: refused at once, not waited on. */
+    assert_int_equal(mkfifo("pipe.ini", 0600), 0);
+    expect_error("pipe.ini", GD_ERR_INPUT, "pipe.ini: is a FIFO, not a regular file");
+    /* An empty regular file is read as before: its first missing key. */
+    write_bytes("empty.ini", "", 0);
+    expect_error("empty.ini", GD_ERR_INPUT, "empty.ini: missing key normal_module_mm in [pair]");
+    /* 2 MiB: refused by its size before a byte is parsed; 1 MiB exactly is
+     * read (and is then a comment-only file). */
+    static char big[2u << 20];
+    memset(big, '#', sizeof big);
+    for (size_t i = 79; i < sizeof big; i += 80)
+        big[i] = '\n';
+    write_bytes("big.ini", big, sizeof big);
+    expect_error("big.ini", GD_ERR_INPUT, "big.ini: is 2097152 bytes; at most 1048576 (1 MiB) are read");
+    write_bytes("mib.ini", big, 1u << 20);
+    expect_error("mib.ini", GD_ERR_INPUT, "mib.ini: missing key normal_module_mm in [pair]");
+
+    /* A NUL byte at line 3, column 4. */
+    char text[4096];
+    int n = snprintf(text, sizeof text, "%s", base_text);
+    text[strlen("[case]\ntitle = test pair\n") + 3] = '\0';
+    write_bytes("nul.ini", text, (size_t)n);
+    expect_error("nul.ini", GD_ERR_INPUT, "nul.ini:3: a NUL byte at column 4: not a text file");
+
+    /* Invalid UTF-8 in the title (line 2): a lead byte with no continuation,
+     * overlong forms, a surrogate, a code point above U+10FFFF, a stray
+     * continuation byte, a sequence cut by the end of the line. */
+    const struct { const char *title, *bytes; } bad[] = {
+        {"title = a\xC3\x28", "0xC3 0x28"},
+        {"title = a\xC0\xAF", "0xC0 0xAF"},
+        {"title = a\xE0\x80\xAF", "0xE0 0x80 0xAF"},
+        {"title = a\xF0\x80\x80\xAF", "0xF0 0x80 0x80 0xAF"},
+        {"title = a\xED\xA0\x80", "0xED 0xA0 0x80"},
+        {"title = a\xF4\x90\x80\x80", "0xF4 0x90 0x80 0x80"},
+        {"title = a\x80z", "0x80 0x7A"},
+        {"title = a\xE2\x82", "0xE2 0x82"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        write_case("utf.ini", "title = test pair", bad[i].title, NULL);
+        char want[256];
+        snprintf(want, sizeof want,
+                 "utf.ini:2: invalid UTF-8 at column 10 (bytes %s): the file must be UTF-8 text",
+                 bad[i].bytes);
+        expect_error("utf.ini", GD_ERR_INPUT, want);
+    }
+    /* Valid UTF-8 is read as it is: 2-, 3- and 4-byte characters. */
+    write_case("ok.ini", "title = test pair", "title = Zahnr\xC3\xA4" "der \xE2\x80\x94 \xF0\x9F\x94\xA7", NULL);
+    gd_case_list list = {0};
+    load_ok("ok.ini", &list);
+    assert_string_equal(list.cases[0].title, "Zahnr\xC3\xA4" "der \xE2\x80\x94 \xF0\x9F\x94\xA7");
+    gd_case_list_fini(&list);
+}
+
+/* The line-length limit stops reading at the first byte too many: the rest
+ * of a 900 kB line is never read. */
+static void test_line_limit_stops_reading(void **state)
+{
+    (void)state;
+    static char line[900000];
+    memset(line, 'x', sizeof line);
+    write_bytes("long.ini", line, sizeof line);
+    FILE *f = NULL;
+    char why[160];
+    assert_int_equal(gd_text_file_open("long.ini", &f, why, sizeof why), GD_OK);
+    char buf[198];
+    size_t len = 0, bytes = 0, column = 0;
+    assert_int_equal(gd_text_file_read_line(f, buf, 197, &len, &bytes, &column), GD_TEXT_TOO_LONG);
+    assert_int_equal(bytes, 198);
+    assert_int_equal(ftell(f), 198);
+    fclose(f);
+    expect_error("long.ini", GD_ERR_INPUT, "long.ini:1: line is longer than the 197 characters allowed");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -937,6 +1027,8 @@ int main(void)
         cmocka_unit_test(test_apply_override),
         cmocka_unit_test(test_format_value),
         cmocka_unit_test(test_origins),
+        cmocka_unit_test(test_not_text_files),
+        cmocka_unit_test(test_line_limit_stops_reading),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

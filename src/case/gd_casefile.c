@@ -5,8 +5,11 @@
  * Debian's build hands the handler no line numbers (INI_HANDLER_LINENO 0)
  * and silently splits lines longer than INI_MAX_LINE. The reader, called once
  * per physical line, therefore:
+ *   - reads through gd_text_file: a regular file of at most 1 MiB, every
+ *     line UTF-8 without NUL bytes (an error naming the line otherwise);
  *   - counts lines, so the key handler knows where it is;
- *   - refuses a line that does not fit inih's buffer instead of truncating it;
+ *   - refuses a line that does not fit inih's buffer instead of truncating
+ *     it, and stops reading at its first byte too many;
  *   - strips leading blanks, so an indented line is never taken for inih's
  *     multi-line continuation of the previous value;
  *   - checks each line's syntax with inih's own rules (inline ';' comments
@@ -39,6 +42,7 @@
 
 #include "gd_casefile_impl.h"
 #include "gd_casekeys.h"
+#include "gd_text_file.h"
 
 /* ---- small string helpers ---------------------------------------------- */
 
@@ -175,33 +179,25 @@ static char *read_line(char *str, int num, void *stream)
     size_t max_text = (size_t)num - 3;
     if (max_text > sizeof buf - 1)
         max_text = sizeof buf - 1;     /* an inih built with longer lines: our buffer rules */
-    size_t len = 0;
-    bool any = false;
-    int ch;
-    while ((ch = getc(r->fp)) != EOF) {
-        any = true;
-        if (ch == '\n')
-            break;
-        if (len < sizeof buf - 1)
-            buf[len] = (char)ch;
-        len++;
-    }
-    if (ferror(r->fp)) {
+    size_t len = 0, column = 0;
+    const gd_text_result got = gd_text_file_read_line(r->fp, buf, max_text, &len, &r->bytes,
+                                                      &column);
+    if (got == GD_TEXT_END)
+        return NULL;
+    if (got == GD_TEXT_READ_ERROR) {
         gd_casefile_fail(r, GD_ERR_IO, "%s: cannot read: %s", r->path, strerror(errno));
         return NULL;
     }
-    if (!any)
-        return NULL;
     r->line++;
-    if (len < sizeof buf && len > 0 && buf[len - 1] == '\r')
-        len--;
-    if (len > max_text) {
-        gd_casefile_fail(r, GD_ERR_INPUT,
-                         "%s:%d: line is %zu characters long; at most %zu are allowed", r->path,
-                         r->line, len, max_text);
+    if (got != GD_TEXT_LINE) {
+        char why[160];
+        gd_text_file_describe(got, buf, len, max_text, column, why, sizeof why);
+        if (got == GD_TEXT_TOO_BIG)
+            gd_casefile_fail(r, GD_ERR_INPUT, "%s: %s", r->path, why);
+        else
+            gd_casefile_fail(r, GD_ERR_INPUT, "%s:%d: %s", r->path, r->line, why);
         return NULL;
     }
-    buf[len] = '\0';
     char *s = buf;
     if (r->line == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB &&
         (unsigned char)s[2] == 0xBF)
@@ -340,10 +336,13 @@ gd_status gd_casefile_load(const char *path, gd_case_list *out, gd_error *err)
     else if (slash != NULL)
         snprintf(r->dir, sizeof r->dir, "%.*s", (int)(slash - path), path);
 
-    errno = 0;
-    r->fp = fopen(path, "r");
-    if (r->fp == NULL) {
-        gd_casefile_fail(r, GD_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    char why[160];
+    gd_status ost = gd_text_file_open(path, &r->fp, why, sizeof why);
+    if (ost != GD_OK) {
+        if (ost == GD_ERR_IO)
+            gd_casefile_fail(r, ost, "%s: cannot open: %s", path, why);
+        else
+            gd_casefile_fail(r, ost, "%s: %s", path, why);
         goto done;
     }
     int rc = ini_parse_stream(read_line, r, on_key, r);

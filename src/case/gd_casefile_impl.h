@@ -58,6 +58,7 @@ typedef struct {
     const char *path;                 /* as the user gave it: every message starts with it */
     char dir[GD_PATH_MAX];            /* its folder, "" for the current one */
     FILE *fp;
+    size_t bytes;                     /* read so far (gd_text_file) */
     int line;
     gd_status st;
     gd_error *err;

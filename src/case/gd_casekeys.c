@@ -12,6 +12,7 @@
  * floats are refused (a case file is decimal text).
  */
 #include "gd_casekeys.h"
+#include "gd_text_file.h"
 
 #include <assert.h>
 #include <errno.h>
@@ -435,20 +436,16 @@ static gd_status apply_path(gd_case_spec *spec, size_t key, const char *value,
     if (n < 0 || (size_t)n >= sizeof path || (size_t)n >= d->size)
         return fail(w, key, value, GD_ERR_INPUT, err, "path too long (at most %zu characters)",
                     d->size - 1);
-    errno = 0;
-    FILE *f = fopen(path, "r");
-    if (f == NULL)
-        return fail(w, key, value, GD_ERR_INPUT, err, "cannot open '%s': %s", path,
-                    strerror(errno));
-    /* fopen succeeds on a folder; the first read is what fails. */
-    errno = 0;
-    (void)getc(f);
-    bool bad = ferror(f) != 0;
-    int e = errno;
+    /* Only opened and examined here (never blocking: a FIFO is refused);
+     * the stiffness resolution reads it. */
+    FILE *f = NULL;
+    char why[160];
+    const gd_status ost = gd_text_file_open(path, &f, why, sizeof why);
+    if (ost == GD_ERR_IO)
+        return fail(w, key, value, GD_ERR_INPUT, err, "cannot open '%s': %s", path, why);
+    if (ost != GD_OK)
+        return fail(w, key, value, GD_ERR_INPUT, err, "'%s' %s", path, why);
     fclose(f);
-    if (bad)
-        return fail(w, key, value, GD_ERR_INPUT, err, "cannot read '%s': %s", path,
-                    strerror(e));
     memcpy((char *)spec + d->offset, path, (size_t)n + 1);
     return GD_OK;
 }

@@ -12,10 +12,14 @@
  * variation.
  *
  * Errors name the file and the line: "k.csv:7: "abc" is not a number".
+ * The file is read through gd_text_file: a regular file of at most 1 MiB,
+ * lines of at most 4094 characters, UTF-8 without NUL bytes.
  * The parser is hand-written: the table is two columns of numbers, and no
  * library on the project's list reads CSV.
  */
 #include "geardyn/stiffness.h"
+
+#include "gd_text_file.h"
 
 #include <assert.h>
 #include <ctype.h>
@@ -129,15 +133,26 @@ gd_status gd_stiffness_table_load(const char *path, double **values, size_t *cou
     int columns = 0, lineno = 0;
     bool seen_first = false;
 
-    FILE *f = fopen(path, "r");
-    if (f == NULL)
-        return gd_error_set(err, GD_ERR_IO, "cannot open stiffness table %s: %s", path,
-                            strerror(errno));
-    while (fgets(line, sizeof line, f) != NULL) {
+    FILE *f = NULL;
+    char why[160];
+    const gd_status ost = gd_text_file_open(path, &f, why, sizeof why);
+    if (ost == GD_ERR_IO)
+        return gd_error_set(err, GD_ERR_IO, "cannot open stiffness table %s: %s", path, why);
+    if (ost != GD_OK)
+        return gd_error_set(err, GD_ERR_INPUT, "%s: %s", path, why);
+    size_t bytes = 0;
+    for (;;) {
+        size_t len = 0, column = 0;
+        const gd_text_result got =
+            gd_text_file_read_line(f, line, LINE_MAX_CHARS - 2, &len, &bytes, &column);
+        if (got == GD_TEXT_END || got == GD_TEXT_READ_ERROR)
+            break;   /* a read error is reported below */
         lineno++;
-        if (strchr(line, '\n') == NULL && !feof(f)) {
-            st = gd_error_set(err, GD_ERR_INPUT, "%s:%d: line longer than %d characters",
-                              path, lineno, LINE_MAX_CHARS - 2);
+        if (got != GD_TEXT_LINE) {
+            gd_text_file_describe(got, line, len, LINE_MAX_CHARS - 2, column, why, sizeof why);
+            st = got == GD_TEXT_TOO_BIG
+                     ? gd_error_set(err, GD_ERR_INPUT, "%s: %s", path, why)
+                     : gd_error_set(err, GD_ERR_INPUT, "%s:%d: %s", path, lineno, why);
             goto fail;
         }
         char *s = trim(line);
