@@ -4,6 +4,8 @@
  * series, constancy for integer ratios, the cosine models and their refusals
  * at the analytic phase, tables (nodes, interpolation, resampling, errors).
  */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp, mkfifo */
+
 #include "gd_test.h"
 
 #include <float.h>
@@ -11,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "geardyn/geometry.h"
 #include "geardyn/stiffness.h"
@@ -599,6 +602,99 @@ static void test_model_names(void **state)
     assert_false(gd_stiffness_model_parse("Harmonic", &m));
 }
 
+/* A table file is read by the case-file rules: a regular file of at most
+ * 1 MiB, UTF-8 without NUL bytes, errors naming the line. */
+static char table_dir[64];
+
+static const char *table_file(const char *name, const char *bytes, size_t n)
+{
+    static char path[128];
+    snprintf(path, sizeof path, "%s/%s", table_dir, name);
+    if (bytes != NULL) {
+        FILE *f = fopen(path, "wb");
+        assert_non_null(f);
+        assert_int_equal(fwrite(bytes, 1, n, f), n);
+        fclose(f);
+    }
+    return path;
+}
+
+static void expect_table_message(const char *path, gd_status status, const char *message)
+{
+    double *v = NULL;
+    size_t n = 0;
+    gd_error e = {0};
+    const gd_status st = gd_stiffness_table_load(path, &v, &n, &e);
+    if (st != status || strcmp(e.message, message) != 0)
+        print_error("status %d, message \"%s\", expected \"%s\"\n", (int)st, e.message, message);
+    assert_int_equal(st, status);
+    assert_string_equal(e.message, message);
+    assert_null(v);
+}
+
+static void test_table_not_text(void **state)
+{
+    (void)state;
+    snprintf(table_dir, sizeof table_dir, "/tmp/gd_test_table.XXXXXX");
+    assert_non_null(mkdtemp(table_dir));
+    char want[512];
+
+    /* A directory, a FIFO, a device. */
+    snprintf(want, sizeof want, "%s: is a directory, not a regular file", table_dir);
+    expect_table_message(table_dir, GD_ERR_INPUT, want);
+    const char *fifo = table_file("k.fifo", NULL, 0);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    snprintf(want, sizeof want, "%s: is a FIFO, not a regular file", fifo);
+    expect_table_message(fifo, GD_ERR_INPUT, want);
+    expect_table_message("/dev/zero", GD_ERR_INPUT,
+                         "/dev/zero: is a character device, not a regular file");
+
+    /* 2 MiB of valid rows: refused by size. */
+    static char big[2u << 20];
+    for (size_t i = 0; i < sizeof big; i += 8)
+        memcpy(big + i, "4.9e+08\n", 8);
+    const char *p = table_file("big.csv", big, sizeof big);
+    snprintf(want, sizeof want, "%s: is 2097152 bytes; at most 1048576 (1 MiB) are read", p);
+    expect_table_message(p, GD_ERR_INPUT, want);
+
+    /* A NUL byte at line 3; invalid UTF-8 at line 2 (in the header). */
+    static const char nul[] = "k_N_per_m\n4.9e8\n5.0e8\0\n5.1e8\n5.2e8\n";
+    p = table_file("nul.csv", nul, sizeof nul - 1);
+    snprintf(want, sizeof want, "%s:3: a NUL byte at column 6: not a text file", p);
+    expect_table_message(p, GD_ERR_INPUT, want);
+    static const char utf[] = "# stiffness\nk (N/m) \xC3\x28\n4.9e8\n5.0e8\n5.1e8\n5.2e8\n";
+    p = table_file("utf.csv", utf, sizeof utf - 1);
+    snprintf(want, sizeof want,
+             "%s:2: invalid UTF-8 at column 9 (bytes 0xC3 0x28): the file must be UTF-8 text", p);
+    expect_table_message(p, GD_ERR_INPUT, want);
+    /* An overlong '/' (0xC0 0xAF) is refused too; "\xC3\xA4" is fine. */
+    static const char overlong[] = "k\xC0\xAF\n4.9e8\n5.0e8\n5.1e8\n5.2e8\n";
+    p = table_file("over.csv", overlong, sizeof overlong - 1);
+    snprintf(want, sizeof want,
+             "%s:1: invalid UTF-8 at column 2 (bytes 0xC0 0xAF): the file must be UTF-8 text", p);
+    expect_table_message(p, GD_ERR_INPUT, want);
+    static const char good[] = "St\xC3\xA4rke k\r\n4.9e8\r\n5.0e8\r\n5.1e8\r\n5.2e8";
+    p = table_file("good.csv", good, sizeof good - 1);
+    double *v = NULL;
+    size_t n = 0;
+    gd_error e = {0};
+    assert_int_equal(gd_stiffness_table_load(p, &v, &n, &e), GD_OK);
+    assert_int_equal(n, 4);
+    assert_true(v[0] == 4.9e8 && v[3] == 5.2e8);
+    free(v);
+
+    /* A line past 4094 characters: named, not read on. */
+    static char longline[6000];
+    memset(longline, '1', sizeof longline);
+    p = table_file("long.csv", longline, sizeof longline);
+    snprintf(want, sizeof want, "%s:1: line is longer than the 4094 characters allowed", p);
+    expect_table_message(p, GD_ERR_INPUT, want);
+
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", table_dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -617,6 +713,7 @@ int main(void)
         cmocka_unit_test(test_table_phase_k_resampled),
         cmocka_unit_test(test_table_errors),
         cmocka_unit_test(test_model_names),
+        cmocka_unit_test(test_table_not_text),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
