@@ -430,10 +430,11 @@ static void test_error_keys(void **state)
     s.gear.support_k_z_N_per_m = 0.0;
     expect_key(&s, "gear.support_stiffness_z_N_per_m", "gear: axial support stiffness = 0");
 
-    /* No single key: the highest natural frequency asks too many steps. */
+    /* Too many steps for the highest natural frequency: the support that
+     * makes the fastest mode is named. */
     paper_case(&s, 18.0);
     s.pinion.support_k_y_N_per_m = s.pinion.support_k_z_N_per_m = 1e22;
-    expect_key(&s, "", "highest natural frequency");
+    expect_key(&s, "pinion.support_stiffness_y_N_per_m", "highest natural frequency");
 }
 
 /* ---- the equations ---- */

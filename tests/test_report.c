@@ -34,9 +34,9 @@
  *   8.5 μm and 0.002 rad as printed; no claim without a reason;
  * - bad input: exit 2, one line, nothing written;
  * - a case that fails (issue 2): the short paper case at 128 steps per mesh
- *   period with torque-300's pinion supports at 1e13 N/m (a mode near
- *   200 kHz: omega dt ~ 70, far beyond RK4's stability limit of 2.8, so it
- *   diverges; tests/test_cli.c uses the same trick) gives exit 1 and still
+ *   period, solved by the adaptive method, with torque-300's pinion
+ *   supports at 1e17 N/m (a mode near 20 MHz: the solver reaches its step
+ *   limit; tests/test_cli.c uses the same trick) gives exit 1 and still
  *   a report: provenance.json marks torque-300 "written": false with its
  *   message; index.html names it in the summary (before the first section
  *   after it) and in the cases table with that message; the claims that
@@ -755,9 +755,12 @@ static void test_failed_case(void **state)
     replace(&ini, "t_end_s = 1.0", "t_end_s = 0.2");
     replace(&ini, "t_steady_s = 0.5", "t_steady_s = 0.1");
     replace(&ini, "steps_per_mesh_period = auto", "steps_per_mesh_period = 128");
+    /* RK4 refuses that step for 1e17 N/m up front (exit 2); the adaptive
+     * method takes it and fails in the solver, which is what this tests. */
+    replace(&ini, "method = rk4", "method = adaptive");
     replace(&ini, "ids = torque-100, torque-200, torque-300",
             "ids = torque-100, torque-200, torque-300\n"
-            "pinion.support_stiffness_y_N_per_m = 7.6e8, 7.6e8, 1e13");
+            "pinion.support_stiffness_y_N_per_m = 7.6e8, 7.6e8, 1e17");
     char path[900];
     snprintf(path, sizeof path, "%s/fail.ini", work);
     FILE *f = fopen(path, "wb");

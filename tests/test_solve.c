@@ -296,8 +296,20 @@ static void test_divergence(void **state)
     check_diverges(&m, false);
     gd_model_fini(&m);
 
+    /* 10 steps per mesh period is outside RK4's stability region, which
+     * gd_model_resolve now refuses; set by hand on a resolved model, the
+     * integrator still stops on the divergence. */
     s.steps_per_mesh_period = 10;
+    gd_error e = {0};
+    assert_int_equal(gd_model_resolve(&s, &m, &e), GD_ERR_INPUT);
+    s.steps_per_mesh_period = 0;
     resolve(&s, &m);
+    m.steps_per_mesh_period = 10;
+    m.output_stride = 1;
+    m.rows_per_mesh_period = 10;
+    m.dt_s = m.mesh_period_s / 10.0;
+    m.n_steps = (size_t)ceil(m.t_end_s / m.dt_s - 1e-9);
+    m.t_end_s = (double)m.n_steps * m.dt_s;
     check_diverges(&m, false);
     gd_model_fini(&m);
 }
