@@ -287,6 +287,8 @@ static void test_too_many_steps_keys(void **state)
     gd_error e3 = {0};
     assert_int_equal(gd_model_resolve(&s, &m, &e3), GD_ERR_INPUT);
     assert_string_equal(e3.key, "gear.support_stiffness_z_N_per_m");
+    assert_non_null(strstr(e3.message, "; the stiffest part is the gear's axial support "
+                                       "(k = 8.8e+18 N/m on 34.72 kg): "));
 
     paper_case(&s, 10.0);
     s.gear.support_c_y_N_s_per_m = 1e13;

@@ -185,8 +185,10 @@ enum { ROWS_PER_PERIOD = 128, MIN_STEPS_PER_PERIOD = 100 };
 /* The case-file key of the stiffness (stiff = true) or the damping that
  * contributes most to the fastest motion: of the mesh, k v^T M^-1 v; of a
  * support direction, k / m (likewise c). A damping given as a ratio is
- * blamed on the ratio. Written as "section.key" into key. */
-static void dominant_key(const gd_model *m, bool stiff, char *key, size_t size)
+ * blamed on the ratio. Written as "section.key" into key, and what it is,
+ * with its numbers, into what (a huge module shows as huge mesh radii). */
+static void dominant_key(const gd_model *m, bool stiff, char *key, size_t size, char *what,
+                         size_t what_size)
 {
     double v[GD_DOF], mass[GD_DOF];
     gd_model_mesh_direction(m, v);
@@ -209,6 +211,12 @@ static void dominant_key(const gd_model *m, bool stiff, char *key, size_t size)
         mesh_key = "stiffness.per_length_N_per_m2";
     double best = (stiff ? m->stiffness.max_N_per_m : m->c_m_N_s_per_m) * vmv;
     snprintf(key, size, "%s", mesh_key);
+    if (stiff)
+        snprintf(what, what_size, "the mesh (k_max = %g N/m, mesh radii %g and %g mm)",
+                 m->stiffness.max_N_per_m, m->pinion.mesh_radius_m * 1e3,
+                 m->gear.mesh_radius_m * 1e3);
+    else
+        snprintf(what, what_size, "the mesh damper (c_m = %g N s/m)", m->c_m_N_s_per_m);
     const gd_body *b[2] = {&m->pinion, &m->gear};
     const gd_body_spec *bs[2] = {&s->pinion, &s->gear};
     const char *name[2] = {"pinion", "gear"};
@@ -222,6 +230,9 @@ static void dominant_key(const gd_model *m, bool stiff, char *key, size_t size)
             if (!(x > best))
                 continue;
             best = x;
+            snprintf(what, what_size, "the %s's %s support (%s = %g %s on %g kg)", name[i],
+                     dir == 0 ? "radial" : "axial", stiff ? "k" : "c", stiff ? k : c,
+                     stiff ? "N/m" : "N s/m", b[i]->mass_kg);
             if (stiff)
                 snprintf(key, size, "%s.support_stiffness_%c_N_per_m", name[i], "yz"[dir]);
             else if (given >= 0.0)
@@ -264,24 +275,26 @@ static gd_status resolve_grid(gd_model *m, gd_error *err)
              * first: the slow pinion while the highest mode is one a gear
              * pair can have (below 100 kHz), else the stiffness or the
              * damping that makes the fastest motion. */
-            char culprit[64];
+            char culprit[64], what[128];
             const bool by_damping = need_stable > need_accuracy;
-            dominant_key(m, !by_damping, culprit, sizeof culprit);
+            dominant_key(m, !by_damping, culprit, sizeof culprit, what, sizeof what);
             gd_status st;
             if (by_damping)
                 st = gd_error_set(err, GD_ERR_INPUT,
                                   "RK4 stability with this damping needs a step of at most "
-                                  "%g s: %g steps per mesh period of %g s (more than %g): "
-                                  "check the dampings, or use solver.method = adaptive",
-                                  GD_STEP_RK4_MARGIN * dt_stable, need_d, T,
-                                  max_steps_per_period);
-            else
+                                  "%g s: %g steps per mesh period of %g s (more than %g), "
+                                  "most of it from %s: check the dampings, or use "
+                                  "solver.method = adaptive", GD_STEP_RK4_MARGIN * dt_stable,
+                                  need_d, T, max_steps_per_period, what);
+            const bool plausible = f_max < 1e5 && !by_damping;
+            if (!by_damping)
                 st = gd_error_set(err, GD_ERR_INPUT,
                                   "highest natural frequency %g Hz with mesh period %g s "
-                                  "needs %g steps per mesh period (more than %g): check "
+                                  "needs %g steps per mesh period (more than %g)%s%s: check "
                                   "the speed, the stiffnesses and the masses", f_max, T,
-                                  need_d, max_steps_per_period);
-            const bool plausible = f_max < 1e5 && !by_damping;
+                                  need_d, max_steps_per_period,
+                                  plausible ? "" : "; the stiffest part is ",
+                                  plausible ? "" : what);
             gd_error_set_key(err, "%s", plausible ? "operation.pinion_speed_rpm" : culprit);
             return st;
         }
