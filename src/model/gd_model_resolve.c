@@ -1,7 +1,8 @@
 /* gd_model_resolve.c — resolves a gd_case_spec into the model that the
  * integrators solve: geometry, the static mesh force, the equivalent mass,
  * damping from ratios, the stiffness model, the natural frequencies (from
- * gd_modes) and the time grid chosen from the highest of them.
+ * gd_modes) and the time grid chosen from the highest of them and, for RK4,
+ * from its stability limit on the damped pair (gd_step.c).
  *
  * It sits above gd_model.c and gd_modes.c: the modes need the model's
  * matrices, and the grid needs the modes, so the resolution that calls both

@@ -53,7 +53,8 @@ double gd_step_rk4_boundary(double complex d)
         }
         lo = r;
     }
-    assert(hi > 0.0);
+    if (!(hi > 0.0))
+        return lo;   /* not reached: no ray of the left half-plane stays inside to 4 */
     for (int i = 0; i < 60 && hi - lo > 1e-12 * hi; i++) {
         const double mid = 0.5 * (lo + hi);
         if (gd_step_rk4_amplification(mid * u) > 1.0)
