@@ -24,7 +24,7 @@ endfunction()
 
 gd_add_layer(base
   SOURCES base/gd_status.c base/gd_clock.c base/gd_atomic_file.c base/gd_json.c
-          base/gd_format.c base/gd_sha256.c base/gd_version.c
+          base/gd_format.c base/gd_sha256.c base/gd_version.c base/gd_text_file.c
   LINKS PkgConfig::CJSON PkgConfig::NETTLE m)
 target_include_directories(geardyn_base PUBLIC ${PROJECT_SOURCE_DIR}/include
                            ${PROJECT_BINARY_DIR}/generated)
@@ -41,7 +41,7 @@ gd_add_layer(case
   LINKS geardyn_gear PkgConfig::INIH)
 
 gd_add_layer(model
-  SOURCES model/gd_model.c model/gd_modes.c model/gd_model_resolve.c
+  SOURCES model/gd_model.c model/gd_modes.c model/gd_step.c model/gd_model_resolve.c
   LINKS geardyn_case PkgConfig::LAPACKE)
 
 gd_add_layer(solve
