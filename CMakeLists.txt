@@ -23,6 +23,18 @@ if(GD_SANITIZE)
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (tests/fuzz): clang only. Every object gets the
+# fuzzer's coverage hooks and ASan+UBSan; only the fuzz targets link
+# libFuzzer's main. -Werror stays off unless GD_WERROR asks for it.
+option(GD_FUZZ "Build the libFuzzer targets of tests/fuzz (configure with CC=clang)" OFF)
+if(GD_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GD_FUZZ needs clang (CC=clang), not ${CMAKE_C_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
@@ -58,3 +70,6 @@ add_subdirectory(bench)    # programs that print speed figures
 
 enable_testing()
 add_subdirectory(tests)
+if(GD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -7,7 +7,8 @@ packages="build-essential cmake pkg-config
   libinih-dev libcjson-dev libcmocka-dev liblapacke-dev libgsl-dev libfftw3-dev
   libcairo2-dev libpango1.0-dev libpng-dev fonts-dejavu-core
   libosmesa6-dev libcglm-dev libwebp-dev
-  chromium"
+  chromium
+  clang libclang-rt-14-dev"
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||

@@ -379,7 +379,7 @@ static gd_status apply_choice(gd_case_spec *spec, size_t key, const char *value,
         spec->start = idx == 0 ? GD_START_STATIC : GD_START_ZERO;
         break;
     default:
-        assert(!"choice key without a store");
+        assert(0 && "choice key without a store");
     }
     return GD_OK;
 }
