@@ -917,6 +917,43 @@ static void test_origins(void **state)
     assert_false(from_study);
 }
 
+/* ---- a [sensitivity] entry that switches the stiffness model ---------- */
+
+/* An entry that switches to a model needing keys the case does not set is
+ * refused at load time, like a study that does the same, naming the entry's
+ * line and the missing key (it used to be accepted, and the variation failed
+ * only when the report ran it). */
+static void test_sensitivity_model_needs_keys(void **state)
+{
+    (void)state;
+    write_case("bad.ini", NULL, NULL, "[sensitivity]\nstiffness.model = table\n");
+    expect_error("bad.ini", GD_ERR_INPUT,
+                 "bad.ini:25: [sensitivity]: stiffness.model = table: on case 'bad' missing key "
+                 "table_file in [stiffness] (stiffness model table needs it); set it in "
+                 "[stiffness] or join stiffness.table_file = ... to the entry with '&'");
+    write_case("bad.ini", "model = harmonic\nmean_N_per_m = 4.9e8\namplitude_N_per_m = 1.2e8\n",
+               "model = iso6336\n", "[sensitivity]\nstiffness.model = harmonic\n");
+    expect_error("bad.ini", GD_ERR_INPUT,
+                 "bad.ini:23: [sensitivity]: stiffness.model = harmonic: on case 'bad' missing "
+                 "key mean_N_per_m in [stiffness] (stiffness model harmonic needs it); set it in "
+                 "[stiffness] or join stiffness.mean_N_per_m = ... to the entry with '&'");
+
+    /* The key in the entry, or in the case, is enough. */
+    write_file("k.csv", "5e8\n5.5e8\n6e8\n5.5e8\n");
+    write_case("ok.ini", NULL, NULL,
+               "[sensitivity]\nstiffness.model = table & stiffness.table_file = k.csv\n");
+    gd_case_list list = {0};
+    load_ok("ok.ini", &list);
+    assert_int_equal(list.n_sensitivity, 1);
+    assert_int_equal(list.sensitivity[0].n_keys, 2);
+    gd_case_list_fini(&list);
+    write_case("ok.ini", "model = harmonic\n", "model = iso6336\n",
+               "[sensitivity]\nstiffness.model = harmonic\n");
+    load_ok("ok.ini", &list);
+    assert_int_equal(list.n_sensitivity, 1);
+    gd_case_list_fini(&list);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -937,6 +974,7 @@ int main(void)
         cmocka_unit_test(test_apply_override),
         cmocka_unit_test(test_format_value),
         cmocka_unit_test(test_origins),
+        cmocka_unit_test(test_sensitivity_model_needs_keys),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

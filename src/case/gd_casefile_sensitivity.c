@@ -143,10 +143,21 @@ void gd_casefile_sensitivity_key(gd_casefile_reader *r, const char *name, const 
 
 /* ---- [sensitivity] against the finished cases -------------------------- */
 
-/* Applies every key of v to a copy of c, then the whole-case checks that
- * involve its keys, naming the entry's line. */
+/* Whether entry v sets key k. */
+static bool variation_sets(const gd_sensitivity_variation *v, size_t k)
+{
+    for (size_t i = 0; i < v->n_keys; i++)
+        if (gd_casefile_find_dotted(v->key[i]) == (long)k)
+            return true;
+    return false;
+}
+
+/* Applies every key of v to a copy of c (whose origins are o), then the
+ * whole-case checks that involve its keys, naming the entry's line: an entry
+ * that switches the stiffness model must leave the keys the new model needs
+ * set, by the case or by the entry, as a study must. */
 static void check_variation(gd_casefile_reader *r, const gd_sensitivity_variation *v,
-                            const gd_case_spec *c)
+                            const gd_case_spec *c, const gd_case_origins *o)
 {
     gd_case_spec copy = *c;
     gd_casekey_where w = {r->path, v->line, r->dir, NULL};
@@ -155,6 +166,22 @@ static void check_variation(gd_casefile_reader *r, const gd_sensitivity_variatio
                                   &w, r->err);
     if (gd_casefile_failed(r))
         return;
+    for (size_t k = 0; k < gd_casekeys_count(); k++) {
+        gd_casekey_need need = gd_casekeys_need(k);
+        bool needed = (need == GD_NEED_HARMONIC && copy.stiffness.model == GD_STIFFNESS_HARMONIC) ||
+                      (need == GD_NEED_TABLE && copy.stiffness.model == GD_STIFFNESS_TABLE);
+        if (!needed || o->line[k] > 0 || variation_sets(v, k))
+            continue;
+        const char *sec = gd_casekeys_section_name(gd_casekeys_section_of(k));
+        gd_casefile_fail(r, GD_ERR_INPUT,
+                         "%s:%d: [sensitivity]: %s: on case '%s' missing key %s in [%s] "
+                         "(stiffness model %s needs it); set it in [%s] or join %s.%s = ... "
+                         "to the entry with '&'",
+                         r->path, v->line, v->text, c->id, gd_casekeys_name(k), sec,
+                         gd_stiffness_model_name(copy.stiffness.model), sec, sec,
+                         gd_casekeys_name(k));
+        return;
+    }
     if (!(copy.t_steady_s < copy.t_end_s))
         gd_casefile_fail(
             r, GD_ERR_INPUT,
@@ -185,7 +212,7 @@ void gd_casefile_check_sensitivity(gd_casefile_reader *r, const gd_case_list *li
         }
         for (size_t c = 0; c < list->count && !gd_casefile_failed(r); c++)
             if (gd_sensitivity_variation_applies(v, &list->cases[c]))
-                check_variation(r, v, &list->cases[c]);
+                check_variation(r, v, &list->cases[c], &list->origins[c]);
     }
 }
 
