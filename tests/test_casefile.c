@@ -954,6 +954,34 @@ static void test_sensitivity_model_needs_keys(void **state)
     gd_case_list_fini(&list);
 }
 
+/* ---- a value just inside an open end of its range --------------------- */
+
+/* gd_casefile_format_value's text reads back (gd_casefile_apply_override)
+ * to the same value even where %.15g would round it onto the end of its
+ * range: 44.99999999999999 deg is inside [0, 45), "45" is not. */
+static void test_format_value_at_range_end(void **state)
+{
+    (void)state;
+    write_case("edge.ini", "helix_angle_deg = 18", "helix_angle_deg = 44.99999999999999", NULL);
+    gd_case_list list = {0};
+    load_ok("edge.ini", &list);
+    const gd_case_spec *c = &list.cases[0];
+    char buf[64];
+    gd_error err = {0};
+    assert_int_equal(gd_casefile_format_value(c, "pair.helix_angle_deg", buf, sizeof buf, &err),
+                     GD_OK);
+    assert_string_equal(buf, "44.99999999999999");
+    gd_case_spec copy = *c;
+    copy.teeth.helix_angle_rad = 0.0;
+    assert_int_equal(gd_casefile_apply_override(&copy, "pair.helix_angle_deg", buf, &err), GD_OK);
+    assert_true(copy.teeth.helix_angle_rad == c->teeth.helix_angle_rad);
+    /* Values %.15g prints exactly keep their short text. */
+    assert_int_equal(gd_casefile_format_value(c, "pinion.face_width_mm", buf, sizeof buf, &err),
+                     GD_OK);
+    assert_string_equal(buf, "70");
+    gd_case_list_fini(&list);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -975,6 +1003,7 @@ int main(void)
         cmocka_unit_test(test_format_value),
         cmocka_unit_test(test_origins),
         cmocka_unit_test(test_sensitivity_model_needs_keys),
+        cmocka_unit_test(test_format_value_at_range_end),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

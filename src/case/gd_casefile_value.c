@@ -89,6 +89,17 @@ static bool format_special(const gd_case_spec *c, const char *name, char *buf, s
     return true;
 }
 
+/* Whether text, applied to a copy of spec as key k's value, is accepted and
+ * gives back the value v (in the file's unit). */
+static bool reads_back(const gd_case_spec *spec, size_t k, const char *text, double v)
+{
+    gd_case_spec copy = *spec;
+    gd_error local = {0};
+    gd_casekey_where w = {"", 0, "", NULL};
+    return gd_casekeys_apply(&copy, k, text, &w, &local) == GD_OK &&
+           gd_casekeys_file_value(&copy, k) == v;
+}
+
 gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *section_dot_key,
                                    char *buf, size_t size, gd_error *err)
 {
@@ -106,9 +117,18 @@ gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *section
     const bool derive_if_zero = strcmp(key, "mass_kg") == 0 || strcmp(key, "inertia_kg_m2") == 0;
     const bool derive_if_negative = strncmp(key, "support_damping_", 16) == 0 ||
                                     strcmp(key, "mesh_N_s_per_m") == 0;
-    if ((derive_if_zero && v == 0.0) || (derive_if_negative && v < 0.0))
+    if ((derive_if_zero && v == 0.0) || (derive_if_negative && v < 0.0)) {
         snprintf(buf, size, "derived");
-    else
-        snprintf(buf, size, "%.15g", v);   /* 0.05 reads as 0.05, and round-trips to 1 ulp */
+        return GD_OK;
+    }
+    /* %.15g, so that 0.05 reads as 0.05; more digits only when that text
+     * does not read back to v, as where it rounds a value just inside an
+     * open end of the key's range onto the end (44.99999999999999 deg in
+     * [0, 45) is not "45", which the key refuses). */
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(buf, size, "%.*g", digits, v);
+        if (digits == 17 || reads_back(spec, (size_t)k, buf, v))
+            break;
+    }
     return GD_OK;
 }

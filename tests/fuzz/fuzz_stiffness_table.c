@@ -77,7 +77,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (!(k > 0.0) || !isfinite(k))
                 abort();
         }
+        if (getenv("GD_FUZZ_VERBOSE") != NULL)
+            fprintf(stderr, "fuzz_stiffness_table: resolved: k mean %g min %g max %g N/m, "
+                    "f %g .. %g Hz\n", m.stiffness.mean_N_per_m, m.stiffness.min_N_per_m,
+                    m.stiffness.max_N_per_m, m.natural_frequencies_Hz[0],
+                    m.natural_frequencies_Hz[GD_DOF - 1]);
         gd_model_fini(&m);
+    } else if (getenv("GD_FUZZ_VERBOSE") != NULL) {
+        fprintf(stderr, "fuzz_stiffness_table: resolve: %s\n", err.message);
     }
     gd_case_list_fini(&list);
     return 0;
