@@ -599,6 +599,36 @@ static void test_model_names(void **state)
     assert_false(gd_stiffness_model_parse("Harmonic", &m));
 }
 
+/* ---- resampling across a huge ratio of neighbouring k ---------------- */
+
+/* Resampling a "phase,k" table interpolates between rows; between
+ * k = 5e80 and k = 84 the form k0 + w (k1 - k0) cancels to 0 when w rounds
+ * to 1 (tau = 0 here, 1e-29 before the first row), a k the reader itself
+ * refuses. Each resampled k lies between its two rows' k, so every one is
+ * > 0: tau = 0 gives the first row's 84 exactly. */
+static void test_table_resampled_extreme_ratio(void **state)
+{
+    (void)state;
+    const char *path = "extreme_ratio.csv";
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("1e-29,84\n0.1,6e8\n0.35,5\n0.4,3e4\n0.5,8\n0.75,5e80\n", f);
+    fclose(f);
+    double *v = NULL;
+    size_t n = 0;
+    gd_error e = {0};
+    assert_int_equal(gd_stiffness_table_load(path, &v, &n, &e), GD_OK);
+    assert_int_equal(n, 1024);   /* max(1024, 16 * 6): the phases are not i / 6 */
+    assert_true(v[0] == 84.0);
+    for (size_t i = 0; i < n; i++) {
+        if (!(v[i] >= 5.0 && v[i] <= 5e80))
+            print_error("k[%zu] = %g\n", i, v[i]);
+        assert_true(v[i] >= 5.0 && v[i] <= 5e80);
+    }
+    free(v);
+    remove(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -617,6 +647,7 @@ int main(void)
         cmocka_unit_test(test_table_phase_k_resampled),
         cmocka_unit_test(test_table_errors),
         cmocka_unit_test(test_model_names),
+        cmocka_unit_test(test_table_resampled_extreme_ratio),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -99,6 +99,14 @@ static int split(char *line, char *field[2])
     }
 }
 
+/* (1 - w) k0 + w k1, not k0 + w (k1 - k0): with both k > 0 it stays > 0 and
+ * between them even when w rounds to 1 and k1 is lost beside k0 (k0 = 5e80,
+ * k1 = 84: the other form gives 0). */
+static double lerp(double k0, double k1, double w)
+{
+    return (1.0 - w) * k0 + w * k1;
+}
+
 /* Periodic linear interpolation of the rows (phases increasing in [0,1)) at
  * tau in [0, 1); *seg is the running segment index (tau increases). */
 static double rows_interp(const rows *r, double tau, size_t *seg)
@@ -107,14 +115,14 @@ static double rows_interp(const rows *r, double tau, size_t *seg)
     if (tau < r->phase[0]) {   /* between the last row (shifted by -1) and the first */
         double p0 = r->phase[n - 1] - 1.0, p1 = r->phase[0];
         double w = (tau - p0) / (p1 - p0);
-        return r->k[n - 1] + w * (r->k[0] - r->k[n - 1]);
+        return lerp(r->k[n - 1], r->k[0], w);
     }
     while (*seg + 1 < n && r->phase[*seg + 1] <= tau)
         (*seg)++;
     size_t i = *seg, j = (i + 1) % n;
     double p0 = r->phase[i], p1 = j ? r->phase[j] : r->phase[0] + 1.0;
     double w = (tau - p0) / (p1 - p0);
-    return r->k[i] + w * (r->k[j] - r->k[i]);
+    return lerp(r->k[i], r->k[j], w);
 }
 
 gd_status gd_stiffness_table_load(const char *path, double **values, size_t *count,
