@@ -1007,6 +1007,71 @@ static void test_line_limit_stops_reading(void **state)
     expect_error("long.ini", GD_ERR_INPUT, "long.ini:1: line is longer than the 197 characters allowed");
 }
 
+/* ---- a [sensitivity] entry that switches the stiffness model ---------- */
+
+/* An entry that switches to a model needing keys the case does not set is
+ * refused at load time, like a study that does the same, naming the entry's
+ * line and the missing key (it used to be accepted, and the variation failed
+ * only when the report ran it). */
+static void test_sensitivity_model_needs_keys(void **state)
+{
+    (void)state;
+    write_case("bad.ini", NULL, NULL, "[sensitivity]\nstiffness.model = table\n");
+    expect_error("bad.ini", GD_ERR_INPUT,
+                 "bad.ini:25: [sensitivity]: stiffness.model = table: on case 'bad' missing key "
+                 "table_file in [stiffness] (stiffness model table needs it); set it in "
+                 "[stiffness] or join stiffness.table_file = ... to the entry with '&'");
+    write_case("bad.ini", "model = harmonic\nmean_N_per_m = 4.9e8\namplitude_N_per_m = 1.2e8\n",
+               "model = iso6336\n", "[sensitivity]\nstiffness.model = harmonic\n");
+    expect_error("bad.ini", GD_ERR_INPUT,
+                 "bad.ini:23: [sensitivity]: stiffness.model = harmonic: on case 'bad' missing "
+                 "key mean_N_per_m in [stiffness] (stiffness model harmonic needs it); set it in "
+                 "[stiffness] or join stiffness.mean_N_per_m = ... to the entry with '&'");
+
+    /* The key in the entry, or in the case, is enough. */
+    write_file("k.csv", "5e8\n5.5e8\n6e8\n5.5e8\n");
+    write_case("ok.ini", NULL, NULL,
+               "[sensitivity]\nstiffness.model = table & stiffness.table_file = k.csv\n");
+    gd_case_list list = {0};
+    load_ok("ok.ini", &list);
+    assert_int_equal(list.n_sensitivity, 1);
+    assert_int_equal(list.sensitivity[0].n_keys, 2);
+    gd_case_list_fini(&list);
+    write_case("ok.ini", "model = harmonic\n", "model = iso6336\n",
+               "[sensitivity]\nstiffness.model = harmonic\n");
+    load_ok("ok.ini", &list);
+    assert_int_equal(list.n_sensitivity, 1);
+    gd_case_list_fini(&list);
+}
+
+/* ---- a value just inside an open end of its range --------------------- */
+
+/* gd_casefile_format_value's text reads back (gd_casefile_apply_override)
+ * to the same value even where %.15g would round it onto the end of its
+ * range: 44.99999999999999 deg is inside [0, 45), "45" is not. */
+static void test_format_value_at_range_end(void **state)
+{
+    (void)state;
+    write_case("edge.ini", "helix_angle_deg = 18", "helix_angle_deg = 44.99999999999999", NULL);
+    gd_case_list list = {0};
+    load_ok("edge.ini", &list);
+    const gd_case_spec *c = &list.cases[0];
+    char buf[64];
+    gd_error err = {0};
+    assert_int_equal(gd_casefile_format_value(c, "pair.helix_angle_deg", buf, sizeof buf, &err),
+                     GD_OK);
+    assert_string_equal(buf, "44.99999999999999");
+    gd_case_spec copy = *c;
+    copy.teeth.helix_angle_rad = 0.0;
+    assert_int_equal(gd_casefile_apply_override(&copy, "pair.helix_angle_deg", buf, &err), GD_OK);
+    assert_true(copy.teeth.helix_angle_rad == c->teeth.helix_angle_rad);
+    /* Values %.15g prints exactly keep their short text. */
+    assert_int_equal(gd_casefile_format_value(c, "pinion.face_width_mm", buf, sizeof buf, &err),
+                     GD_OK);
+    assert_string_equal(buf, "70");
+    gd_case_list_fini(&list);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1029,6 +1094,8 @@ int main(void)
         cmocka_unit_test(test_origins),
         cmocka_unit_test(test_not_text_files),
         cmocka_unit_test(test_line_limit_stops_reading),
+        cmocka_unit_test(test_sensitivity_model_needs_keys),
+        cmocka_unit_test(test_format_value_at_range_end),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
