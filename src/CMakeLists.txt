@@ -54,7 +54,7 @@ gd_add_layer(analysis
   LINKS geardyn_solve PkgConfig::FFTW)
 
 gd_add_layer(io
-  SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_pipeline.c io/gd_study.c
+  SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_casedir.c io/gd_pipeline.c io/gd_study.c
           io/gd_study_derived.c
   LINKS geardyn_analysis)
 

@@ -66,6 +66,12 @@ typedef struct {
     double rtol, atol;                     /* adaptive method */
     gd_start start;
     int output_stride;                     /* 0: automatic; rows every stride steps */
+
+    /* [analysis] spectrum_periods: spectrum.csv, the harmonics and the
+     * periodicity use at most the last this many whole mesh periods of the
+     * steady window, so that their memory does not grow with t_end
+     * (README.md, case-file reference). 0 (a spec built by hand): all. */
+    int spectrum_periods;
 } gd_case_spec;
 
 /* Fills every field of *spec with the defaults the case-file reference

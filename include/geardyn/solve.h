@@ -14,6 +14,7 @@
 #define GEARDYN_SOLVE_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "geardyn/export.h"
 #include "geardyn/model.h"
@@ -45,6 +46,54 @@ GD_API gd_status gd_solve_ex(const gd_model *m, const gd_solve_options *opt, gd_
  * (its classical RK4 for GD_METHOD_RK4). Slower; it is what the hot path
  * is tested and benchmarked against. Same contract as gd_solve. */
 GD_API gd_status gd_solve_generic(const gd_model *m, gd_response *out, gd_error *err);
+
+/* ---- Streaming: rows handed to a callback as they are computed. ---- */
+
+/* The row layout of a solve, known before it runs: rows, their spacing and
+ * the first steady row, as gd_solve fills them into a gd_response. Row i
+ * is at t_i = (i output_stride) dt. */
+typedef struct {
+    size_t rows;           /* n_steps / output_stride + 1 */
+    double dt_row_s;       /* output_stride dt */
+    size_t steady_begin;   /* first row with t >= t_steady (a millionth of a row of slack) */
+} gd_solve_layout;
+
+/* Fills *out from m; GD_ERR_INPUT when the step count is not a positive
+ * multiple of the stride (as gd_solve fails). Allocates nothing. */
+GD_API gd_status gd_solve_layout_of(const gd_model *m, gd_solve_layout *out, gd_error *err);
+
+/* One stored row: its time, the eleven signals of response.csv in contract
+ * order, and q' (6 values in q's order, gd_response.h). Valid only during
+ * the callback. */
+typedef struct {
+    size_t index;                      /* 0 .. layout.rows - 1 */
+    double t_s;
+    double signal[GD_SIGNAL_COUNT];
+    const double *velocity;            /* [GD_RESPONSE_VELOCITIES] */
+} gd_row;
+
+/* Called once per stored row, in row order, after the row passed the
+ * divergence check. A status other than GD_OK stops the solve, which then
+ * returns that status (the sink's own message kept in err). */
+typedef gd_status (*gd_row_sink_fn)(const gd_row *row, void *ctx, gd_error *err);
+
+/* What a streamed solve did (the statistics of a gd_response). */
+typedef struct {
+    gd_solve_layout layout;
+    unsigned long steps, rejected_steps, rhs_calls;
+    double solve_seconds;              /* wall time of the integration, sink included */
+} gd_solve_stats;
+
+/* gd_solve_ex without the response: every row goes to sink(row, ctx, err)
+ * as soon as it is computed, so memory does not grow with t_end. opt may
+ * be NULL (gd_solve's options; store_velocity is irrelevant: velocity is
+ * always passed). The rows are the bits gd_solve would store. On a
+ * divergence no row past the last good one reaches the sink, and the
+ * solve fails as gd_solve does. *stats is filled in any case (rows handed
+ * over: stats->layout.rows only on success). */
+GD_API gd_status gd_solve_stream(const gd_model *m, const gd_solve_options *opt,
+                                 gd_row_sink_fn sink, void *ctx, gd_solve_stats *stats,
+                                 gd_error *err);
 
 /* The integrator's name for params.json: "rk4" or the adaptive stepper,
  * "rk8pd". A static string. */

@@ -107,6 +107,17 @@ GD_API gd_status gd_spectrum_steady_window(const gd_response *r, double mesh_per
                                            int rows_per_mesh_period, gd_spectrum_window *out,
                                            gd_error *err);
 
+/* gd_spectrum_steady_window limited to its last max_periods whole mesh
+ * periods (all of them when max_periods = 0 or the window holds no more):
+ * the front periods are dropped, so begin moves by whole periods (by
+ * round(periods T_m / dt) rows when the period is not whole in rows) and
+ * the harmonics stay on bins h P. t_begin_s is r->t_s[begin], or begin dt
+ * when r->t_s is NULL (r then only gives rows, steady_begin and dt_row_s).
+ * Fails as gd_spectrum_steady_window. */
+GD_API gd_status gd_spectrum_trailing_window(const gd_response *r, double mesh_period_s,
+                                             int rows_per_mesh_period, size_t max_periods,
+                                             gd_spectrum_window *out, gd_error *err);
+
 /* ---- Mesh-harmonics table. ---- */
 
 #define GD_HARMONIC_ORDERS 6
@@ -131,5 +142,15 @@ typedef struct {
 GD_API gd_status gd_spectrum_harmonics(gd_spectrum *ws, const gd_response *r, double mesh_period_s,
                                        int rows_per_mesh_period, gd_window w, double *amp_scratch,
                                        double *phase_scratch, gd_harmonics *out, gd_error *err);
+
+/* The same table over a given window: signal[s][0 .. win->rows - 1] are
+ * signal s's rows win->begin .. (the caller's storage need hold only the
+ * window). Same scratch and failures as gd_spectrum_harmonics, which is this
+ * on gd_spectrum_steady_window's window. */
+GD_API gd_status gd_spectrum_harmonics_at(gd_spectrum *ws,
+                                          const double *const signal[GD_SIGNAL_COUNT],
+                                          const gd_spectrum_window *win, gd_window w,
+                                          double *amp_scratch, double *phase_scratch,
+                                          gd_harmonics *out, gd_error *err);
 
 #endif

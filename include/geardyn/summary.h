@@ -31,4 +31,29 @@ typedef struct {
  * write either into summary.json). Deterministic: compensated sums in row order. */
 GD_API void gd_summary_compute(const gd_model *m, const gd_response *r, gd_summary *out);
 
+/* ---- The same figures row by row (gd_solve_stream's rows). ---- */
+
+/* Running sums of the steady rows: caller storage, plain data. Fill it with
+ * gd_summary_acc_init, add the steady rows in row order, then finish. */
+typedef struct {
+    double sum_s[GD_SIGNAL_COUNT], sum_c[GD_SIGNAL_COUNT];   /* compensated sum of x */
+    double sq_s[GD_SIGNAL_COUNT], sq_c[GD_SIGNAL_COUNT];     /* of (x 2^-sq_exp)^2 */
+    int sq_exp[GD_SIGNAL_COUNT];                             /* binary exponent of max|x| */
+    double lo[GD_SIGNAL_COUNT], hi[GD_SIGNAL_COUNT];
+    size_t rows, loss, back;
+    double backlash_half_m;                                  /* D, for the contact counts */
+} gd_summary_acc;
+
+/* Empty sums for model m. Cannot fail. */
+GD_API void gd_summary_acc_init(gd_summary_acc *acc, const gd_model *m);
+/* Adds one steady row (signal[GD_SIGNAL_COUNT] in contract order). */
+GD_API void gd_summary_acc_add(gd_summary_acc *acc, const double *signal);
+/* The summary of the rows added, into caller storage *out: the bits
+ * gd_summary_compute gives for a response whose steady rows are these,
+ * whenever no scaled square or partial sum of squares falls below the
+ * normal range (a signal whose range spans less than ~2^900, true of any
+ * physical one). Cannot fail. */
+GD_API void gd_summary_acc_finish(const gd_summary_acc *acc, const gd_model *m,
+                                  gd_summary *out);
+
 #endif

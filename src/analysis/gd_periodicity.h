@@ -78,6 +78,35 @@ size_t gd_periodicity_scratch_size(const gd_response *r, double mesh_period_s);
 gd_status gd_periodicity_classify(const gd_response *r, double mesh_period_s, double *scratch,
                                   gd_periodicity *out, gd_error *err);
 
+/* ---- The same classification from only the rows it reads (streaming). ----
+ * A plan fixes, before the solve, which Poincare samples are used (the last
+ * max_samples of the steady window's, all when max_samples = 0) and which
+ * rows they read: [keep_begin, rows). The scale of each signal is its
+ * p2p over [first_row, rows), first_row = the row of the first sample used
+ * (steady_begin when every sample is). With every sample used this is
+ * gd_periodicity_classify, bit for bit. */
+typedef struct {
+    size_t rows, steady_begin;
+    double dt_row_s, mesh_period_s, rows_per_period;
+    size_t j0;            /* first sample used */
+    size_t samples;       /* P: samples j0 .. j0 + P - 1 */
+    size_t first_row;     /* row of sample j0 (rounded down) */
+    size_t keep_begin;    /* the first row the classification reads */
+} gd_periodicity_plan;
+
+/* GD_ERR_INPUT on a non-positive period or row spacing. */
+gd_status gd_periodicity_plan_make(size_t rows, size_t steady_begin, double dt_row_s,
+                                   double mesh_period_s, size_t max_samples,
+                                   gd_periodicity_plan *out, gd_error *err);
+/* x_rows[q] holds signal gd_periodicity_signals()[q] at rows row0 .. rows - 1
+ * (row0 <= plan->keep_begin), x_rows[q][i - row0] being row i; t_first_s
+ * is the time of plan->first_row. scratch: GD_PERIODICITY_SIGNALS *
+ * plan->samples doubles. Fails with GD_ERR_INPUT on a non-finite value. */
+gd_status gd_periodicity_classify_rows(const gd_periodicity_plan *plan,
+                                       const double *const x_rows[GD_PERIODICITY_SIGNALS],
+                                       size_t row0, double t_first_s, double *scratch,
+                                       gd_periodicity *out, gd_error *err);
+
 /* A sentence for a person: "period-1 (spread 2.1e-07 of p2p)", or for a
  * transient "the transient has not died out by t_steady = 0.5 s ...".
  * Writes at most size bytes; returns buf. */

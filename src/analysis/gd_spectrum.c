@@ -347,6 +347,29 @@ gd_status gd_spectrum_steady_window(const gd_response *r, double mesh_period_s,
     return GD_OK;
 }
 
+gd_status gd_spectrum_trailing_window(const gd_response *r, double mesh_period_s,
+                                      int rows_per_mesh_period, size_t max_periods,
+                                      gd_spectrum_window *out, gd_error *err)
+{
+    gd_status st = gd_spectrum_steady_window(r, mesh_period_s, rows_per_mesh_period, out, err);
+    if (st != GD_OK || max_periods == 0 || out->periods <= max_periods)
+        return st;
+    /* Drop whole periods from the front: the kept ones keep their rows and
+     * phase, so the harmonics still fall on bins h P. */
+    const size_t skip = out->periods - max_periods;
+    const size_t n_skip = rows_per_mesh_period > 0
+                              ? skip * (size_t)rows_per_mesh_period
+                              : (size_t)llround((double)skip * out->rows_per_period);
+    const size_t n_keep = rows_per_mesh_period > 0
+                              ? max_periods * (size_t)rows_per_mesh_period
+                              : (size_t)llround((double)max_periods * out->rows_per_period);
+    out->begin += n_skip;
+    out->rows = n_keep;
+    out->periods = max_periods;
+    out->t_begin_s = (r->t_s != NULL) ? r->t_s[out->begin] : (double)out->begin * r->dt_row_s;
+    return GD_OK;
+}
+
 static double wrap_phase(double p)
 {
     p = fmod(p, 2.0 * M_PI);
@@ -357,27 +380,24 @@ static double wrap_phase(double p)
     return p;
 }
 
-gd_status gd_spectrum_harmonics(gd_spectrum *ws, const gd_response *r, double mesh_period_s,
-                                int rows_per_mesh_period, gd_window w, double *amp_scratch,
-                                double *phase_scratch, gd_harmonics *out, gd_error *err)
+gd_status gd_spectrum_harmonics_at(gd_spectrum *ws, const double *const signal[GD_SIGNAL_COUNT],
+                                   const gd_spectrum_window *win, gd_window w,
+                                   double *amp_scratch, double *phase_scratch,
+                                   gd_harmonics *out, gd_error *err)
 {
-    assert(ws != NULL && r != NULL && amp_scratch != NULL && phase_scratch != NULL &&
-           out != NULL);
+    assert(ws != NULL && signal != NULL && win != NULL && amp_scratch != NULL &&
+           phase_scratch != NULL && out != NULL);
     memset(out, 0, sizeof *out);
-    gd_status st = gd_spectrum_steady_window(r, mesh_period_s, rows_per_mesh_period,
-                                             &out->window, err);
-    if (st != GD_OK)
-        return st;
+    out->window = *win;
     out->window_kind = w;
-    out->mesh_frequency_Hz = 1.0 / mesh_period_s;
-    const gd_spectrum_window *win = &out->window;
+    out->mesh_frequency_Hz = 1.0 / win->mesh_period_s;
     size_t bins = gd_spectrum_bins(win->rows);
     /* Cycles of order h between t = 0 and the window start, reduced mod 1
      * first: h t_begin / T_m can be hundreds of cycles. */
-    double cycles0 = fmod(win->t_begin_s / mesh_period_s, 1.0);
+    double cycles0 = fmod(win->t_begin_s / win->mesh_period_s, 1.0);
     for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
-        st = gd_spectrum_amplitude(ws, r->signal[s] + win->begin, win->rows, w, amp_scratch,
-                                   phase_scratch, err);
+        gd_status st = gd_spectrum_amplitude(ws, signal[s], win->rows, w, amp_scratch,
+                                             phase_scratch, err);
         if (st != GD_OK)
             return st;
         for (int h = 1; h <= GD_HARMONIC_ORDERS; h++) {
@@ -392,4 +412,21 @@ gd_status gd_spectrum_harmonics(gd_spectrum *ws, const gd_response *r, double me
         }
     }
     return GD_OK;
+}
+
+gd_status gd_spectrum_harmonics(gd_spectrum *ws, const gd_response *r, double mesh_period_s,
+                                int rows_per_mesh_period, gd_window w, double *amp_scratch,
+                                double *phase_scratch, gd_harmonics *out, gd_error *err)
+{
+    assert(ws != NULL && r != NULL && amp_scratch != NULL && phase_scratch != NULL &&
+           out != NULL);
+    memset(out, 0, sizeof *out);
+    gd_spectrum_window win;
+    gd_status st = gd_spectrum_steady_window(r, mesh_period_s, rows_per_mesh_period, &win, err);
+    if (st != GD_OK)
+        return st;
+    const double *sig[GD_SIGNAL_COUNT];
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++)
+        sig[s] = r->signal[s] + win.begin;
+    return gd_spectrum_harmonics_at(ws, sig, &win, w, amp_scratch, phase_scratch, out, err);
 }

@@ -59,4 +59,7 @@ void gd_case_spec_defaults(gd_case_spec *spec)
     spec->atol = 1e-12;
     spec->start = GD_START_STATIC;
     spec->output_stride = 0;
+    /* More than the paper's steady window (70 periods: README, case-file
+     * reference), a resolution of 1 % of the mesh frequency. */
+    spec->spectrum_periods = 100;
 }

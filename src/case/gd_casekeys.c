@@ -141,6 +141,9 @@ static const key_desc keys[] = {
      GD_NEED_NO},
     {GD_SEC_SOLVER, "output_stride", K_AUTO_INT, R_GE, 1, 0, 1, OFF(output_stride),
      SZ(output_stride), NULL, GD_NEED_NO},
+
+    {GD_SEC_ANALYSIS, "spectrum_periods", K_INT, R_GE, 1, 0, 1, OFF(spectrum_periods),
+     SZ(spectrum_periods), NULL, GD_NEED_NO},
 };
 
 #define KEY_COUNT (sizeof keys / sizeof keys[0])
@@ -148,6 +151,7 @@ _Static_assert(KEY_COUNT <= GD_CASEKEYS_MAX, "raise GD_CASEKEYS_MAX");
 
 static const char *const section_names[GD_SEC_COUNT] = {
     "case", "pair", "pinion", "gear", "operation", "stiffness", "damping", "solver",
+    "analysis",
 };
 
 const char *gd_casekeys_section_name(int section)

@@ -23,6 +23,7 @@ typedef enum {
     GD_SEC_STIFFNESS,
     GD_SEC_DAMPING,
     GD_SEC_SOLVER,
+    GD_SEC_ANALYSIS,
     GD_SEC_COUNT
 } gd_casekey_section;
 

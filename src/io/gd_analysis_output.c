@@ -23,35 +23,107 @@ static const char *const kinetic_keys[GD_DOF] = {"y_p", "z_p", "theta_p", "y_g",
 static const char *const support_keys[GD_SUPPORT_COUNT] = {"support_y_p", "support_z_p",
                                                            "support_y_g", "support_z_g"};
 
+/* At most the last spectrum_periods periods (0: all); the periodicity
+ * takes the samples of those periods and the one after them. */
+static size_t max_periods(const gd_model *m)
+{
+    return m->spec.spectrum_periods > 0 ? (size_t)m->spec.spectrum_periods : 0;
+}
+
+gd_status gd_analysis_plan_make(const gd_model *m, size_t rows, size_t steady_begin,
+                                double dt_row_s, gd_analysis_plan *out, gd_error *err)
+{
+    assert(m != NULL && out != NULL);
+    memset(out, 0, sizeof *out);
+    /* The layout alone: rows, steady_begin and the spacing (no t_s). */
+    const gd_response shape = {.rows = rows, .dt_row_s = dt_row_s, .steady_begin = steady_begin};
+    gd_status st = gd_spectrum_trailing_window(&shape, m->mesh_period_s,
+                                               m->rows_per_mesh_period, max_periods(m),
+                                               &out->spectrum, err);
+    if (st != GD_OK)
+        return st;
+    const size_t mp = max_periods(m);
+    st = gd_periodicity_plan_make(rows, steady_begin, dt_row_s, m->mesh_period_s,
+                                  mp > 0 ? mp + 1 : 0, &out->periodicity, err);
+    if (st != GD_OK)
+        return st;
+    out->keep_begin = out->spectrum.begin < out->periodicity.keep_begin
+                          ? out->spectrum.begin
+                          : out->periodicity.keep_begin;
+    return GD_OK;
+}
+
+/* The plan of r, with the window's start time from r's own row times. */
+static gd_status plan_of(const gd_model *m, const gd_response *r, gd_analysis_plan *plan,
+                         gd_analysis_rows *rows, gd_error *err)
+{
+    gd_status st = gd_analysis_plan_make(m, r->rows, r->steady_begin, r->dt_row_s, plan, err);
+    if (st != GD_OK)
+        return st;
+    if (r->t_s != NULL)
+        plan->spectrum.t_begin_s = r->t_s[plan->spectrum.begin];
+    rows->row0 = 0;
+    rows->t_s = r->t_s;
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++)
+        rows->signal[s] = r->signal[s];
+    return GD_OK;
+}
+
 size_t gd_analysis_window_rows(const gd_model *m, const gd_response *r)
 {
-    gd_spectrum_window w;
-    if (gd_spectrum_steady_window(r, m->mesh_period_s, m->rows_per_mesh_period, &w, NULL) !=
-        GD_OK)
+    gd_analysis_plan plan;
+    if (gd_analysis_plan_make(m, r->rows, r->steady_begin, r->dt_row_s, &plan, NULL) != GD_OK)
         return 0;
-    return w.rows;
+    return plan.spectrum.rows;
+}
+
+gd_status gd_analysis_compute_rows(const gd_model *m, const gd_analysis_plan *plan,
+                                   const gd_analysis_rows *rows, gd_window w, gd_spectrum *ws,
+                                   gd_analysis *out, gd_error *err)
+{
+    assert(m != NULL && plan != NULL && rows != NULL && ws != NULL && out != NULL);
+    assert(rows->row0 <= plan->keep_begin);
+    memset(out, 0, sizeof *out);
+    out->window = w;
+    const gd_spectrum_window *win = &plan->spectrum;
+    size_t bins = gd_spectrum_bins(win->rows);
+    size_t pscratch = GD_PERIODICITY_SIGNALS * plan->periodicity.samples;
+    double *scratch = malloc((2 * bins + pscratch + 1) * sizeof *scratch);
+    if (scratch == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "analysis: out of memory for %zu bins", bins);
+    const double *sig[GD_SIGNAL_COUNT];
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++)
+        sig[s] = rows->signal[s] + (win->begin - rows->row0);
+    gd_status st = gd_spectrum_harmonics_at(ws, sig, win, w, scratch, scratch + bins,
+                                            &out->harmonics, err);
+    if (st == GD_OK) {
+        const gd_periodicity_plan *pp = &plan->periodicity;
+        const gd_signal *which = gd_periodicity_signals();
+        const double *x[GD_PERIODICITY_SIGNALS];
+        for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+            x[q] = rows->signal[which[q]];
+        double t_first = (double)pp->first_row * pp->dt_row_s;
+        if (rows->t_s != NULL && pp->first_row < pp->rows)
+            t_first = rows->t_s[pp->first_row - rows->row0];
+        st = gd_periodicity_classify_rows(pp, x, rows->row0, t_first, scratch + 2 * bins,
+                                          &out->periodicity, err);
+    }
+    free(scratch);
+    return st;
 }
 
 gd_status gd_analysis_compute(const gd_model *m, const gd_response *r, gd_window w,
                               gd_spectrum *ws, gd_analysis *out, gd_error *err)
 {
     assert(m != NULL && r != NULL && ws != NULL && out != NULL);
-    memset(out, 0, sizeof *out);
-    out->window = w;
-    gd_status st;
-    size_t n = gd_analysis_window_rows(m, r);
-    size_t bins = gd_spectrum_bins(n);
-    size_t pscratch = gd_periodicity_scratch_size(r, m->mesh_period_s);
-    double *scratch = malloc((2 * bins + pscratch + 1) * sizeof *scratch);
-    if (scratch == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "analysis: out of memory for %zu bins", bins);
-    st = gd_spectrum_harmonics(ws, r, m->mesh_period_s, m->rows_per_mesh_period, w, scratch,
-                               scratch + bins, &out->harmonics, err);
-    if (st == GD_OK)
-        st = gd_periodicity_classify(r, m->mesh_period_s, scratch + 2 * bins,
-                                     &out->periodicity, err);
-    free(scratch);
-    return st;
+    gd_analysis_plan plan;
+    gd_analysis_rows rows;
+    gd_status st = plan_of(m, r, &plan, &rows, err);
+    if (st != GD_OK) {
+        memset(out, 0, sizeof *out);
+        return st;
+    }
+    return gd_analysis_compute_rows(m, &plan, &rows, w, ws, out, err);
 }
 
 /* cJSON_Create* return NULL on out-of-memory and gd_json_add refuses a
@@ -157,21 +229,19 @@ static int format_double(char *buf, size_t size, double x)
     return (int)gd_format_double17(x, buf);
 }
 
-gd_status gd_analysis_write_spectrum(const char *path, const gd_model *m, const gd_response *r,
-                                     gd_window w, gd_spectrum *ws, gd_error *err)
+gd_status gd_analysis_write_spectrum_rows(const char *path, const gd_analysis_plan *plan,
+                                          const gd_analysis_rows *rows, gd_window w,
+                                          gd_spectrum *ws, gd_error *err)
 {
-    assert(path != NULL && m != NULL && r != NULL && ws != NULL);
-    gd_spectrum_window win;
-    gd_status st = gd_spectrum_steady_window(r, m->mesh_period_s, m->rows_per_mesh_period,
-                                             &win, err);
-    if (st != GD_OK)
-        return st;
+    assert(path != NULL && plan != NULL && rows != NULL && ws != NULL);
+    const gd_spectrum_window win = plan->spectrum;
+    gd_status st = GD_OK;
     size_t bins = gd_spectrum_bins(win.rows);
     double *amp = malloc(GD_SIGNAL_COUNT * bins * sizeof *amp);
     if (amp == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "spectrum.csv: out of memory for %zu bins", bins);
     for (int s = 0; st == GD_OK && s < GD_SIGNAL_COUNT; s++)
-        st = gd_spectrum_amplitude(ws, r->signal[s] + win.begin, win.rows, w,
+        st = gd_spectrum_amplitude(ws, rows->signal[s] + (win.begin - rows->row0), win.rows, w,
                                    amp + (size_t)s * bins, NULL, err);
     gd_atomic_file f = {0};
     if (st == GD_OK)
@@ -202,6 +272,16 @@ gd_status gd_analysis_write_spectrum(const char *path, const gd_model *m, const 
     gd_atomic_file_abort(&f);
     free(amp);
     return st;
+}
+
+gd_status gd_analysis_write_spectrum(const char *path, const gd_model *m, const gd_response *r,
+                                     gd_window w, gd_spectrum *ws, gd_error *err)
+{
+    assert(path != NULL && m != NULL && r != NULL && ws != NULL);
+    gd_analysis_plan plan;
+    gd_analysis_rows rows;
+    gd_status st = plan_of(m, r, &plan, &rows, err);
+    return st == GD_OK ? gd_analysis_write_spectrum_rows(path, &plan, &rows, w, ws, err) : st;
 }
 
 cJSON *gd_analysis_modes_json(const char *case_id, const gd_resonance *res)
@@ -315,6 +395,23 @@ gd_status gd_analysis_write_modes(const char *path, const char *case_id,
     return write_json(path, gd_analysis_modes_json(case_id, res), err);
 }
 
+gd_status gd_analysis_write_modes_case(const char *case_dir, const gd_model *m, gd_error *err)
+{
+    assert(case_dir != NULL && m != NULL);
+    char path[GD_ATOMIC_PATH_MAX];
+    if (snprintf(path, sizeof path, "%s/modes.json", case_dir) >= (int)sizeof path)
+        return gd_error_set(err, GD_ERR_IO, "%s: path too long", case_dir);
+    gd_modes modes;
+    gd_status st = gd_modes_compute(m, &modes, err);
+    if (st != GD_OK)
+        return st;
+    gd_resonance res;
+    st = gd_resonance_compute(m, &modes, &res, err);
+    if (st != GD_OK)
+        return st;
+    return write_json(path, gd_analysis_modes_json(m->spec.id, &res), err);
+}
+
 gd_status gd_analysis_write_case(const char *case_dir, const gd_model *m, const gd_response *r,
                                  gd_window w, gd_spectrum *ws, gd_error *err)
 {
@@ -328,14 +425,5 @@ gd_status gd_analysis_write_case(const char *case_dir, const gd_model *m, const 
     st = gd_analysis_write_spectrum(path, m, r, w, ws, err);
     if (st != GD_OK)
         return st;
-    gd_modes modes;
-    st = gd_modes_compute(m, &modes, err);
-    if (st != GD_OK)
-        return st;
-    gd_resonance res;
-    st = gd_resonance_compute(m, &modes, &res, err);
-    if (st != GD_OK)
-        return st;
-    snprintf(path, sizeof path, "%s/modes.json", case_dir);
-    return write_json(path, gd_analysis_modes_json(m->spec.id, &res), err);
+    return gd_analysis_write_modes_case(case_dir, m, err);
 }

@@ -7,7 +7,8 @@
  * Header: frequency_Hz,order,y_p_m,z_p_m,theta_p_rad,y_g_m,z_g_m,theta_g_rad,
  *         delta_m,k_N_per_m,F_n_N,F_y_N,F_z_N
  * One row per bin k = 0 .. N/2 of the steady window trimmed to P whole mesh
- * periods (gd_spectrum.h): frequency_Hz = k / (N dt), order = f T_m (= k / P
+ * periods (gd_spectrum.h), the last analysis.spectrum_periods of them when it
+ * holds more (gd_spectrum_trailing_window): frequency_Hz = k / (N dt), order = f T_m (= k / P
  * when the period is a whole number of rows), then the single-sided
  * amplitude of each signal in its own unit (mean removed, window scaling so
  * a sinusoid of amplitude A reads A). Numbers are printed with %.17g, so
@@ -73,9 +74,48 @@ typedef struct {
     gd_periodicity periodicity;
 } gd_analysis;
 
-/* Harmonics (window w) and periodicity of r's steady window. ws must hold
- * the window's N samples (gd_analysis_window_rows gives N). Allocates and
- * frees its scratch once per call. */
+/* Which rows the analysis reads, fixed before the solve from the layout
+ * alone: the spectrum's window (the steady window's last
+ * m->spec.spectrum_periods whole mesh periods, all when 0) and the
+ * periodicity's samples (those periods' and the one after). Rows before
+ * keep_begin are never read. spectrum.t_begin_s is begin dt_row until the
+ * caller sets the row's actual time. Fails (GD_ERR_INPUT) when the steady
+ * window holds no whole mesh period. */
+typedef struct {
+    gd_spectrum_window spectrum;
+    gd_periodicity_plan periodicity;
+    size_t keep_begin;
+} gd_analysis_plan;
+
+gd_status gd_analysis_plan_make(const gd_model *m, size_t rows, size_t steady_begin,
+                                double dt_row_s, gd_analysis_plan *out, gd_error *err);
+
+/* Rows row0 .. of a solve: t_s[i - row0] and signal[s][i - row0] are row i
+ * (t_s may be NULL). A whole gd_response is row0 = 0. */
+typedef struct {
+    size_t row0;
+    const double *t_s;
+    const double *signal[GD_SIGNAL_COUNT];
+} gd_analysis_rows;
+
+/* Harmonics and periodicity from the rows the plan reads (row0 <=
+ * plan->keep_begin); ws must hold plan->spectrum.rows samples. */
+gd_status gd_analysis_compute_rows(const gd_model *m, const gd_analysis_plan *plan,
+                                   const gd_analysis_rows *rows, gd_window w, gd_spectrum *ws,
+                                   gd_analysis *out, gd_error *err);
+
+/* spectrum.csv from those rows, written atomically to path. */
+gd_status gd_analysis_write_spectrum_rows(const char *path, const gd_analysis_plan *plan,
+                                          const gd_analysis_rows *rows, gd_window w,
+                                          gd_spectrum *ws, gd_error *err);
+
+/* modes.json of m into case_dir (which must exist). */
+gd_status gd_analysis_write_modes_case(const char *case_dir, const gd_model *m, gd_error *err);
+
+/* Harmonics (window w) and periodicity of r's steady window, as limited
+ * by m->spec.spectrum_periods: gd_analysis_compute_rows on the whole of r.
+ * ws must hold the window's N samples (gd_analysis_window_rows gives N).
+ * Allocates and frees its scratch once per call. */
 gd_status gd_analysis_compute(const gd_model *m, const gd_response *r, gd_window w,
                               gd_spectrum *ws, gd_analysis *out, gd_error *err);
 

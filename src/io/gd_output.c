@@ -12,7 +12,9 @@
  *
  * Speed. response.csv is formatted into one 1 MiB buffer with
  * gd_format_double17 and written with fwrite in blocks of about that size;
- * there is no stdio call per number.
+ * there is no stdio call per number. The same writer takes rows one at a
+ * time (gd_output_csv_*), so the pipeline streams them as they are solved
+ * and never holds more than the buffer.
  *
  * All three are written through gd_atomic_file; gd_output_write_case stages
  * all three to temporaries and renames them only when all were written.
@@ -242,65 +244,111 @@ static gd_status stage_summary(const char *path, const gd_model *m, const gd_sum
 
 /* --------------------------------------------------------- response.csv */
 
-static gd_status not_finite_cell(const char *path, const gd_response *r, size_t row,
+/* One row of response.csv is at most this long. */
+#define ROW_MAX ((size_t)(GD_SIGNAL_COUNT + 1) * (NUM_MAX + 1) + 1)
+
+static gd_status not_finite_cell(const gd_output_csv *w, size_t row, double t,
                                  const char *column, double v, gd_error *err)
 {
     return gd_error_set(err, GD_ERR_INPUT,
                         "'%s': row %zu (t = %.17g s), column %s = %g is not a finite number",
-                        path, row, r->t_s[row], column, v);
+                        w->path, row, t, column, v);
+}
+
+gd_status gd_output_csv_open(gd_output_csv *w, const char *path, gd_error *err)
+{
+    assert(w != NULL && path != NULL);
+    memset(w, 0, sizeof *w);
+    snprintf(w->path, sizeof w->path, "%s", path);
+    w->buf = malloc(CSV_BUFFER);
+    if (w->buf == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "'%s': out of memory for the write buffer",
+                            path);
+    gd_status st = gd_atomic_file_open(&w->file, path, err);
+    if (st != GD_OK) {
+        free(w->buf);
+        w->buf = NULL;
+        return st;
+    }
+    size_t used = (size_t)snprintf(w->buf, CSV_BUFFER, "%s", "t_s");
+    for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+        used += (size_t)snprintf(w->buf + used, CSV_BUFFER - used, ",%s", column_names[c]);
+    w->buf[used++] = '\n';
+    w->used = used;
+    return GD_OK;
+}
+
+gd_status gd_output_csv_row(gd_output_csv *w, size_t row, double t, const double *signal,
+                            gd_error *err)
+{
+    assert(w != NULL && w->buf != NULL && signal != NULL);
+    if (CSV_BUFFER - w->used < ROW_MAX) {
+        gd_status st = gd_atomic_file_write(&w->file, w->buf, w->used, err);
+        w->used = 0;
+        if (st != GD_OK) {
+            gd_output_csv_abort(w);
+            return st;
+        }
+    }
+    /* Check the whole row before formatting any of it: a refused row leaves
+     * nothing behind in the buffer. */
+    if (!isfinite(t))
+        return not_finite_cell(w, row, t, "t_s", t, err);
+    for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+        if (!isfinite(signal[c]))
+            return not_finite_cell(w, row, t, column_names[c], signal[c], err);
+    char *buf = w->buf;
+    size_t used = w->used;
+    used += gd_format_double17(t, buf + used);
+    for (int c = 0; c < GD_SIGNAL_COUNT; c++) {
+        buf[used++] = ',';
+        used += gd_format_double17(signal[c], buf + used);
+    }
+    buf[used++] = '\n';
+    w->used = used;
+    return GD_OK;
+}
+
+gd_status gd_output_csv_finish(gd_output_csv *w, gd_error *err)
+{
+    assert(w != NULL && w->buf != NULL);
+    gd_status st = gd_atomic_file_write(&w->file, w->buf, w->used, err);
+    if (st == GD_OK)
+        st = gd_atomic_file_finish(&w->file, err);
+    free(w->buf);
+    w->buf = NULL;
+    if (st != GD_OK)
+        gd_atomic_file_abort(&w->file);
+    return st;
+}
+
+void gd_output_csv_abort(gd_output_csv *w)
+{
+    assert(w != NULL);
+    free(w->buf);
+    w->buf = NULL;
+    gd_atomic_file_abort(&w->file);
 }
 
 static gd_status stage_response(const char *path, const gd_response *r, gd_atomic_file *f,
                                 gd_error *err)
 {
-    static const char header[] = "t_s";
-    char *buf = malloc(CSV_BUFFER);
-    if (buf == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "'%s': out of memory for the write buffer",
-                            path);
-    gd_status st = gd_atomic_file_open(f, path, err);
-    if (st != GD_OK) {
-        free(buf);
+    gd_output_csv w;
+    gd_status st = gd_output_csv_open(&w, path, err);
+    if (st != GD_OK)
         return st;
-    }
-
-    size_t used = (size_t)snprintf(buf, CSV_BUFFER, "%s", header);
-    for (int c = 0; c < GD_SIGNAL_COUNT; c++)
-        used += (size_t)snprintf(buf + used, CSV_BUFFER - used, ",%s", column_names[c]);
-    buf[used++] = '\n';
-
-    const size_t row_max = (size_t)(GD_SIGNAL_COUNT + 1) * (NUM_MAX + 1) + 1;
+    double signal[GD_SIGNAL_COUNT];
     for (size_t i = 0; i < r->rows && st == GD_OK; i++) {
-        if (CSV_BUFFER - used < row_max) {
-            st = gd_atomic_file_write(f, buf, used, err);
-            used = 0;
-            if (st != GD_OK)
-                break;
-        }
-        double t = r->t_s[i];
-        if (!isfinite(t)) {
-            st = not_finite_cell(path, r, i, "t_s", t, err);
-            break;
-        }
-        used += gd_format_double17(t, buf + used);
-        for (int c = 0; c < GD_SIGNAL_COUNT; c++) {
-            double v = r->signal[c][i];
-            if (!isfinite(v)) {
-                st = not_finite_cell(path, r, i, column_names[c], v, err);
-                break;
-            }
-            buf[used++] = ',';
-            used += gd_format_double17(v, buf + used);
-        }
-        buf[used++] = '\n';
+        for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+            signal[c] = r->signal[c][i];
+        st = gd_output_csv_row(&w, i, r->t_s[i], signal, err);
     }
     if (st == GD_OK)
-        st = gd_atomic_file_write(f, buf, used, err);
-    if (st == GD_OK)
-        st = gd_atomic_file_finish(f, err);
+        st = gd_output_csv_finish(&w, err);
     else
-        gd_atomic_file_abort(f);
-    free(buf);
+        gd_output_csv_abort(&w);
+    if (st == GD_OK)
+        *f = w.file;
     return st;
 }
 

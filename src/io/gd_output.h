@@ -9,6 +9,9 @@
 #ifndef GD_OUTPUT_H
 #define GD_OUTPUT_H
 
+#include <stddef.h>
+
+#include "gd_atomic_file.h"
 #include "geardyn/model.h"
 #include "geardyn/response.h"
 #include "geardyn/status.h"
@@ -46,6 +49,26 @@ gd_status gd_output_write_response(const char *path, const gd_response *r, gd_er
 gd_status gd_output_write_summary(const char *path, const gd_model *m, const gd_summary *s,
                                   gd_output_summary_extend_fn extend, void *extend_ctx,
                                   gd_error *err);
+
+/* response.csv row by row: the header at open, one row per call (%.17g,
+ * checked finite first: GD_ERR_INPUT naming the row, time and column, the
+ * file left open for abort), formatted into a 1 MiB buffer written as it
+ * fills. finish flushes and closes the temporary (gd_atomic_file STAGED:
+ * commit w.file to rename it); on a write error the temporary is removed.
+ * abort removes it in any state. Holds the buffer only, whatever the row
+ * count. */
+typedef struct {
+    gd_atomic_file file;
+    char path[GD_ATOMIC_PATH_MAX];   /* for messages */
+    char *buf;
+    size_t used;
+} gd_output_csv;
+
+gd_status gd_output_csv_open(gd_output_csv *w, const char *path, gd_error *err);
+gd_status gd_output_csv_row(gd_output_csv *w, size_t row, double t, const double *signal,
+                            gd_error *err);
+gd_status gd_output_csv_finish(gd_output_csv *w, gd_error *err);
+void gd_output_csv_abort(gd_output_csv *w);
 
 /* params.json's tree of m (the caller cJSON_Deletes it), for a file that
  * carries it for a case without params.json; NULL (err set) when out of

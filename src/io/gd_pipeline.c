@@ -1,12 +1,29 @@
 /* gd_pipeline.c — solve, summarise, analyse and write one case (see
- * gd_pipeline.h). The contract files are written together (gd_output), then
- * the analysis files; each file is atomic.
+ * gd_pipeline.h), in memory that does not grow with t_end.
+ *
+ * The solve hands each row to one sink (gd_solve_stream) that
+ *   - writes it to response.csv (gd_output_csv: a 1 MiB buffer),
+ *   - adds a steady row to the running summary (gd_summary_acc: the bits
+ *     of gd_summary_compute),
+ *   - keeps it when the analysis will read it: the rows from the analysis
+ *     plan's keep_begin on (gd_analysis_output.h: the last
+ *     analysis.spectrum_periods mesh periods of the steady window and the
+ *     Poincare samples in them), known before the solve from the layout.
+ * After the solve the analysis runs on the kept rows, which give the same
+ * bits as the whole response would (the same rows, the same operations).
+ *
+ * Every file goes into a temporary case folder committed whole at the end
+ * (gd_casedir.h); on any failure it is removed and OUT/<id> is untouched.
  */
 #include "gd_pipeline.h"
 
+#include <assert.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "gd_analysis_output.h"
+#include "gd_casedir.h"
 #include "gd_clock.h"
 #include "gd_output.h"
 #include "geardyn/solve.h"
@@ -22,36 +39,160 @@ static gd_status ensure_workspace(gd_spectrum **ws, size_t n, gd_error *err)
     return *ws != NULL ? GD_OK : err->status;
 }
 
+typedef struct {
+    gd_output_csv *csv;          /* NULL: no response.csv */
+    size_t steady_begin;
+    gd_summary_acc acc;
+    size_t keep_begin, keep_rows;
+    double *kept;                /* column-major: t_s, then the signals; keep_rows each */
+} case_sink;
+
+static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    case_sink *k = ctx;
+    if (k->csv != NULL) {
+        gd_status st = gd_output_csv_row(k->csv, row->index, row->t_s, row->signal, err);
+        if (st != GD_OK)
+            return st;
+    }
+    if (row->index >= k->steady_begin)
+        gd_summary_acc_add(&k->acc, row->signal);
+    if (row->index >= k->keep_begin) {
+        const size_t i = row->index - k->keep_begin, n = k->keep_rows;
+        assert(i < n);
+        k->kept[i] = row->t_s;
+        for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+            k->kept[(size_t)(c + 1) * n + i] = row->signal[c];
+    }
+    return GD_OK;
+}
+
+static gd_status path_in(char *dst, size_t cap, const char *dir, const char *name,
+                         gd_error *err)
+{
+    if ((size_t)snprintf(dst, cap, "%s/%s", dir, name) >= cap)
+        return gd_error_set(err, GD_ERR_IO, "'%s/%s': path too long", dir, name);
+    return GD_OK;
+}
+
+/* Solves into the files of folder `dir` (the temporary case folder). */
+static gd_status write_files(const gd_model *m, const char *dir, gd_window window,
+                             gd_spectrum **ws, gd_pipeline_extra_fn extra, void *extra_ctx,
+                             gd_pipeline_timing *timing, gd_error *err)
+{
+    char path[GD_ATOMIC_PATH_MAX];
+    gd_solve_layout layout;
+    gd_status st = gd_solve_layout_of(m, &layout, err);
+    if (st != GD_OK)
+        return st;
+    gd_analysis_plan plan;
+    st = gd_analysis_plan_make(m, layout.rows, layout.steady_begin, layout.dt_row_s, &plan, err);
+    if (st != GD_OK)
+        return st;
+
+    case_sink k = {0};
+    k.steady_begin = layout.steady_begin;
+    gd_summary_acc_init(&k.acc, m);
+    k.keep_begin = plan.keep_begin;
+    k.keep_rows = layout.rows - plan.keep_begin;
+    const size_t kept_bytes = (size_t)(1 + GD_SIGNAL_COUNT) * k.keep_rows * sizeof(double);
+    k.kept = malloc(kept_bytes);
+    if (k.kept == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "analysis: out of memory for %zu rows",
+                            k.keep_rows);
+    timing->kept_rows = k.keep_rows;
+    timing->held_bytes = kept_bytes + (size_t)(1u << 20);   /* + the CSV buffer */
+
+    gd_output_csv csv;
+    double t_write = 0.0;
+    double t0 = gd_clock_seconds();
+    st = path_in(path, sizeof path, dir, "params.json", err);
+    if (st == GD_OK)
+        st = gd_output_write_params(path, m, err);
+    if (st == GD_OK)
+        st = path_in(path, sizeof path, dir, "response.csv", err);
+    if (st == GD_OK)
+        st = gd_output_csv_open(&csv, path, err);
+    t_write += gd_clock_seconds() - t0;
+    if (st == GD_OK) {
+        k.csv = &csv;
+        gd_solve_stats stats;
+        st = gd_solve_stream(m, NULL, sink_row, &k, &stats, err);
+        timing->solve_s = stats.solve_seconds;
+        timing->steps = stats.steps;
+        if (st == GD_OK)
+            timing->rows = stats.layout.rows;
+        t0 = gd_clock_seconds();
+        if (st == GD_OK)
+            st = gd_output_csv_finish(&csv, err);
+        else
+            gd_output_csv_abort(&csv);
+        if (st == GD_OK)
+            st = gd_atomic_file_commit(&csv.file, err);
+        t_write += gd_clock_seconds() - t0;
+    }
+
+    gd_analysis analysis;
+    t0 = gd_clock_seconds();
+    gd_summary s;
+    gd_summary_acc_finish(&k.acc, m, &s);
+    const size_t n = k.keep_rows;
+    gd_analysis_rows rows = {k.keep_begin, k.kept, {NULL}};
+    for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+        rows.signal[c] = k.kept + (size_t)(c + 1) * n;
+    /* The window's start time as the integrator gave it (the plan has
+     * begin dt_row, which may differ in the last bit). */
+    if (st == GD_OK)
+        plan.spectrum.t_begin_s = k.kept[plan.spectrum.begin - k.keep_begin];
+    if (st == GD_OK)
+        st = ensure_workspace(ws, plan.spectrum.rows, err);
+    if (st == GD_OK)
+        st = gd_analysis_compute_rows(m, &plan, &rows, window, *ws, &analysis, err);
+    double t1 = gd_clock_seconds();
+    timing->analysis_s = t1 - t0;
+    if (st == GD_OK)
+        timing->held_bytes += gd_spectrum_max_n(*ws) * 3 * sizeof(double);
+
+    if (st == GD_OK)
+        st = path_in(path, sizeof path, dir, "summary.json", err);
+    if (st == GD_OK)
+        st = gd_output_write_summary(path, m, &s, gd_analysis_summary_extend, &analysis, err);
+    if (st == GD_OK)
+        st = path_in(path, sizeof path, dir, "spectrum.csv", err);
+    if (st == GD_OK)
+        st = gd_analysis_write_spectrum_rows(path, &plan, &rows, window, *ws, err);
+    if (st == GD_OK)
+        st = gd_analysis_write_modes_case(dir, m, err);
+    if (st == GD_OK && extra != NULL)
+        st = extra(dir, m, extra_ctx, err);
+    timing->write_s = t_write + (gd_clock_seconds() - t1);
+    free(k.kept);
+    return st;
+}
+
+gd_status gd_pipeline_run_case_ex(const gd_model *m, const char *out_dir, gd_window window,
+                                  gd_spectrum **ws, gd_pipeline_extra_fn extra,
+                                  void *extra_ctx, gd_pipeline_timing *timing, gd_error *err)
+{
+    assert(m != NULL && out_dir != NULL && ws != NULL && timing != NULL);
+    *timing = (gd_pipeline_timing){0};
+    gd_casedir cd;
+    gd_status st = gd_casedir_begin(&cd, out_dir, m->spec.id, err);
+    if (st != GD_OK)
+        return st;
+    st = write_files(m, cd.tmp_path, window, ws, extra, extra_ctx, timing, err);
+    double t0 = gd_clock_seconds();
+    if (st == GD_OK)
+        st = gd_casedir_commit(&cd, err);
+    else
+        gd_casedir_abort(&cd);
+    timing->write_s += gd_clock_seconds() - t0;
+    snprintf(timing->kept_path, sizeof timing->kept_path, "%s", cd.kept_path);
+    return st;
+}
+
 gd_status gd_pipeline_run_case(const gd_model *m, const char *out_dir, gd_window window,
                                gd_spectrum **ws, gd_pipeline_timing *timing, gd_error *err)
 {
-    *timing = (gd_pipeline_timing){0};
-    gd_response r = {0};
-    gd_status st = gd_solve(m, &r, err);
-    if (st != GD_OK)
-        return st;
-    timing->solve_s = r.solve_seconds;
-    timing->rows = r.rows;
-    timing->steps = r.steps;
-
-    double t0 = gd_clock_seconds();
-    gd_summary s;
-    gd_summary_compute(m, &r, &s);
-    gd_analysis analysis;
-    st = ensure_workspace(ws, gd_analysis_window_rows(m, &r), err);
-    if (st == GD_OK)
-        st = gd_analysis_compute(m, &r, window, *ws, &analysis, err);
-    double t1 = gd_clock_seconds();
-    timing->analysis_s = t1 - t0;
-
-    char case_dir[GD_PATH_MAX + GD_CASE_ID_MAX + 2];
-    snprintf(case_dir, sizeof case_dir, "%s/%s", out_dir, m->spec.id);
-    if (st == GD_OK)
-        st = gd_output_write_case(out_dir, m, &r, &s, gd_analysis_summary_extend, &analysis,
-                                  err);
-    if (st == GD_OK)
-        st = gd_analysis_write_case(case_dir, m, &r, window, *ws, err);
-    timing->write_s = gd_clock_seconds() - t1;
-    gd_response_fini(&r);
-    return st;
+    return gd_pipeline_run_case_ex(m, out_dir, window, ws, NULL, NULL, timing, err);
 }

@@ -1,5 +1,5 @@
-/* gd_pipeline.h — one case from resolved model to files on disk: solve,
- * steady-state summary, frequency-domain analysis, and the five files of
+/* gd_pipeline.h — one case from resolved model to files on disk: solve
+ * (streamed), steady-state summary, frequency-domain analysis, and the five files of
  * DIR/<id>/ (params.json, response.csv, summary.json by the contract;
  * spectrum.csv and modes.json). The CLI's run and report, and the
  * benchmark, all go through here, so they write the same thing.
@@ -13,18 +13,38 @@
 #include "geardyn/spectrum.h"
 #include "geardyn/status.h"
 
-/* What solving and writing one case cost (wall seconds). */
+/* What solving and writing one case cost (wall seconds; solve_s includes
+ * formatting the rows of response.csv, which are written as they are
+ * solved), and the memory it held. */
 typedef struct {
     double solve_s, analysis_s, write_s;
     size_t rows;
     unsigned long steps;
+    size_t kept_rows;      /* rows held for the analysis (not the whole response) */
+    size_t held_bytes;     /* those rows, the CSV buffer and the spectrum workspace */
+    /* Not empty when the commit replaced an old folder that something not
+     * geardyn's entered meanwhile: where that old folder was kept. */
+    char kept_path[4096];
 } gd_pipeline_timing;
 
-/* Solves m and writes out_dir/<id>/. *ws is a spectrum workspace reused
+/* Writes more files of the case into `dir` (the temporary case folder)
+ * before it is committed; a status other than GD_OK fails the case. */
+typedef gd_status (*gd_pipeline_extra_fn)(const char *dir, const gd_model *m, void *ctx,
+                                          gd_error *err);
+
+/* Solves m and writes out_dir/<id>/ whole (gd_casedir.h): the folder is
+ * the new case, or on failure untouched. *ws is a spectrum workspace reused
  * across cases: grown as needed, NULL at first, freed by the caller with
- * gd_spectrum_free. On failure nothing of the case is left half-written and
- * err names what failed (divergence: the time and the state). */
+ * gd_spectrum_free. err names what failed (divergence: the time and the
+ * state; an entry of the old folder that geardyn did not write). Memory:
+ * the rows of the analysis window, not the response (timing->held_bytes). */
 gd_status gd_pipeline_run_case(const gd_model *m, const char *out_dir, gd_window window,
                                gd_spectrum **ws, gd_pipeline_timing *timing, gd_error *err);
+
+/* The same, with extra(dir, m, extra_ctx, err) writing more files into the
+ * case folder before it is committed (extra may be NULL). */
+gd_status gd_pipeline_run_case_ex(const gd_model *m, const char *out_dir, gd_window window,
+                                  gd_spectrum **ws, gd_pipeline_extra_fn extra,
+                                  void *extra_ctx, gd_pipeline_timing *timing, gd_error *err);
 
 #endif

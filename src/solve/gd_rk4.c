@@ -20,7 +20,7 @@
  * (tests/test_solve.c checks 1e-12).
  *
  * Deliberately not here: step control, the adaptive method (gd_ode.c),
- * output formatting (gd_output.c).
+ * output formatting (gd_output.c), where the rows go (gd_solve.c's sinks).
  */
 #include "gd_rk4.h"
 
@@ -131,23 +131,22 @@ static inline void step(const pair *p, double ka, double kb, double kc, double h
 
 _Static_assert(GD_RESPONSE_VELOCITIES == GD_DOF, "one velocity column per coordinate");
 
-static void store_row(const pair *p, gd_response *r, size_t row, double t, double k,
-                      const double *y)
+/* The row at t with k = k(t): the signals as gd_model.c defines them. */
+static void make_row(const pair *p, size_t index, double t, double k, const double *y,
+                     gd_row *row)
 {
-    r->t_s[row] = t;
+    row->index = index;
+    row->t_s = t;
     for (int i = 0; i < GD_DOF; i++)
-        r->signal[GD_SIG_Y_P + i][row] = y[i];
+        row->signal[GD_SIG_Y_P + i] = y[i];
     const double delta = mesh_delta(p, y);
     const double fn = mesh_force(p, k, delta, mesh_delta(p, y + GD_DOF));
-    r->signal[GD_SIG_DELTA][row] = delta;
-    r->signal[GD_SIG_K][row] = k;
-    r->signal[GD_SIG_F_N][row] = fn;
-    r->signal[GD_SIG_F_Y][row] = p->cb * fn;
-    r->signal[GD_SIG_F_Z][row] = p->sb * fn;
-    /* Once per stored row, not per step: the hot loop is unchanged. */
-    if (r->velocity[0] != NULL)
-        for (int i = 0; i < GD_DOF; i++)
-            r->velocity[i][row] = y[GD_DOF + i];
+    row->signal[GD_SIG_DELTA] = delta;
+    row->signal[GD_SIG_K] = k;
+    row->signal[GD_SIG_F_N] = fn;
+    row->signal[GD_SIG_F_Y] = p->cb * fn;
+    row->signal[GD_SIG_F_Z] = p->sb * fn;
+    row->velocity = y + GD_DOF;
 }
 
 double gd_rk4_divergence_bound(const gd_model *m)
@@ -201,11 +200,12 @@ static double *stage_table(const gd_model *m, size_t *n_out)
     return k;
 }
 
-gd_status gd_rk4_integrate(const gd_model *m, gd_response *r, gd_error *err)
+gd_status gd_rk4_integrate(const gd_model *m, size_t rows, gd_row_sink_fn sink, void *ctx,
+                           gd_error *err)
 {
-    assert(m != NULL && r != NULL && m->output_stride > 0);
+    assert(m != NULL && sink != NULL && m->output_stride > 0);
     const size_t stride = (size_t)m->output_stride;
-    assert(m->n_steps % stride == 0 && r->rows == m->n_steps / stride + 1);
+    assert(m->n_steps % stride == 0 && rows == m->n_steps / stride + 1);
     pair p;
     pair_init(m, &p);
     const double h = m->dt_s, tm = m->mesh_period_s;
@@ -218,14 +218,19 @@ gd_status gd_rk4_integrate(const gd_model *m, gd_response *r, gd_error *err)
     double *kt = stage_table(m, &n_period);
     size_t phase = 0;   /* step index modulo N */
 
-    store_row(&p, r, 0, 0.0, kt ? kt[0] : gd_stiffness_eval(&m->stiffness, 0.0), y);
+    /* Once per stored row, not per step: the hot loop is unchanged. The
+     * check comes before the sink, so no diverged row is handed over. */
+    gd_row row;
     gd_status st = GD_OK;
     if (!gd_rk4_state_ok(m, bound, y)) {
         st = gd_rk4_diverged(m, 0.0, y, bound, err);
         goto done;
     }
-    for (size_t row = 1; row < r->rows; row++) {
-        const size_t n0 = (row - 1) * stride;
+    make_row(&p, 0, 0.0, kt ? kt[0] : gd_stiffness_eval(&m->stiffness, 0.0), y, &row);
+    if ((st = sink(&row, ctx, err)) != GD_OK)
+        goto done;
+    for (size_t r = 1; r < rows; r++) {
+        const size_t n0 = (r - 1) * stride;
         if (kt != NULL) {
             for (size_t s = 0; s < stride; s++) {
                 const double *kk = kt + 2 * phase;
@@ -241,16 +246,15 @@ gd_status gd_rk4_integrate(const gd_model *m, gd_response *r, gd_error *err)
             }
         }
         const double t = (double)(n0 + stride) * h;
-        const double k = kt ? kt[2 * phase] : gd_stiffness_eval(&m->stiffness, t / tm);
-        store_row(&p, r, row, t, k, y);
         if (!gd_rk4_state_ok(m, bound, y)) {
             st = gd_rk4_diverged(m, t, y, bound, err);
             goto done;
         }
+        const double k = kt ? kt[2 * phase] : gd_stiffness_eval(&m->stiffness, t / tm);
+        make_row(&p, r, t, k, y, &row);
+        if ((st = sink(&row, ctx, err)) != GD_OK)
+            goto done;
     }
-    r->steps = (unsigned long)m->n_steps;
-    r->rhs_calls = 4 * (unsigned long)m->n_steps;
-    r->rejected_steps = 0;
 done:
     free(kt);
     return st;

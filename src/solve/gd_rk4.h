@@ -13,6 +13,7 @@
 
 #include "geardyn/model.h"
 #include "geardyn/response.h"
+#include "geardyn/solve.h"
 #include "geardyn/status.h"
 
 /* The bound beyond which a displacement counts as diverged, in metres,
@@ -34,15 +35,16 @@ bool gd_rk4_state_ok(const gd_model *m, double bound_m, const double state[GD_ST
 gd_status gd_rk4_diverged(const gd_model *m, double t, const double state[GD_STATE_DIM],
                           double bound_m, gd_error *err);
 
-/* Integrates m from m->initial_state over m->n_steps steps of m->dt_s into r,
- * which gd_response_init has sized to n_steps / output_stride + 1 rows:
- * fills t_s and the signals of every row (a row every output_stride steps,
- * t = 0 first), the velocities too when r->velocity[0] != NULL, and
- * steps / rhs_calls. Stops with GD_ERR_DIVERGED at the first stored row
- * that fails gd_rk4_state_ok; r's rows are then partly filled and the
- * caller discards them. k(t) comes from a table of 2N + 1 values at
- * j dt / 2 when dt = T_m / N (N = steps_per_mesh_period), else from
- * gd_stiffness_eval at every stage. No allocation beyond the table. */
-gd_status gd_rk4_integrate(const gd_model *m, gd_response *r, gd_error *err);
+/* Integrates m from m->initial_state over m->n_steps steps of m->dt_s and
+ * hands each of the `rows` = n_steps / output_stride + 1 stored rows (a row
+ * every output_stride steps, t = 0 first) to sink(row, ctx, err), after the
+ * row passed gd_rk4_state_ok. Stops with GD_ERR_DIVERGED at the first
+ * stored state that fails it, or with the sink's status. k(t) comes from a
+ * table of 2N + 1 values at j dt / 2 when dt = T_m / N (N =
+ * steps_per_mesh_period), else from gd_stiffness_eval at every stage. No
+ * allocation beyond the table. Steps taken: n_steps on success (4 rhs
+ * calls each). */
+gd_status gd_rk4_integrate(const gd_model *m, size_t rows, gd_row_sink_fn sink, void *ctx,
+                           gd_error *err);
 
 #endif

@@ -1,8 +1,10 @@
 /* gd_solve.c — runs a resolved model through an integrator into a
- * gd_response (gd_solve.h): the hot RK4 of gd_rk4.c, or the generic path of
- * gd_ode.c (classical RK4, or GSL's rk8pd advanced to each row time
- * exactly with gsl_odeiv2_evolve_apply), with the shared divergence check at
- * every stored row.
+ * gd_response (gd_solve.h), or row by row into a sink (gd_solve_stream): the
+ * hot RK4 of gd_rk4.c, or the generic path of gd_ode.c (classical RK4, or
+ * GSL's rk8pd advanced to each row time exactly with
+ * gsl_odeiv2_evolve_apply), with the shared divergence check at every
+ * stored row. The in-memory solve is the streamed one with a sink that
+ * stores each row, so both give the same bits.
  *
  * Deliberately not here: the equations (gd_model.c, gd_rk4.c), statistics
  * of the response (gd_summary.c), files (gd_output.c).
@@ -29,26 +31,25 @@ const char *gd_solve_method_name(gd_method method)
 }
 
 /* A row from the generic model functions (the hot path has its own). */
-static void store_row(const gd_model *m, gd_response *r, size_t row, double t,
-                      const double *y)
+static void make_row(const gd_model *m, size_t index, double t, const double *y, gd_row *row)
 {
     const double k = gd_stiffness_eval(&m->stiffness, t / m->mesh_period_s);
     const double delta = gd_model_delta(m, y);
     const double fn = gd_model_mesh_force(m, k, delta, gd_model_delta(m, y + GD_DOF));
-    r->t_s[row] = t;
+    row->index = index;
+    row->t_s = t;
     for (int i = 0; i < GD_DOF; i++)
-        r->signal[GD_SIG_Y_P + i][row] = y[i];
-    r->signal[GD_SIG_DELTA][row] = delta;
-    r->signal[GD_SIG_K][row] = k;
-    r->signal[GD_SIG_F_N][row] = fn;
-    r->signal[GD_SIG_F_Y][row] = cos(m->helix_angle_rad) * fn;
-    r->signal[GD_SIG_F_Z][row] = sin(m->helix_angle_rad) * fn;
-    if (r->velocity[0] != NULL)
-        for (int i = 0; i < GD_DOF; i++)
-            r->velocity[i][row] = y[GD_DOF + i];
+        row->signal[GD_SIG_Y_P + i] = y[i];
+    row->signal[GD_SIG_DELTA] = delta;
+    row->signal[GD_SIG_K] = k;
+    row->signal[GD_SIG_F_N] = fn;
+    row->signal[GD_SIG_F_Y] = cos(m->helix_angle_rad) * fn;
+    row->signal[GD_SIG_F_Z] = sin(m->helix_angle_rad) * fn;
+    row->velocity = y + GD_DOF;
 }
 
-static gd_status integrate_generic(const gd_model *m, gd_response *r, gd_error *err)
+static gd_status integrate_generic(const gd_model *m, size_t rows, gd_row_sink_fn sink,
+                                   void *ctx, gd_solve_stats *stats, gd_error *err)
 {
     const gd_ode_method method = m->method == GD_METHOD_RK4 ? GD_ODE_RK4 : ADAPTIVE_STEPPER;
     /* gd_model_rhs only reads the model through params. */
@@ -69,13 +70,16 @@ static gd_status integrate_generic(const gd_model *m, gd_response *r, gd_error *
     for (int i = 0; i < GD_STATE_DIM; i++)
         y[i] = m->initial_state[i];
     double t = 0.0;
+    gd_row row;
+    /* The divergence check before the sink, as in gd_rk4.c. */
+    if (st == GD_OK && !gd_rk4_state_ok(m, bound, y))
+        st = gd_rk4_diverged(m, t, y, bound, err);
     if (st == GD_OK) {
-        store_row(m, r, 0, t, y);
-        if (!gd_rk4_state_ok(m, bound, y))
-            st = gd_rk4_diverged(m, t, y, bound, err);
+        make_row(m, 0, t, y, &row);
+        st = sink(&row, ctx, err);
     }
-    for (size_t row = 1; st == GD_OK && row < r->rows; row++) {
-        const double t1 = (double)(row * stride) * m->dt_s;
+    for (size_t r = 1; st == GD_OK && r < rows; r++) {
+        const double t1 = (double)(r * stride) * m->dt_s;
         if (method == GD_ODE_RK4) {
             st = gd_ode_driver_apply_fixed(d, &t, (unsigned long)stride, y, err);
             if (st == GD_OK)
@@ -85,24 +89,26 @@ static gd_status integrate_generic(const gd_model *m, gd_response *r, gd_error *
         }
         if (st != GD_OK)
             break;
-        store_row(m, r, row, t, y);
-        if (!gd_rk4_state_ok(m, bound, y))
+        if (!gd_rk4_state_ok(m, bound, y)) {
             st = gd_rk4_diverged(m, t, y, bound, err);
+            break;
+        }
+        make_row(m, r, t, y, &row);
+        st = sink(&row, ctx, err);
     }
-    gd_ode_stats stats;
-    gd_ode_driver_stats(d, &stats);
-    r->steps = stats.steps;
-    r->rejected_steps = stats.rejected_steps;
-    r->rhs_calls = stats.rhs_calls;
+    gd_ode_stats ode;
+    gd_ode_driver_stats(d, &ode);
+    stats->steps = ode.steps;
+    stats->rejected_steps = ode.rejected_steps;
+    stats->rhs_calls = ode.rhs_calls;
     gd_ode_driver_free(d);
     return st;
 }
 
-static gd_status solve(const gd_model *m, bool hot, bool velocities, gd_response *out,
-                       gd_error *err)
+gd_status gd_solve_layout_of(const gd_model *m, gd_solve_layout *out, gd_error *err)
 {
     assert(m != NULL && out != NULL);
-    memset(out, 0, sizeof *out);   /* empty unless we succeed */
+    memset(out, 0, sizeof *out);
     if (m->output_stride <= 0 || m->n_steps == 0
         || m->n_steps % (size_t)m->output_stride != 0 || !(m->dt_s > 0.0))
         return gd_error_set(err, GD_ERR_INPUT,
@@ -110,29 +116,100 @@ static gd_status solve(const gd_model *m, bool hot, bool velocities, gd_response
                             "step count must be a positive multiple of the stride",
                             m->n_steps, m->dt_s, m->output_stride);
     const size_t stride = (size_t)m->output_stride;
-    gd_status st = gd_response_init_ex(out, m->n_steps / stride + 1, velocities, err);
+    out->rows = m->n_steps / stride + 1;
+    out->dt_row_s = (double)stride * m->dt_s;
+    /* Row times are i dt_row up to round-off: allow a millionth of a row so
+     * that t_steady = 0.5 s picks the row at 0.5 s, not the one after. The
+     * times are those both integrators give their rows. */
+    const double t_begin = m->t_steady_s - 1e-6 * out->dt_row_s;
+    size_t b = 0;
+    while (b < out->rows && (double)(b * stride) * m->dt_s < t_begin)
+        b++;
+    out->steady_begin = b;
+    return GD_OK;
+}
+
+/* The integration of either path into sink; stats filled. */
+static gd_status integrate(const gd_model *m, bool hot, const gd_solve_layout *layout,
+                           gd_row_sink_fn sink, void *ctx, gd_solve_stats *stats,
+                           gd_error *err)
+{
+    stats->layout = *layout;
+    const double t0 = gd_clock_seconds();
+    gd_status st;
+    if (hot && m->method == GD_METHOD_RK4) {
+        st = gd_rk4_integrate(m, layout->rows, sink, ctx, err);
+        if (st == GD_OK) {
+            stats->steps = (unsigned long)m->n_steps;
+            stats->rhs_calls = 4 * (unsigned long)m->n_steps;
+            stats->rejected_steps = 0;
+        }
+    } else {
+        st = integrate_generic(m, layout->rows, sink, ctx, stats, err);
+    }
+    stats->solve_seconds = gd_clock_seconds() - t0;
+    return st;
+}
+
+/* The in-memory sink: row index into the response's columns. */
+static gd_status store_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    (void)err;
+    gd_response *r = ctx;
+    const size_t i = row->index;
+    r->t_s[i] = row->t_s;
+    for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+        r->signal[c][i] = row->signal[c];
+    if (r->velocity[0] != NULL)
+        for (int c = 0; c < GD_RESPONSE_VELOCITIES; c++)
+            r->velocity[c][i] = row->velocity[c];
+    return GD_OK;
+}
+
+static gd_status solve(const gd_model *m, bool hot, bool velocities, gd_response *out,
+                       gd_error *err)
+{
+    assert(m != NULL && out != NULL);
+    memset(out, 0, sizeof *out);   /* empty unless we succeed */
+    gd_solve_layout layout;
+    gd_status st = gd_solve_layout_of(m, &layout, err);
     if (st != GD_OK)
         return st;
-    out->dt_row_s = (double)stride * m->dt_s;
+    st = gd_response_init_ex(out, layout.rows, velocities, err);
+    if (st != GD_OK)
+        return st;
+    out->dt_row_s = layout.dt_row_s;
 
-    const double t0 = gd_clock_seconds();
-    if (hot && m->method == GD_METHOD_RK4)
-        st = gd_rk4_integrate(m, out, err);
-    else
-        st = integrate_generic(m, out, err);
-    out->solve_seconds = gd_clock_seconds() - t0;
+    gd_solve_stats stats = {0};
+    st = integrate(m, hot, &layout, store_row, out, &stats, err);
     if (st != GD_OK) {
         gd_response_fini(out);
         return st;
     }
-    /* Row times are i dt_row up to round-off: allow a millionth of a row so
-     * that t_steady = 0.5 s picks the row at 0.5 s, not the one after. */
+    out->steps = stats.steps;
+    out->rejected_steps = stats.rejected_steps;
+    out->rhs_calls = stats.rhs_calls;
+    out->solve_seconds = stats.solve_seconds;
+    /* From the stored times (the same as the layout's: both integrators
+     * put row i at (i stride) dt). */
     const double t_begin = m->t_steady_s - 1e-6 * out->dt_row_s;
     size_t b = 0;
     while (b < out->rows && out->t_s[b] < t_begin)
         b++;
     out->steady_begin = b;
     return GD_OK;
+}
+
+gd_status gd_solve_stream(const gd_model *m, const gd_solve_options *opt, gd_row_sink_fn sink,
+                          void *ctx, gd_solve_stats *stats, gd_error *err)
+{
+    assert(m != NULL && sink != NULL && stats != NULL);
+    memset(stats, 0, sizeof *stats);
+    gd_solve_layout layout;
+    gd_status st = gd_solve_layout_of(m, &layout, err);
+    if (st != GD_OK)
+        return st;
+    return integrate(m, opt == NULL || !opt->generic, &layout, sink, ctx, stats, err);
 }
 
 void gd_solve_options_default(gd_solve_options *opt)
