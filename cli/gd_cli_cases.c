@@ -151,5 +151,8 @@ bool gd_cli_solve_case(const gd_cli_options *opt, const gd_model *m, gd_spectrum
         fprintf(stderr, "geardyn: %s: not written: %s\n", m->spec.id, err->message);
         return false;
     }
+    if (timing->kept_path[0] != '\0')
+        fprintf(stderr, "geardyn: %s: the replaced folder gained files geardyn did not write "
+                "while the case ran; it is kept as %s\n", m->spec.id, timing->kept_path);
     return true;
 }

@@ -281,6 +281,13 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
     return all;
 }
 
+/* gd_pipeline_extra_fn: derived.json of a written case. */
+static gd_status write_derived(const char *folder, const gd_model *m, void *ctx, gd_error *err)
+{
+    (void)ctx;
+    return gd_study_write_derived_into(folder, m, true, err);
+}
+
 /* Solves and writes every case, then the audit, the sensitivity and
  * provenance.json. */
 static gd_status run_cases(const reporter *rep, const char *casefile,
@@ -300,8 +307,10 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     gd_spectrum *ws = NULL;
     for (size_t i = 0; i < n; i++) {
         gd_error_init(&case_err[i]);
-        ok[i] = gd_pipeline_run_case(&models[i], dir, opt->window, &ws, &t[i], &case_err[i]) ==
-                GD_OK;
+        /* derived.json goes into the case folder before it is committed;
+         * a failed case gets a folder of derived.json alone. */
+        ok[i] = gd_pipeline_run_case_ex(&models[i], dir, opt->window, &ws, write_derived, NULL,
+                                        &t[i], &case_err[i]) == GD_OK;
         if (!ok[i]) {
             o->failed++;
             tell(rep, GD_STUDY_CASE_FAILED, i, n, models[i].spec.id, case_err[i].message);
@@ -311,7 +320,7 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
         o->write_s += t[i].write_s;
         gd_error derr;
         gd_error_init(&derr);
-        if (gd_study_write_derived(dir, &models[i], ok[i], &derr) != GD_OK) {
+        if (!ok[i] && gd_study_write_failed_case(dir, &models[i], &derr) != GD_OK) {
             tell(rep, GD_STUDY_FILE_FAILED, i, n, models[i].spec.id, derr.message);
             o->side_ok = false;
         }

@@ -21,6 +21,7 @@
 #include <cjson/cJSON.h>
 
 #include "gd_atomic_file.h"
+#include "gd_casedir.h"
 #include "gd_json.h"
 #include "gd_output.h"
 #include "geardyn/modes.h"
@@ -239,15 +240,12 @@ static cJSON *modes_json(const gd_model *m)
     return o;
 }
 
-gd_status gd_study_write_derived(const char *dir, const gd_model *m, bool written,
-                                 gd_error *err)
+gd_status gd_study_write_derived_into(const char *folder, const gd_model *m, bool written,
+                                      gd_error *err)
 {
-    char folder[GD_PATH_MAX + GD_CASE_ID_MAX + 2], path[GD_PATH_MAX + GD_CASE_ID_MAX + 32];
-    snprintf(folder, sizeof folder, "%s/%s", dir, m->spec.id);
-    snprintf(path, sizeof path, "%s/derived.json", folder);
-    gd_status st = gd_atomic_file_mkdirs(folder, err);
-    if (st != GD_OK)
-        return st;
+    char path[GD_ATOMIC_PATH_MAX];
+    if ((size_t)snprintf(path, sizeof path, "%s/derived.json", folder) >= sizeof path)
+        return gd_error_set(err, GD_ERR_IO, "'%s/derived.json': path too long", folder);
     double lam = NAN;
     gd_error lerr;
     gd_error_init(&lerr);
@@ -264,7 +262,31 @@ gd_status gd_study_write_derived(const char *dir, const gd_model *m, bool writte
     ok = ok && add_num(root, "printed_sign_min_eigenvalue_per_s2", lam);
     if (ok && !written)
         ok = gd_json_add(root, "params", gd_output_params_json(m, err));
-    st = gd_json_write_file(path, ok ? root : NULL, err);
+    gd_status st = gd_json_write_file(path, ok ? root : NULL, err);
     cJSON_Delete(root);
+    return st;
+}
+
+gd_status gd_study_write_derived(const char *dir, const gd_model *m, bool written,
+                                 gd_error *err)
+{
+    char folder[GD_PATH_MAX + GD_CASE_ID_MAX + 2];
+    snprintf(folder, sizeof folder, "%s/%s", dir, m->spec.id);
+    gd_status st = gd_atomic_file_mkdirs(folder, err);
+    if (st != GD_OK)
+        return st;
+    return gd_study_write_derived_into(folder, m, written, err);
+}
+
+gd_status gd_study_write_failed_case(const char *dir, const gd_model *m, gd_error *err)
+{
+    gd_casedir cd;
+    gd_status st = gd_casedir_begin(&cd, dir, m->spec.id, err);
+    if (st != GD_OK)
+        return st;
+    st = gd_study_write_derived_into(cd.tmp_path, m, false, err);
+    if (st == GD_OK)
+        return gd_casedir_commit(&cd, err);
+    gd_casedir_abort(&cd);
     return st;
 }

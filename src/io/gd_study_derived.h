@@ -28,4 +28,13 @@ gd_status gd_study_write_cases(const char *dir, const gd_model *models, size_t n
 gd_status gd_study_write_derived(const char *dir, const gd_model *m, bool written,
                                  gd_error *err);
 
+/* The same file into an existing folder (the temporary case folder of
+ * gd_pipeline_run_case_ex, so that it is committed with the case). */
+gd_status gd_study_write_derived_into(const char *folder, const gd_model *m, bool written,
+                                      gd_error *err);
+
+/* The folder of a case that failed: DIR/<id>/ committed whole
+ * (gd_casedir.h) with derived.json alone, written = false. */
+gd_status gd_study_write_failed_case(const char *dir, const gd_model *m, gd_error *err);
+
 #endif
