@@ -3,3 +3,6 @@ gd_add_test(test_summary)
 gd_add_test(test_output)
 # The streamed solve, the running summary and the bounded analysis window.
 gd_add_test(test_stream)
+# Case folders committed whole: failures, stale files, temporaries of dead
+# runs, a folder in a file's place, a full disk (root: a 1000 kB tmpfs).
+gd_add_test(test_commit)
