@@ -21,6 +21,12 @@
 
 #include <lapacke.h>
 
+/* glibc's <complex.h> defines CMPLX only for GCC >= 4.7, so clang (the
+ * fuzz build) lacks it; both compilers have __builtin_complex. */
+#ifndef CMPLX
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
+
 double gd_step_rk4_amplification(double complex z)
 {
     /* Horner: 1 + z (1 + z/2 (1 + z/3 (1 + z/4))) */
