@@ -28,6 +28,9 @@ typedef struct {
     int width, height;      /* --size WxH (animate) */
     bool quiet;             /* --quiet */
     gd_window window;       /* --window (spectra), default rectangular */
+    double max_steps;       /* --max-steps, default GD_CASE_SIZE_MAX_STEPS */
+    bool no_response;       /* --no-response: solver.write_response = false */
+    const char *command;    /* "run", "report" ...: what the checks count */
 } gd_cli_options;
 
 typedef gd_pipeline_timing gd_cli_case_timing;
@@ -36,14 +39,16 @@ typedef gd_pipeline_timing gd_cli_case_timing;
 
 /* Parses argv[first..] into opt. Known options per subcommand are given as
  * a string of letters: o(ut) c(ase) s(tride) f(rom) F(rames) S(ize) q(uiet)
- * w(indow).
+ * w(indow) m(ax-steps) r (--no-response).
  * Prints a one-line error and returns false on a bad option. */
 bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
                   const char *command, gd_cli_options *opt);
 
-/* Loads the case file and resolves the selected cases' models (all before
- * anything is written). On failure prints the one-line error and returns
- * false. On success models[0..*count) are owned by the caller
+/* Loads the case file and resolves the selected cases' models, then checks
+ * what they will cost (gd_case_size.h: the steps against --max-steps, the
+ * memory, and for run and report the output against the free space of
+ * --out), all before anything is written; a run whose output is over 1 GB
+ * says so. On failure prints the one-line error and returns false. On success models[0..*count) are owned by the caller
  * (gd_cli_models_free). */
 bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *count);
 void gd_cli_models_free(gd_model *models, size_t count);

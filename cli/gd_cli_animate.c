@@ -13,7 +13,7 @@
 int gd_cli_animate(int argc, char **argv)
 {
     gd_cli_options opt;
-    if (!gd_cli_parse(argc, argv, 2, "ocFSq", "animate", &opt))
+    if (!gd_cli_parse(argc, argv, 2, "ocFSqm", "animate", &opt))
         return GD_EXIT_USAGE;
     gd_model *models = NULL;
     size_t n = 0;

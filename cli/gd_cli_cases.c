@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gd_case_size.h"
 #include "gd_cli.h"
 
 static void print_ids(const gd_case_list *list)
@@ -88,6 +89,37 @@ static void print_resolve_error(const gd_cli_options *opt, const gd_case_list *l
                 *which ? ", " : "", which, why);
 }
 
+/* The free space of --out's filesystem against every case's files (the
+ * largest case blamed), and the one line that announces an output over
+ * 1 GB. */
+static bool check_space(const gd_cli_options *opt, const gd_case_list *list, size_t first,
+                        const gd_model *m, size_t n, const gd_case_size *largest,
+                        size_t largest_i, double total)
+{
+    gd_error err;
+    gd_error_init(&err);
+    double free_bytes = 0.0;
+    char where[GD_PATH_MAX];
+    if (gd_case_size_free_bytes(opt->out_dir, &free_bytes, where, sizeof where, &err) != GD_OK) {
+        fprintf(stderr, "geardyn %s: --out %s: %s\n", opt->command, opt->out_dir, err.message);
+        return false;
+    }
+    if (strcmp(opt->command, "animate") == 0)
+        return true; /* its frames are a few MB (not counted) */
+    if (gd_case_size_check_space(&m[largest_i], largest, total, n, free_bytes, where, &err) !=
+        GD_OK) {
+        print_resolve_error(opt, list, first + largest_i, &m[largest_i].spec, &err);
+        return false;
+    }
+    if (total > 1e9) { /* even with --quiet: it is not a per-case line */
+        char size[32];
+        gd_case_size_format(total, size, sizeof size);
+        fprintf(stderr, "geardyn %s: the output will take about %s in %s (%zu case%s)\n",
+                opt->command, size, opt->out_dir, n, n == 1 ? "" : "s");
+    }
+    return true;
+}
+
 bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *count)
 {
     gd_case_list list = {0};
@@ -117,16 +149,48 @@ bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *co
         gd_case_list_fini(&list);
         return false;
     }
+    /* Everything but modes solves, and writes into --out. */
+    const bool solves = strcmp(opt->command, "modes") != 0;
+    const gd_case_size_kind kind =
+        strcmp(opt->command, "report") == 0 ? GD_CASE_SIZE_REPORT : GD_CASE_SIZE_RUN;
+    const double memory = gd_case_size_memory_limit();
+    double total = kind == GD_CASE_SIZE_REPORT ? GD_CASE_SIZE_REPORT_BYTES : 0.0;
+    gd_case_size largest = {0};
+    size_t largest_i = 0;
     for (size_t i = 0; i < n; i++) {
         gd_case_spec spec = list.cases[first + i];
         if (opt->stride > 0)
             spec.output_stride = opt->stride;
-        if (gd_model_resolve(&spec, &m[i], &err) != GD_OK) {
+        if (opt->no_response)
+            spec.write_response = false;
+        gd_status st = gd_model_resolve(&spec, &m[i], &err);
+        if (st == GD_OK && kind == GD_CASE_SIZE_REPORT && !spec.write_response) {
+            st = gd_error_set(&err, GD_ERR_INPUT, "the report draws every case's time "
+                              "histories from its response.csv: remove it, or use geardyn run "
+                              "for the summaries alone");
+            gd_error_set_key(&err, "solver.write_response");
+        }
+        gd_case_size size = {0};
+        if (st == GD_OK)
+            gd_case_size_estimate(&m[i], kind, &size);
+        if (st == GD_OK && solves)
+            st = gd_case_size_check(&m[i], &size, opt->max_steps, memory, &err);
+        if (st != GD_OK) {
             print_resolve_error(opt, &list, first + i, &spec, &err);
-            gd_cli_models_free(m, i);
+            gd_cli_models_free(m, i + 1); /* a failed resolve left m[i] finalised */
             gd_case_list_fini(&list);
             return false;
         }
+        total += gd_case_size_bytes(&size);
+        if (gd_case_size_bytes(&size) > gd_case_size_bytes(&largest) || i == 0) {
+            largest = size;
+            largest_i = i;
+        }
+    }
+    if (solves && !check_space(opt, &list, first, m, n, &largest, largest_i, total)) {
+        gd_cli_models_free(m, n);
+        gd_case_list_fini(&list);
+        return false;
     }
     gd_case_list_fini(&list);
     *models = m;

@@ -4,10 +4,12 @@
  */
 #include <errno.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "gd_case_size.h"
 #include "gd_cli.h"
 
 static bool parse_positive_int(const char *text, int *out)
@@ -18,6 +20,21 @@ static bool parse_positive_int(const char *text, int *out)
     if (errno != 0 || end == text || *end != '\0' || v < 1 || v > INT_MAX)
         return false;
     *out = (int)v;
+    return true;
+}
+
+/* --max-steps: a whole number, written plainly or as 1e10. The top is the
+ * resolver's own limit (gd_model_resolve refuses more steps outright). */
+#define MAX_STEPS_TOP 1e11
+static bool parse_max_steps(const char *text, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (errno != 0 || end == text || *end != '\0' || strpbrk(text, "xXnN") != NULL ||
+        !(v >= 1.0 && v <= MAX_STEPS_TOP) || v != floor(v))
+        return false;
+    *out = v;
     return true;
 }
 
@@ -51,6 +68,8 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
     memset(opt, 0, sizeof *opt);
     opt->out_dir = "out";
     opt->window = GD_WINDOW_RECT;
+    opt->max_steps = GD_CASE_SIZE_MAX_STEPS;
+    opt->command = command;
     for (int i = first; i < argc; i++) {
         const char *a = argv[i];
         const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -63,6 +82,8 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
         else if (strcmp(a, "--size") == 0) letter = 'S';
         else if (strcmp(a, "--quiet") == 0) letter = 'q';
         else if (strcmp(a, "--window") == 0) letter = 'w';
+        else if (strcmp(a, "--max-steps") == 0) letter = 'm';
+        else if (strcmp(a, "--no-response") == 0) letter = 'r';
         else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "geardyn %s: unknown option '%s' (see geardyn --help)\n", command, a);
             return false;
@@ -80,8 +101,9 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
                     command, a);
             return false;
         }
-        if (letter == 'q') {
-            opt->quiet = true;
+        if (letter == 'q' || letter == 'r') {
+            opt->quiet = opt->quiet || letter == 'q';
+            opt->no_response = opt->no_response || letter == 'r';
             continue;
         }
         if (value == NULL) {
@@ -104,6 +126,13 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
             if (!parse_positive_int(value, &opt->stride)) {
                 fprintf(stderr, "geardyn %s: --stride %s: must be a whole number >= 1\n",
                         command, value);
+                return false;
+            }
+            break;
+        case 'm':
+            if (!parse_max_steps(value, &opt->max_steps)) {
+                fprintf(stderr, "geardyn %s: --max-steps %s: must be a whole number in [1, %g] "
+                        "(default %g)\n", command, value, MAX_STEPS_TOP, GD_CASE_SIZE_MAX_STEPS);
                 return false;
             }
             break;

@@ -10,10 +10,13 @@
  */
 #define _XOPEN_SOURCE 700 /* isatty, fileno */
 
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "gd_case_size.h"
 #include "gd_cli.h"
 #include "gd_clock.h"
 #include "gdr_report.h"
@@ -67,23 +70,57 @@ static void on_stage(gdr_build_stage s, const char *dir, void *user)
              s == GDR_BUILD_READING ? dir : s == GDR_BUILD_WRITING ? line : NULL);
 }
 
-/* Reads dir back, draws, writes the page; job NULL: --from. */
-static bool build(const char *dir, gd_cli_anim *job, gdr_build_outcome *bo)
+/* The stage gdr_report_build reached: an error while still reading is the
+ * folder's (bad input), a later one the writing's. */
+static gdr_build_stage reached;
+
+static void on_stage_track(gdr_build_stage s, const char *dir, void *user)
 {
-    gdr_build_options bopt = {GD_CLI_ANIM_REL_DIR, job ? gd_cli_anim_join : NULL, on_stage, job};
+    reached = s;
+    on_stage(s, dir, user);
+}
+
+/* What `--from` needs, said whenever a folder does not hold it: the files
+ * gdr_results_load reads (render/figures/gdr_results.c). */
+#define RESULTS_FOLDER_HOLDS                                                                \
+    "a results folder is what 'geardyn report CASEFILE --out DIR' wrote: cases.json, "    \
+    "provenance.json and per case ID/derived.json, params.json, response.csv, "           \
+    "summary.json, spectrum.csv, modes.json"
+
+/* Reads dir back, draws, writes the page; job NULL: --from, where a folder
+ * that cannot be read back is bad input (*bad_input). */
+static bool build(const char *dir, gd_cli_anim *job, gdr_build_outcome *bo, bool *bad_input)
+{
+    gdr_build_options bopt = {GD_CLI_ANIM_REL_DIR, job ? gd_cli_anim_join : NULL,
+                              on_stage_track, job};
     gd_error err;
     gd_error_init(&err);
+    reached = GDR_BUILD_READING;
     gd_status st = gdr_report_build(dir, &bopt, bo, &err);
     progress(NULL, NULL);
-    if (st != GD_OK)
+    *bad_input = job == NULL && st != GD_OK && reached == GDR_BUILD_READING &&
+                 st != GD_ERR_NOMEM;
+    if (*bad_input)
+        fprintf(stderr, "geardyn report: --from %s: not a results folder: %s; "
+                RESULTS_FOLDER_HOLDS "\n", dir, err.message);
+    else if (st != GD_OK)
         fprintf(stderr, "geardyn report: report not written: %s\n", err.message);
     return st == GD_OK;
 }
 
 static int report_from(const gd_cli_options *opt, double t0)
 {
-    gdr_build_outcome bo;
-    bool ok = build(opt->from_dir, NULL, &bo);
+    gdr_build_outcome bo = {0};
+    struct stat sb;
+    if (stat(opt->from_dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        fprintf(stderr, "geardyn report: --from %s: %s; " RESULTS_FOLDER_HOLDS "\n",
+                opt->from_dir, errno == ENOENT ? "no such folder" : "not a folder");
+        return GD_EXIT_USAGE;
+    }
+    bool bad_input = false;
+    bool ok = build(opt->from_dir, NULL, &bo, &bad_input);
+    if (bad_input)
+        return GD_EXIT_USAGE;
     size_t f = bo.failed_cases;
     if (ok && !opt->quiet)
         fprintf(stderr, "geardyn report: wrote %s/index.html in %.2f s (reading %.2f s, drawing "
@@ -98,14 +135,32 @@ static int report_from(const gd_cli_options *opt, double t0)
 int gd_cli_report(int argc, char **argv)
 {
     gd_cli_options opt;
-    if (!gd_cli_parse(argc, argv, 2, "ofsqw", "report", &opt))
+    if (!gd_cli_parse(argc, argv, 2, "ofsqwmr", "report", &opt))
         return GD_EXIT_USAGE;
     progress_on = !opt.quiet && isatty(fileno(stderr));
     double t0 = gd_clock_seconds();
-    if (opt.from_dir != NULL && opt.casefile != NULL)
+    if (opt.from_dir != NULL && opt.casefile != NULL) {
         fprintf(stderr, "geardyn report: give a CASEFILE or --from DIR, not both\n");
-    if (opt.from_dir != NULL)
-        return opt.casefile != NULL ? GD_EXIT_USAGE : report_from(&opt, t0);
+        return GD_EXIT_USAGE;
+    }
+    if (opt.no_response) {
+        fprintf(stderr, "geardyn report: --no-response: the report draws every case's time "
+                "histories from its response.csv; geardyn run --no-response writes the "
+                "summaries alone\n");
+        return GD_EXIT_USAGE;
+    }
+    if (opt.from_dir != NULL) {
+        /* Only the folder is read: the options of solving do not apply. */
+        const char *given = opt.stride > 0 ? "--stride" : opt.window != GD_WINDOW_RECT ?
+                            "--window" : opt.max_steps != GD_CASE_SIZE_MAX_STEPS ?
+                            "--max-steps" : strcmp(opt.out_dir, "out") != 0 ? "--out" : NULL;
+        if (given != NULL) {
+            fprintf(stderr, "geardyn report: %s does not apply to --from (the report is "
+                    "rewritten in the folder, its cases are not solved again)\n", given);
+            return GD_EXIT_USAGE;
+        }
+        return report_from(&opt, t0);
+    }
     /* Resolved here for the case-file errors' wording (gd_cli_cases.c) and
      * the animation; the study resolves them again (milliseconds). */
     gd_model *models = NULL;
@@ -126,7 +181,8 @@ int gd_cli_report(int argc, char **argv)
         gd_cli_anim_join(&anim, &ignored);
     if (st != GD_OK)
         fprintf(stderr, st == GD_ERR_INPUT ? "%s\n" : "geardyn report: %s\n", err.message);
-    bool report_ok = st == GD_OK && build(dir, &anim, &bo);
+    bool unused = false;
+    bool report_ok = st == GD_OK && build(dir, &anim, &bo, &unused);
     if (st == GD_OK && o.failed == n)
         fprintf(stderr, "geardyn report: every case (%zu) failed; the report names them\n", n);
     else if (st == GD_OK && o.failed > 0)

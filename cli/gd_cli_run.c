@@ -1,7 +1,9 @@
 /* gd_cli_run.c — `geardyn run`: every selected case is resolved first (bad
  * input stops everything before a file is written), then solved, analysed
  * and written one by one; a case that fails to solve or write is reported
- * and the others go on (exit status 1).
+ * and the others go on (exit status 1). What the cases will cost (steps,
+ * memory, the output's bytes against the free space) is checked with the
+ * case file (gd_cli_load_models).
  */
 #include <stdio.h>
 
@@ -10,7 +12,7 @@
 int gd_cli_run(int argc, char **argv)
 {
     gd_cli_options opt;
-    if (!gd_cli_parse(argc, argv, 2, "ocsqw", "run", &opt))
+    if (!gd_cli_parse(argc, argv, 2, "ocsqwmr", "run", &opt))
         return GD_EXIT_USAGE;
     gd_model *models = NULL;
     size_t n = 0;
@@ -27,10 +29,11 @@ int gd_cli_run(int argc, char **argv)
         }
         if (!opt.quiet)
             fprintf(stderr,
-                    "geardyn: %s: wrote %s/%s/ (params.json, response.csv, summary.json, "
+                    "geardyn: %s: wrote %s/%s/ (params.json, %ssummary.json, "
                     "spectrum.csv, modes.json; %zu rows, %lu steps; solve %.3f s, analysis "
                     "%.3f s, write %.3f s)\n",
-                    models[i].spec.id, opt.out_dir, models[i].spec.id, t.rows, t.steps,
+                    models[i].spec.id, opt.out_dir, models[i].spec.id,
+                    models[i].spec.write_response ? "response.csv, " : "", t.rows, t.steps,
                     t.solve_s, t.analysis_s, t.write_s);
     }
     gd_spectrum_free(ws);

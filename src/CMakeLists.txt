@@ -55,6 +55,7 @@ gd_add_layer(analysis
 
 gd_add_layer(io
   SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_pipeline.c io/gd_study.c
+          io/gd_case_size.c
           io/gd_study_derived.c
   LINKS geardyn_analysis)
 

@@ -66,6 +66,7 @@ typedef struct {
     double rtol, atol;                     /* adaptive method */
     gd_start start;
     int output_stride;                     /* 0: automatic; rows every stride steps */
+    bool write_response;                   /* false: no response.csv (summaries only) */
 } gd_case_spec;
 
 /* Fills every field of *spec with the defaults the case-file reference

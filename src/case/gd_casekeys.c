@@ -142,6 +142,8 @@ static const key_desc keys[] = {
      GD_NEED_NO},
     {GD_SEC_SOLVER, "output_stride", K_AUTO_INT, R_GE, 1, 0, 1, OFF(output_stride),
      SZ(output_stride), NULL, GD_NEED_NO},
+    {GD_SEC_SOLVER, "write_response", K_BOOL, R_ANY, 0, 0, 1, OFF(write_response),
+     SZ(write_response), NULL, GD_NEED_NO},
 };
 
 #define KEY_COUNT (sizeof keys / sizeof keys[0])

@@ -375,14 +375,20 @@ gd_status gd_output_write_case(const char *dir, const gd_model *m, const gd_resp
     /* Stage all three, rename only when all are complete: a failure leaves
      * whatever the folder held before, untouched. */
     gd_atomic_file f[3] = {{0}};
+    /* solver.write_response = false: no response.csv (README, Output files). */
+    const bool response = m->spec.write_response;
     st = stage_params(paths[0], m, &f[0], err);
-    if (st == GD_OK)
+    if (st == GD_OK && response)
         st = stage_response(paths[1], r, &f[1], err);
     if (st == GD_OK)
         st = stage_summary(paths[2], m, s, extend, extend_ctx, &f[2], err);
     int committed = 0;
     for (; st == GD_OK && committed < 3; committed++)
-        st = gd_atomic_file_commit(&f[committed], err);
+        if (committed != 1 || response)
+            st = gd_atomic_file_commit(&f[committed], err);
+    /* An earlier run's response.csv would not be of these params.json. */
+    if (st == GD_OK && !response)
+        remove(paths[1]);
     if (st != GD_OK) {
         for (int i = 0; i < 3; i++)
             gd_atomic_file_abort(&f[i]);
