@@ -3,6 +3,7 @@
  * errors that name file, line and key; solve one case into the output
  * folder.
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -173,8 +174,8 @@ bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *co
         gd_case_size size = {0};
         if (st == GD_OK)
             gd_case_size_estimate(&m[i], kind, &size);
-        if (st == GD_OK && solves)
-            st = gd_case_size_check(&m[i], &size, opt->max_steps, memory, &err);
+        if (st == GD_OK && solves) /* the steps here, the memory after the space */
+            st = gd_case_size_check(&m[i], &size, opt->max_steps, 0.0, &err);
         if (st != GD_OK) {
             print_resolve_error(opt, &list, first + i, &spec, &err);
             gd_cli_models_free(m, i + 1); /* a failed resolve left m[i] finalised */
@@ -187,12 +188,22 @@ bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *co
             largest_i = i;
         }
     }
-    if (solves && !check_space(opt, &list, first, m, n, &largest, largest_i, total)) {
-        gd_cli_models_free(m, n);
-        gd_case_list_fini(&list);
-        return false;
+    /* The space before the memory: the output is the larger of the two
+     * (258 bytes a row against 96 to 156), and the more useful to name. */
+    bool ok = !solves || check_space(opt, &list, first, m, n, &largest, largest_i, total);
+    for (size_t i = 0; ok && solves && i < n; i++) {
+        gd_case_size size;
+        gd_case_size_estimate(&m[i], kind, &size);
+        if (gd_case_size_check(&m[i], &size, INFINITY, memory, &err) != GD_OK) {
+            print_resolve_error(opt, &list, first + i, &m[i].spec, &err);
+            ok = false;
+        }
     }
     gd_case_list_fini(&list);
+    if (!ok) {
+        gd_cli_models_free(m, n);
+        return false;
+    }
     *models = m;
     *count = n;
     return true;

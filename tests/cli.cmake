@@ -3,3 +3,7 @@ gd_add_test(test_cli)
 # (tests/gears3d_lsan.supp): the sanitizer build must not call that ours.
 set_tests_properties(test_cli PROPERTIES ENVIRONMENT
   "CMOCKA_MESSAGE_OUTPUT=STDOUT;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/gears3d_lsan.supp")
+# The table of bad inputs (tests/data/bad_inputs.txt): about 150 runs of the
+# program, some 3-5 s.
+gd_add_test(test_bad_inputs SLOW)
+set_tests_properties(test_bad_inputs PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT")
