@@ -163,9 +163,9 @@ bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *co
         if (opt->stride > 0)
             spec.output_stride = opt->stride;
         if (opt->no_response)
-            spec.write_response = false;
+            spec.omit_response = true;
         gd_status st = gd_model_resolve(&spec, &m[i], &err);
-        if (st == GD_OK && kind == GD_CASE_SIZE_REPORT && !spec.write_response) {
+        if (st == GD_OK && kind == GD_CASE_SIZE_REPORT && spec.omit_response) {
             st = gd_error_set(&err, GD_ERR_INPUT, "the report draws every case's time "
                               "histories from its response.csv: remove it, or use geardyn run "
                               "for the summaries alone");

@@ -33,7 +33,7 @@ int gd_cli_run(int argc, char **argv)
                     "spectrum.csv, modes.json; %zu rows, %lu steps; solve %.3f s, analysis "
                     "%.3f s, write %.3f s)\n",
                     models[i].spec.id, opt.out_dir, models[i].spec.id,
-                    models[i].spec.write_response ? "response.csv, " : "", t.rows, t.steps,
+                    !models[i].spec.omit_response ? "response.csv, " : "", t.rows, t.steps,
                     t.solve_s, t.analysis_s, t.write_s);
     }
     gd_spectrum_free(ws);

@@ -439,10 +439,39 @@ static void test_too_many_steps_names_key(void **state)
     free(err);
 }
 
+/* solver.write_response = false and run --no-response: params.json,
+ * summary.json, spectrum.csv and modes.json, no response.csv, and an
+ * earlier run's response.csv removed (it would not be of these files). */
+static void test_no_response(void **state)
+{
+    (void)state;
+    write_case("wr.ini", "", harmonic);
+    char *err = NULL;
+    assert_int_equal(run_geardyn("run wr.ini --out keep --quiet", &err), 0);
+    free(err);
+    assert_true(exists("keep/wr/response.csv"));
+    assert_int_equal(run_geardyn("run wr.ini --out keep --quiet --no-response", &err), 0);
+    assert_string_equal(err, "");
+    free(err);
+    assert_false(exists("keep/wr/response.csv"));
+    assert_true(exists("keep/wr/params.json") && exists("keep/wr/summary.json"));
+    assert_true(exists("keep/wr/spectrum.csv") && exists("keep/wr/modes.json"));
+    char tail[512];
+    snprintf(tail, sizeof tail, "write_response = false\n%s", harmonic);
+    write_case("wr.ini", "", tail);
+    assert_int_equal(run_geardyn("run wr.ini --out key", &err), 0);
+    assert_non_null(strstr(err, "geardyn: wr: wrote key/wr/ (params.json, summary.json, "
+                                "spectrum.csv, modes.json; "));
+    free(err);
+    assert_false(exists("key/wr/response.csv"));
+    assert_true(exists("key/wr/summary.json"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_version_and_help),
+        cmocka_unit_test(test_no_response),
         cmocka_unit_test(test_bad_value_names_file_line_key),
         cmocka_unit_test(test_unknown_key_suggests),
         cmocka_unit_test(test_negative_stiffness_refused),

@@ -66,7 +66,8 @@ typedef struct {
     double rtol, atol;                     /* adaptive method */
     gd_start start;
     int output_stride;                     /* 0: automatic; rows every stride steps */
-    bool write_response;                   /* false: no response.csv (summaries only) */
+    bool omit_response;                    /* solver.write_response = false: no response.csv
+                                              (false, the zero, writes it) */
 } gd_case_spec;
 
 /* Fills every field of *spec with the defaults the case-file reference

@@ -59,5 +59,5 @@ void gd_case_spec_defaults(gd_case_spec *spec)
     spec->atol = 1e-12;
     spec->start = GD_START_STATIC;
     spec->output_stride = 0;
-    spec->write_response = true;                /* response.csv is a contract file */
+    spec->omit_response = false;                /* response.csv is a contract file */
 }

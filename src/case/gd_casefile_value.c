@@ -74,7 +74,7 @@ static bool format_special(const gd_case_spec *c, const char *name, char *buf, s
     else if (strcmp(name, "damping.in_backlash") == 0)
         snprintf(buf, size, "%s", c->damping_in_backlash ? "true" : "false");
     else if (strcmp(name, "solver.write_response") == 0)
-        snprintf(buf, size, "%s", c->write_response ? "true" : "false");
+        snprintf(buf, size, "%s", c->omit_response ? "false" : "true");
     else if (strcmp(name, "solver.method") == 0)
         snprintf(buf, size, "%s", method[c->method == GD_METHOD_ADAPTIVE]);
     else if (strcmp(name, "solver.start") == 0)

@@ -33,6 +33,7 @@ typedef enum {
     K_CHOICE,     /* one of choices[], stored by store_choice */
     K_MODEL,      /* gd_stiffness_model by gd_stiffness_model_parse */
     K_BOOL,       /* true | false */
+    K_NOT_BOOL,   /* true | false, stored negated */
     K_TEXT,       /* char[size] */
     K_ID,         /* char[size], id charset */
     K_PATH        /* char[size], resolved against the case file's folder, readable */
@@ -142,8 +143,9 @@ static const key_desc keys[] = {
      GD_NEED_NO},
     {GD_SEC_SOLVER, "output_stride", K_AUTO_INT, R_GE, 1, 0, 1, OFF(output_stride),
      SZ(output_stride), NULL, GD_NEED_NO},
-    {GD_SEC_SOLVER, "write_response", K_BOOL, R_ANY, 0, 0, 1, OFF(write_response),
-     SZ(write_response), NULL, GD_NEED_NO},
+    /* stored negated: a zeroed spec writes response.csv */
+    {GD_SEC_SOLVER, "write_response", K_NOT_BOOL, R_ANY, 0, 0, 1, OFF(omit_response),
+     SZ(omit_response), NULL, GD_NEED_NO},
 };
 
 #define KEY_COUNT (sizeof keys / sizeof keys[0])
@@ -463,8 +465,10 @@ gd_status gd_casekeys_apply(gd_case_spec *spec, size_t key, const char *value,
     case K_CHOICE: return apply_choice(spec, key, value, where, err);
     case K_MODEL: return apply_model(spec, key, value, where, err);
     case K_BOOL:
+    case K_NOT_BOOL:
         if (strcmp(value, "true") == 0 || strcmp(value, "false") == 0) {
-            *(bool *)(void *)((char *)spec + keys[key].offset) = value[0] == 't';
+            *(bool *)(void *)((char *)spec + keys[key].offset) =
+                (value[0] == 't') != (keys[key].kind == K_NOT_BOOL);
             return GD_OK;
         }
         return fail(where, key, value, GD_ERR_INPUT, err, "must be true or false");

@@ -59,7 +59,7 @@ void gd_case_size_estimate(const gd_model *m, gd_case_size_kind kind, gd_case_si
                               : floor((m->t_end_s - m->t_steady_s) / dt_row);
     const double bins = floor(fmax(window, 0.0) / 2.0) + 1.0;
     const double header = 128.0;
-    if (m->spec.write_response)
+    if (!m->spec.omit_response)
         out->response_bytes = header + out->rows * cols * GD_CASE_SIZE_RESPONSE_CELL_BYTES;
     out->spectrum_bytes = header + bins * (cols + 1.0) * GD_CASE_SIZE_SPECTRUM_CELL_BYTES;
     out->other_bytes = CASE_JSON_BYTES;
@@ -181,7 +181,7 @@ gd_status gd_case_size_check_space(const gd_model *largest, const gd_case_size *
     char need[32], have[32], resp[48] = "", spec[32];
     gd_case_size_format(total, need, sizeof need);
     gd_case_size_format(free_bytes, have, sizeof have);
-    const bool response = largest->spec.write_response;
+    const bool response = !largest->spec.omit_response;
     if (response) {
         gd_case_size_format(largest_size->response_bytes, spec, sizeof spec);
         snprintf(resp, sizeof resp, "response.csv %s, ", spec);
@@ -194,7 +194,7 @@ gd_status gd_case_size_check_space(const gd_model *largest, const gd_case_size *
         "solver.output_stride%s", need, cases, cases == 1 ? "" : "s", largest->spec.id,
         largest_size->rows, resp, spec, where, have, response ? "," : " or",
         response ? " or set solver.write_response = false" : "");
-    gd_error_set_key(err, largest->spec.write_response
+    gd_error_set_key(err, !largest->spec.omit_response
                               ? "solver.t_end_s,solver.output_stride,solver.write_response"
                               : "solver.t_end_s,solver.output_stride");
     return st;

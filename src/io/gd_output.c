@@ -376,7 +376,7 @@ gd_status gd_output_write_case(const char *dir, const gd_model *m, const gd_resp
      * whatever the folder held before, untouched. */
     gd_atomic_file f[3] = {{0}};
     /* solver.write_response = false: no response.csv (README, Output files). */
-    const bool response = m->spec.write_response;
+    const bool response = !m->spec.omit_response;
     st = stage_params(paths[0], m, &f[0], err);
     if (st == GD_OK && response)
         st = stage_response(paths[1], r, &f[1], err);
