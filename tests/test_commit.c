@@ -28,6 +28,7 @@
 #include "../tests/paper_case.h"
 #include "gd_casedir.h"
 #include "gd_pipeline.h"
+#include "geardyn/casefile.h"
 #include "geardyn/model.h"
 
 #define MAX_FILES 16
@@ -466,6 +467,40 @@ static int check_complete(const char *out)
     return complete;
 }
 
+/* The cases of ini solved and written into out through the library's
+ * pipeline, as `geardyn run --stride N` does but without the command
+ * line's free-space check (which refuses up front what would not fit):
+ * here the disk fills while the cases are written, as when another program
+ * fills it. Returns 0 when every case was written, 1 otherwise, with the
+ * first error's message in err_text. */
+static int run_pipeline(const char *ini, const char *out, int stride, char *err_text, size_t cap)
+{
+    gd_case_list list;
+    gd_error err;
+    gd_error_init(&err);
+    assert_int_equal(gd_casefile_load(ini, &list, &err), GD_OK);
+    err_text[0] = '\0';
+    int rc = 0;
+    gd_spectrum *ws = NULL;
+    for (size_t i = 0; i < list.count; i++) {
+        gd_case_spec spec = list.cases[i];
+        spec.output_stride = stride;
+        gd_model m;
+        assert_int_equal(gd_model_resolve(&spec, &m, &err), GD_OK);
+        gd_pipeline_timing t;
+        gd_error_init(&err);
+        if (gd_pipeline_run_case(&m, out, GD_WINDOW_RECT, &ws, &t, &err) != GD_OK) {
+            if (rc == 0)
+                snprintf(err_text, cap, "%s", err.message);
+            rc = 1;
+        }
+        gd_model_fini(&m);
+    }
+    gd_spectrum_free(ws);
+    gd_case_list_fini(&list);
+    return rc;
+}
+
 static void full_disk(void **state)
 {
     (void)state;
@@ -487,7 +522,7 @@ static void full_disk(void **state)
     /* Six cases of the paper file (its studies) at 0.1 s: stride 16 (64
      * or 72 rows per period) makes each folder ~0.3 MB, so about three
      * fit; stride 8 twice that. */
-    char ini[512], args[1400], err[8192];
+    char ini[512], err[8192];
     snprintf(ini, sizeof ini, "%s/case.ini", dir);
     FILE *in = fopen(GD_SOURCE_DIR "/examples/paper.ini", "r");
     FILE *out = fopen(ini, "w");
@@ -505,8 +540,7 @@ static void full_disk(void **state)
     fclose(in);
     assert_int_equal(fclose(out), 0);
 
-    snprintf(args, sizeof args, "run %s --out %s --stride 16", ini, mnt);
-    int rc = run_geardyn(args, err, sizeof err);
+    int rc = run_pipeline(ini, mnt, 16, err, sizeof err);
     const int first = check_complete(mnt);
     assert_true(first >= 1 && first < 6);
     assert_int_equal(rc, 1);
@@ -528,8 +562,7 @@ static void full_disk(void **state)
             n++;
         }
     closedir(d);
-    snprintf(args, sizeof args, "run %s --out %s --stride 8", ini, mnt);
-    assert_int_equal(run_geardyn(args, err, sizeof err), 1);
+    assert_int_equal(run_pipeline(ini, mnt, 8, err, sizeof err), 1);
     /* Complete at one row count or the other; count which. */
     int same = 0;
     for (int i = 0; i < n; i++) {

@@ -66,6 +66,8 @@ typedef struct {
     double rtol, atol;                     /* adaptive method */
     gd_start start;
     int output_stride;                     /* 0: automatic; rows every stride steps */
+    bool omit_response;                    /* solver.write_response = false: no response.csv
+                                              (false, the zero, writes it) */
 
     /* [analysis] spectrum_periods: spectrum.csv, the harmonics and the
      * periodicity use at most the last this many whole mesh periods of the

@@ -104,18 +104,21 @@ static gd_status write_files(const gd_model *m, const char *dir, gd_window windo
     timing->held_bytes = kept_bytes + (size_t)(1u << 20);   /* + the CSV buffer */
 
     gd_output_csv csv;
+    /* solver.write_response = false: no response.csv (README, Output
+     * files); the folder is new, so no earlier one survives beside it. */
+    const bool response = !m->spec.omit_response;
     double t_write = 0.0;
     double t0 = gd_clock_seconds();
     st = path_in(path, sizeof path, dir, "params.json", err);
     if (st == GD_OK)
         st = gd_output_write_params(path, m, err);
-    if (st == GD_OK)
+    if (st == GD_OK && response)
         st = path_in(path, sizeof path, dir, "response.csv", err);
-    if (st == GD_OK)
+    if (st == GD_OK && response)
         st = gd_output_csv_open(&csv, path, err);
     t_write += gd_clock_seconds() - t0;
     if (st == GD_OK) {
-        k.csv = &csv;
+        k.csv = response ? &csv : NULL;
         gd_solve_stats stats;
         st = gd_solve_stream(m, NULL, sink_row, &k, &stats, err);
         timing->solve_s = stats.solve_seconds;
@@ -123,12 +126,14 @@ static gd_status write_files(const gd_model *m, const char *dir, gd_window windo
         if (st == GD_OK)
             timing->rows = stats.layout.rows;
         t0 = gd_clock_seconds();
-        if (st == GD_OK)
-            st = gd_output_csv_finish(&csv, err);
-        else
-            gd_output_csv_abort(&csv);
-        if (st == GD_OK)
-            st = gd_atomic_file_commit(&csv.file, err);
+        if (response) {
+            if (st == GD_OK)
+                st = gd_output_csv_finish(&csv, err);
+            else
+                gd_output_csv_abort(&csv);
+            if (st == GD_OK)
+                st = gd_atomic_file_commit(&csv.file, err);
+        }
         t_write += gd_clock_seconds() - t0;
     }
 
