@@ -7,14 +7,23 @@
  * period); one more line runs 100 s at the default stride (128 rows per
  * period, 1.8 million rows), where holding the rows would cost 172 MB.
  *
- *     gd_bench_rss [scratch_folder]     (default /tmp; removed afterwards)
+ * --report: the same for `geardyn report` of that one-case file (study,
+ * numerics audit, figures, the animation in its child process: ru_maxrss
+ * of the largest of them) at t_end_s = 1, 10 and 100 s, at the default
+ * stride (1.8 million rows and a 459 MB response.csv at 100 s, which the
+ * report reads back for its figures) and at 100 s with stride 144.
  *
- * Prints a table: t_end, stride, rows, response.csv size, wall time, peak
- * RSS in MiB.
+ *     gd_bench_rss [--report] [scratch_folder]   (default /tmp; removed afterwards)
+ *
+ * The binary is the build's geardyn, or $GD_BENCH_GEARDYN when set (to
+ * measure another build the same way). Prints a table: t_end, stride,
+ * rows, response.csv size, wall time, peak RSS in MiB.
  */
 #define _POSIX_C_SOURCE 200809L
 #define _DEFAULT_SOURCE /* wait4 */
+#define _XOPEN_SOURCE 700 /* nftw */
 
+#include <ftw.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,9 +75,21 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* nftw callback: removes one entry of the scratch folder (depth first). */
+static int remove_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
+{
+    (void)sb, (void)flag, (void)ftw;
+    return remove(path);
+}
+
 int main(int argc, char **argv)
 {
-    const char *scratch = argc > 1 ? argv[1] : "/tmp";
+    int report = argc > 1 && strcmp(argv[1], "--report") == 0;
+    const char *scratch = argc > 1 + report ? argv[1 + report] : "/tmp";
+    const char *exe = getenv("GD_BENCH_GEARDYN");
+    if (exe == NULL || exe[0] == '\0')
+        exe = GD_GEARDYN_EXE;
+    const char *cmd = report ? "report" : "run";
     char dir[512], ini[600], out[600], csv[700];
     snprintf(dir, sizeof dir, "%s/gd_bench_rss.%ld", scratch, (long)getpid());
     if (mkdir(dir, 0777) != 0) {
@@ -82,36 +103,41 @@ int main(int argc, char **argv)
     static const struct {
         double t_end;
         int stride;   /* 0: the case's default */
-    } runs[] = {{1, 9}, {10, 72}, {100, 144}, {1000, 1152}, {100, 0}};
-    printf("peak resident memory of `geardyn run` (paper base case, one process per line)\n");
+    } run_runs[] = {{1, 9}, {10, 72}, {100, 144}, {1000, 1152}, {100, 0}},
+      report_runs[] = {{1, 0}, {10, 0}, {100, 0}, {100, 144}};
+    const size_t n_runs = report ? sizeof report_runs / sizeof report_runs[0]
+                                 : sizeof run_runs / sizeof run_runs[0];
+    printf("peak resident memory of `geardyn %s` (paper base case, one process per line)\n",
+           cmd);
     printf("%10s %8s %10s %12s %9s %10s\n", "t_end_s", "stride", "rows", "csv_MB", "wall_s",
            "peak_MiB");
     int rc = 0;
-    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
-        if (!write_case(ini, runs[i].t_end)) {
+    for (size_t i = 0; i < n_runs; i++) {
+        const double t_end = report ? report_runs[i].t_end : run_runs[i].t_end;
+        const int stride_n = report ? report_runs[i].stride : run_runs[i].stride;
+        if (!write_case(ini, t_end)) {
             fprintf(stderr, "gd_bench_rss: cannot write %s\n", ini);
             rc = 1;
             break;
         }
         char stride[32];
-        snprintf(stride, sizeof stride, "%d", runs[i].stride);
+        snprintf(stride, sizeof stride, "%d", stride_n);
         double t0 = now_s();
         pid_t pid = fork();
         if (pid == 0) {
-            if (runs[i].stride > 0)
-                execl(GD_GEARDYN_EXE, "geardyn", "run", ini, "--out", out, "--quiet",
-                      "--stride", stride, (char *)NULL);
-            else
-                execl(GD_GEARDYN_EXE, "geardyn", "run", ini, "--out", out, "--quiet",
+            if (stride_n > 0)
+                execl(exe, "geardyn", cmd, ini, "--out", out, "--quiet", "--stride", stride,
                       (char *)NULL);
+            else
+                execl(exe, "geardyn", cmd, ini, "--out", out, "--quiet", (char *)NULL);
             _exit(127);
         }
         int status = 0;
         struct rusage ru;
         if (pid < 0 || wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status)
             || WEXITSTATUS(status) != 0) {
-            fprintf(stderr, "gd_bench_rss: geardyn run failed for t_end = %g s (status %d)\n",
-                    runs[i].t_end, status);
+            fprintf(stderr, "gd_bench_rss: geardyn %s failed for t_end = %g s (status %d)\n",
+                    cmd, t_end, status);
             rc = 1;
             break;
         }
@@ -129,22 +155,13 @@ int main(int argc, char **argv)
             rows -= 1;
             fclose(f);
         }
-        printf("%10g %8s %10ld %12.1f %9.2f %10.1f\n", runs[i].t_end,
-               runs[i].stride > 0 ? stride : "default", rows, mb, wall,
+        printf("%10g %8s %10ld %12.1f %9.2f %10.1f\n", t_end,
+               stride_n > 0 ? stride : "default", rows, mb, wall,
                (double)ru.ru_maxrss / 1024.0);
         fflush(stdout);
     }
-    /* Only what this program made: the case file, geardyn's case folder
-     * and the two folders. */
-    static const char *const files[] = {"params.json", "response.csv", "summary.json",
-                                        "spectrum.csv", "modes.json"};
-    char path[800];
-    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
-        snprintf(path, sizeof path, "%s/paper/%s", out, files[i]);
-        (void)unlink(path);
-    }
-    snprintf(path, sizeof path, "%s/paper", out);
-    if (unlink(ini) != 0 || rmdir(path) != 0 || rmdir(out) != 0 || rmdir(dir) != 0)
+    /* Only what this program made: everything under its own folder. */
+    if (nftw(dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS) != 0)
         fprintf(stderr, "gd_bench_rss: could not remove all of %s\n", dir);
     return rc;
 }

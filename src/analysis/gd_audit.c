@@ -35,20 +35,35 @@ double gd_audit_rel_change(double a, double b, double level)
     return d == 0.0 ? 0.0 : INFINITY;
 }
 
-static void window_range(const gd_response *r, gd_signal s, double *lo, double *hi)
+void gd_audit_range_init(gd_audit_range *g)
 {
-    const double *x = r->signal[s];
-    double a = INFINITY, b = -INFINITY;
-    for (size_t i = r->steady_begin; i < r->rows; i++) {
-        a = fmin(a, x[i]);
-        b = fmax(b, x[i]);
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
+        g->lo[s] = INFINITY;
+        g->hi[s] = -INFINITY;
     }
-    *lo = a;
-    *hi = b;
 }
 
-void gd_audit_compare_responses(const gd_response *base, const gd_response *other, double mark,
-                                gd_audit_compare *out)
+void gd_audit_range_add(gd_audit_range *g, const double *signal)
+{
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
+        g->lo[s] = fmin(g->lo[s], signal[s]);
+        g->hi[s] = fmax(g->hi[s], signal[s]);
+    }
+}
+
+/* The range of r's steady rows, row by row as a stream adds them. */
+static void response_range(const gd_response *r, gd_audit_range *g)
+{
+    gd_audit_range_init(g);
+    for (size_t i = r->steady_begin; i < r->rows; i++)
+        for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
+            g->lo[s] = fmin(g->lo[s], r->signal[s][i]);
+            g->hi[s] = fmax(g->hi[s], r->signal[s][i]);
+        }
+}
+
+void gd_audit_compare_ranges(const gd_audit_range *base, const gd_audit_range *other,
+                             double mark, gd_audit_compare *out)
 {
     assert(base != NULL && other != NULL && out != NULL);
     out->max_rel_change = 0.0;
@@ -57,15 +72,12 @@ void gd_audit_compare_responses(const gd_response *base, const gd_response *othe
     /* The level of the rotations: the larger of the two (header). */
     double rot_level = 0.0;
     static const gd_signal rotations[2] = {GD_SIG_TH_P, GD_SIG_TH_G};
-    for (int k = 0; k < 2; k++) {
-        double lo, hi;
-        window_range(base, rotations[k], &lo, &hi);
-        rot_level = fmax(rot_level, fmax(fabs(lo), fabs(hi)));
-    }
+    for (int k = 0; k < 2; k++)
+        rot_level = fmax(rot_level,
+                         fmax(fabs(base->lo[rotations[k]]), fabs(base->hi[rotations[k]])));
     for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
-        double lo, hi, olo, ohi;
-        window_range(base, (gd_signal)s, &lo, &hi);
-        window_range(other, (gd_signal)s, &olo, &ohi);
+        const double lo = base->lo[s], hi = base->hi[s];
+        const double olo = other->lo[s], ohi = other->hi[s];
         out->base_p2p[s] = hi - lo;
         out->other_p2p[s] = ohi - olo;
         const bool rotation = s == GD_SIG_TH_P || s == GD_SIG_TH_G;
@@ -80,26 +92,67 @@ void gd_audit_compare_responses(const gd_response *base, const gd_response *othe
     out->pass = out->max_rel_change < mark;
 }
 
+void gd_audit_compare_responses(const gd_response *base, const gd_response *other, double mark,
+                                gd_audit_compare *out)
+{
+    assert(base != NULL && other != NULL && out != NULL);
+    gd_audit_range a, b;
+    response_range(base, &a);
+    response_range(other, &b);
+    gd_audit_compare_ranges(&a, &b, mark, out);
+}
+
 /* ---- quadrature -------------------------------------------------------- */
 
-double gd_audit_quadrature(const double *f, size_t n, double h)
+/* Gregory's rule over samples handed over one at a time: the first three
+ * and the last three samples and the running sum of those in between. The
+ * interior is summed in sample order and the end terms added after it, so
+ * that neither the array form nor a stream needs the last sample before
+ * the others. */
+typedef struct {
+    double first[3], last[3];   /* last[0] the newest */
+    double interior;            /* f[1] + ... + f[n-2], in order */
+    size_t n;
+} quad_acc;
+
+static void quad_add(quad_acc *q, double f)
 {
-    assert(f != NULL && n >= 1);
-    if (n == 1)
+    /* The sample before f is interior unless it was f[0]. */
+    if (q->n >= 2)
+        q->interior += q->last[0];
+    if (q->n < 3)
+        q->first[q->n] = f;
+    q->last[2] = q->last[1];
+    q->last[1] = q->last[0];
+    q->last[0] = f;
+    q->n++;
+}
+
+static double quad_finish(const quad_acc *q, double h)
+{
+    if (q->n <= 1)
         return 0.0;
     /* The trapezoid, then Gregory's corrections at each end, which cancel
      * the h^2 and h^4 terms of the Euler–Maclaurin error with forward
      * (backward) differences: weights (-1/8, 1/6, -1/24) on the first
      * (last) three samples. They add up to 0, so the sum of the weights
      * stays n - 1. */
-    double s = 0.5 * (f[0] + f[n - 1]);
-    for (size_t i = 1; i + 1 < n; i++)
-        s += f[i];
-    if (n >= 3) {
-        s += -f[0] / 8.0 + f[1] / 6.0 - f[2] / 24.0;
-        s += -f[n - 1] / 8.0 + f[n - 2] / 6.0 - f[n - 3] / 24.0;
+    double s = q->interior;
+    s += 0.5 * (q->first[0] + q->last[0]);
+    if (q->n >= 3) {
+        s += -q->first[0] / 8.0 + q->first[1] / 6.0 - q->first[2] / 24.0;
+        s += -q->last[0] / 8.0 + q->last[1] / 6.0 - q->last[2] / 24.0;
     }
     return h * s;
+}
+
+double gd_audit_quadrature(const double *f, size_t n, double h)
+{
+    assert(f != NULL && n >= 1);
+    quad_acc q = {0};
+    for (size_t i = 0; i < n; i++)
+        quad_add(&q, f[i]);
+    return quad_finish(&q, h);
 }
 
 /* ---- energy balance ---------------------------------------------------- */
@@ -121,12 +174,20 @@ static double stiffness_rate(const gd_model *m, double t)
     }
 }
 
+/* The energy balance's running state: caller storage, nothing allocated. */
 typedef struct {
+    const gd_model *m;
     double mass[GD_DOF], spring[GD_DOF], damper[GD_DOF], v[GD_DOF];
-} energy_terms;
+    quad_acc diss, param;
+    double e_max, th_p_max, th_g_max;    /* the scale's magnitudes (header) */
+    double t_a, t_b, th_p_a, th_p_b, th_g_a, th_g_b, e_a, e_b;
+    size_t rows;
+} energy_acc;
 
-static void energy_terms_init(const gd_model *m, energy_terms *e)
+static void energy_init(const gd_model *m, energy_acc *e)
 {
+    memset(e, 0, sizeof *e);
+    e->m = m;
     gd_model_mass_diagonal(m, e->mass);
     const gd_body *b[2] = {&m->pinion, &m->gear};
     for (int j = 0; j < 2; j++) {
@@ -140,17 +201,77 @@ static void energy_terms_init(const gd_model *m, energy_terms *e)
     gd_model_mesh_direction(m, e->v);
 }
 
-/* T + V at row i. */
-static double stored_energy(const gd_model *m, const energy_terms *e, const gd_response *r,
-                            size_t i)
+/* T + V of one row. */
+static double stored_energy(const energy_acc *e, const double *signal, const double *velocity)
 {
     double s = 0.0;
     for (int j = 0; j < GD_DOF; j++) {
-        const double q = r->signal[GD_SIG_Y_P + j][i], u = r->velocity[j][i];
+        const double q = signal[GD_SIG_Y_P + j], u = velocity[j];
         s += 0.5 * (e->mass[j] * u * u + e->spring[j] * q * q);
     }
-    return s + r->signal[GD_SIG_K][i] *
-                   gd_model_backlash_potential(r->signal[GD_SIG_DELTA][i], m->backlash_half_m);
+    return s + signal[GD_SIG_K] *
+                   gd_model_backlash_potential(signal[GD_SIG_DELTA], e->m->backlash_half_m);
+}
+
+/* One steady row, in row order. */
+static void energy_add(energy_acc *e, double t, const double *signal, const double *velocity)
+{
+    const gd_model *m = e->m;
+    const double D = m->backlash_half_m;
+    e->th_p_max = fmax(e->th_p_max, fabs(signal[GD_SIG_TH_P]));
+    e->th_g_max = fmax(e->th_g_max, fabs(signal[GD_SIG_TH_G]));
+    double diss = 0.0, ddot = 0.0;
+    for (int j = 0; j < GD_DOF; j++) {
+        const double u = velocity[j];
+        diss += e->damper[j] * u * u;
+        ddot += e->v[j] * u;
+    }
+    const double delta = signal[GD_SIG_DELTA];
+    if (m->damping_in_backlash || fabs(delta) > D)
+        diss += m->c_m_N_s_per_m * ddot * ddot;
+    quad_add(&e->diss, diss);
+    quad_add(&e->param, stiffness_rate(m, t) * gd_model_backlash_potential(delta, D));
+    const double E = stored_energy(e, signal, velocity);
+    e->e_max = fmax(e->e_max, E);
+    if (e->rows == 0) {
+        e->t_a = t;
+        e->th_p_a = signal[GD_SIG_TH_P];
+        e->th_g_a = signal[GD_SIG_TH_G];
+        e->e_a = E;
+    }
+    e->t_b = t;
+    e->th_p_b = signal[GD_SIG_TH_P];
+    e->th_g_b = signal[GD_SIG_TH_G];
+    e->e_b = E;
+    e->rows++;
+}
+
+/* The balance from the rows added (h: their spacing). */
+static void energy_finish(const energy_acc *e, double h, bool include_parametric,
+                          gd_audit_energy *out)
+{
+    const gd_model *m = e->m;
+    out->t_begin_s = e->t_a;
+    out->t_end_s = e->t_b;
+    out->rows = e->rows;
+    out->dissipated_J = quad_finish(&e->diss, h);
+    out->w_param_J = quad_finish(&e->param, h);
+    out->w_in_J = m->pinion.torque_N_m * (e->th_p_b - e->th_p_a)
+                  - m->gear.torque_N_m * (e->th_g_b - e->th_g_a);
+    out->e_begin_J = e->e_a;
+    out->e_end_J = e->e_b;
+    out->delta_e_J = out->e_end_J - out->e_begin_J;
+    out->parametric_included = include_parametric;
+    const double w_param = include_parametric ? out->w_param_J : 0.0;
+    out->residual_J = out->w_in_J + w_param - out->dissipated_J - out->delta_e_J;
+    const double magnitude = e->e_max + fabs(m->pinion.torque_N_m) * e->th_p_max +
+                             fabs(m->gear.torque_N_m) * e->th_g_max;
+    out->scale_J = fmax(fmax(fabs(out->w_in_J) + fabs(out->w_param_J),
+                             out->dissipated_J + fabs(out->delta_e_J)),
+                        GD_AUDIT_ENERGY_FLOOR * magnitude);
+    out->rel_residual = out->scale_J > 0.0 ? fabs(out->residual_J) / out->scale_J
+                        : out->residual_J == 0.0 ? 0.0 : INFINITY;
+    out->pass = out->rel_residual < GD_AUDIT_ENERGY_MARK;
 }
 
 gd_status gd_audit_energy_balance(const gd_model *m, const gd_response *r,
@@ -165,65 +286,67 @@ gd_status gd_audit_energy_balance(const gd_model *m, const gd_response *r,
                             "store_velocity)");
     if (r->steady_begin >= r->rows)
         return gd_error_set(err, GD_ERR_INPUT, "energy balance: the steady window is empty");
-    const size_t a = r->steady_begin, b = r->rows - 1, n = b - a + 1;
-    double *f = malloc(2 * n * sizeof *f);
-    if (f == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "energy balance: out of memory for %zu rows", n);
-    double *p_diss = f, *p_param = f + n;
-
-    energy_terms e;
-    energy_terms_init(m, &e);
-    const double D = m->backlash_half_m;
-    /* What the terms of the balance are computed from (header: scale). */
-    double e_max = 0.0, th_p_max = 0.0, th_g_max = 0.0;
-    for (size_t i = a; i <= b; i++) {
-        th_p_max = fmax(th_p_max, fabs(r->signal[GD_SIG_TH_P][i]));
-        th_g_max = fmax(th_g_max, fabs(r->signal[GD_SIG_TH_G][i]));
-        double diss = 0.0, ddot = 0.0;
-        for (int j = 0; j < GD_DOF; j++) {
-            const double u = r->velocity[j][i];
-            diss += e.damper[j] * u * u;
-            ddot += e.v[j] * u;
-        }
-        const double delta = r->signal[GD_SIG_DELTA][i];
-        if (m->damping_in_backlash || fabs(delta) > D)
-            diss += m->c_m_N_s_per_m * ddot * ddot;
-        p_diss[i - a] = diss;
-        p_param[i - a] = stiffness_rate(m, r->t_s[i]) * gd_model_backlash_potential(delta, D);
-        e_max = fmax(e_max, stored_energy(m, &e, r, i));
+    energy_acc e;
+    energy_init(m, &e);
+    double signal[GD_SIGNAL_COUNT], velocity[GD_RESPONSE_VELOCITIES];
+    for (size_t i = r->steady_begin; i < r->rows; i++) {
+        for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+            signal[c] = r->signal[c][i];
+        for (int j = 0; j < GD_RESPONSE_VELOCITIES; j++)
+            velocity[j] = r->velocity[j][i];
+        energy_add(&e, r->t_s[i], signal, velocity);
     }
-    const double h = r->dt_row_s;
-    out->t_begin_s = r->t_s[a];
-    out->t_end_s = r->t_s[b];
-    out->rows = n;
-    out->dissipated_J = gd_audit_quadrature(p_diss, n, h);
-    out->w_param_J = gd_audit_quadrature(p_param, n, h);
-    free(f);
-    out->w_in_J = m->pinion.torque_N_m * (r->signal[GD_SIG_TH_P][b] - r->signal[GD_SIG_TH_P][a])
-                  - m->gear.torque_N_m * (r->signal[GD_SIG_TH_G][b] - r->signal[GD_SIG_TH_G][a]);
-    out->e_begin_J = stored_energy(m, &e, r, a);
-    out->e_end_J = stored_energy(m, &e, r, b);
-    out->delta_e_J = out->e_end_J - out->e_begin_J;
-    out->parametric_included = include_parametric;
-    const double w_param = include_parametric ? out->w_param_J : 0.0;
-    out->residual_J = out->w_in_J + w_param - out->dissipated_J - out->delta_e_J;
-    const double magnitude = e_max + fabs(m->pinion.torque_N_m) * th_p_max +
-                             fabs(m->gear.torque_N_m) * th_g_max;
-    out->scale_J = fmax(fmax(fabs(out->w_in_J) + fabs(out->w_param_J),
-                             out->dissipated_J + fabs(out->delta_e_J)),
-                        GD_AUDIT_ENERGY_FLOOR * magnitude);
-    out->rel_residual = out->scale_J > 0.0 ? fabs(out->residual_J) / out->scale_J
-                        : out->residual_J == 0.0 ? 0.0 : INFINITY;
-    out->pass = out->rel_residual < GD_AUDIT_ENERGY_MARK;
+    energy_finish(&e, r->dt_row_s, include_parametric, out);
     out->seconds = gd_clock_seconds() - t0;
     return GD_OK;
 }
 
-/* ---- the case ---------------------------------------------------------- */
+/* ---- the streamed solves ----------------------------------------------- */
 
-/* Resolves m's spec with a different method or grid and solves it. */
-static gd_status solve_variant(const gd_model *m, gd_case_spec *spec, bool velocities,
-                               gd_response *r, int *steps_per_period, gd_error *err)
+/* What a sink keeps of one solve: the steady range; optionally the energy
+ * balance and the rows the periodicity plan reads. */
+typedef struct {
+    size_t steady_begin;
+    gd_audit_range range;
+    energy_acc *energy;                          /* NULL: not wanted */
+    size_t keep_begin, keep_rows;                /* periodicity rows [keep_begin, rows) */
+    double *kept[GD_PERIODICITY_SIGNALS];        /* keep_rows each, or NULL */
+    size_t first_row;
+    double t_first_s;                            /* t of first_row as the solve gave it */
+} audit_sink;
+
+static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    (void)err;
+    audit_sink *k = ctx;
+    if (row->index >= k->steady_begin) {
+        gd_audit_range_add(&k->range, row->signal);
+        if (k->energy != NULL)
+            energy_add(k->energy, row->t_s, row->signal, row->velocity);
+    }
+    if (k->kept[0] != NULL && row->index >= k->keep_begin) {
+        const size_t i = row->index - k->keep_begin;
+        assert(i < k->keep_rows);
+        const gd_signal *which = gd_periodicity_signals();
+        for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+            k->kept[q][i] = row->signal[which[q]];
+        if (row->index == k->first_row)
+            k->t_first_s = row->t_s;
+    }
+    return GD_OK;
+}
+
+/* Solves v through k; *layout is v's. */
+static gd_status solve_into(const gd_model *v, audit_sink *k, gd_solve_stats *stats,
+                            gd_error *err)
+{
+    return gd_solve_stream(v, NULL, sink_row, k, stats, err);
+}
+
+/* Resolves m's spec with a different method or grid and solves it for its
+ * steady range (and steps). */
+static gd_status solve_variant(const gd_model *m, gd_case_spec *spec, gd_audit_range *range,
+                               gd_solve_stats *stats, int *steps_per_period, gd_error *err)
 {
     gd_model v;
     gd_status st = gd_model_resolve(spec, &v, err);
@@ -232,17 +355,21 @@ static gd_status solve_variant(const gd_model *m, gd_case_spec *spec, bool veloc
     /* The same row times, or the comparison is meaningless. */
     assert(fabs(v.dt_s * v.output_stride - m->dt_s * m->output_stride)
            <= 1e-12 * m->dt_s * m->output_stride);
-    gd_solve_options opt;
-    gd_solve_options_default(&opt);
-    opt.store_velocity = velocities;
-    st = gd_solve_ex(&v, &opt, r, err);
+    gd_solve_layout layout;
+    st = gd_solve_layout_of(&v, &layout, err);
+    audit_sink k = {0};
+    k.steady_begin = layout.steady_begin;
+    gd_audit_range_init(&k.range);
+    if (st == GD_OK)
+        st = solve_into(&v, &k, stats, err);
+    *range = k.range;
     if (steps_per_period != NULL)
         *steps_per_period = v.steps_per_mesh_period;
     gd_model_fini(&v);
     return st;
 }
 
-static gd_status half_step(const gd_model *m, const gd_response *base, gd_audit_compare *out,
+static gd_status half_step(const gd_model *m, const gd_audit_range *base, gd_audit_compare *out,
                            gd_error *err)
 {
     const double t0 = gd_clock_seconds();
@@ -260,22 +387,22 @@ static gd_status half_step(const gd_model *m, const gd_response *base, gd_audit_
         spec.steps_per_mesh_period = 2 * m->steps_per_mesh_period;
         spec.output_stride = 2 * m->output_stride;
     }
-    gd_response r;
+    gd_audit_range other;
+    gd_solve_stats stats = {0};
     int n2 = 0;
-    gd_status st = solve_variant(m, &spec, false, &r, &n2, err);
+    gd_status st = solve_variant(m, &spec, &other, &stats, &n2, err);
     if (st != GD_OK)
         return st;
-    gd_audit_compare_responses(base, &r, GD_AUDIT_HALF_STEP_MARK, out);
+    gd_audit_compare_ranges(base, &other, GD_AUDIT_HALF_STEP_MARK, out);
     out->steps_per_mesh_period[0] = m->steps_per_mesh_period;
     out->steps_per_mesh_period[1] = n2;
-    out->steps = r.steps;
-    out->rejected_steps = r.rejected_steps;
-    gd_response_fini(&r);
+    out->steps = stats.steps;
+    out->rejected_steps = stats.rejected_steps;
     out->seconds = gd_clock_seconds() - t0;
     return GD_OK;
 }
 
-static gd_status adaptive(const gd_model *m, const gd_response *base, gd_audit_compare *out,
+static gd_status adaptive(const gd_model *m, const gd_audit_range *base, gd_audit_compare *out,
                           gd_error *err)
 {
     const double t0 = gd_clock_seconds();
@@ -287,18 +414,62 @@ static gd_status adaptive(const gd_model *m, const gd_response *base, gd_audit_c
     /* The base's grid, so that the rows fall at the same instants. */
     spec.steps_per_mesh_period = m->steps_per_mesh_period;
     spec.output_stride = m->output_stride;
-    gd_response r;
-    gd_status st = solve_variant(m, &spec, false, &r, NULL, err);
+    gd_audit_range other;
+    gd_solve_stats stats = {0};
+    gd_status st = solve_variant(m, &spec, &other, &stats, NULL, err);
     if (st != GD_OK)
         return st;
-    gd_audit_compare_responses(base, &r, GD_AUDIT_ADAPTIVE_MARK, out);
+    gd_audit_compare_ranges(base, &other, GD_AUDIT_ADAPTIVE_MARK, out);
     out->steps_per_mesh_period[0] = m->steps_per_mesh_period;
     out->steps_per_mesh_period[1] = m->steps_per_mesh_period;
-    out->steps = r.steps;
-    out->rejected_steps = r.rejected_steps;
-    gd_response_fini(&r);
+    out->steps = stats.steps;
+    out->rejected_steps = stats.rejected_steps;
     out->seconds = gd_clock_seconds() - t0;
     return GD_OK;
+}
+
+/* The base solved again with its own method and grid, streamed into the
+ * energy balance (and into k's range and kept rows when the caller set
+ * them up). */
+static gd_status energy_solve(const gd_model *m, audit_sink *k, gd_audit_energy *out,
+                              gd_error *err)
+{
+    const double t0 = gd_clock_seconds();
+    gd_solve_layout layout;
+    gd_status st = gd_solve_layout_of(m, &layout, err);
+    if (st != GD_OK)
+        return st;
+    if (layout.steady_begin >= layout.rows)
+        return gd_error_set(err, GD_ERR_INPUT, "energy balance: the steady window is empty");
+    energy_acc e;
+    energy_init(m, &e);
+    k->steady_begin = layout.steady_begin;
+    k->energy = &e;
+    gd_solve_stats stats = {0};
+    st = solve_into(m, k, &stats, err);
+    k->energy = NULL;
+    if (st != GD_OK)
+        return st;
+    energy_finish(&e, layout.dt_row_s, true, out);
+    out->seconds = gd_clock_seconds() - t0;
+    return GD_OK;
+}
+
+static void result_begin(const gd_model *m, gd_audit_result *out)
+{
+    memset(out, 0, sizeof *out);
+    snprintf(out->id, sizeof out->id, "%s", m->spec.id);
+    out->other_method = m->method == GD_METHOD_ADAPTIVE ? GD_METHOD_RK4 : GD_METHOD_ADAPTIVE;
+    out->adaptive_rtol = m->rtol;
+    out->adaptive_atol = m->atol;
+}
+
+static void result_end(gd_audit_result *out, gd_status st, double t0)
+{
+    out->periodicity_pass = st == GD_OK && out->periodicity.cls == GD_PERIODIC;
+    out->pass = st == GD_OK && out->half_step.pass && out->adaptive.pass && out->energy.pass &&
+                out->periodicity_pass;
+    out->seconds = gd_clock_seconds() - t0;
 }
 
 gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_result *out,
@@ -306,31 +477,20 @@ gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_res
 {
     assert(m != NULL && base != NULL && out != NULL);
     const double t0 = gd_clock_seconds();
-    memset(out, 0, sizeof *out);
-    snprintf(out->id, sizeof out->id, "%s", m->spec.id);
-    out->other_method = m->method == GD_METHOD_ADAPTIVE ? GD_METHOD_RK4 : GD_METHOD_ADAPTIVE;
-    out->adaptive_rtol = m->rtol;
-    out->adaptive_atol = m->atol;
-
-    gd_status st = half_step(m, base, &out->half_step, err);
+    result_begin(m, out);
+    gd_audit_range range;
+    response_range(base, &range);
+    gd_status st = half_step(m, &range, &out->half_step, err);
     if (st == GD_OK)
-        st = adaptive(m, base, &out->adaptive, err);
+        st = adaptive(m, &range, &out->adaptive, err);
     if (st == GD_OK) {
         if (base->velocity[0] != NULL) {
             st = gd_audit_energy_balance(m, base, true, &out->energy, err);
         } else {
-            /* The base's own method and grid, with velocities. */
-            gd_response r;
-            gd_case_spec spec = m->spec;
-            spec.steps_per_mesh_period = m->steps_per_mesh_period;
-            spec.output_stride = m->output_stride;
-            const double t1 = gd_clock_seconds();
-            st = solve_variant(m, &spec, true, &r, NULL, err);
-            if (st == GD_OK) {
-                st = gd_audit_energy_balance(m, &r, true, &out->energy, err);
-                gd_response_fini(&r);
-                out->energy.seconds = gd_clock_seconds() - t1;
-            }
+            /* The base's own method and grid, with velocities, streamed. */
+            audit_sink k = {0};
+            gd_audit_range_init(&k.range);
+            st = energy_solve(m, &k, &out->energy, err);
         }
     }
     if (st == GD_OK) {
@@ -340,11 +500,60 @@ gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_res
             return gd_error_set(err, GD_ERR_NOMEM, "audit: out of memory for %zu doubles", ns);
         st = gd_periodicity_classify(base, m->mesh_period_s, scratch, &out->periodicity, err);
         free(scratch);
-        out->periodicity_pass = out->periodicity.cls == GD_PERIODIC;
     }
-    out->pass = st == GD_OK && out->half_step.pass && out->adaptive.pass && out->energy.pass &&
-                out->periodicity_pass;
-    out->seconds = gd_clock_seconds() - t0;
+    result_end(out, st, t0);
+    return st;
+}
+
+gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error *err)
+{
+    assert(m != NULL && out != NULL);
+    const double t0 = gd_clock_seconds();
+    result_begin(m, out);
+    gd_solve_layout layout;
+    gd_status st = gd_solve_layout_of(m, &layout, err);
+    if (st != GD_OK)
+        return st;
+    /* The periodicity's rows: the plan of the case's own analysis (its
+     * trailing spectrum_periods mesh periods and the sample after them),
+     * so that the audit classifies what summary.json does. */
+    const size_t mp = m->spec.spectrum_periods > 0 ? (size_t)m->spec.spectrum_periods : 0;
+    gd_periodicity_plan plan;
+    st = gd_periodicity_plan_make(layout.rows, layout.steady_begin, layout.dt_row_s,
+                                  m->mesh_period_s, mp > 0 ? mp + 1 : 0, &plan, err);
+    if (st != GD_OK)
+        return st;
+    audit_sink k = {0};
+    gd_audit_range_init(&k.range);
+    k.keep_begin = plan.keep_begin < layout.rows ? plan.keep_begin : layout.rows;
+    k.keep_rows = layout.rows - k.keep_begin;
+    k.first_row = plan.first_row;
+    k.t_first_s = (double)plan.first_row * plan.dt_row_s;
+    const size_t kept = GD_PERIODICITY_SIGNALS * k.keep_rows;
+    const size_t ns = GD_PERIODICITY_SIGNALS * plan.samples;
+    double *block = malloc((kept + ns + 1) * sizeof *block);
+    if (block == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "audit: out of memory for %zu rows", k.keep_rows);
+    for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+        k.kept[q] = block + (size_t)q * k.keep_rows;
+    out->held_rows = k.keep_rows;
+    out->held_bytes = (kept + ns + 1) * sizeof *block;
+
+    st = energy_solve(m, &k, &out->energy, err);
+    const gd_audit_range base = k.range;
+    if (st == GD_OK)
+        st = half_step(m, &base, &out->half_step, err);
+    if (st == GD_OK)
+        st = adaptive(m, &base, &out->adaptive, err);
+    if (st == GD_OK) {
+        const double *x[GD_PERIODICITY_SIGNALS];
+        for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+            x[q] = k.kept[q];
+        st = gd_periodicity_classify_rows(&plan, x, k.keep_begin, k.t_first_s, block + kept,
+                                          &out->periodicity, err);
+    }
+    free(block);
+    result_end(out, st, t0);
     return st;
 }
 

@@ -68,8 +68,21 @@
  *    error (order 4 in dt) and the quadrature's (order 4 in the row
  *    spacing; O(h) at a jump of c_m when damping acts only in contact);
  *    leaving out a term (W_param on a harmonic stiffness) gives ~1.
+ *    D and W_param are summed in row order with the trapezoid's and
+ *    Gregory's end terms added after the interior, so that a stream of rows
+ *    gives the bits the array form gives.
  * 4. Periodicity: gd_periodicity_classify on the base response; passes when
- *    the class is period-n.
+ *    the class is period-n. The streamed audit (gd_audit_case_stream)
+ *    classifies the trailing window the case's analysis plan reads (the
+ *    last analysis.spectrum_periods mesh periods and the sample after
+ *    them, as summary.json's periodicity; all samples when the steady
+ *    window is shorter, which is then gd_periodicity_classify bit for bit).
+ *
+ * Memory. gd_audit_case_stream solves every variant through
+ * gd_solve_stream with a sink that keeps running figures only: the steady
+ * min and max of every signal (gd_audit_range), the energy balance's sums
+ * and its values at the window's ends, and the periodicity's trailing rows
+ * (5 signals, bounded by spectrum_periods, not by t_end).
  *
  * audit.json (timings are not written here, so the file is the same on
  * every run; the report's provenance.json carries them):
@@ -153,7 +166,18 @@ typedef struct {
     bool periodicity_pass;
     bool pass;                       /* all four */
     double seconds;                  /* the whole gd_audit_case */
+    size_t held_rows;                /* gd_audit_case_stream: rows kept (the periodicity's) */
+    size_t held_bytes;               /* and the bytes it allocated for them */
 } gd_audit_result;
+
+/* The steady min and max of every signal, added row by row. */
+typedef struct {
+    double lo[GD_SIGNAL_COUNT], hi[GD_SIGNAL_COUNT];
+} gd_audit_range;
+
+/* Empty (lo +Inf, hi -Inf); then one steady row at a time, in row order. */
+void gd_audit_range_init(gd_audit_range *g);
+void gd_audit_range_add(gd_audit_range *g, const double *signal);
 
 /* Relative change of b against a as the header defines it; level = the
  * larger |min|, |max| of the base signal. */
@@ -163,6 +187,9 @@ double gd_audit_rel_change(double a, double b, double level);
  * grid (fills the p2p, rel_change, max_rel_change, worst; pass against mark). */
 void gd_audit_compare_responses(const gd_response *base, const gd_response *other, double mark,
                                 gd_audit_compare *out);
+/* The same from the two steady ranges (the bits of the function above). */
+void gd_audit_compare_ranges(const gd_audit_range *base, const gd_audit_range *other,
+                             double mark, gd_audit_compare *out);
 
 /* The composite trapezoid with Gregory's order-4 end corrections over
  * f[0..n-1] (n >= 1 samples, spacing h): n = 1 gives 0, n = 2 the
@@ -178,9 +205,17 @@ gd_status gd_audit_energy_balance(const gd_model *m, const gd_response *r,
 
 /* The four checks for the case of m. base is its normal solve (gd_solve);
  * if it holds velocities they are used, else the energy balance solves the
- * case once more with them. Three or four extra solves, no files. */
+ * case once more with them. Two or three extra solves (streamed), no files. */
 gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_result *out,
                         gd_error *err);
+
+/* The four checks without a response: the case solved with velocities
+ * (the energy balance, the base's ranges and the periodicity's rows),
+ * half step and the other method, all streamed, in memory that does not
+ * depend on t_end (out->held_rows, held_bytes say what it kept). The same
+ * figures as gd_audit_case on a solve of m, except the periodicity of a
+ * steady window longer than the analysis window (header, check 4). */
+gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error *err);
 
 /* audit.json as a cJSON tree (caller owns: cJSON_Delete), NULL when out of
  * memory; and the file DIR/audit.json written atomically. */

@@ -1,8 +1,10 @@
 /* gd_sensitivity.c — one-at-a-time sensitivity runs and sensitivity.json
  * (definitions and format at the top of gd_sensitivity.h). Each variation
  * is applied to a copy of the base spec through the case-file key rules
- * (gd_casefile_apply_override), resolved and solved with the hot RK4; the
- * figures come from gd_summary_compute, so they are the summary.json ones.
+ * (gd_casefile_apply_override), resolved and solved with the hot RK4,
+ * streamed (gd_solve_stream) into the running summary (gd_summary_acc: the
+ * bits of gd_summary_compute), so the figures are the summary.json ones and
+ * no row is held.
  *
  * Deliberately not here: choosing the variations (the case file does),
  * the report's table, any file but sensitivity.json.
@@ -74,7 +76,24 @@ void gd_sensitivity_headline(const gd_model *m, const gd_response *r,
     headline_of(&s, out);
 }
 
-/* Resolves and solves spec into figures[] (and lim[], the round-off floors, unless NULL). */
+/* gd_solve_stream's sink: the steady rows into the running summary. */
+typedef struct {
+    size_t steady_begin;
+    gd_summary_acc acc;
+} summary_sink;
+
+static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    (void)err;
+    summary_sink *k = ctx;
+    if (row->index >= k->steady_begin)
+        gd_summary_acc_add(&k->acc, row->signal);
+    return GD_OK;
+}
+
+/* Resolves and solves spec into figures[] (and lim[], the round-off floors,
+ * unless NULL). Streamed: the summary accumulator gives the bits of
+ * gd_summary_compute without holding a row. */
 static gd_status solve_figures(const gd_case_spec *spec, double figures[GD_HEADLINE_COUNT],
                                double lim[GD_HEADLINE_COUNT], gd_error *err)
 {
@@ -82,15 +101,20 @@ static gd_status solve_figures(const gd_case_spec *spec, double figures[GD_HEADL
     gd_status st = gd_model_resolve(spec, &m, err);
     if (st != GD_OK)
         return st;
-    gd_response r;
-    st = gd_solve(&m, &r, err);
+    gd_solve_layout layout;
+    st = gd_solve_layout_of(&m, &layout, err);
+    summary_sink k;
+    k.steady_begin = layout.steady_begin;
+    gd_summary_acc_init(&k.acc, &m);
+    gd_solve_stats stats;
+    if (st == GD_OK)
+        st = gd_solve_stream(&m, NULL, sink_row, &k, &stats, err);
     if (st == GD_OK) {
         gd_summary s;
-        gd_summary_compute(&m, &r, &s);
+        gd_summary_acc_finish(&k.acc, &m, &s);
         headline_of(&s, figures);
         if (lim != NULL)
             headline_floor(&s, lim);
-        gd_response_fini(&r);
     }
     gd_model_fini(&m);
     return st;

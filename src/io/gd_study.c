@@ -4,8 +4,8 @@
  * and the case list written (DIR/cases.json); each case is solved, analysed
  * and written (gd_pipeline_run_case) and its derived.json written; a failed
  * case is reported, its message kept for provenance.json, and the others go
- * on. Each written case is audited (gd_audit_case: solved once more with
- * velocities stored, so the energy balance needs no further solve) and each
+ * on. Each written case is audited (gd_audit_case_stream: solved once more
+ * with velocities streamed into the energy balance, no row held) and each
  * study's middle case gets the one-at-a-time sensitivity of the file's
  * [sensitivity] sections; audit.json, sensitivity.json (only with a
  * [sensitivity] section) and provenance.json are written last.
@@ -202,14 +202,8 @@ static bool run_audit(const reporter *rep, const char *dir, const gd_model *mode
         double t0 = gd_clock_seconds();
         gd_error err;
         gd_error_init(&err);
-        gd_response r = {0};
-        gd_solve_options so;
-        gd_solve_options_default(&so);
-        so.store_velocity = true;
-        gd_status st = gd_solve_ex(&models[i], &so, &r, &err);
-        if (st == GD_OK)
-            st = gd_audit_case(&models[i], &r, &res[k], &err);
-        gd_response_fini(&r);
+        /* Streamed: memory that does not grow with t_end (gd_audit.h). */
+        gd_status st = gd_audit_case_stream(&models[i], &res[k], &err);
         audit_s[i] = gd_clock_seconds() - t0;
         if (st != GD_OK) {
             tell(rep, GD_STUDY_AUDIT_FAILED, i, n, models[i].spec.id, err.message);
