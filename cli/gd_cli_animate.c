@@ -6,7 +6,6 @@
 #include <stdio.h>
 
 #include "gd_cli.h"
-#include "geardyn/solve.h"
 #include "gdr_animation.h"
 #include "gdr_plot.h"
 
@@ -33,12 +32,11 @@ int gd_cli_animate(int argc, char **argv)
     int status = GD_EXIT_OK;
     gd_error err;
     gd_error_init(&err);
-    gd_response r = {0};
     char dir[GD_PATH_MAX + GD_CASE_ID_MAX + 16];
     snprintf(dir, sizeof dir, "%s/%s/animation", opt.out_dir, m->spec.id);
     gdr_animate_stats stats = {0};
-    if (gd_solve(m, &r, &err) != GD_OK ||
-        gdr_animate_case_stats(m, &r, &aopt, dir, &stats, &err) != GD_OK) {
+    /* Streamed: only the rows the frames read are held (gdr_animation.h). */
+    if (gdr_animate_solve_case(m, &aopt, dir, &stats, NULL, &err) != GD_OK) {
         fprintf(stderr, "geardyn: %s: animation not written: %s\n", m->spec.id, err.message);
         status = GD_EXIT_FAILED;
     } else if (!opt.quiet) {
@@ -47,7 +45,6 @@ int gd_cli_animate(int argc, char **argv)
                 "contact.webp, frames.json; %.2f s)\n",
                 m->spec.id, dir, stats.frames, aopt.width, aopt.height, stats.total_s);
     }
-    gd_response_fini(&r);
     gd_cli_models_free(models, n);
     gdr_plot_release_caches();
     return status;

@@ -1,6 +1,6 @@
 /* gd_cli_report_anim.c — the report's tooth-contact animation, rendered
  * by a child process (gd_cli.h): the helix study's middle case (else the
- * first) solved again (gd_solve) and drawn into DIR/animation/
+ * first) solved again (streamed, holding only the rows drawn) and drawn into DIR/animation/
  * (gdr_animate_case), its status and time sent back through a pipe. It is
  * forked once the models are resolved and joined just before the page is
  * written, so it runs beside the study and the figures on the second core
@@ -22,7 +22,6 @@
 #include "gd_cli.h"
 #include "gd_clock.h"
 #include "gdr_animation.h"
-#include "geardyn/solve.h"
 
 enum { ANIM_FRAMES = 24, ANIM_WIDTH = 640, ANIM_HEIGHT = 480 };
 
@@ -30,14 +29,11 @@ static void anim_render(gd_cli_anim *job)
 {
     double t0 = gd_clock_seconds();
     gd_error_init(&job->res.err);
-    gd_response r = {0};
     gdr_animate_options ao;
     gdr_animate_options_default(&ao);
     ao.frames = ANIM_FRAMES, ao.width = ANIM_WIDTH, ao.height = ANIM_HEIGHT;
-    job->res.st = gd_solve(job->m, &r, &job->res.err);
-    if (job->res.st == GD_OK)
-        job->res.st = gdr_animate_case(job->m, &r, &ao, job->dir, &job->res.err);
-    gd_response_fini(&r);
+    /* Streamed: only the rows the frames read are held (gdr_animation.h). */
+    job->res.st = gdr_animate_solve_case(job->m, &ao, job->dir, NULL, NULL, &job->res.err);
     job->res.seconds = gd_clock_seconds() - t0;
 }
 

@@ -58,6 +58,7 @@
 #include "geardyn/version.h"
 #include "gdr_gl_frame.h"
 #include "gdr_png.h"
+#include "geardyn/solve.h"
 
 #define TUBE_SIDES 10
 /* The mesh view's direction (see the top comment). */
@@ -586,5 +587,65 @@ done:
     gdr_scene_free(scene);
     stt.total_s = gd_clock_seconds() - t_start;
     if (stats) *stats = stt;
+    return st;
+}
+
+/* ---- The animation of a streamed solve. */
+
+/* The rows the frames read: the rows [first, first + rows) of the solve. */
+typedef struct {
+    size_t first;
+    gd_response r;
+} anim_rows;
+
+static gd_status anim_sink(const gd_row *row, void *ctx, gd_error *err)
+{
+    (void)err;
+    anim_rows *k = ctx;
+    if (row->index < k->first || row->index - k->first >= k->r.rows)
+        return GD_OK;
+    const size_t i = row->index - k->first;
+    k->r.t_s[i] = row->t_s;
+    for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+        k->r.signal[c][i] = row->signal[c];
+    return GD_OK;
+}
+
+gd_status gdr_animate_solve_case(const gd_model *m, const gdr_animate_options *opt,
+                                 const char *out_dir, gdr_animate_stats *stats,
+                                 size_t *held_rows, gd_error *err)
+{
+    gd_solve_layout layout;
+    gd_status st = gd_solve_layout_of(m, &layout, err);
+    if (st != GD_OK)
+        return st;
+    /* The frames span [t_0, t_0 + span) from the first steady row (as the
+     * whole response would give them): keep the row before it, so that
+     * the bisection in interp() brackets t_0 as it does on every row, and
+     * two rows past the span, so that the clamp of the span to the last
+     * row acts only where the solve itself ends. (Bad options keep few
+     * rows and fail in gdr_animate_case_stats, with its message.) */
+    const size_t i0 = layout.steady_begin < layout.rows ? layout.steady_begin : 0;
+    const size_t first = i0 > 0 ? i0 - 1 : 0;
+    const double span_rows = opt->periods > 0 ? ceil(opt->periods * m->mesh_period_s /
+                                                     layout.dt_row_s) : 0.0;
+    size_t last = layout.rows - 1;
+    if (span_rows + 2.0 < (double)(layout.rows - 1 - i0))
+        last = i0 + (size_t)span_rows + 2;
+    anim_rows k = {.first = first};
+    st = gd_response_init(&k.r, last - first + 1, err);
+    if (st != GD_OK)
+        return st;
+    gd_solve_stats ss;
+    st = gd_solve_stream(m, NULL, anim_sink, &k, &ss, err);
+    k.r.dt_row_s = layout.dt_row_s;
+    k.r.steady_begin = i0 - first;
+    k.r.steps = ss.steps;
+    k.r.solve_seconds = ss.solve_seconds;
+    if (held_rows != NULL)
+        *held_rows = k.r.rows;
+    if (st == GD_OK)
+        st = gdr_animate_case_stats(m, &k.r, opt, out_dir, stats, err);
+    gd_response_fini(&k.r);
     return st;
 }

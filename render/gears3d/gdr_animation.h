@@ -71,6 +71,16 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
                                  const gdr_animate_options *opt, const char *out_dir,
                                  gdr_animate_stats *stats, gd_error *err);
 
+/* The case of m solved (gd_solve_stream) and animated, holding only the
+ * rows the frames interpolate: from the row before the first steady row
+ * to two rows past t_0 + periods T_m (*held_rows, when not NULL: how many;
+ * it depends on periods and the row spacing, not on t_end). The frames
+ * and files are those gdr_animate_case_stats writes from the whole
+ * response of gd_solve, bit for bit. */
+gd_status gdr_animate_solve_case(const gd_model *m, const gdr_animate_options *opt,
+                                 const char *out_dir, gdr_animate_stats *stats,
+                                 size_t *held_rows, gd_error *err);
+
 /* ---- The scene, for tests and the benchmark: one case's gears, set up
  * once, rendered at any state. */
 typedef struct gdr_scene gdr_scene;
