@@ -27,30 +27,21 @@ static const char *cid(const gdr_case_results *c)
 }
 
 /* Per-mesh-period min and max of delta over the whole run, as two series
- * at the periods' mid-times. */
+ * at the periods' mid-times (computed while response.csv was read:
+ * gdr_results.h). */
 static gd_status delta_envelope(gdr_axes *a, const gdr_case_results *c, gd_error *err)
 {
-    const gd_response *r = &c->response;
-    double rpp = c->info.mesh_period_s / r->dt_row_s;
-    size_t periods = (size_t)floor((double)(r->rows - 1) / rpp);
+    const size_t periods = c->delta_periods;
     if (periods == 0)
         return GD_OK;
     double *buf = malloc(3 * periods * sizeof *buf);
     if (buf == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "%s: delta figure: out of memory", cid(c));
     double *tm = buf, *lo = buf + periods, *hi = buf + 2 * periods;
-    const double *d = r->signal[GD_SIG_DELTA];
     for (size_t p = 0; p < periods; ++p) {
-        size_t i0 = (size_t)ceil((double)p * rpp - 1e-9);
-        size_t i1 = (size_t)floor((double)(p + 1) * rpp + 1e-9);
-        if (i1 >= r->rows)
-            i1 = r->rows - 1;
-        lo[p] = hi[p] = d[i0];
-        for (size_t i = i0 + 1; i <= i1; ++i) {
-            lo[p] = fmin(lo[p], d[i]);
-            hi[p] = fmax(hi[p], d[i]);
-        }
-        tm[p] = 0.5 * (r->t_s[i0] + r->t_s[i1]);
+        tm[p] = c->delta_envelope[3 * p];
+        lo[p] = c->delta_envelope[3 * p + 1];
+        hi[p] = c->delta_envelope[3 * p + 2];
     }
     gdr_series_style smax = {.label = "maximum over each mesh period", .color = GDR_OI_BLUE};
     gdr_series_style smin = {.label = "minimum over each mesh period",
@@ -147,11 +138,14 @@ gd_status gdr_fig_phase(gdr_fig_ctx *ctx, const gdr_case_results *c, gd_error *e
     double rpp = c->info.mesh_period_s / r->dt_row_s;
     size_t np = 0;
     double px[64], py[64];
-    for (double u = (double)r->steady_begin; np < 64; u += rpp) {
+    /* In file rows (the response holds the tail: gdr_results.h). */
+    const size_t row0 = c->response_first;
+    for (double u = (double)c->response_steady_begin; np < 64; u += rpp) {
         size_t k = (size_t)floor(u + 0.5);
-        if (k > last)
+        if (k > last + row0)
             break;
-        if (k >= first) {
+        if (k >= first + row0) {
+            k -= row0;
             px[np] = d[k];
             py[np] = (d[k + 1] - d[k - 1]) / (2.0 * r->dt_row_s);
             np++;

@@ -1,6 +1,7 @@
 /* gdr_results.c — reads a results folder back (gdr_results.h): the case
  * list from cases.json, each case's info from derived.json and params.json,
- * then each case folder's response.csv, summary.json, spectrum.csv and
+ * then each case folder's response.csv (row by row, keeping only what the
+ * figures draw: gdr_results.h), summary.json, spectrum.csv and
  * modes.json. The CSV files are parsed with strtod, which reads back the
  * %.17g numbers the writers print exactly (and the JSON numbers are printed
  * to read back to the same bits, gd_json.h), so a number shown here equals
@@ -14,6 +15,8 @@
  * input's hash for that), and any computation of the solver's (the study
  * wrote what the report needs).
  */
+#define _POSIX_C_SOURCE 200809L /* getline */
+
 #include "gdr_results.h"
 
 #include <assert.h>
@@ -149,56 +152,241 @@ static gd_status csv_row(const char *path, size_t line, const char **pp, size_t 
     return GD_OK;
 }
 
-static gd_status load_response(const char *path, const gdr_case_info *m, gd_response *r,
-                               gd_error *err)
+/* ---- response.csv, read row by row ----
+ * Only what the figures draw is kept (gdr_results.h): the last
+ * GDR_RESULTS_TAIL_PERIODS mesh periods (ring buffer while reading), the
+ * first GDR_RESULTS_HEAD_PERIODS of the steady window, and delta's range
+ * in each mesh period of the whole run, computed as the rows pass with the
+ * period boundaries and operations the whole-run figure used. */
+
+typedef struct {
+    size_t cap, n;        /* rows the ring holds; rows seen */
+    double *t, *x[GD_SIGNAL_COUNT];
+} row_ring;
+
+/* Ring slot of file row i (i among the last cap rows). */
+static size_t ring_slot(const row_ring *g, size_t i)
 {
-    char *text = NULL;
-    gd_status st = read_text(path, false, &text, NULL, err);
-    if (st != GD_OK)
-        return st;
-    const char *p = NULL;
-    size_t rows = 0;
-    st = csv_header(path, text, RESPONSE_HEADER, &p, &rows, err);
+    return i % g->cap;
+}
+
+/* The envelope under construction: periods [0, done) finished. */
+typedef struct {
+    double rpp;
+    size_t done, cap;
+    double *v;            /* [3 cap]: mid-time, min, max */
+} env_acc;
+
+static size_t env_i0(const env_acc *e, size_t p)
+{
+    return (size_t)ceil((double)p * e->rpp - 1e-9);
+}
+
+static size_t env_i1(const env_acc *e, size_t p)
+{
+    return (size_t)floor((double)(p + 1) * e->rpp + 1e-9);
+}
+
+/* Period p from rows i0 .. i1 of the ring (all of them in it). */
+static gd_status env_finish(env_acc *e, const row_ring *g, size_t p, size_t i1, gd_error *err)
+{
+    if (p >= e->cap) {
+        size_t cap = e->cap ? 2 * e->cap : 256;
+        double *v = realloc(e->v, 3 * cap * sizeof *v);
+        if (v == NULL)
+            return gd_error_set(err, GD_ERR_NOMEM, "delta envelope: out of memory");
+        e->v = v, e->cap = cap;
+    }
+    const size_t i0 = env_i0(e, p);
+    const double *d = g->x[GD_SIG_DELTA];
+    double lo = d[ring_slot(g, i0)], hi = lo;
+    for (size_t i = i0 + 1; i <= i1; ++i) {
+        lo = fmin(lo, d[ring_slot(g, i)]);
+        hi = fmax(hi, d[ring_slot(g, i)]);
+    }
+    e->v[3 * p] = 0.5 * (g->t[ring_slot(g, i0)] + g->t[ring_slot(g, i1)]);
+    e->v[3 * p + 1] = lo;
+    e->v[3 * p + 2] = hi;
+    e->done = p + 1;
+    return GD_OK;
+}
+
+/* After file row i entered the ring: every period whose last row is i. */
+static gd_status env_row(env_acc *e, const row_ring *g, size_t i, gd_error *err)
+{
+    gd_status st = GD_OK;
+    for (size_t p = e->done; st == GD_OK; p++) {
+        const size_t i0 = env_i0(e, p), i1 = env_i1(e, p);
+        const size_t end = i1 > i0 ? i1 : i0;
+        if (end > i)
+            break;
+        st = env_finish(e, g, p, i1, err);
+    }
+    return st;
+}
+
+/* Copies file rows [first, first + n) from the ring into r (allocated). */
+static gd_status ring_copy(const row_ring *g, size_t first, size_t n, gd_response *r,
+                           gd_error *err)
+{
+    gd_status st = gd_response_init(r, n, err);
+    for (size_t j = 0; st == GD_OK && j < n; j++) {
+        const size_t s = ring_slot(g, first + j);
+        r->t_s[j] = g->t[s];
+        for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+            r->signal[c][j] = g->x[c][s];
+    }
+    return st;
+}
+
+static gd_status ring_alloc(row_ring *g, size_t cap, gd_error *err)
+{
+    g->cap = cap;
+    g->t = malloc((size_t)CSV_COLUMNS * cap * sizeof *g->t);
+    if (g->t == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "response: out of memory for %zu rows", cap);
+    for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+        g->x[c] = g->t + (size_t)(c + 1) * cap;
+    return GD_OK;
+}
+
+static gd_status load_response(const char *path, gdr_case_results *c, gd_error *err)
+{
+    const gdr_case_info *m = &c->info;
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL)
+        return gd_error_set(err, GD_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    char *line = NULL;
+    size_t line_cap = 0;
+    gd_status st = GD_OK;
+    ssize_t len = getline(&line, &line_cap, fp);
+    const size_t hl = strlen(RESPONSE_HEADER);
+    if (len < (ssize_t)hl || strncmp(line, RESPONSE_HEADER, hl) != 0 ||
+        (line[hl] != '\n' && line[hl] != '\r'))
+        st = gd_error_set(err, GD_ERR_INPUT, "%s:1: the header is not \"%s\"", path,
+                          RESPONSE_HEADER);
+    /* Rows 0 and 1 first: their spacing sizes the windows. */
+    double first2[2][CSV_COLUMNS];
+    row_ring tail = {0}, head = {0};
+    env_acc env = {0};
+    size_t rows = 0, steady_begin = 0, head_first = 0, head_rows = 0, head_next = 0;
+    double dt_row = 0.0, t_begin = 0.0;
+    bool steady_found = false;
+    double row[CSV_COLUMNS];
+    double *cols[CSV_COLUMNS];
+    for (int k = 0; k < CSV_COLUMNS; k++)
+        cols[k] = &row[k];
+    while (st == GD_OK && (len = getline(&line, &line_cap, fp)) > 0) {
+        const char *p = line;
+        st = csv_row(path, rows + 2, &p, CSV_COLUMNS, cols, 0, err);
+        if (st != GD_OK)
+            break;
+        if (rows < 2)
+            memcpy(first2[rows], row, sizeof row);
+        size_t from_row = rows;   /* the rows [from_row, rows] enter the windows now */
+        if (rows == 0) {
+            rows++;
+            continue;
+        }
+        if (rows == 1) {
+            /* The row spacing is a whole number of solver steps (a --stride
+             * may thin the rows); rounding the ratio recovers it exactly,
+             * as gd_solve computes it. */
+            double ratio = (first2[1][0] - first2[0][0]) / m->dt_s;
+            double stride = floor(ratio + 0.5);
+            if (!(stride >= 1.0) || fabs(ratio - stride) > 1e-6 * stride) {
+                st = gd_error_set(err, GD_ERR_INPUT,
+                                  "%s: rows are %.6g s apart, not a whole number of steps of "
+                                  "dt = %.6g s: the folder does not belong to its params.json",
+                                  path, first2[1][0] - first2[0][0], m->dt_s);
+                break;
+            }
+            dt_row = stride * m->dt_s;
+            /* As gd_solve: a millionth of a row of slack on t_steady. */
+            t_begin = m->t_steady_s - 1e-6 * dt_row;
+            const double rpp = m->mesh_period_s / dt_row;
+            env.rpp = rpp;
+            st = ring_alloc(&tail, (size_t)ceil(GDR_RESULTS_TAIL_PERIODS * rpp) + 4, err);
+            if (st == GD_OK)
+                st = ring_alloc(&head, (size_t)ceil(GDR_RESULTS_HEAD_PERIODS * rpp) + 4, err);
+            if (st != GD_OK)
+                break;
+            from_row = 0;
+        }
+        for (size_t i = from_row; st == GD_OK && i <= rows; i++) {
+            const double *v = i < 2 ? first2[i] : row;
+            const size_t s = ring_slot(&tail, i);
+            tail.t[s] = v[0];
+            for (int k = 0; k < GD_SIGNAL_COUNT; k++)
+                tail.x[k][s] = v[k + 1];
+            tail.n = i + 1;
+            if (!steady_found && v[0] >= t_begin)
+                steady_found = true, steady_begin = i;
+            /* The head: from the row before the first steady row (still
+             * in the ring when the steady row comes). */
+            if (steady_found) {
+                const size_t from = steady_begin > 0 ? steady_begin - 1 : 0;
+                head_first = from;
+                for (size_t j = head_next > from ? head_next : from; j <= i; j++)
+                    if (j - from < head.cap) {
+                        head.t[j - from] = tail.t[ring_slot(&tail, j)];
+                        for (int k = 0; k < GD_SIGNAL_COUNT; k++)
+                            head.x[k][j - from] = tail.x[k][ring_slot(&tail, j)];
+                        head_rows = j - from + 1;
+                    }
+                head_next = i + 1;
+            }
+            st = env_row(&env, &tail, i, err);
+        }
+        rows++;
+    }
+    if (!steady_found)
+        steady_begin = rows;
+    if (st == GD_OK && ferror(fp))
+        st = gd_error_set(err, GD_ERR_IO, "%s: read failed", path);
+    free(line);
+    fclose(fp);
     if (st == GD_OK && rows < 2)
         st = gd_error_set(err, GD_ERR_INPUT, "%s: %zu data rows: need at least 2", path, rows);
-    if (st == GD_OK)
-        st = gd_response_init(r, rows, err);
-    if (st != GD_OK) {
-        free(text);
-        return st;
+    if (st == GD_OK) {
+        /* The whole-run figure's periods; the last may end at the last row. */
+        const size_t periods = (size_t)floor((double)(rows - 1) / env.rpp);
+        for (size_t p = env.done; st == GD_OK && p < periods; p++) {
+            size_t i1 = env_i1(&env, p);
+            st = env_finish(&env, &tail, p, i1 >= rows ? rows - 1 : i1, err);
+        }
+        c->delta_periods = periods < env.done ? periods : env.done;
+        c->delta_envelope = env.v;
+        env.v = NULL;
     }
-    double *cols[CSV_COLUMNS];
-    cols[0] = r->t_s;
-    for (int s = 0; s < GD_SIGNAL_COUNT; ++s)
-        cols[s + 1] = r->signal[s];
-    for (size_t i = 0; i < rows && st == GD_OK; ++i)
-        st = csv_row(path, i + 2, &p, CSV_COLUMNS, cols, i, err);
-    free(text);
-    if (st != GD_OK) {
-        gd_response_fini(r);
-        return st;
+    if (st == GD_OK) {
+        const size_t n = rows < tail.cap ? rows : tail.cap;
+        c->response_rows = rows;
+        c->response_steady_begin = steady_begin;
+        c->response_first = rows - n;
+        st = ring_copy(&tail, rows - n, n, &c->response, err);
+        c->response.dt_row_s = dt_row;
+        c->response.steady_begin =
+            steady_begin > c->response_first ? steady_begin - c->response_first : 0;
     }
-    /* The row spacing is a whole number of solver steps (a --stride may
-     * thin the rows); rounding the ratio recovers it exactly, as gd_solve
-     * computes it. */
-    double ratio = (r->t_s[1] - r->t_s[0]) / m->dt_s;
-    double stride = floor(ratio + 0.5);
-    if (!(stride >= 1.0) || fabs(ratio - stride) > 1e-6 * stride) {
-        st = gd_error_set(err, GD_ERR_INPUT,
-                          "%s: rows are %.6g s apart, not a whole number of steps of dt = "
-                          "%.6g s: the folder does not belong to its params.json",
-                          path, r->t_s[1] - r->t_s[0], m->dt_s);
-        gd_response_fini(r);
-        return st;
+    if (st == GD_OK) {
+        c->head_first = head_first;
+        st = gd_response_init(&c->response_head, head_rows > 0 ? head_rows : 1, err);
+        if (st == GD_OK) {
+            c->response_head.rows = head_rows;
+            for (size_t j = 0; j < head_rows; j++) {
+                c->response_head.t_s[j] = head.t[j];
+                for (int k = 0; k < GD_SIGNAL_COUNT; k++)
+                    c->response_head.signal[k][j] = head.x[k][j];
+            }
+            c->response_head.dt_row_s = dt_row;
+            c->response_head.steady_begin = steady_begin - head_first;
+        }
     }
-    r->dt_row_s = stride * m->dt_s;
-    /* As gd_solve: a millionth of a row of slack on t_steady. */
-    const double t_begin = m->t_steady_s - 1e-6 * r->dt_row_s;
-    size_t b = 0;
-    while (b < r->rows && r->t_s[b] < t_begin)
-        b++;
-    r->steady_begin = b;
-    return GD_OK;
+    free(env.v);
+    free(tail.t);
+    free(head.t);
+    return st;
 }
 
 static gd_status load_spectrum(const char *path, gdr_case_results *c, gd_error *err)
@@ -250,7 +438,7 @@ static gd_status json_number(const char *path, const cJSON *obj, const char *key
 }
 
 static gd_status parse_summary(const char *path, const cJSON *j, const gd_response *r,
-                               gd_summary *s, gd_error *err)
+                               size_t steady_rows, gd_summary *s, gd_error *err)
 {
     const cJSON *steady = cJSON_GetObjectItemCaseSensitive(j, "steady");
     const cJSON *contact = cJSON_GetObjectItemCaseSensitive(j, "contact");
@@ -285,7 +473,8 @@ static gd_status parse_summary(const char *path, const cJSON *j, const gd_respon
                          "contact.", err);
     if (st == GD_OK)
         st = json_number(path, j, "dynamic_factor", &s->dynamic_factor, "", err);
-    s->steady_rows = r->rows - r->steady_begin;
+    (void)r;
+    s->steady_rows = steady_rows;
     return st;
 }
 
@@ -579,13 +768,14 @@ static gd_status load_case(const char *dir, const cJSON *entry, const cJSON *pro
         return st;
 
     snprintf(path, sizeof path, "%s/%s/response.csv", dir, id);
-    st = load_response(path, m, &c->response, err);
+    st = load_response(path, c, err);
     if (st != GD_OK)
         return st;
     snprintf(path, sizeof path, "%s/%s/summary.json", dir, id);
     st = read_json(path, false, &c->summary_json, err);
     if (st == GD_OK)
-        st = parse_summary(path, c->summary_json, &c->response, &c->summary, err);
+        st = parse_summary(path, c->summary_json, &c->response,
+                           c->response_rows - c->response_steady_begin, &c->summary, err);
     if (st != GD_OK)
         return st;
     snprintf(path, sizeof path, "%s/%s/spectrum.csv", dir, id);
@@ -606,6 +796,8 @@ static void case_fini(gdr_case_results *c)
     free(c->info.derived.k_contact_line_N_per_m);
     free(c->info.derived.k_iso6336_N_per_m);
     gd_response_fini(&c->response);
+    gd_response_fini(&c->response_head);
+    free(c->delta_envelope);
     cJSON_Delete(c->summary_json);
     cJSON_Delete(c->modes_json);
     free(c->spectrum_frequency_Hz);

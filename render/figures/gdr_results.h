@@ -112,6 +112,12 @@ typedef struct {
     gdr_derived derived;
 } gdr_case_info;
 
+/* The windows of response.csv the figures read (mesh periods): the last
+ * 10 (the phase portrait; the delta zoom and the histories draw fewer)
+ * with room to spare, and the steady window's first 4 (the animation's 1). */
+#define GDR_RESULTS_TAIL_PERIODS 12.0
+#define GDR_RESULTS_HEAD_PERIODS 4.0
+
 /* One case's files, parsed. A case that provenance.json marks
  * "written": false (it failed while solving or writing) is loaded as
  * failed: its info is read (derived.json), everything of the solved
@@ -121,7 +127,23 @@ typedef struct {
     bool failed;                    /* not written: only info and failure are set */
     char failure[GD_ERROR_MESSAGE_MAX]; /* why, from provenance.json ("" if not failed) */
     gdr_case_info info;
-    gd_response response;           /* response.csv */
+    /* response.csv, read row by row: only what the figures draw is held,
+     * so memory does not grow with the rows. response holds the last
+     * GDR_RESULTS_TAIL_PERIODS mesh periods: file rows [response_first,
+     * response_rows), indices relative to response_first (its
+     * steady_begin too, 0 when the steady window starts before it);
+     * response_head the first GDR_RESULTS_HEAD_PERIODS of the steady
+     * window from the row before it (file rows from head_first: the
+     * animation's curves); delta_envelope the per-mesh-period mid-time,
+     * minimum and maximum of delta over the whole run (the delta figure). */
+    gd_response response;
+    size_t response_rows;           /* data rows of response.csv */
+    size_t response_steady_begin;   /* its first steady row */
+    size_t response_first;          /* file row of response's row 0 */
+    gd_response response_head;
+    size_t head_first;
+    size_t delta_periods;
+    double *delta_envelope;         /* [3 delta_periods]: t_mid, min, max */
     gd_summary summary;             /* summary.json's contract keys */
     struct cJSON *summary_json;     /* the whole summary.json (harmonics, periodicity) */
     struct cJSON *modes_json;       /* modes.json (resonances, labels, campbell) */

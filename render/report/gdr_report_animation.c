@@ -463,7 +463,8 @@ static void player(gdr_report_ctx *ctx, gdr_buf *b, const anim_data *a, const ch
     readout(b, a, 0);
     gdr_buf_append(b, "</p>\n<p class=\"nojs\">Scripts are off: the first frame is shown. The "
                       "animated WebP linked below plays without them.</p>\n<div class=\"curves\">\n");
-    const gd_response *resp = c != NULL ? &c->response : NULL;
+    /* The steady window's first periods, where the frames are (gdr_results.h). */
+    const gd_response *resp = c != NULL ? &c->response_head : NULL;
     chart(b, "anim-delta", "Mesh deflection δ(<var>t</var>)", "m", GDR_UNIT_PREFIX, a, a->delta, resp,
           GD_SIG_DELTA, span, cy_d);
     chart(b, "anim-k", "Mesh stiffness <var>k</var>(<var>t</var>)", "N/m", GDR_UNIT_POWER, a, a->k,

@@ -404,7 +404,7 @@ void gdr_report_sec_provenance(gdr_report_ctx *ctx, gdr_buf *b)
         gdr_rep_td_src(b, c, "params", "solver.dt_s", m->dt_s, 1e6, 4);
         gdr_rep_td_src(b, c, "params", "solver.t_end_s", m->t_end_s, 1.0, 0);
         gdr_rep_td_src(b, c, "params", "solver.t_steady_s", m->t_steady_s, 1.0, 0);
-        gdr_buf_printf(b, "<td class=\"num\">%zu</td>", c->response.rows);
+        gdr_buf_printf(b, "<td class=\"num\">%zu</td>", c->response_rows);
         gdr_buf_printf(b, "<td><a href=\"%s/params.json\">params</a> · <a href=\"%s/summary.json\">summary</a> · "
                           "<a href=\"%s/response.csv\">response</a> · <a href=\"%s/spectrum.csv\">spectrum</a> · "
                           "<a href=\"%s/modes.json\">modes</a></td></tr>\n",
