@@ -21,6 +21,10 @@
  * - The recorded timings are finite, non-negative, within the test's wall
  *   time, and the checks' parts sum to no more than the whole.
  * - Stored velocities integrate to the stored displacements.
+ * - The streamed audit (gd_audit_case_stream) gives every number of the
+ *   in-memory one on the paper's helix-18, and the numbers the in-memory
+ *   implementation wrote before the audit streamed; what it holds (rows,
+ *   bytes) is the same at t_end = 2 s and 8 s.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -35,6 +39,7 @@
 #include <cjson/cJSON.h>
 
 #include "gd_audit.h"
+#include "geardyn/casefile.h"
 #include "geardyn/solve.h"
 #include "paper_case.h"
 
@@ -524,6 +529,131 @@ static void test_audit_json(void **state)
     rmdir(dir);
 }
 
+/* ---- the streamed audit ------------------------------------------------ */
+
+static void assert_compare_equal(const gd_audit_compare *a, const gd_audit_compare *b)
+{
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
+        assert_true(a->base_p2p[s] == b->base_p2p[s]);
+        assert_true(a->other_p2p[s] == b->other_p2p[s]);
+        assert_true(a->rel_change[s] == b->rel_change[s]);
+    }
+    assert_true(a->max_rel_change == b->max_rel_change);
+    assert_int_equal(a->worst, b->worst);
+    assert_int_equal(a->steps_per_mesh_period[1], b->steps_per_mesh_period[1]);
+    assert_int_equal(a->steps, b->steps);
+    assert_int_equal(a->rejected_steps, b->rejected_steps);
+    assert_true(a->pass == b->pass);
+}
+
+/* The study's helix-18 of examples/paper.ini audited streamed, against
+ * the in-memory audit of a solve with velocities (every number ==; the
+ * steady window of 70 mesh periods is shorter than the analysis window,
+ * so the periodicity reads every sample, as gd_periodicity_classify), and
+ * against the numbers the in-memory implementation wrote into audit.json
+ * before the audit streamed (read back from its %.17g text). */
+static void test_audit_stream_equals_memory(void **state)
+{
+    (void)state;
+    gd_case_list list = {0};
+    gd_error e = {0};
+    if (gd_casefile_load(GD_SOURCE_DIR "/examples/paper.ini", &list, &e) != GD_OK)
+        fail_msg("%s", e.message);
+    const long c = gd_case_list_find(&list, "helix-18");
+    assert_true(c >= 0);
+    gd_model m;
+    resolve_or_fail(&list.cases[c], &m);
+    gd_case_list_fini(&list);
+    gd_response r;
+    solve_or_fail(&m, true, &r);
+    gd_audit_result *a = calloc(2, sizeof *a);
+    assert_non_null(a);
+    assert_int_equal(gd_audit_case(&m, &r, &a[0], &e), GD_OK);
+    assert_int_equal(gd_audit_case_stream(&m, &a[1], &e), GD_OK);
+    gd_response_fini(&r);
+    gd_model_fini(&m);
+
+    assert_compare_equal(&a[0].half_step, &a[1].half_step);
+    assert_compare_equal(&a[0].adaptive, &a[1].adaptive);
+    const gd_audit_energy *x = &a[0].energy, *y = &a[1].energy;
+    assert_true(x->t_begin_s == y->t_begin_s && x->t_end_s == y->t_end_s);
+    assert_int_equal(x->rows, y->rows);
+    assert_true(x->w_in_J == y->w_in_J && x->w_param_J == y->w_param_J);
+    assert_true(x->dissipated_J == y->dissipated_J && x->delta_e_J == y->delta_e_J);
+    assert_true(x->e_begin_J == y->e_begin_J && x->e_end_J == y->e_end_J);
+    assert_true(x->residual_J == y->residual_J && x->scale_J == y->scale_J);
+    assert_true(x->rel_residual == y->rel_residual && x->pass == y->pass);
+    const gd_periodicity *p = &a[0].periodicity, *q = &a[1].periodicity;
+    assert_int_equal(p->cls, q->cls);
+    assert_int_equal(p->n, q->n);
+    assert_int_equal(p->samples, q->samples);
+    assert_true(p->spread == q->spread && p->t_begin_s == q->t_begin_s);
+    for (int n = 1; n <= GD_PERIODICITY_MAX_N; n++)
+        assert_true(p->spread_n[n] == q->spread_n[n]);
+    assert_true(a[0].pass == a[1].pass && a[1].pass);
+
+    /* audit.json of helix-18 before the audit streamed. */
+    const gd_audit_result *s = &a[1];
+    assert_true(s->half_step.max_rel_change == 8.226308879506668e-07);
+    assert_int_equal(s->half_step.worst, GD_SIG_F_Z);
+    assert_true(s->half_step.base_p2p[GD_SIG_F_N] == 4.880217599138177);
+    assert_true(s->half_step.other_p2p[GD_SIG_DELTA] == 1.9104443762964145e-06);
+    assert_int_equal(s->half_step.steps, 286720);
+    assert_true(s->adaptive.max_rel_change == 8.818731467409164e-07);
+    assert_true(s->adaptive.other_p2p[GD_SIG_DELTA] == 1.910444375644687e-06);
+    assert_int_equal(s->adaptive.steps, 33169);
+    assert_int_equal(y->rows, 8961);
+    assert_true(y->w_in_J == -5.014964443337492e-17);
+    assert_true(y->w_param_J == 0.0006448039774657928);
+    assert_true(y->dissipated_J == 0.0006448039860496112);
+    assert_true(y->delta_e_J == -2.688821387764051e-17);
+    assert_true(y->e_begin_J == 0.006514114251900494);
+    assert_true(y->e_end_J == 0.006514114251900467);
+    assert_true(y->residual_J == -8.58384175371485e-12);
+    assert_true(y->scale_J == 0.0006448039860496381);
+    assert_true(y->rel_residual == 1.3312327373010455e-08);
+    assert_string_equal(q->class_name, "period-1");
+    assert_true(q->spread == 6.295630683439413e-12);
+    free(a);
+}
+
+/* What the streamed audit holds: the periodicity's trailing rows, fixed by
+ * analysis.spectrum_periods (100 mesh periods and the sample after them),
+ * the same at t_end = 2 s and 8 s (210 and 1050 steady periods). */
+static void test_audit_stream_memory_flat(void **state)
+{
+    (void)state;
+    size_t rows[2], bytes[2], steady[2];
+    static const double t_end[2] = {2.0, 8.0};
+    for (int k = 0; k < 2; k++) {
+        gd_case_spec s;
+        paper_case(&s, 18.0);
+        s.t_end_s = t_end[k];
+        s.spectrum_periods = 100;   /* the case file's default */
+        gd_model m;
+        resolve_or_fail(&s, &m);
+        gd_audit_result *a = calloc(1, sizeof *a);
+        assert_non_null(a);
+        gd_error e = {0};
+        assert_int_equal(gd_audit_case_stream(&m, a, &e), GD_OK);
+        rows[k] = a->held_rows;
+        bytes[k] = a->held_bytes;
+        steady[k] = a->energy.rows;
+        assert_true(a->pass);
+        assert_int_equal(a->periodicity.samples, 101);
+        free(a);
+        gd_model_fini(&m);
+    }
+    print_message("streamed audit holds %zu rows (%zu bytes) at %zu and %zu steady rows\n",
+                  rows[0], bytes[0], steady[0], steady[1]);
+    assert_true(steady[1] > 4 * steady[0]);
+    assert_int_equal(rows[0], rows[1]);
+    assert_int_equal(bytes[0], bytes[1]);
+    /* 100 periods of 128 rows and the row of the 101st sample, 5 signals. */
+    assert_true(rows[0] >= 100 * 128 && rows[0] <= 100 * 128 + 2);
+    assert_true(bytes[0] < 8 * 5 * (rows[0] + 101) + 64);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -533,6 +663,8 @@ int main(void)
         cmocka_unit_test(test_energy_wrong_balance), cmocka_unit_test(test_energy_transient),
         cmocka_unit_test(test_audit_json),          cmocka_unit_test(test_audit_at_rest),
         cmocka_unit_test(test_audit_adaptive_case),
+        cmocka_unit_test(test_audit_stream_equals_memory),
+        cmocka_unit_test(test_audit_stream_memory_flat),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

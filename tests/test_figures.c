@@ -247,14 +247,26 @@ static void test_delta_csv_holds_response(void **state)
     /* Panel 1: the per-period maximum reaches the run's maximum of delta
      * (rows after the last whole period aside). */
     size_t m = csv_series(path, 1, "maximum over each mesh period", x, y, 20000);
-    size_t periods = (size_t)floor((double)(r->rows - 1) / rpp);
+    size_t periods = (size_t)floor((double)(c->response_rows - 1) / rpp);
     assert_int_equal(m, periods);
     double emax = -INFINITY, rmax = -INFINITY;
     for (size_t i = 0; i < m; ++i)
         emax = fmax(emax, y[i]);
+    /* The results hold only the tail (gdr_results.h): the run's maximum
+     * from response.csv itself. */
     size_t last = (size_t)floor((double)periods * rpp + 1e-9);
-    for (size_t i = 0; i <= last; ++i)
-        rmax = fmax(rmax, r->signal[GD_SIG_DELTA][i]);
+    snprintf(path, sizeof path, "%s/torque-300/response.csv", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[1024];
+    assert_non_null(fgets(line, sizeof line, f));
+    for (size_t i = 0; i <= last && fgets(line, sizeof line, f) != NULL; ++i) {
+        double v[12];
+        assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2],
+                                &v[3], &v[4], &v[5], &v[6], &v[7]), 8);
+        rmax = fmax(rmax, v[1 + GD_SIG_DELTA]);
+    }
+    fclose(f);
     assert_true(emax == rmax);
 }
 

@@ -33,6 +33,8 @@
 #include <cjson/cJSON.h>
 
 #include "gd_sensitivity.h"
+#include "geardyn/solve.h"
+#include "paper_case.h"
 
 static gd_case_list paper;
 
@@ -266,6 +268,45 @@ static void test_failing_variation(void **state)
     assert_null(r.rows);
 }
 
+/* The streamed figures (gd_solve_stream into the running summary) are
+ * the figures of the whole response through gd_summary_compute, bit for
+ * bit: the paper's 18 deg case and the same with one variation. */
+static void test_streamed_figures_equal_summary(void **state)
+{
+    (void)state;
+    gd_case_spec s;
+    paper_case_short(&s);
+    gd_sensitivity_variation v;
+    memset(&v, 0, sizeof v);
+    snprintf(v.text, sizeof v.text, "damping.mesh_ratio = 0.10");
+    v.n_keys = 1;
+    snprintf(v.key[0], sizeof v.key[0], "damping.mesh_ratio");
+    snprintf(v.value[0], sizeof v.value[0], "0.10");
+    gd_sensitivity_result out;
+    gd_error e = {0};
+    assert_int_equal(gd_sensitivity_run(&s, &v, 1, &out, &e), GD_OK);
+    assert_int_equal(out.n_rows, 1);
+    assert_int_equal(out.rows[0].status, GD_OK);
+    for (int k = 0; k < 2; k++) {
+        gd_case_spec spec = s;
+        if (k == 1)
+            assert_int_equal(gd_casefile_apply_override(&spec, v.key[0], v.value[0], &e), GD_OK);
+        gd_model m;
+        assert_int_equal(gd_model_resolve(&spec, &m, &e), GD_OK);
+        gd_response r;
+        assert_int_equal(gd_solve(&m, &r, &e), GD_OK);
+        double h[GD_HEADLINE_COUNT];
+        gd_sensitivity_headline(&m, &r, h);
+        const double *got = k == 0 ? out.base : out.rows[0].figures;
+        for (int j = 0; j < GD_HEADLINE_COUNT; j++)
+            assert_true(got[j] == h[j]);
+        gd_response_fini(&r);
+        gd_model_fini(&m);
+    }
+    assert_true(out.rows[0].change[GD_HL_AMP_DELTA] != 0.0);
+    gd_sensitivity_result_fini(&out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -273,6 +314,7 @@ int main(void)
         cmocka_unit_test(test_torque_200_helix_variation),
         cmocka_unit_test(test_failing_variation),
         cmocka_unit_test(test_rest_case_round_off),
+        cmocka_unit_test(test_streamed_figures_equal_summary),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
