@@ -1,9 +1,11 @@
 /* test_results.c — the results-folder loader (render/gdr_results.c) on a
  * folder written by the built geardyn (figures_results.h):
  *   - every statistic of summary.json is reproduced bit for bit by
- *     gd_summary_compute on the loaded response and the model resolved from
- *     case.ini by the test (this holds only if response.csv round-trips, the
- *     steady window starts at the same row and the model is the one solved);
+ *     the running summary of response.csv's rows from the loader's first
+ *     steady row and the model resolved from case.ini by the test (this
+ *     holds only if response.csv round-trips, the steady window starts at
+ *     the same row and the model is the one solved), and the rows the
+ *     loader keeps (the tail) are the file's last rows, bit for bit;
  *   - the case info read from params.json and derived.json equals the
  *     resolved model's (ids, torque, dt, mesh period, geometry) bit for bit;
  *   - the parsed summary equals summary.json read independently;
@@ -61,6 +63,44 @@ static cJSON *read_json(const char *path)
     return j;
 }
 
+/* Reads response.csv: every row from c's first steady row into a running
+ * summary (*out), the rows c holds compared with the file's, bit for bit. */
+static void recompute_from_csv(const char *path, const gd_model *m, const gdr_case_results *c,
+                               gd_summary *out)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    static char line[4096];
+    assert_non_null(fgets(line, sizeof line, f));
+    gd_summary_acc acc;
+    gd_summary_acc_init(&acc, m);
+    size_t i = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        double v[1 + GD_SIGNAL_COUNT];
+        char *p = line;
+        for (int k = 0; k <= GD_SIGNAL_COUNT; k++) {
+            char *end = NULL;
+            v[k] = strtod(p, &end);
+            assert_true(end != p);
+            p = end + 1;
+        }
+        if (i >= c->response_steady_begin)
+            gd_summary_acc_add(&acc, v + 1);
+        if (i >= c->response_first) {
+            const size_t j = i - c->response_first;
+            assert_true(j < c->response.rows);
+            assert_true(c->response.t_s[j] == v[0]);
+            for (int k = 0; k < GD_SIGNAL_COUNT; k++)
+                assert_true(c->response.signal[k][j] == v[1 + k]);
+        }
+        i++;
+    }
+    fclose(f);
+    assert_int_equal(i, c->response_rows);
+    assert_int_equal(c->response_first + c->response.rows, c->response_rows);
+    gd_summary_acc_finish(&acc, m, out);
+}
+
 static void test_load_reproduces_summary(void **state)
 {
     (void)state;
@@ -90,12 +130,17 @@ static void test_load_reproduces_summary(void **state)
                     m->geometry.transverse_contact_ratio);
         assert_true(c->info.stiffness.mean_N_per_m == m->stiffness.mean_N_per_m);
         /* rows: n_steps / stride + 1 (t = 0 to t_end). */
-        assert_int_equal(c->response.rows, m->n_steps / (size_t)m->output_stride + 1);
+        assert_int_equal(c->response_rows, m->n_steps / (size_t)m->output_stride + 1);
         gd_assert_rel(c->response.t_s[c->response.rows - 1], c->info.t_end_s, 1e-12);
 
+        /* The loader keeps only the tail (gdr_results.h): the summary again
+         * from response.csv read here, from the loader's first steady row
+         * (the running summary gives gd_summary_compute's bits), and the
+         * kept rows equal to the file's. */
         gd_summary again;
-        gd_summary_compute(m, &c->response, &again);
         char path[1024];
+        snprintf(path, sizeof path, "%s/%s/response.csv", dir, ids[i]);
+        recompute_from_csv(path, m, c, &again);
         snprintf(path, sizeof path, "%s/%s/summary.json", dir, ids[i]);
         cJSON *j = read_json(path);
         const cJSON *steady = cJSON_GetObjectItem(j, "steady");
