@@ -28,6 +28,9 @@ if(GD_SANITIZE)
   add_compile_options(${GD_SANITIZE_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The failure-injection tests (tests/fault.cmake): an instrumented
+# geardyn_faulty and the tests that fail its N-th allocation or I/O call.
+option(GD_FAULT_INJECTION "Build geardyn_faulty and the failure-injection tests" OFF)
 string(REPLACE ";" " " GD_SANITIZE_FLAGS_STRING "${GD_SANITIZE_FLAGS}")
 # libFuzzer targets (tests/fuzz): clang only. Every object gets the
 # fuzzer's coverage hooks and ASan+UBSan; only the fuzz targets link

@@ -182,17 +182,22 @@ gd_status gd_rk4_diverged(const gd_model *m, double t, const double state[GD_STA
 
 /* Builds k at j dt/2, j = 0..2N (the last equal to the first, so that the
  * end-of-step stage of the last step of a period needs no wrap). Returns
- * NULL when dt is not T_m / N or memory is short: the caller then evaluates
- * k at every stage. */
-static double *stage_table(const gd_model *m, size_t *n_out)
+ * NULL when dt is not T_m / N: the caller then evaluates k at every stage.
+ * Short of memory it sets *nomem: the stages evaluated one by one differ
+ * from the table's in the last bits, and a run's numbers must not depend
+ * on whether 2N + 1 doubles were to be had. */
+static double *stage_table(const gd_model *m, size_t *n_out, bool *nomem)
 {
+    *nomem = false;
     const int n = m->steps_per_mesh_period;
     if (n <= 0 || fabs(m->dt_s * n - m->mesh_period_s) > 1e-12 * m->mesh_period_s)
         return NULL;
     const size_t count = 2 * (size_t)n + 1;
     double *k = malloc(count * sizeof *k);
-    if (k == NULL)
+    if (k == NULL) {
+        *nomem = true;
         return NULL;
+    }
     for (size_t j = 0; j + 1 < count; j++)
         k[j] = gd_stiffness_eval(&m->stiffness, (double)j / (double)(2 * (size_t)n));
     k[count - 1] = k[0];
@@ -215,7 +220,11 @@ gd_status gd_rk4_integrate(const gd_model *m, size_t rows, gd_row_sink_fn sink, 
         y[i] = m->initial_state[i];
 
     size_t n_period = 0;
-    double *kt = stage_table(m, &n_period);
+    bool nomem;
+    double *kt = stage_table(m, &n_period, &nomem);
+    if (nomem)
+        return gd_error_set(err, GD_ERR_NOMEM, "RK4: out of memory for the stiffness table "
+                            "of %d steps a mesh period", m->steps_per_mesh_period);
     size_t phase = 0;   /* step index modulo N */
 
     /* Once per stored row, not per step: the hot loop is unchanged. The

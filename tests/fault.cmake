@@ -1,0 +1,31 @@
+# tests/fault.cmake — failure injection (GD_FAULT_INJECTION=ON; README,
+# "Tests"): geardyn_faulty is geardyn linked with -Wl,--wrap for each
+# allocation and I/O function our objects call, the wrappers of
+# tests/fault/gd_fault.c failing the N-th one; test_faults runs it for
+# every N (tests/fault/test_faults.c says what each run must leave).
+get_target_property(GD_CLI_SOURCES geardyn SOURCES)
+get_target_property(GD_CLI_DIR geardyn SOURCE_DIR)
+list(TRANSFORM GD_CLI_SOURCES PREPEND ${GD_CLI_DIR}/)
+add_executable(geardyn_faulty ${GD_CLI_SOURCES} fault/gd_fault.c)
+target_include_directories(geardyn_faulty PRIVATE ${GD_CLI_DIR})
+target_compile_options(geardyn_faulty PRIVATE ${GD_WARNINGS})
+target_link_libraries(geardyn_faulty PRIVATE geardyn_core geardyn_gears3d geardyn_report
+                      PkgConfig::CJSON)
+set(GD_FAULT_WRAPPED malloc calloc realloc posix_memalign strdup
+    fopen fdopen open fwrite fputs fputc fprintf fflush fclose rename mkdir write)
+list(TRANSFORM GD_FAULT_WRAPPED PREPEND "-Wl,--wrap=")
+target_link_options(geardyn_faulty PRIVATE ${GD_FAULT_WRAPPED})
+
+add_executable(test_faults fault/test_faults.c)
+target_compile_options(test_faults PRIVATE ${GD_WARNINGS})
+target_link_libraries(test_faults PRIVATE gd_testutil)
+target_compile_definitions(test_faults PRIVATE GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           GD_FAULTY_EXE="$<TARGET_FILE:geardyn_faulty>")
+# The default suite: the first call of every distinct stack and every
+# 499th allocation (each N into a fresh OUT or one of an earlier run, in
+# turn), every 7th I/O call into both; the slow label: every N into both.
+add_test(NAME fault_alloc COMMAND test_faults alloc 499 alternate)
+add_test(NAME fault_io COMMAND test_faults io 7)
+add_test(NAME fault_alloc_all COMMAND test_faults alloc 1)
+add_test(NAME fault_io_all COMMAND test_faults io 1)
+set_tests_properties(fault_alloc_all fault_io_all PROPERTIES LABELS slow)
