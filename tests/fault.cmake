@@ -21,11 +21,18 @@ target_compile_options(test_faults PRIVATE ${GD_WARNINGS})
 target_link_libraries(test_faults PRIVATE gd_testutil)
 target_compile_definitions(test_faults PRIVATE GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            GD_FAULTY_EXE="$<TARGET_FILE:geardyn_faulty>")
-# The default suite: the first call of every distinct stack and every
-# 499th allocation (each N into a fresh OUT or one of an earlier run, in
-# turn), every 7th I/O call into both; the slow label: every N into both.
+# Each runs geardyn_faulty a few hundred times (about 0.1 s a run, 0.35 s
+# under ASan), hence the label slow: the first call of every distinct stack
+# and every 499th allocation (each N into a fresh OUT or one of an earlier
+# run, in turn), every 97th I/O call into both. Every N into both OUTs
+# (5461 allocations, 469 I/O calls: an hour under ASan) only with
+# -DGD_FAULT_FULL=ON.
 add_test(NAME fault_alloc COMMAND test_faults alloc 499 alternate)
-add_test(NAME fault_io COMMAND test_faults io 7)
-add_test(NAME fault_alloc_all COMMAND test_faults alloc 1)
-add_test(NAME fault_io_all COMMAND test_faults io 1)
-set_tests_properties(fault_alloc_all fault_io_all PROPERTIES LABELS slow)
+add_test(NAME fault_io COMMAND test_faults io 97)
+set_tests_properties(fault_alloc fault_io PROPERTIES LABELS slow)
+option(GD_FAULT_FULL "Also register fault_alloc_all and fault_io_all (every N)" OFF)
+if(GD_FAULT_FULL)
+  add_test(NAME fault_alloc_all COMMAND test_faults alloc 1)
+  add_test(NAME fault_io_all COMMAND test_faults io 1)
+  set_tests_properties(fault_alloc_all fault_io_all PROPERTIES LABELS slow)
+endif()

@@ -62,7 +62,13 @@ bool gd_json_add(cJSON *obj, const char *key, cJSON *item)
         cJSON_Delete(item);
         return false;
     }
-    return cJSON_AddItemToObject(obj, key, item);
+    /* cJSON copies the key; when that copy fails the item is not added and
+     * is still ours to free. */
+    if (!cJSON_AddItemToObject(obj, key, item)) {
+        cJSON_Delete(item);
+        return false;
+    }
+    return true;
 }
 
 cJSON *gd_json_number_or_null(double x)

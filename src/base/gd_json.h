@@ -36,7 +36,8 @@ struct cJSON;
  * with '.' as the point whatever the locale. */
 void gd_json_format_number(char out[GD_JSON_NUMBER_MAX], double v);
 
-/* Adds item to obj under key. On a NULL obj or item (a failed cJSON_Create*)
+/* Adds item to obj under key. On a NULL obj or item (a failed cJSON_Create*),
+ * or when cJSON cannot copy the key,
  * deletes item and returns false, so builders chain "ok = ok && ...". */
 bool gd_json_add(struct cJSON *obj, const char *key, struct cJSON *item);
 

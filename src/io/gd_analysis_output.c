@@ -150,7 +150,7 @@ cJSON *gd_analysis_harmonics_json(const gd_harmonics *h)
     for (int i = 0; i < GD_HARMONIC_ORDERS; i++)
         orders[i] = i + 1;
     ok = ok && gd_json_add(o, "orders", gd_json_number_array(orders, GD_HARMONIC_ORDERS));
-    cJSON *sig = cJSON_CreateObject();
+    cJSON *sig = ok ? cJSON_CreateObject() : NULL;   /* after a failure: added nowhere, a leak */
     ok = ok && gd_json_add(o, "signals", sig);
     for (int s = 0; ok && s < GD_SIGNAL_COUNT; s++) {
         cJSON *e = cJSON_CreateObject();
@@ -180,7 +180,7 @@ cJSON *gd_analysis_periodicity_json(const gd_periodicity *p)
     ok = ok && gd_json_add(o, "tolerance", cJSON_CreateNumber(GD_PERIODICITY_TOL));
     ok = ok && gd_json_add(o, "samples", cJSON_CreateNumber((double)p->samples));
     ok = ok && gd_json_add(o, "settled", cJSON_CreateBool(p->cls == GD_PERIODIC));
-    cJSON *by = cJSON_CreateObject();
+    cJSON *by = ok ? cJSON_CreateObject() : NULL;
     ok = ok && gd_json_add(o, "spread_by_n", by);
     for (int n = 1; ok && n <= GD_PERIODICITY_MAX_N; n++) {
         if (p->spread_n[n] < 0.0)
@@ -295,7 +295,7 @@ cJSON *gd_analysis_modes_json(const char *case_id, const gd_resonance *res)
     ok = ok && gd_json_add(o, "operating_mesh_frequency_Hz",
                            cJSON_CreateNumber(res->operating_mesh_frequency_Hz));
 
-    cJSON *modes = cJSON_CreateArray();
+    cJSON *modes = ok ? cJSON_CreateArray() : NULL;
     ok = ok && gd_json_add(o, "modes", modes);
     double nat[GD_DOF];
     size_t n_nat = 0;
@@ -313,11 +313,11 @@ cJSON *gd_analysis_modes_json(const char *case_id, const gd_resonance *res)
         ok = ok && gd_json_add(j, "frequency_Hz", cJSON_CreateNumber(e->frequency_Hz));
         ok = ok && gd_json_add(j, "label", cJSON_CreateString(e->label));
         ok = ok && gd_json_add(j, "rigid", cJSON_CreateBool(e->rigid));
-        cJSON *kin = cJSON_CreateObject();
+        cJSON *kin = ok ? cJSON_CreateObject() : NULL;
         ok = ok && gd_json_add(j, "kinetic", kin);
         for (int d = 0; ok && d < GD_DOF; d++)
             ok = gd_json_add(kin, kinetic_keys[d], cJSON_CreateNumber(e->kinetic[d]));
-        cJSON *str = cJSON_CreateObject();
+        cJSON *str = ok ? cJSON_CreateObject() : NULL;
         ok = ok && gd_json_add(j, "strain", str);
         ok = ok && gd_json_add(str, "mesh", cJSON_CreateNumber(e->strain_mesh));
         for (int s = 0; ok && s < GD_SUPPORT_COUNT; s++)
@@ -354,12 +354,12 @@ cJSON *gd_analysis_modes_json(const char *case_id, const gd_resonance *res)
         }
     }
 
-    cJSON *camp = cJSON_CreateObject();
+    cJSON *camp = ok ? cJSON_CreateObject() : NULL;
     ok = ok && gd_json_add(o, "campbell", camp);
     double speeds[2] = {0.0, res->campbell_speed_max_rpm};
     ok = ok && gd_json_add(camp, "speed_rpm", gd_json_number_array(speeds, 2));
     ok = ok && gd_json_add(camp, "natural_frequencies_Hz", gd_json_number_array(nat, n_nat));
-    cJSON *orders = cJSON_CreateArray();
+    cJSON *orders = ok ? cJSON_CreateArray() : NULL;
     ok = ok && gd_json_add(camp, "orders", orders);
     for (int h = 1; ok && h <= GD_RESONANCE_HARMONICS; h++) {
         cJSON *j = cJSON_CreateObject();

@@ -188,7 +188,7 @@ static cJSON *stiffness_json(const gd_model *m)
     gd_error err;
     gd_error_init(&err);
     if (gd_stiffness_resolve(&spec, G, w, &s, &err) == GD_OK) {
-        cJSON *c = cJSON_CreateObject();
+        cJSON *c = ok ? cJSON_CreateObject() : NULL;   /* not made when it would not be added */
         ok = ok && gd_json_add(o, "contact_line", c);
         ok = ok && add_num(c, "mean_N_per_m", s.mean_N_per_m);
         ok = ok && add_num(c, "min_N_per_m", s.min_N_per_m);
@@ -202,7 +202,7 @@ static cJSON *stiffness_json(const gd_model *m)
     spec.model = GD_STIFFNESS_ISO6336;
     gd_error_init(&err);
     if (gd_stiffness_resolve(&spec, G, w, &s, &err) == GD_OK) {
-        cJSON *c = cJSON_CreateObject();
+        cJSON *c = ok ? cJSON_CreateObject() : NULL;
         ok = ok && gd_json_add(o, "iso6336", c);
         ok = ok && add_num(c, "mean_N_per_m", s.mean_N_per_m);
         ok = ok && gd_json_add(c, "samples_N_per_m", curve_json(&s));
