@@ -189,10 +189,10 @@ int gd_cli_report(int argc, char **argv)
         fprintf(stderr, "geardyn report: %zu of %zu cases failed; the report shows the other "
                 "%zu and names the failed\n", o.failed, n, n - o.failed);
     if (report_ok && !opt.quiet)
-        fprintf(stderr, "geardyn report: wrote %s/index.html (%zu cases) in %.2f s: solve %.2f s, "
+        fprintf(stderr, "geardyn report: wrote %s/index.html (%zu case%s) in %.2f s: solve %.2f s, "
                 "analysis %.2f s, audit %.2f s, sensitivity %.2f s, reading %.2f s, drawing %.2f s, "
                 "writing %.2f s; animation %.2f s beside them (waited %.2f s)\n",
-                dir, n, gd_clock_seconds() - t0, o.solve_s, o.analysis_s, o.audit_s,
+                dir, n, n == 1 ? "" : "s", gd_clock_seconds() - t0, o.solve_s, o.analysis_s, o.audit_s,
                 o.sensitivity_s, bo.load_s, bo.draw_s, o.write_s + bo.report_s,
                 anim.res.seconds, bo.wait_s);
     gd_cli_models_free(models, n);

@@ -413,11 +413,6 @@ static gd_status join(char *dst, size_t cap, const char *dir, const char *name, 
     return GD_OK;
 }
 
-static cJSON *array_of(const double *v, int n)
-{
-    return cJSON_CreateDoubleArray(v, n);
-}
-
 gd_status gdr_animate_case(const gd_model *m, const gd_response *r,
                            const gdr_animate_options *opt, const char *out_dir,
                            gd_error *err)
@@ -548,32 +543,39 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
         stt.webp_s += gd_clock_seconds() - c;
     }
     /* frames.json for the report's player. */
+    /* Every add checked: out of memory anywhere leaves root NULL, which the
+     * writer refuses (GD_ERR_NOMEM) rather than write half a frames.json. */
     root = cJSON_CreateObject();
-    cJSON_AddStringToObject(root, "case", m->spec.id);
-    cJSON_AddNumberToObject(root, "frames", N);
-    cJSON_AddNumberToObject(root, "width", opt->width);
-    cJSON_AddNumberToObject(root, "height", opt->height);
-    cJSON_AddNumberToObject(root, "frame_ms", frame_ms);
-    cJSON_AddNumberToObject(root, "mesh_period_s", m->mesh_period_s);
-    cJSON_AddNumberToObject(root, "backlash_half_m", m->backlash_half_m);
-    cJSON_AddNumberToObject(root, "load_max_N_per_m", scene->load_max);
-    cJSON_AddStringToObject(root, "frame_pattern", "frame_%04d.png");
-    cJSON_AddStringToObject(root, "poa_pattern", opt->write_poa ? "poa_%04d.png" : "");
-    cJSON_AddStringToObject(root, "animation", opt->write_webp ? "contact.webp" : "");
-    cJSON_AddItemToObject(root, "t_s", array_of(T, N));
-    cJSON_AddItemToObject(root, "tau", array_of(TAU, N));
-    cJSON_AddItemToObject(root, "delta_m", array_of(DEL, N));
-    cJSON_AddItemToObject(root, "k_N_per_m", array_of(K, N));
-    cJSON_AddItemToObject(root, "F_n_N", array_of(F, N));
-    cJSON_AddItemToObject(root, "contact_length_m", array_of(L, N));
-    cJSON_AddItemToObject(root, "load_N_per_m", array_of(W, N));
-    cJSON_AddItemToObject(root, "pinion_angle_rad", array_of(PA, N));
-    cJSON_AddItemToObject(root, "wheel_angle_rad", array_of(WA, N));
-    cJSON *sides = cJSON_AddArrayToObject(root, "contact");
-    for (int i = 0; i < N; i++) {
+    bool ok = gd_json_add(root, "case", cJSON_CreateString(m->spec.id));
+    ok = ok && gd_json_add(root, "frames", cJSON_CreateNumber(N));
+    ok = ok && gd_json_add(root, "width", cJSON_CreateNumber(opt->width));
+    ok = ok && gd_json_add(root, "height", cJSON_CreateNumber(opt->height));
+    ok = ok && gd_json_add(root, "frame_ms", cJSON_CreateNumber(frame_ms));
+    ok = ok && gd_json_add(root, "mesh_period_s", cJSON_CreateNumber(m->mesh_period_s));
+    ok = ok && gd_json_add(root, "backlash_half_m", cJSON_CreateNumber(m->backlash_half_m));
+    ok = ok && gd_json_add(root, "load_max_N_per_m", cJSON_CreateNumber(scene->load_max));
+    ok = ok && gd_json_add(root, "frame_pattern", cJSON_CreateString("frame_%04d.png"));
+    ok = ok && gd_json_add(root, "poa_pattern",
+                           cJSON_CreateString(opt->write_poa ? "poa_%04d.png" : ""));
+    ok = ok && gd_json_add(root, "animation",
+                           cJSON_CreateString(opt->write_webp ? "contact.webp" : ""));
+    const struct {
+        const char *key;
+        const double *v;
+    } series[] = {{"t_s", T},           {"tau", TAU},
+                  {"delta_m", DEL},     {"k_N_per_m", K},
+                  {"F_n_N", F},         {"contact_length_m", L},
+                  {"load_N_per_m", W},  {"pinion_angle_rad", PA},
+                  {"wheel_angle_rad", WA}};
+    for (size_t k = 0; ok && k < sizeof series / sizeof series[0]; k++)
+        ok = gd_json_add(root, series[k].key, gd_json_number_array(series[k].v, (size_t)N));
+    cJSON *sides = ok ? cJSON_CreateArray() : NULL;
+    ok = ok && gd_json_add(root, "contact", sides);
+    for (int i = 0; ok && i < N; i++) {
         const char *c = fabs(DEL[i]) <= m->backlash_half_m ? "none" : DEL[i] > 0 ? "drive" : "coast";
-        cJSON_AddItemToArray(sides, cJSON_CreateString(c));
+        ok = gd_json_append(sides, cJSON_CreateString(c));
     }
+    root = gd_json_finish(root, ok);
     if ((st = join(path, sizeof path, out_dir, "frames.json", err)) != GD_OK) goto done;
     if ((st = gd_json_write_file(path, root, err)) != GD_OK) goto done;
     stt.frames = N;

@@ -571,10 +571,10 @@ static cJSON *compare_json(const gd_audit_compare *c)
     bool ok = gd_json_add(o, "signals", sig);
     ok = ok && add_num(o, "max_rel_change", c->max_rel_change);
     ok = ok && gd_json_add(o, "worst", cJSON_CreateString(gd_signal_name(c->worst)));
-    cJSON *n = cJSON_CreateArray();
+    cJSON *n = ok ? cJSON_CreateArray() : NULL;   /* after a failure: added nowhere, a leak */
     ok = ok && gd_json_add(o, "steps_per_mesh_period", n);
     for (int i = 0; ok && i < 2; i++)
-        ok = cJSON_AddItemToArray(n, cJSON_CreateNumber(c->steps_per_mesh_period[i]));
+        ok = gd_json_append(n, cJSON_CreateNumber(c->steps_per_mesh_period[i]));
     ok = ok && add_num(o, "steps", (double)c->steps);
     ok = ok && add_num(o, "rejected_steps", (double)c->rejected_steps);
     for (int s = 0; ok && s < GD_SIGNAL_COUNT; s++) {
@@ -586,11 +586,7 @@ static cJSON *compare_json(const gd_audit_compare *c)
     }
     ok = ok && gd_json_add(o, "mark", cJSON_CreateNumber(c->mark));
     ok = ok && gd_json_add(o, "pass", cJSON_CreateBool(c->pass));
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 static cJSON *energy_json(const gd_audit_energy *e)
@@ -611,11 +607,7 @@ static cJSON *energy_json(const gd_audit_energy *e)
     ok = ok && add_num(o, "rel_residual", e->rel_residual);
     ok = ok && gd_json_add(o, "mark", cJSON_CreateNumber(GD_AUDIT_ENERGY_MARK));
     ok = ok && gd_json_add(o, "pass", cJSON_CreateBool(e->pass));
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 static cJSON *case_json(const gd_audit_result *r)
@@ -631,17 +623,13 @@ static cJSON *case_json(const gd_audit_result *r)
     ok = ok && add_num(ad, "rtol", r->adaptive_rtol);
     ok = ok && add_num(ad, "atol", r->adaptive_atol);
     ok = ok && gd_json_add(o, "energy", energy_json(&r->energy));
-    cJSON *p = cJSON_CreateObject();
+    cJSON *p = ok ? cJSON_CreateObject() : NULL;
     ok = ok && gd_json_add(o, "periodicity", p);
     ok = ok && gd_json_add(p, "class", cJSON_CreateString(r->periodicity.class_name));
     ok = ok && add_num(p, "n", r->periodicity.n);
     ok = ok && add_num(p, "spread", r->periodicity.spread);
     ok = ok && gd_json_add(p, "pass", cJSON_CreateBool(r->periodicity_pass));
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 static cJSON *marks_json(void)
@@ -667,11 +655,7 @@ static cJSON *marks_json(void)
          gd_json_add(o, "periodicity_basis",
                      cJSON_CreateString("the steady window repeats after n mesh periods to 1e-3 "
                                         "of each signal's p2p (gd_periodicity.h)"));
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 cJSON *gd_audit_json(const gd_audit_result *results, size_t n)
@@ -682,16 +666,10 @@ cJSON *gd_audit_json(const gd_audit_result *results, size_t n)
     bool ok = gd_json_add(o, "cases", cases);
     for (size_t i = 0; ok && i < n; i++) {
         cJSON *c = case_json(&results[i]);
-        ok = c != NULL && cJSON_AddItemToArray(cases, c);
-        if (!ok)
-            cJSON_Delete(c);
+        ok = gd_json_append(cases, c);
     }
     ok = ok && gd_json_add(o, "pass_marks", marks_json());
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 gd_status gd_audit_write_json(const char *dir, const gd_audit_result *results, size_t n,

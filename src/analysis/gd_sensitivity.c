@@ -225,11 +225,7 @@ static cJSON *figures_json(const double *x)
     bool ok = o != NULL;
     for (int h = 0; ok && h < GD_HEADLINE_COUNT; h++)
         ok = gd_json_add(o, headline_names[h], gd_json_number_or_null(x[h]));
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 static cJSON *row_json(const gd_sensitivity_row *row)
@@ -239,13 +235,11 @@ static cJSON *row_json(const gd_sensitivity_row *row)
     bool ok = gd_json_add(o, "text", cJSON_CreateString(v->text));
     ok = ok && gd_json_add(o, "line", cJSON_CreateNumber(v->line));
     ok = ok && gd_json_add(o, "study", cJSON_CreateString(v->study));
-    cJSON *keys = cJSON_CreateArray();
+    cJSON *keys = ok ? cJSON_CreateArray() : NULL;
     ok = ok && gd_json_add(o, "keys", keys);
     for (size_t k = 0; ok && k < v->n_keys; k++) {
         cJSON *e = cJSON_CreateObject();
-        ok = e != NULL && cJSON_AddItemToArray(keys, e);
-        if (!ok)
-            cJSON_Delete(e);
+        ok = gd_json_append(keys, e);
         ok = ok && gd_json_add(e, "key", cJSON_CreateString(v->key[k]));
         ok = ok && gd_json_add(e, "base", cJSON_CreateString(row->base_value[k]));
         ok = ok && gd_json_add(e, "value", cJSON_CreateString(v->value[k]));
@@ -258,11 +252,7 @@ static cJSON *row_json(const gd_sensitivity_row *row)
     ok = ok && gd_json_add(o, "status", cJSON_CreateString(row->status == GD_OK ? "ok" : "error"));
     if (row->status != GD_OK)
         ok = ok && gd_json_add(o, "message", cJSON_CreateString(row->message));
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 cJSON *gd_sensitivity_json(const gd_sensitivity_result *results, size_t n)
@@ -274,27 +264,20 @@ cJSON *gd_sensitivity_json(const gd_sensitivity_result *results, size_t n)
     for (size_t i = 0; ok && i < n; i++) {
         const gd_sensitivity_result *r = &results[i];
         cJSON *c = cJSON_CreateObject();
-        ok = c != NULL && cJSON_AddItemToArray(cases, c);
-        if (!ok)
-            cJSON_Delete(c);
+        ok = gd_json_append(cases, c);
         ok = ok && gd_json_add(c, "id", cJSON_CreateString(r->case_id));
         ok = ok && gd_json_add(c, "base", figures_json(r->base));
-        cJSON *vars = cJSON_CreateArray();
+        cJSON *vars = ok ? cJSON_CreateArray() : NULL;
         ok = ok && gd_json_add(c, "variations", vars);
         for (size_t j = 0; ok && j < r->n_rows; j++) {
             cJSON *v = row_json(&r->rows[j]);
-            ok = v != NULL && cJSON_AddItemToArray(vars, v);
-            if (!ok)
-                cJSON_Delete(v);
+            ok = gd_json_append(vars, v);
         }
     }
-    cJSON *names = cJSON_CreateArray();
+    cJSON *names = ok ? cJSON_CreateArray() : NULL;
     ok = ok && gd_json_add(o, "figures", names);
     for (int h = 0; ok && h < GD_HEADLINE_COUNT; h++) {
-        cJSON *s = cJSON_CreateString(headline_names[h]);
-        ok = s != NULL && cJSON_AddItemToArray(names, s);
-        if (!ok)
-            cJSON_Delete(s);
+        ok = gd_json_append(names, cJSON_CreateString(headline_names[h]));
     }
     ok = ok && gd_json_add(o, "definition",
                            cJSON_CreateString("one at a time: each variation changes its keys "
@@ -303,11 +286,7 @@ cJSON *gd_sensitivity_json(const gd_sensitivity_result *results, size_t n)
                                               "= 0, or an amplitude or p2p at most 1e-6 of "
                                               "its signal's level: round-off); amplitudes "
                                               "are half the steady p2p"));
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 gd_status gd_sensitivity_write_json(const char *dir, const gd_sensitivity_result *results,

@@ -71,6 +71,24 @@ bool gd_json_add(cJSON *obj, const char *key, cJSON *item)
     return true;
 }
 
+bool gd_json_append(cJSON *arr, cJSON *item)
+{
+    if (arr == NULL || item == NULL || !cJSON_AddItemToArray(arr, item)) {
+        cJSON_Delete(item);
+        return false;
+    }
+    return true;
+}
+
+cJSON *gd_json_finish(cJSON *o, bool ok)
+{
+    if (!ok) {
+        cJSON_Delete(o);
+        return NULL;
+    }
+    return o;
+}
+
 cJSON *gd_json_number_or_null(double x)
 {
     return isfinite(x) ? cJSON_CreateNumber(x) : cJSON_CreateNull();
@@ -81,9 +99,7 @@ cJSON *gd_json_number_array(const double *x, size_t n)
     assert(x != NULL || n == 0);
     cJSON *a = cJSON_CreateArray();
     for (size_t i = 0; a != NULL && i < n; i++) {
-        cJSON *v = cJSON_CreateNumber(x[i]);
-        if (v == NULL || !cJSON_AddItemToArray(a, v)) {
-            cJSON_Delete(v);
+        if (!gd_json_append(a, cJSON_CreateNumber(x[i]))) {
             cJSON_Delete(a);
             return NULL;
         }

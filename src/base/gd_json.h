@@ -41,6 +41,14 @@ void gd_json_format_number(char out[GD_JSON_NUMBER_MAX], double v);
  * deletes item and returns false, so builders chain "ok = ok && ...". */
 bool gd_json_add(struct cJSON *obj, const char *key, struct cJSON *item);
 
+/* Appends item to the array arr; on a NULL arr or item deletes item and
+ * returns false, like gd_json_add. */
+bool gd_json_append(struct cJSON *arr, struct cJSON *item);
+
+/* The end of a builder: o when ok, otherwise o deleted and NULL (a builder
+ * that ran out of memory hands back nothing, never half a tree). */
+struct cJSON *gd_json_finish(struct cJSON *o, bool ok);
+
 /* A number node for finite x, a null node otherwise (for the formats that
  * document null). NULL when out of memory. */
 struct cJSON *gd_json_number_or_null(double x);

@@ -160,11 +160,7 @@ cJSON *gd_analysis_harmonics_json(const gd_harmonics *h)
         ok = ok && gd_json_add(e, "phase_rad",
                                gd_json_number_array(h->phase_rad[s], GD_HARMONIC_ORDERS));
     }
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 cJSON *gd_analysis_periodicity_json(const gd_periodicity *p)
@@ -196,11 +192,7 @@ cJSON *gd_analysis_periodicity_json(const gd_periodicity *p)
                                cJSON_CreateString("lengthen the run: raise t_end (and t_steady "
                                                   "with it) until the steady window starts "
                                                   "after the transient"));
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 gd_status gd_analysis_summary_extend(cJSON *summary, void *ctx, gd_error *err)
@@ -304,11 +296,9 @@ cJSON *gd_analysis_modes_json(const char *case_id, const gd_resonance *res)
         if (!e->rigid)
             nat[n_nat++] = e->frequency_Hz;
         cJSON *j = cJSON_CreateObject();
-        ok = j != NULL && cJSON_AddItemToArray(modes, j);
-        if (!ok) {
-            cJSON_Delete(j);
+        ok = gd_json_append(modes, j);
+        if (!ok)
             break;
-        }
         ok = ok && gd_json_add(j, "index", cJSON_CreateNumber(i));
         ok = ok && gd_json_add(j, "frequency_Hz", cJSON_CreateNumber(e->frequency_Hz));
         ok = ok && gd_json_add(j, "label", cJSON_CreateString(e->label));
@@ -337,11 +327,9 @@ cJSON *gd_analysis_modes_json(const char *case_id, const gd_resonance *res)
         for (size_t i = 0; ok && i < lists[l].n; i++) {
             const gd_crossing *c = &lists[l].c[i];
             cJSON *j = cJSON_CreateObject();
-            ok = j != NULL && cJSON_AddItemToArray(arr, j);
-            if (!ok) {
-                cJSON_Delete(j);
+            ok = gd_json_append(arr, j);
+            if (!ok)
                 break;
-            }
             ok = ok && gd_json_add(j, "mode", cJSON_CreateNumber(c->mode));
             if (l == 0)
                 ok = ok && gd_json_add(j, "harmonic", cJSON_CreateNumber(c->harmonic));
@@ -363,21 +351,15 @@ cJSON *gd_analysis_modes_json(const char *case_id, const gd_resonance *res)
     ok = ok && gd_json_add(camp, "orders", orders);
     for (int h = 1; ok && h <= GD_RESONANCE_HARMONICS; h++) {
         cJSON *j = cJSON_CreateObject();
-        ok = j != NULL && cJSON_AddItemToArray(orders, j);
-        if (!ok) {
-            cJSON_Delete(j);
+        ok = gd_json_append(orders, j);
+        if (!ok)
             break;
-        }
         double f[2] = {0.0, gd_resonance_campbell_Hz(h, res->pinion_teeth,
                                                      res->campbell_speed_max_rpm)};
         ok = gd_json_add(j, "h", cJSON_CreateNumber(h));
         ok = ok && gd_json_add(j, "frequency_Hz", gd_json_number_array(f, 2));
     }
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 /* Writes the tree o (NULL: out of memory) and deletes it. */

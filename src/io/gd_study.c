@@ -131,58 +131,65 @@ static cJSON *provenance_json(const char *input, const gd_model *models, size_t 
                               const gd_error *case_err, const double *audit_s,
                               const gd_study_outcome *o)
 {
-    cJSON *root = cJSON_CreateObject();
     char real[PATH_MAX];
     const char *path = realpath(input, real) ? real : input;
     char hex[GD_SHA256_HEX_SIZE] = "";
     gd_error err;
     gd_error_init(&err);
-    cJSON_AddStringToObject(root, "geardyn_version", GD_VERSION);
-    cJSON_AddStringToObject(root, "input_path", path);
-    if (gd_sha256_file_hex(input, hex, &err) == GD_OK)
-        cJSON_AddStringToObject(root, "input_sha256", hex);
-    else
-        cJSON_AddNullToObject(root, "input_sha256");
     char date[32];
     time_t now = time(NULL);
     struct tm tm;
     gmtime_r(&now, &tm);
     strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    cJSON_AddStringToObject(root, "date_utc", date);
-    cJSON *cases = cJSON_AddArrayToObject(root, "cases");
-    for (size_t i = 0; i < n; i++) {
+    /* Every add checked (gd_json_add frees what it cannot attach): out of
+     * memory anywhere gives NULL, never a provenance.json with keys missing. */
+    cJSON *root = cJSON_CreateObject();
+    bool good = gd_json_add(root, "geardyn_version", cJSON_CreateString(GD_VERSION));
+    good = good && gd_json_add(root, "input_path", cJSON_CreateString(path));
+    good = good && gd_json_add(root, "input_sha256",
+                               gd_sha256_file_hex(input, hex, &err) == GD_OK
+                                   ? cJSON_CreateString(hex)
+                                   : cJSON_CreateNull());
+    good = good && gd_json_add(root, "date_utc", cJSON_CreateString(date));
+    cJSON *cases = good ? cJSON_CreateArray() : NULL;
+    good = good && gd_json_add(root, "cases", cases);
+    for (size_t i = 0; good && i < n; i++) {
         cJSON *c = cJSON_CreateObject();
         const gd_model *m = &models[i];
-        cJSON_AddStringToObject(c, "id", m->spec.id);
-        cJSON_AddBoolToObject(c, "written", ok[i]);
+        good = gd_json_append(cases, c);
+        good = good && gd_json_add(c, "id", cJSON_CreateString(m->spec.id));
+        good = good && gd_json_add(c, "written", cJSON_CreateBool(ok[i]));
         if (!ok[i]) /* why: the report names it */
-            cJSON_AddStringToObject(c, "error", case_err[i].message);
-        cJSON *s = cJSON_AddObjectToObject(c, "solver");
-        cJSON_AddStringToObject(s, "method", gd_solve_method_name(m->method));
-        cJSON_AddNumberToObject(s, "steps_per_mesh_period", m->steps_per_mesh_period);
-        cJSON_AddNumberToObject(s, "dt_s", m->dt_s);
-        cJSON_AddNumberToObject(s, "t_end_s", m->t_end_s);
-        cJSON_AddNumberToObject(s, "t_steady_s", m->t_steady_s);
-        cJSON_AddNumberToObject(s, "output_stride", m->output_stride);
+            good = good && gd_json_add(c, "error", cJSON_CreateString(case_err[i].message));
+        cJSON *s = good ? cJSON_CreateObject() : NULL;
+        good = good && gd_json_add(c, "solver", s);
+        good = good && gd_json_add(s, "method",
+                                   cJSON_CreateString(gd_solve_method_name(m->method)));
+        good = good && gd_json_add(s, "steps_per_mesh_period",
+                                   cJSON_CreateNumber(m->steps_per_mesh_period));
+        good = good && gd_json_add(s, "dt_s", cJSON_CreateNumber(m->dt_s));
+        good = good && gd_json_add(s, "t_end_s", cJSON_CreateNumber(m->t_end_s));
+        good = good && gd_json_add(s, "t_steady_s", cJSON_CreateNumber(m->t_steady_s));
+        good = good && gd_json_add(s, "output_stride", cJSON_CreateNumber(m->output_stride));
         if (m->method == GD_METHOD_ADAPTIVE) {
-            cJSON_AddNumberToObject(s, "rtol", m->rtol);
-            cJSON_AddNumberToObject(s, "atol", m->atol);
+            good = good && gd_json_add(s, "rtol", cJSON_CreateNumber(m->rtol));
+            good = good && gd_json_add(s, "atol", cJSON_CreateNumber(m->atol));
         }
-        cJSON_AddNumberToObject(c, "steps", (double)t[i].steps);
-        cJSON_AddNumberToObject(c, "rows", (double)t[i].rows);
-        cJSON_AddNumberToObject(c, "solve_s", t[i].solve_s);
-        cJSON_AddNumberToObject(c, "analysis_s", t[i].analysis_s);
-        cJSON_AddNumberToObject(c, "write_s", t[i].write_s);
-        cJSON_AddNumberToObject(c, "audit_s", audit_s[i]);
-        cJSON_AddItemToArray(cases, c);
+        good = good && gd_json_add(c, "steps", cJSON_CreateNumber((double)t[i].steps));
+        good = good && gd_json_add(c, "rows", cJSON_CreateNumber((double)t[i].rows));
+        good = good && gd_json_add(c, "solve_s", cJSON_CreateNumber(t[i].solve_s));
+        good = good && gd_json_add(c, "analysis_s", cJSON_CreateNumber(t[i].analysis_s));
+        good = good && gd_json_add(c, "write_s", cJSON_CreateNumber(t[i].write_s));
+        good = good && gd_json_add(c, "audit_s", cJSON_CreateNumber(audit_s[i]));
     }
-    cJSON *tm_ = cJSON_AddObjectToObject(root, "timings");
-    cJSON_AddNumberToObject(tm_, "solve_s", o->solve_s);
-    cJSON_AddNumberToObject(tm_, "analysis_s", o->analysis_s);
-    cJSON_AddNumberToObject(tm_, "write_s", o->write_s);
-    cJSON_AddNumberToObject(tm_, "audit_s", o->audit_s);
-    cJSON_AddNumberToObject(tm_, "sensitivity_s", o->sensitivity_s);
-    return root;
+    cJSON *tm_ = good ? cJSON_CreateObject() : NULL;
+    good = good && gd_json_add(root, "timings", tm_);
+    good = good && gd_json_add(tm_, "solve_s", cJSON_CreateNumber(o->solve_s));
+    good = good && gd_json_add(tm_, "analysis_s", cJSON_CreateNumber(o->analysis_s));
+    good = good && gd_json_add(tm_, "write_s", cJSON_CreateNumber(o->write_s));
+    good = good && gd_json_add(tm_, "audit_s", cJSON_CreateNumber(o->audit_s));
+    good = good && gd_json_add(tm_, "sensitivity_s", cJSON_CreateNumber(o->sensitivity_s));
+    return gd_json_finish(root, good);
 }
 
 /* Audits every written case into DIR/audit.json. */

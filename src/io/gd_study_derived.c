@@ -43,7 +43,7 @@ gd_status gd_study_write_cases(const char *dir, const gd_model *models, size_t n
     bool ok = gd_json_add(root, "cases", arr);
     for (size_t i = 0; i < n && ok; i++) {
         cJSON *c = cJSON_CreateObject();
-        ok = c != NULL && cJSON_AddItemToArray(arr, c);
+        ok = gd_json_append(arr, c);
         ok = ok && gd_json_add(c, "id", cJSON_CreateString(models[i].spec.id));
         ok = ok && gd_json_add(c, "title", cJSON_CreateString(models[i].spec.title));
         ok = ok && gd_json_add(c, "study", cJSON_CreateString(models[i].spec.study));
@@ -76,11 +76,7 @@ static cJSON *inputs_json(const gd_model *m)
     ok = ok && gd_json_add(o, "start",
                            cJSON_CreateString(m->start == GD_START_STATIC ? "static" : "rest"));
     ok = ok && add_num(o, "steps_per_mesh_period", m->steps_per_mesh_period);
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 static cJSON *gear_geometry_json(const gd_gear_geometry *g)
@@ -93,11 +89,7 @@ static cJSON *gear_geometry_json(const gd_gear_geometry *g)
     ok = ok && add_num(o, "profile_shift", g->profile_shift);
     ok = ok && add_num(o, "addendum_coeff", g->addendum_coeff);
     ok = ok && add_num(o, "dedendum_coeff", g->dedendum_coeff);
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 static cJSON *geometry_json(const gd_pair_geometry *G)
@@ -113,11 +105,7 @@ static cJSON *geometry_json(const gd_pair_geometry *G)
     ok = ok && add_num(o, "common_face_width_m", G->common_face_width_m);
     ok = ok && gd_json_add(o, "pinion", gear_geometry_json(&G->pinion));
     ok = ok && gd_json_add(o, "gear", gear_geometry_json(&G->gear));
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 static cJSON *mass_json(const gd_body *b)
@@ -125,11 +113,7 @@ static cJSON *mass_json(const gd_body *b)
     cJSON *o = cJSON_CreateObject();
     bool ok = o != NULL && add_num(o, "mass_kg", b->mass_kg) &&
               add_num(o, "inertia_kg_m2", b->inertia_kg_m2);
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 /* Solid discs of the case's geometry: the model resolved again with the
@@ -148,11 +132,7 @@ static cJSON *solid_disc_json(const gd_model *m)
     bool ok = o != NULL && gd_json_add(o, "pinion", mass_json(&d.pinion)) &&
               gd_json_add(o, "gear", mass_json(&d.gear));
     gd_model_fini(&d);
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 static cJSON *curve_json(const gd_stiffness *s)
@@ -218,11 +198,7 @@ static cJSON *stiffness_json(const gd_model *m)
         gd_stiffness_fini(&s);
     }
     ok = ok && add_num(o, "contact_line_unloaded_relative_fluctuation", rel);
-    if (!ok) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(o, ok);
 }
 
 static cJSON *modes_json(const gd_model *m)
@@ -233,11 +209,8 @@ static cJSON *modes_json(const gd_model *m)
     if (gd_modes_compute(m, &modes, &err) != GD_OK)
         return cJSON_CreateNull();
     cJSON *o = cJSON_CreateObject();
-    if (o == NULL || !gd_json_add(o, "omega2_per_s2", gd_json_number_array(modes.omega2, GD_DOF))) {
-        cJSON_Delete(o);
-        return NULL;
-    }
-    return o;
+    return gd_json_finish(
+        o, gd_json_add(o, "omega2_per_s2", gd_json_number_array(modes.omega2, GD_DOF)));
 }
 
 gd_status gd_study_write_derived_into(const char *folder, const gd_model *m, bool written,
