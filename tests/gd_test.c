@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 void gd_assert_rel_at(double actual, double expected, double rtol, const char *expr,
@@ -82,4 +83,48 @@ int gd_test_remove_dir(const char *dir)
         return -1;
     }
     return 0;
+}
+
+bool gd_test_same_file(const char *a, const char *b)
+{
+    size_t na = 0, nb = 0;
+    char *x = gd_test_read_file(a, &na), *y = gd_test_read_file(b, &nb);
+    bool same = x != NULL && y != NULL && na == nb && memcmp(x, y, na) == 0;
+    free(x);
+    free(y);
+    return same;
+}
+
+void gd_test_assert_same_file(const char *a, const char *b)
+{
+    size_t na, nb;
+    char *x = gd_test_read_file(a, &na), *y = gd_test_read_file(b, &nb);
+    assert_non_null(x);
+    assert_non_null(y);
+    assert_int_equal(na, nb);
+    assert_memory_equal(x, y, na);
+    free(x);
+    free(y);
+}
+
+int gd_test_write_short_case(FILE *out, const char *src, const char *t_end_s,
+                             const char *t_steady_s)
+{
+    FILE *in = fopen(src, "r");
+    if (in == NULL)
+        return -1;
+    char line[512];
+    while (fgets(line, sizeof line, in) != NULL) {
+        if (strncmp(line, "[study", 6) == 0)
+            break;
+        if (strncmp(line, "t_end_s", 7) == 0)
+            fprintf(out, "t_end_s = %s\n", t_end_s);
+        else if (strncmp(line, "t_steady_s", 10) == 0)
+            fprintf(out, "t_steady_s = %s\n", t_steady_s);
+        else
+            fputs(line, out);
+    }
+    int bad = ferror(in);
+    fclose(in);
+    return bad ? -1 : 0;
 }

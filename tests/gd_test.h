@@ -6,8 +6,10 @@
 
 #include <setjmp.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include <cmocka.h>
 
@@ -45,5 +47,19 @@ char *gd_test_read_file(const char *path, size_t *len);
  * -1 (with a line on stderr) otherwise. For the temporary folders tests
  * make with mkdtemp. */
 int gd_test_remove_dir(const char *dir);
+
+/* Whether the files a and b both exist and hold the same bytes. */
+bool gd_test_same_file(const char *a, const char *b);
+
+/* Fails unless the files a and b both exist and hold the same bytes
+ * (cmocka's memory comparison, which prints the first difference). */
+void gd_test_assert_same_file(const char *a, const char *b);
+
+/* Copies the case file src (examples/paper.ini) to out up to its first
+ * [study ...] section, with the values of its t_end_s and t_steady_s lines
+ * replaced by t_end_s and t_steady_s: the paper's one case, run shorter.
+ * 0 on success, -1 when src cannot be read. Does not close out. */
+int gd_test_write_short_case(FILE *out, const char *src, const char *t_end_s,
+                             const char *t_steady_s);
 
 #endif

@@ -358,24 +358,12 @@ static int run_geardyn(const char *args, char *err_text, size_t cap)
 /* examples/paper.ini without its studies, t_end 0.1 s, written to path. */
 static void short_case_file(const char *path, const char *stride)
 {
-    FILE *in = fopen(GD_SOURCE_DIR "/examples/paper.ini", "r");
     FILE *out = fopen(path, "w");
-    assert_non_null(in);
     assert_non_null(out);
-    char line[512];
-    while (fgets(line, sizeof line, in) != NULL) {
-        if (strncmp(line, "[study", 6) == 0)
-            break;
-        if (strncmp(line, "t_end_s", 7) == 0)
-            fputs("t_end_s = 0.1\n", out);
-        else if (strncmp(line, "t_steady_s", 10) == 0)
-            fputs("t_steady_s = 0.05\n", out);
-        else
-            fputs(line, out);
-    }
+    assert_int_equal(
+        gd_test_write_short_case(out, GD_SOURCE_DIR "/examples/paper.ini", "0.1", "0.05"), 0);
     if (stride != NULL)
         fprintf(out, "output_stride = %s\n", stride);
-    fclose(in);
     assert_int_equal(fclose(out), 0);
 }
 

@@ -71,16 +71,6 @@ static void run_whole(const char *out, const char *stride)
     assert_int_equal(wait_exit(spawn_run(out, stride)), 0);
 }
 
-static bool same_file(const char *a, const char *b)
-{
-    size_t la = 0, lb = 0;
-    char *ta = gd_test_read_file(a, &la), *tb = gd_test_read_file(b, &lb);
-    bool same = ta != NULL && tb != NULL && la == lb && memcmp(ta, tb, la) == 0;
-    free(ta);
-    free(tb);
-    return same;
-}
-
 /* Whether folder a holds exactly the five files of folder b, byte for byte. */
 static bool same_folder(const char *a, const char *b)
 {
@@ -98,7 +88,7 @@ static bool same_folder(const char *a, const char *b)
         char pa[800], pb[800];
         snprintf(pa, sizeof pa, "%s/%s", a, files[i]);
         snprintf(pb, sizeof pb, "%s/%s", b, files[i]);
-        if (!same_file(pa, pb))
+        if (!gd_test_same_file(pa, pb))
             return false;
     }
     return true;

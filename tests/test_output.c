@@ -632,14 +632,7 @@ static void test_write_case_deterministic(void **state)
         char p1[700], p2[700];
         snprintf(p1, sizeof p1, "%s/beta18_T100/%s", d1, files[i]);
         snprintf(p2, sizeof p2, "%s/beta18_T100/%s", d2, files[i]);
-        size_t n1, n2;
-        char *a = gd_test_read_file(p1, &n1), *b = gd_test_read_file(p2, &n2);
-        assert_non_null(a);
-        assert_non_null(b);
-        assert_int_equal(n1, n2);
-        assert_memory_equal(a, b, n1);
-        free(a);
-        free(b);
+        gd_test_assert_same_file(p1, p2);
     }
     gd_response_fini(&r);
 }

@@ -157,15 +157,8 @@ static void test_files_exist(void **state)
     /* case.ini is a byte copy of the input */
     char a[700];
     snprintf(a, sizeof a, "%s/short.ini", work);
-    size_t na, nb;
     snprintf(path, sizeof path, "%s/case.ini", outdir);
-    char *x = gd_test_read_file(a, &na), *y = gd_test_read_file(path, &nb);
-    assert_non_null(x);
-    assert_non_null(y);
-    assert_int_equal(na, nb);
-    assert_memory_equal(x, y, na);
-    free(x);
-    free(y);
+    gd_test_assert_same_file(a, path);
 }
 
 /* Every src="..." and href="figures/..." of the page exists. */

@@ -226,18 +226,6 @@ static void kept_rows_independent_of_t_end(void **state)
     free(dir);
 }
 
-static void assert_same_file(const char *a, const char *b)
-{
-    size_t la, lb;
-    char *x = gd_test_read_file(a, &la), *y = gd_test_read_file(b, &lb);
-    assert_non_null(x);
-    assert_non_null(y);
-    assert_int_equal(la, lb);
-    assert_memory_equal(x, y, la);
-    free(x);
-    free(y);
-}
-
 /* spectrum.csv of the streamed pipeline against the in-memory writer. */
 static void check_spectrum(double t_end, int pipeline_periods, int memory_periods,
                            size_t expect_periods)
@@ -266,7 +254,7 @@ static void check_spectrum(double t_end, int pipeline_periods, int memory_period
     snprintf(pipe_path, sizeof pipe_path, "%s/paper/spectrum.csv", dir);
     assert_int_equal(gd_analysis_write_spectrum(mem_path, &m, &r, GD_WINDOW_RECT, ws, &err),
                      GD_OK);
-    assert_same_file(mem_path, pipe_path);
+    gd_test_assert_same_file(mem_path, pipe_path);
 
     /* The harmonics and the periodicity as summary.json has them. */
     cJSON *h = gd_analysis_harmonics_json(&an.harmonics);

@@ -188,17 +188,6 @@ static void test_study_run_library(void **state)
     assert_false(exists(out));
 }
 
-/* Whether a and b hold the same bytes. */
-static bool same_file(const char *a, const char *b)
-{
-    size_t na = 0, nb = 0;
-    char *x = gd_test_read_file(a, &na), *y = gd_test_read_file(b, &nb);
-    bool same = x != NULL && y != NULL && na == nb && memcmp(x, y, na) == 0;
-    free(x);
-    free(y);
-    return same;
-}
-
 /* index.html without its volatile block. */
 static char *stable_html(const char *dir)
 {
@@ -238,7 +227,7 @@ static void test_relative_table_and_copied_folder(void **state)
             continue;
         snprintf(a, sizeof a, "%s/rep/figures/%s", work, e->d_name);
         snprintf(b, sizeof b, "%s/rep2/figures/%s", work, e->d_name);
-        if (!same_file(a, b))
+        if (!gd_test_same_file(a, b))
             fail_msg("%s differs after report --from on the copy", e->d_name);
         figures++;
     }

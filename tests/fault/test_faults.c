@@ -93,28 +93,16 @@ static char *slurp(const char *path, size_t *len)
  * and a study of two cases (the helix study's 10 and 25 deg). */
 static void write_case_file(void)
 {
-    FILE *in = fopen(GD_SOURCE_DIR "/examples/paper.ini", "r");
     FILE *out = fopen(ini, "w");
-    if (in == NULL || out == NULL) {
+    if (out == NULL ||
+        gd_test_write_short_case(out, GD_SOURCE_DIR "/examples/paper.ini", "0.05", "0.025") != 0) {
         fprintf(stderr, "test_faults: cannot read paper.ini or write %s\n", ini);
         exit(1);
-    }
-    char line[512];
-    while (fgets(line, sizeof line, in) != NULL) {
-        if (strncmp(line, "[study", 6) == 0)
-            break;
-        if (strncmp(line, "t_end_s", 7) == 0)
-            fputs("t_end_s = 0.05\n", out);
-        else if (strncmp(line, "t_steady_s", 10) == 0)
-            fputs("t_steady_s = 0.025\n", out);
-        else
-            fputs(line, out);
     }
     fputs("[study helix]\npair.helix_angle_deg = 10, 25\n"
           "stiffness.mean_N_per_m = 5.2e8, 4.7e8\nstiffness.amplitude_N_per_m = 1.8e8, 0.9e8\n"
           "ids = h10, h25\n",
           out);
-    fclose(in);
     if (fclose(out) != 0)
         exit(1);
 }
