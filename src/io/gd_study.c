@@ -101,12 +101,13 @@ static gd_status copy_file(const char *from, const char *to, gd_error *err)
         return gd_error_set(err, GD_ERR_IO, "%s: cannot open", from);
     size_t cap = 1 << 16, n = 0;
     char *buf = malloc(cap);
-    bool ok = buf != NULL;
+    bool ok = buf != NULL, nomem = buf == NULL;
     while (ok) {
         if (n == cap) {
             char *p = realloc(buf, cap * 2);
             if (p == NULL) {
                 ok = false;
+                nomem = true;
                 break;
             }
             buf = p;
@@ -119,8 +120,9 @@ static gd_status copy_file(const char *from, const char *to, gd_error *err)
     }
     ok = ok && !ferror(f);
     fclose(f);
-    gd_status st = ok ? gd_atomic_file_write_all(to, buf, n, err)
-                      : gd_error_set(err, GD_ERR_IO, "%s: read failed", from);
+    gd_status st = ok      ? gd_atomic_file_write_all(to, buf, n, err)
+                   : nomem ? gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory reading it", from)
+                           : gd_error_set(err, GD_ERR_IO, "%s: read failed", from);
     free(buf);
     return st;
 }
