@@ -14,6 +14,7 @@
 #include <assert.h>
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -529,6 +530,11 @@ gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error
     k.keep_rows = layout.rows - k.keep_begin;
     k.first_row = plan.first_row;
     k.t_first_s = (double)plan.first_row * plan.dt_row_s;
+    /* Checked before the product: a library caller is not bounded by the
+     * command line's size checks. */
+    if (k.keep_rows + plan.samples >= SIZE_MAX / sizeof(double) / GD_PERIODICITY_SIGNALS)
+        return gd_error_set(err, GD_ERR_NOMEM, "audit: %zu rows do not fit in memory",
+                            k.keep_rows);
     const size_t kept = GD_PERIODICITY_SIGNALS * k.keep_rows;
     const size_t ns = GD_PERIODICITY_SIGNALS * plan.samples;
     double *block = malloc((kept + ns + 1) * sizeof *block);

@@ -18,6 +18,7 @@
 #include "gd_pipeline.h"
 
 #include <assert.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -93,9 +94,15 @@ static gd_status write_files(const gd_model *m, const char *dir, gd_window windo
     case_sink k = {0};
     k.steady_begin = layout.steady_begin;
     gd_summary_acc_init(&k.acc, m);
-    k.keep_begin = plan.keep_begin;
-    k.keep_rows = layout.rows - plan.keep_begin;
-    const size_t kept_bytes = (size_t)(1 + GD_SIGNAL_COUNT) * k.keep_rows * sizeof(double);
+    k.keep_begin = plan.keep_begin < layout.rows ? plan.keep_begin : layout.rows;
+    k.keep_rows = layout.rows - k.keep_begin;
+    /* A library caller is not bounded by the command line's size checks:
+     * the product is checked before it is allocated. */
+    const size_t row_bytes = (size_t)(1 + GD_SIGNAL_COUNT) * sizeof(double);
+    if (k.keep_rows > SIZE_MAX / row_bytes)
+        return gd_error_set(err, GD_ERR_NOMEM, "analysis: %zu rows do not fit in memory",
+                            k.keep_rows);
+    const size_t kept_bytes = row_bytes * k.keep_rows;
     k.kept = malloc(kept_bytes);
     if (k.kept == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "analysis: out of memory for %zu rows",
