@@ -298,6 +298,23 @@ static void test_too_many_steps_keys(void **state)
     assert_non_null(strstr(e4.message, "RK4 stability with this damping needs a step of at most"));
 }
 
+/* A mesh stiffness near the double range (a table of k up to 1e308 was
+ * one the table fuzzer made) gives eigenvalues that are not finite: the
+ * case is refused as bad input naming the stiffness, not an assertion. */
+static void test_eigenvalues_not_finite(void **state)
+{
+    (void)state;
+    gd_case_spec s;
+    paper_case(&s, 10.0);
+    s.stiffness.mean_N_per_m = 1e308;
+    s.stiffness.amplitude_N_per_m = 0.0;
+    gd_model m;
+    gd_error e = {0};
+    assert_int_equal(gd_model_resolve(&s, &m, &e), GD_ERR_INPUT);
+    assert_string_equal(e.key, "stiffness.mean_N_per_m");
+    assert_non_null(strstr(e.message, "eigenvalues of the linearised pair are not finite"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -307,6 +324,7 @@ int main(void)
         cmocka_unit_test(test_heavy_support_damping),
         cmocka_unit_test(test_explicit_step),
         cmocka_unit_test(test_too_many_steps_keys),
+        cmocka_unit_test(test_eigenvalues_not_finite),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

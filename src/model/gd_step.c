@@ -92,6 +92,15 @@ gd_status gd_step_eigenvalues(const gd_model *m, double k_N_per_m, double c_N_s_
             A[(D + i) * N + D + j] = -C / mass[i];
         }
     }
+    /* A stiffness or damping near the double range overflows A; LAPACK
+     * would print its own complaint and fail. Not finite in, not finite
+     * out: gd_step_rk4_dt_max refuses the case by its key. */
+    for (int i = 0; i < N * N; i++)
+        if (!isfinite(A[i])) {
+            for (int j = 0; j < N; j++)
+                lambda[j] = CMPLX(NAN, NAN);
+            return GD_OK;
+        }
     double wr[N], wi[N], unused[1];
     const lapack_int info =
         LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', N, A, N, wr, wi, unused, 1, unused, 1);
@@ -119,13 +128,25 @@ gd_status gd_step_rk4_dt_max(const gd_model *m, double *dt_max_s, gd_error *err)
         gd_status st = gd_step_eigenvalues(m, k[s], c[s], lambda[s], err);
         if (st != GD_OK)
             return st;
-        for (int i = 0; i < GD_STATE_DIM; i++)
-            scale = fmax(scale, cabs(lambda[s][i]));
+        for (int i = 0; i < GD_STATE_DIM; i++) {
+            /* fmax would pass over a NaN: each modulus is checked itself. */
+            const double a = cabs(lambda[s][i]);
+            scale = isfinite(a) ? fmax(scale, a) : INFINITY;
+        }
     }
-    if (!(scale > 0.0) || !isfinite(scale))
-        return gd_error_set(err, GD_ERR_NUMERIC,
-                            "RK4 stability: the eigenvalues of the linearised pair are not "
-                            "finite (largest modulus %g s^-1)", scale);
+    if (!(scale > 0.0) || !isfinite(scale)) {
+        /* Only a stiffness or damping near the double range gets here (a
+         * table of k up to 1e308, say): bad input, named by its key. */
+        gd_status st = gd_error_set(err, GD_ERR_INPUT,
+                                    "RK4 stability: the eigenvalues of the linearised pair are "
+                                    "not finite (k up to %g N/m, c_m = %g N s/m): the stiffness "
+                                    "or damping is beyond any gear pair's",
+                                    m->stiffness.max_N_per_m, m->c_m_N_s_per_m);
+        gd_error_set_key(err, m->stiffness.model == GD_STIFFNESS_TABLE
+                                  ? "stiffness.table_file"
+                                  : "stiffness.mean_N_per_m");
+        return st;
+    }
     double dt = INFINITY;
     for (int s = 0; s < states; s++)
         for (int i = 0; i < GD_STATE_DIM; i++) {

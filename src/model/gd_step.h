@@ -31,7 +31,8 @@ double gd_step_rk4_amplification(double complex z);
 double gd_step_rk4_boundary(double complex d);
 
 /* The 12 eigenvalues of A for mesh stiffness k and mesh damping c (N s/m)
- * with the model's masses, supports and support dampings. */
+ * with the model's masses, supports and support dampings; all NaN when A
+ * itself is not finite (a stiffness near the double range). */
 gd_status gd_step_eigenvalues(const gd_model *m, double k_N_per_m, double c_N_s_per_m,
                               double complex lambda[GD_STATE_DIM], gd_error *err);
 
