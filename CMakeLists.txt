@@ -46,6 +46,9 @@ if(GD_FUZZ)
 endif()
 
 find_package(PkgConfig REQUIRED)
+# POSIX threads: the parallel cases of --jobs (src/base/gd_parallel.c).
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)

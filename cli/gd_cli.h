@@ -30,6 +30,7 @@ typedef struct {
     gd_window window;       /* --window (spectra), default rectangular */
     double max_steps;       /* --max-steps, default GD_CASE_SIZE_MAX_STEPS */
     bool no_response;       /* --no-response: solver.write_response = false */
+    int jobs;               /* --jobs: cases solved at once, default the online cores */
     const char *command;    /* "run", "report" ...: what the checks count */
 } gd_cli_options;
 
@@ -39,7 +40,7 @@ typedef gd_pipeline_timing gd_cli_case_timing;
 
 /* Parses argv[first..] into opt. Known options per subcommand are given as
  * a string of letters: o(ut) c(ase) s(tride) f(rom) F(rames) S(ize) q(uiet)
- * w(indow) m(ax-steps) r (--no-response).
+ * w(indow) m(ax-steps) r (--no-response) j(obs).
  * Prints a one-line error and returns false on a bad option. */
 bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
                   const char *command, gd_cli_options *opt);
@@ -53,11 +54,16 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
 bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *count);
 void gd_cli_models_free(gd_model *models, size_t count);
 
-/* gd_pipeline_run_case into opt->out_dir with opt->window; on failure
- * prints the one-line error naming the case, leaves it in *err (for the
- * report's provenance) and returns false. */
-bool gd_cli_solve_case(const gd_cli_options *opt, const gd_model *m, gd_spectrum **ws,
-                       gd_cli_case_timing *timing, gd_error *err);
+/* One case in two halves, so that a worker thread solves and the lines are
+ * printed later in case order (--jobs): gd_pipeline_run_case into
+ * opt->out_dir with opt->window, printing nothing (the error in *err);
+ * then the outcome's lines: the one-line error naming the case, or the
+ * note about a replaced folder that was kept. */
+gd_status gd_cli_solve_case_quietly(const gd_cli_options *opt, const gd_model *m,
+                                    gd_spectrum **ws, gd_cli_case_timing *timing,
+                                    gd_error *err);
+void gd_cli_print_case_outcome(const gd_model *m, gd_status st,
+                               const gd_cli_case_timing *timing, const gd_error *err);
 
 /* The report's animation (gd_cli_report_anim.c): rendered into
  * DIR/GD_CLI_ANIM_REL_DIR by a child process that gd_cli_anim_start forks

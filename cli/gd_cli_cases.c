@@ -220,16 +220,22 @@ void gd_cli_models_free(gd_model *models, size_t count)
     free(models);
 }
 
-bool gd_cli_solve_case(const gd_cli_options *opt, const gd_model *m, gd_spectrum **ws,
-                       gd_cli_case_timing *timing, gd_error *err)
+gd_status gd_cli_solve_case_quietly(const gd_cli_options *opt, const gd_model *m,
+                                    gd_spectrum **ws, gd_cli_case_timing *timing,
+                                    gd_error *err)
 {
     gd_error_init(err);
-    if (gd_pipeline_run_case(m, opt->out_dir, opt->window, ws, timing, err) != GD_OK) {
+    return gd_pipeline_run_case(m, opt->out_dir, opt->window, ws, timing, err);
+}
+
+void gd_cli_print_case_outcome(const gd_model *m, gd_status st,
+                               const gd_cli_case_timing *timing, const gd_error *err)
+{
+    if (st != GD_OK) {
         fprintf(stderr, "geardyn: %s: not written: %s\n", m->spec.id, err->message);
-        return false;
+        return;
     }
     if (timing->kept_path[0] != '\0')
         fprintf(stderr, "geardyn: %s: the replaced folder gained files geardyn did not write "
                 "while the case ran; it is kept as %s\n", m->spec.id, timing->kept_path);
-    return true;
 }

@@ -11,6 +11,7 @@
 
 #include "gd_case_size.h"
 #include "gd_cli.h"
+#include "gd_parallel.h"
 
 static bool parse_positive_int(const char *text, int *out)
 {
@@ -70,6 +71,7 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
     opt->window = GD_WINDOW_RECT;
     opt->max_steps = GD_CASE_SIZE_MAX_STEPS;
     opt->command = command;
+    opt->jobs = gd_parallel_cores();
     for (int i = first; i < argc; i++) {
         const char *a = argv[i];
         const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -84,6 +86,7 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
         else if (strcmp(a, "--window") == 0) letter = 'w';
         else if (strcmp(a, "--max-steps") == 0) letter = 'm';
         else if (strcmp(a, "--no-response") == 0) letter = 'r';
+        else if (strcmp(a, "--jobs") == 0) letter = 'j';
         else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "geardyn %s: unknown option '%s' (see geardyn --help)\n", command, a);
             return false;
@@ -133,6 +136,14 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
             if (!parse_max_steps(value, &opt->max_steps)) {
                 fprintf(stderr, "geardyn %s: --max-steps %s: must be a whole number in [1, %g] "
                         "(default %g)\n", command, value, MAX_STEPS_TOP, GD_CASE_SIZE_MAX_STEPS);
+                return false;
+            }
+            break;
+        case 'j':
+            if (!parse_positive_int(value, &opt->jobs) || opt->jobs > GD_PARALLEL_MAX_JOBS) {
+                fprintf(stderr, "geardyn %s: --jobs %s: must be a whole number in [1, %d] "
+                        "(default: the online cores, here %d)\n", command, value,
+                        GD_PARALLEL_MAX_JOBS, gd_parallel_cores());
                 return false;
             }
             break;

@@ -108,6 +108,15 @@ static bool build(const char *dir, gd_cli_anim *job, gdr_build_outcome *bo, bool
     return st == GD_OK;
 }
 
+/* --jobs on the command line (its default is not a sentinel). */
+static bool jobs_given(int argc, char **argv)
+{
+    for (int i = 2; i < argc; i++)
+        if (strcmp(argv[i], "--jobs") == 0)
+            return true;
+    return false;
+}
+
 static int report_from(const gd_cli_options *opt, double t0)
 {
     gdr_build_outcome bo = {0};
@@ -135,7 +144,7 @@ static int report_from(const gd_cli_options *opt, double t0)
 int gd_cli_report(int argc, char **argv)
 {
     gd_cli_options opt;
-    if (!gd_cli_parse(argc, argv, 2, "ofsqwmr", "report", &opt))
+    if (!gd_cli_parse(argc, argv, 2, "ofsqwmrj", "report", &opt))
         return GD_EXIT_USAGE;
     progress_on = !opt.quiet && isatty(fileno(stderr));
     double t0 = gd_clock_seconds();
@@ -153,7 +162,8 @@ int gd_cli_report(int argc, char **argv)
         /* Only the folder is read: the options of solving do not apply. */
         const char *given = opt.stride > 0 ? "--stride" : opt.window != GD_WINDOW_RECT ?
                             "--window" : opt.max_steps != GD_CASE_SIZE_MAX_STEPS ?
-                            "--max-steps" : strcmp(opt.out_dir, "out") != 0 ? "--out" : NULL;
+                            "--max-steps" : strcmp(opt.out_dir, "out") != 0 ? "--out" :
+                            jobs_given(argc, argv) ? "--jobs" : NULL;
         if (given != NULL) {
             fprintf(stderr, "geardyn report: %s does not apply to --from (the report is "
                     "rewritten in the folder, its cases are not solved again)\n", given);
@@ -170,7 +180,7 @@ int gd_cli_report(int argc, char **argv)
     const char *dir = opt.out_dir;
     gd_cli_anim anim;
     gd_cli_anim_start(&anim, dir, models, n);
-    gd_study_options so = {.stride = opt.stride, .window = opt.window};
+    gd_study_options so = {.stride = opt.stride, .window = opt.window, .jobs = opt.jobs};
     gd_study_outcome o;
     gd_error err;
     gd_error_init(&err);

@@ -3,7 +3,8 @@
 # #include does not compile, and an upward call does not link.
 # (tests/check_layers.sh checks the same from the sources.)
 #
-#   base      status, version, clock, JSON writer, atomic files, SHA-256, number formatter
+#   base      status, version, clock, JSON writer, atomic files, SHA-256, number formatter,
+#             the ordered parallel loop (--jobs)
 #   gear      ISO 21771 geometry, contact line, ISO 6336 stiffness, stiffness models
 #   case      the case-file reader, its keys, studies, [sensitivity]
 #   model     the resolved 6-DOF model, modes, the time grid
@@ -25,7 +26,8 @@ endfunction()
 gd_add_layer(base
   SOURCES base/gd_status.c base/gd_clock.c base/gd_atomic_file.c base/gd_json.c
           base/gd_format.c base/gd_sha256.c base/gd_version.c base/gd_text_file.c
-  LINKS PkgConfig::CJSON PkgConfig::NETTLE m)
+          base/gd_parallel.c
+  LINKS PkgConfig::CJSON PkgConfig::NETTLE Threads::Threads m)
 target_include_directories(geardyn_base PUBLIC ${PROJECT_SOURCE_DIR}/include
                            ${PROJECT_BINARY_DIR}/generated)
 

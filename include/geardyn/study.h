@@ -28,9 +28,13 @@
 typedef struct {
     int stride;         /* output_stride of every case; 0 = from the case file */
     gd_window window;   /* the spectra's window (default rectangular) */
+    int jobs;           /* threads solving at once (cases, audits, sensitivity
+                         * cases); <= 1: all on the calling thread. Every file
+                         * is the same bytes whatever it is (timings apart) */
 } gd_study_options;
 
-/* Fills opt with the defaults (no stride override, rectangular window). */
+/* Fills opt with the defaults (no stride override, rectangular window,
+ * jobs 1: a library user opts in to threads). */
 GD_API void gd_study_options_default(gd_study_options *opt);
 
 /* What a progress callback is told. */
@@ -52,6 +56,12 @@ typedef struct {
     const char *message;    /* the failures' message, else NULL */
 } gd_study_event;
 
+/* The callback is never called by two threads at once, and each kind of
+ * event comes in case order. With jobs > 1 it may be called from any of
+ * the study's threads (not only the caller's), and the start events
+ * (AUDIT, SENSITIVITY) of later cases may come before the failures of
+ * earlier ones (a failure is told when the case and all before it are
+ * done; a start when a thread takes the case). */
 typedef void (*gd_study_progress_fn)(const gd_study_event *ev, void *user);
 
 /* How the study went, and what it cost (wall seconds). */

@@ -16,6 +16,7 @@
 
 #include <assert.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,6 +26,14 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
+
+/* FFTW's planner is not thread-safe (FFTW 3 manual, "Thread safety": only
+ * fftw_execute is; fftw_plan_* and fftw_destroy_plan touch the planner's
+ * shared tables and must be serialised). Each workspace has its own plans,
+ * so the cases of --jobs N execute concurrently; only making and
+ * destroying a plan takes this lock. FFTW_ESTIMATE plans do not depend on
+ * which thread makes them or in what order, so the bits do not either. */
+static pthread_mutex_t planner_lock = PTHREAD_MUTEX_INITIALIZER;
 
 /* Enough for the lengths one report touches (the steady window, a few test
  * lengths); beyond it the oldest plan is replaced. */
@@ -122,7 +131,9 @@ static void slot_clear(plan_slot *s)
 {
     if (s->n == 0)
         return;
+    pthread_mutex_lock(&planner_lock);
     fftw_destroy_plan(s->plan);
+    pthread_mutex_unlock(&planner_lock);
     for (int w = 0; w < GD_WINDOW_COUNT; w++) {
         fftw_free(s->coef[w]);
         s->coef[w] = NULL;
@@ -192,7 +203,9 @@ gd_status gd_spectrum_prepare(gd_spectrum *ws, size_t n, gd_error *err)
     }
     /* FFTW_ESTIMATE: no measurement runs, so the plan is the same on every
      * run and the buffers are not touched. */
+    pthread_mutex_lock(&planner_lock);
     s->plan = fftw_plan_dft_r2c_1d((int)n, ws->in, ws->out, FFTW_ESTIMATE);
+    pthread_mutex_unlock(&planner_lock);
     if (s->plan == NULL)
         return gd_error_set(err, GD_ERR_NUMERIC, "FFTW could not plan a transform of %zu", n);
     s->n = n;

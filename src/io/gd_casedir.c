@@ -22,6 +22,7 @@
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -34,8 +35,9 @@ static const char *const case_files[] = {"params.json",  "response.csv", "summar
 #define ANIMATION_DIR "animation"
 
 /* Temporaries in a process-wide sequence, so that one run's cases (and a
- * second try of the same id) never share a name. */
-static unsigned long next_serial;
+ * second try of the same id) never share a name; atomic because the cases
+ * of --jobs N commit their folders from several threads at once. */
+static atomic_ulong next_serial;
 
 /* "digits" spanning s[0 .. n): true with the value. */
 static bool parse_digits(const char *s, size_t n, unsigned long *out)
@@ -185,7 +187,7 @@ static gd_status check_replaceable(const gd_casedir *cd, bool *exists, gd_error 
 static bool make_sibling(const gd_casedir *cd, const char *kind, char *dst, size_t cap)
 {
     for (int tries = 0; tries < 1000; tries++) {
-        unsigned long n = next_serial++;
+        unsigned long n = atomic_fetch_add(&next_serial, 1UL);
         if ((size_t)snprintf(dst, cap, "%s/.%s.%s-%ld-%lu", cd->out_dir, cd->id, kind,
                              (long)getpid(), n) >= cap)
             return false;

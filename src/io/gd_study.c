@@ -10,6 +10,11 @@
  * [sensitivity] sections; audit.json, sensitivity.json (only with a
  * [sensitivity] section) and provenance.json are written last.
  *
+ * With opt->jobs > 1 the cases, the audits and the sensitivity cases run
+ * on that many threads (gd_parallel.h); everything that is told, summed
+ * or written from them is in case order, so every file is the same bytes
+ * as with one thread.
+ *
  * Not here: printing (the progress callback says what happens), figures,
  * the report and the animation (render/, driven by the CLI).
  */
@@ -29,6 +34,7 @@
 #include "gd_audit.h"
 #include "gd_clock.h"
 #include "gd_json.h"
+#include "gd_parallel.h"
 #include "gd_pipeline.h"
 #include "gd_sensitivity.h"
 #include "gd_sha256.h"
@@ -55,6 +61,7 @@ void gd_study_options_default(gd_study_options *opt)
 {
     opt->stride = 0;
     opt->window = GD_WINDOW_RECT;
+    opt->jobs = 1;
 }
 
 /* Every case of the file resolved (with the stride override). */
@@ -185,47 +192,122 @@ static cJSON *provenance_json(const char *input, const gd_model *models, size_t 
     return root;
 }
 
-/* Audits every written case into DIR/audit.json. */
-static bool run_audit(const reporter *rep, const char *dir, const gd_model *models, size_t n,
-                      const bool *ok, double *audit_s)
+/* The audit loop's items and results (gd_parallel.h: audited on the
+ * workers, told and gathered in case order). */
+typedef struct {
+    const reporter *rep;
+    const gd_model *models;
+    size_t n;
+    const bool *ok;
+    double *audit_s;
+    gd_audit_result *res;   /* n, by case */
+    gd_status *st;
+    gd_error *err;
+} audit_loop;
+
+static void audit_start(size_t i, void *ctx)
 {
-    gd_audit_result *res = calloc(n ? n : 1, sizeof *res);
-    if (res == NULL)
-        return false;
-    size_t k = 0;
-    bool all = true;
-    for (size_t i = 0; i < n; i++) {
-        audit_s[i] = 0.0;
-        if (!ok[i])
-            continue;
-        tell(rep, GD_STUDY_AUDIT, i, n, models[i].spec.id, NULL);
-        double t0 = gd_clock_seconds();
-        gd_error err;
-        gd_error_init(&err);
-        /* Streamed: memory that does not grow with t_end (gd_audit.h). */
-        gd_status st = gd_audit_case_stream(&models[i], &res[k], &err);
-        audit_s[i] = gd_clock_seconds() - t0;
-        if (st != GD_OK) {
-            tell(rep, GD_STUDY_AUDIT_FAILED, i, n, models[i].spec.id, err.message);
-            all = false;
-            continue;
-        }
-        k++;
-    }
+    audit_loop *a = ctx;
+    if (a->ok[i])
+        tell(a->rep, GD_STUDY_AUDIT, i, a->n, a->models[i].spec.id, NULL);
+}
+
+static void audit_work(size_t i, int worker, void *ctx)
+{
+    (void)worker;
+    audit_loop *a = ctx;
+    a->audit_s[i] = 0.0;
+    if (!a->ok[i])
+        return;
+    double t0 = gd_clock_seconds();
+    gd_error_init(&a->err[i]);
+    /* Streamed: memory that does not grow with t_end (gd_audit.h). */
+    a->st[i] = gd_audit_case_stream(&a->models[i], &a->res[i], &a->err[i]);
+    a->audit_s[i] = gd_clock_seconds() - t0;
+}
+
+static void audit_done(size_t i, void *ctx)
+{
+    audit_loop *a = ctx;
+    if (a->ok[i] && a->st[i] != GD_OK)
+        tell(a->rep, GD_STUDY_AUDIT_FAILED, i, a->n, a->models[i].spec.id, a->err[i].message);
+}
+
+/* Audits every written case into DIR/audit.json, jobs at once. */
+static bool run_audit(const reporter *rep, const char *dir, const gd_model *models, size_t n,
+                      const bool *ok, double *audit_s, int jobs)
+{
+    audit_loop a = {rep, models, n, ok, audit_s, calloc(n ? n : 1, sizeof *a.res),
+                    calloc(n ? n : 1, sizeof *a.st), calloc(n ? n : 1, sizeof *a.err)};
     gd_error err;
     gd_error_init(&err);
-    if (gd_audit_write_json(dir, res, k, &err) != GD_OK) {
-        tell(rep, GD_STUDY_FILE_FAILED, 0, n, NULL, err.message);
-        all = false;
+    const gd_parallel_loop loop = {audit_start, audit_work, audit_done, &a};
+    bool all = a.res != NULL && a.st != NULL && a.err != NULL &&
+               gd_parallel_run(n, jobs, &loop, &err) == GD_OK;
+    if (all) {
+        /* The audited cases in case order, as audit.json lists them. */
+        size_t k = 0;
+        for (size_t i = 0; i < n; i++) {
+            if (!ok[i])
+                continue;
+            if (a.st[i] != GD_OK)
+                all = false;
+            else
+                a.res[k++] = a.res[i];
+        }
+        gd_error_init(&err);
+        if (gd_audit_write_json(dir, a.res, k, &err) != GD_OK) {
+            tell(rep, GD_STUDY_FILE_FAILED, 0, n, NULL, err.message);
+            all = false;
+        }
     }
-    free(res);
+    free(a.res);
+    free(a.st);
+    free(a.err);
     return all;
 }
 
+/* The sensitivity loop's items: the middle cases, by position in pick[]. */
+typedef struct {
+    const reporter *rep;
+    const gd_case_list *list;
+    const gd_model *models;
+    const size_t *pick;      /* case index of each item */
+    gd_sensitivity_result *res;
+    gd_status *st;
+    gd_error *err;
+} sensitivity_loop;
+
+static void sensitivity_start(size_t j, void *ctx)
+{
+    sensitivity_loop *l = ctx;
+    const size_t i = l->pick[j];
+    tell(l->rep, GD_STUDY_SENSITIVITY, i, l->list->n_sensitivity, l->models[i].spec.id, NULL);
+}
+
+static void sensitivity_work(size_t j, int worker, void *ctx)
+{
+    (void)worker;
+    sensitivity_loop *l = ctx;
+    gd_error_init(&l->err[j]);
+    l->st[j] = gd_sensitivity_run_case(l->list, l->models[l->pick[j]].spec.id, &l->res[j],
+                                       &l->err[j]);
+}
+
+static void sensitivity_done(size_t j, void *ctx)
+{
+    sensitivity_loop *l = ctx;
+    const size_t i = l->pick[j];
+    if (l->st[j] != GD_OK)
+        tell(l->rep, GD_STUDY_SENSITIVITY_FAILED, i, l->list->n_sensitivity,
+             l->models[i].spec.id, l->err[j].message);
+}
+
 /* Sensitivity of each study's middle case (the base case when the file
- * has no study). Nothing is written when the file has no [sensitivity]. */
+ * has no study), jobs cases at once. Nothing is written when the file has
+ * no [sensitivity]. */
 static bool run_sensitivity(const reporter *rep, const char *dir, const char *casefile,
-                            const gd_model *models, size_t n, const bool *ok)
+                            const gd_model *models, size_t n, const bool *ok, int jobs)
 {
     gd_case_list list = {0};
     gd_error err;
@@ -238,10 +320,12 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
         gd_case_list_fini(&list);
         return true;
     }
-    gd_sensitivity_result *res = calloc(n ? n : 1, sizeof *res);
-    size_t k = 0;
-    bool all = res != NULL;
-    for (size_t i = 0; i < n && res; i++) {
+    size_t *pick = calloc(n ? n : 1, sizeof *pick);
+    sensitivity_loop l = {rep, &list, models, pick, calloc(n ? n : 1, sizeof *l.res),
+                          calloc(n ? n : 1, sizeof *l.st), calloc(n ? n : 1, sizeof *l.err)};
+    bool all = pick != NULL && l.res != NULL && l.st != NULL && l.err != NULL;
+    size_t picked = 0;
+    for (size_t i = 0; i < n && all; i++) {
         /* only the middle case of each study (the base case has study "") */
         const char *study = models[i].spec.study;
         size_t count = 0, pos = 0;
@@ -251,26 +335,30 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
             pos += j < i;
             count++;
         }
-        if (pos != count / 2 || !ok[i])
-            continue;
-        tell(rep, GD_STUDY_SENSITIVITY, i, list.n_sensitivity, models[i].spec.id, NULL);
-        gd_error_init(&err);
-        if (gd_sensitivity_run_case(&list, models[i].spec.id, &res[k], &err) != GD_OK) {
-            tell(rep, GD_STUDY_SENSITIVITY_FAILED, i, list.n_sensitivity, models[i].spec.id,
-                 err.message);
-            all = false;
-            continue;
-        }
-        k++;
+        if (pos == count / 2 && ok[i])
+            pick[picked++] = i;
     }
+    const gd_parallel_loop loop = {sensitivity_start, sensitivity_work, sensitivity_done, &l};
     gd_error_init(&err);
-    if (res && gd_sensitivity_write_json(dir, res, k, &err) != GD_OK) {
+    all = all && gd_parallel_run(picked, jobs, &loop, &err) == GD_OK;
+    size_t k = 0;
+    for (size_t j = 0; all && j < picked; j++) {
+        if (l.st[j] == GD_OK)
+            l.res[k++] = l.res[j];
+    }
+    for (size_t j = 0; all && j < picked; j++)
+        all = l.st[j] == GD_OK;
+    gd_error_init(&err);
+    if (l.res && gd_sensitivity_write_json(dir, l.res, k, &err) != GD_OK) {
         tell(rep, GD_STUDY_FILE_FAILED, 0, n, NULL, err.message);
         all = false;
     }
     for (size_t j = 0; j < k; j++)
-        gd_sensitivity_result_fini(&res[j]);
-    free(res);
+        gd_sensitivity_result_fini(&l.res[j]);
+    free(l.res);
+    free(l.st);
+    free(l.err);
+    free(pick);
     gd_case_list_fini(&list);
     return all;
 }
@@ -280,6 +368,51 @@ static gd_status write_derived(const char *folder, const gd_model *m, void *ctx,
 {
     (void)ctx;
     return gd_study_write_derived_into(folder, m, true, err);
+}
+
+/* The case loop: solved and written on the workers (each its own spectrum
+ * workspace), counted, told and summed in case order. */
+typedef struct {
+    const reporter *rep;
+    const gd_study_options *opt;
+    const char *dir;
+    const gd_model *models;
+    size_t n;
+    gd_spectrum **ws;          /* one per worker */
+    gd_pipeline_timing *t;
+    bool *ok;
+    gd_error *case_err;
+    gd_study_outcome *o;
+} case_loop;
+
+static void case_work(size_t i, int worker, void *ctx)
+{
+    case_loop *c = ctx;
+    gd_error_init(&c->case_err[i]);
+    /* derived.json goes into the case folder before it is committed;
+     * a failed case gets a folder of derived.json alone. */
+    c->ok[i] = gd_pipeline_run_case_ex(&c->models[i], c->dir, c->opt->window, &c->ws[worker],
+                                       write_derived, NULL, &c->t[i], &c->case_err[i]) == GD_OK;
+}
+
+static void case_done(size_t i, void *ctx)
+{
+    case_loop *c = ctx;
+    gd_study_outcome *o = c->o;
+    if (!c->ok[i]) {
+        o->failed++;
+        tell(c->rep, GD_STUDY_CASE_FAILED, i, c->n, c->models[i].spec.id,
+             c->case_err[i].message);
+    }
+    o->solve_s += c->t[i].solve_s;
+    o->analysis_s += c->t[i].analysis_s;
+    o->write_s += c->t[i].write_s;
+    gd_error derr;
+    gd_error_init(&derr);
+    if (!c->ok[i] && gd_study_write_failed_case(c->dir, &c->models[i], &derr) != GD_OK) {
+        tell(c->rep, GD_STUDY_FILE_FAILED, i, c->n, c->models[i].spec.id, derr.message);
+        o->side_ok = false;
+    }
 }
 
 /* Solves and writes every case, then the audit, the sensitivity and
@@ -298,33 +431,23 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
         st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", dir);
         goto done;
     }
-    gd_spectrum *ws = NULL;
-    for (size_t i = 0; i < n; i++) {
-        gd_error_init(&case_err[i]);
-        /* derived.json goes into the case folder before it is committed;
-         * a failed case gets a folder of derived.json alone. */
-        ok[i] = gd_pipeline_run_case_ex(&models[i], dir, opt->window, &ws, write_derived, NULL,
-                                        &t[i], &case_err[i]) == GD_OK;
-        if (!ok[i]) {
-            o->failed++;
-            tell(rep, GD_STUDY_CASE_FAILED, i, n, models[i].spec.id, case_err[i].message);
-        }
-        o->solve_s += t[i].solve_s;
-        o->analysis_s += t[i].analysis_s;
-        o->write_s += t[i].write_s;
-        gd_error derr;
-        gd_error_init(&derr);
-        if (!ok[i] && gd_study_write_failed_case(dir, &models[i], &derr) != GD_OK) {
-            tell(rep, GD_STUDY_FILE_FAILED, i, n, models[i].spec.id, derr.message);
-            o->side_ok = false;
-        }
+    const int jobs = opt->jobs > 1 ? opt->jobs : 1;
+    gd_spectrum **ws = calloc((size_t)jobs, sizeof *ws);
+    case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o};
+    const gd_parallel_loop loop = {NULL, case_work, case_done, &c};
+    if (ws == NULL || gd_parallel_run(n, jobs, &loop, err) != GD_OK) {
+        st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", dir);
+        free(ws);
+        goto done;
     }
-    gd_spectrum_free(ws);
+    for (int w = 0; w < jobs; w++)
+        gd_spectrum_free(ws[w]);
+    free(ws);
 
     double ta = gd_clock_seconds();
-    bool side = run_audit(rep, dir, models, n, ok, audit_s);
+    bool side = run_audit(rep, dir, models, n, ok, audit_s, jobs);
     double tb = gd_clock_seconds();
-    side = run_sensitivity(rep, dir, casefile, models, n, ok) && side;
+    side = run_sensitivity(rep, dir, casefile, models, n, ok, jobs) && side;
     double tc = gd_clock_seconds();
     o->audit_s = tb - ta;
     o->sensitivity_s = tc - tb;
