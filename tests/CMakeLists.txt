@@ -40,6 +40,7 @@ include(hygiene.cmake)     # the sources: comments cite nothing a clone lacks
 include(reference.cmake)   # render: figures and a 3D frame against reference PNGs
 include(library.cmake)     # public headers, libgeardyn.so exports, install
 include(kill.cmake)        # geardyn run killed with SIGKILL: folders whole or absent
+include(jobs.cmake)       # --jobs: parallel cases, the same bytes as one thread
 if(GD_FAULT_INJECTION)
   include(fault.cmake)     # geardyn under injected allocation and I/O failures
 endif()
