@@ -132,7 +132,7 @@ static void result_free(run_result *r)
     free(r->err);
 }
 
-/* geardyn_faulty run INI --out OUT --quiet [--stride STRIDE], with
+/* geardyn_faulty run INI --out OUT --quiet --jobs 1 [--stride STRIDE], with
  * GD_FAULT_<kind>=n (n 0: none). */
 static const char *sites_path;   /* the reference run's GD_FAULT_SITES */
 
@@ -162,10 +162,14 @@ static run_result run_faulty(const char *kind, unsigned long n, const char *out,
          * that the report is read, not a core. */
         setenv("ASAN_OPTIONS", "detect_leaks=1:exitcode=86:abort_on_error=0", 1);
         setenv("UBSAN_OPTIONS", "halt_on_error=1:exitcode=87:print_stacktrace=1", 1);
+        /* --jobs 1: the N-th call is counted on one thread, so that every
+         * run takes the reference run's calls in the same order (the
+         * counters of gd_fault.c are not meant for several threads). */
         char *argv[] = {(char *)GD_FAULTY_EXE, (char *)"run", ini, (char *)"--out", (char *)out,
-                        (char *)"--quiet", (char *)"--stride", (char *)stride, NULL};
+                        (char *)"--quiet", (char *)"--jobs", (char *)"1", (char *)"--stride",
+                        (char *)stride, NULL};
         if (stride == NULL)
-            argv[6] = NULL;
+            argv[8] = NULL;
         execv(GD_FAULTY_EXE, argv);
         _exit(126);
     }
