@@ -79,7 +79,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
-#include <threads.h>
+#include <pthread.h>
 
 __extension__ typedef unsigned __int128 u128;
 
@@ -96,7 +96,11 @@ typedef struct {
 } pow10_entry;
 
 static pow10_entry pow10_table[K_MAX - K_MIN + 1];
-static once_flag pow10_once = ONCE_FLAG_INIT;
+/* pthread_once rather than C11's call_once: the same guarantee, and the
+ * one ThreadSanitizer sees (glibc's call_once calls its pthread_once
+ * internally, past TSan's interceptor, so every first use of the table
+ * from a second --jobs thread read as a race). */
+static pthread_once_t pow10_once = PTHREAD_ONCE_INIT;
 
 /* ------------------------------------------------------------ the table */
 
@@ -300,7 +304,7 @@ static inline size_t layout(char *buf, int negative, uint64_t r, int e)
 size_t gd_format_double17_fast(double x, char *buf)
 {
     assert(isfinite(x) && buf != NULL);
-    call_once(&pow10_once, pow10_init);
+    pthread_once(&pow10_once, pow10_init);
 
     uint64_t bits;
     memcpy(&bits, &x, sizeof bits);
