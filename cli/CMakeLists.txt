@@ -12,4 +12,6 @@ add_executable(geardyn
 )
 target_compile_options(geardyn PRIVATE ${GD_WARNINGS})
 target_link_libraries(geardyn PRIVATE geardyn_core geardyn_gears3d geardyn_report)
+# build/geardyn, where the README's Quick start runs it.
+set_target_properties(geardyn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS geardyn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
