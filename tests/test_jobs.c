@@ -24,6 +24,7 @@
 #define _GNU_SOURCE /* mkdtemp */
 
 #include "gd_test.h"
+#include "report_html.h"
 
 #include <pthread.h>
 #include <stdatomic.h>
@@ -260,20 +261,6 @@ static char *stable_provenance(const char *dir)
     return out;
 }
 
-/* index.html without its volatile block. */
-static char *stable_html(const char *dir)
-{
-    char path[800];
-    snprintf(path, sizeof path, "%s/index.html", dir);
-    char *t = gd_test_read_file(path, NULL);
-    assert_non_null(t);
-    char *a = strstr(t, GDR_REPORT_VOLATILE_BEGIN), *b = strstr(t, GDR_REPORT_VOLATILE_END);
-    assert_non_null(a);
-    assert_non_null(b);
-    memmove(a, b, strlen(b) + 1);
-    return t;
-}
-
 static void test_report_jobs_identical(void **state)
 {
     (void)state;
@@ -288,7 +275,7 @@ static void test_report_jobs_identical(void **state)
     char a[600], b[600];
     snprintf(a, sizeof a, "%s/r1/rep", work);
     snprintf(b, sizeof b, "%s/r2/rep", work);
-    char *ha = stable_html(a), *hb = stable_html(b);
+    char *ha = report_stable_html(a), *hb = report_stable_html(b);
     assert_string_equal(ha, hb);
     free(ha);
     free(hb);

@@ -21,6 +21,7 @@
 #define _GNU_SOURCE /* mkdtemp */
 
 #include "gd_test.h"
+#include "report_html.h"
 
 #include <dirent.h>
 #include <math.h>
@@ -188,20 +189,6 @@ static void test_study_run_library(void **state)
     assert_false(exists(out));
 }
 
-/* index.html without its volatile block. */
-static char *stable_html(const char *dir)
-{
-    char path[800];
-    snprintf(path, sizeof path, "%s/index.html", dir);
-    char *t = gd_test_read_file(path, NULL);
-    assert_non_null(t);
-    char *a = strstr(t, GDR_REPORT_VOLATILE_BEGIN), *b = strstr(t, GDR_REPORT_VOLATILE_END);
-    assert_non_null(a);
-    assert_non_null(b);
-    memmove(a, b, strlen(b) + 1);
-    return t;
-}
-
 static void test_relative_table_and_copied_folder(void **state)
 {
     (void)state;
@@ -235,7 +222,7 @@ static void test_relative_table_and_copied_folder(void **state)
     assert_true(figures >= 20);
     snprintf(a, sizeof a, "%s/rep", work);
     snprintf(b, sizeof b, "%s/rep2", work);
-    char *x = stable_html(a), *y = stable_html(b);
+    char *x = report_stable_html(a), *y = report_stable_html(b);
     assert_string_equal(x, y);
     free(x);
     free(y);
