@@ -75,9 +75,12 @@ int gd_cli_run(int argc, char **argv)
     gd_error_init(&err);
     int rc = GD_EXIT_OK;
     const gd_parallel_loop loop = {NULL, solve_one, print_one, &s};
-    if (s.ws == NULL || s.res == NULL ||
-        gd_parallel_run(n, jobs, &loop, &err) != GD_OK) {
-        fprintf(stderr, "geardyn run: out of memory for %zu cases\n", n);
+    /* Either failure comes before any case runs: nothing is written. */
+    if (s.ws == NULL || s.res == NULL) {
+        fprintf(stderr, "geardyn run: out of memory for %zu cases: nothing solved\n", n);
+        rc = GD_EXIT_FAILED;
+    } else if (gd_parallel_run(n, jobs, &loop, &err) != GD_OK) {
+        fprintf(stderr, "geardyn run: %s: nothing solved\n", err.message);
         rc = GD_EXIT_FAILED;
     } else if (s.failed > 0) {
         fprintf(stderr, "geardyn: %zu of %zu cases failed\n", s.failed, n);

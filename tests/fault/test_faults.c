@@ -271,7 +271,7 @@ static void check_messages(unsigned long n, const char *variant, const run_resul
         bad(n, variant, "stderr does not end in a newline: %.400s", r->err);
     int lines = 0, not_written = 0;
     unsigned long reported = 0, total = 0;
-    bool summary_last = false;
+    bool summary_last = false, nothing_solved = false;
     for (const char *p = r->err; *p != '\0';) {
         const char *nl = strchr(p, '\n');
         size_t len = nl != NULL ? (size_t)(nl - p) : strlen(p);
@@ -306,12 +306,18 @@ static void check_messages(unsigned long n, const char *variant, const run_resul
         char tail;
         if (sscanf(line, "geardyn: %lu of %lu cases failed%c", &reported, &total, &tail) == 2)
             summary_last = true;
-        else if (r->status != 2)
+        else if (r->status == 1 && lines == 1 && strncmp(line, "geardyn run: ", 13) == 0
+                 && strstr(line, ": nothing solved") != NULL) {
+            /* the run failed before any case: every case as it was */
+            nothing_solved = true;
+            for (int k = 0; k < NCASES; k++)
+                failed[k] = true;
+        } else if (r->status != 2)
             bad(n, variant, "an unexpected line on stderr: %s", line);
     }
     if (r->status == 0 && lines != 0)
         bad(n, variant, "exit 0 with %d lines on stderr: %.400s", lines, r->err);
-    if (r->status == 1
+    if (r->status == 1 && !(nothing_solved && lines == 1)
         && !(summary_last && not_written >= 1 && (unsigned long)not_written == reported
              && total == NCASES && lines == not_written + 1))
         bad(n, variant, "exit 1 without one line per failed case and the count: %.800s", r->err);
