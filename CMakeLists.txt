@@ -82,6 +82,17 @@ list(APPEND GD_PUBLIC_HEADERS ${PROJECT_BINARY_DIR}/generated/geardyn/version.h)
 configure_file(include/geardyn/version.h.in
                ${CMAKE_BINARY_DIR}/generated/geardyn/version.h @ONLY)
 
+# One layer: the static target geardyn_NAME from the folder NAME beside the
+# calling CMakeLists.txt, whose headers it exports to the layers that link
+# it (LINKS: the layers below it and the packages it uses).
+function(gd_add_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;LINKS" ${ARGN})
+  add_library(geardyn_${name} STATIC ${L_SOURCES})
+  target_include_directories(geardyn_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  target_compile_options(geardyn_${name} PRIVATE ${GD_WARNINGS})
+  target_link_libraries(geardyn_${name} PUBLIC ${L_LINKS})
+endfunction()
+
 # The layers, bottom to top (each folder's CMakeLists.txt lists them).
 add_subdirectory(src)      # the solver library
 add_subdirectory(render)   # figures, 3D frames, the report

@@ -1,31 +1,25 @@
 # The renderer, one static target per layer, bottom to top; each links the
-# layers below it and the solver library's public headers (and its base
-# layer, for atomic files, JSON and the clock), never the solver itself:
-# the report reads results folders.
+# layers below it (gd_add_layer, top-level CMakeLists.txt). plot uses the
+# solver's base layer (atomic files, JSON, the clock); gears3d and figures
+# link the solver library for its public types, and gears3d to solve the
+# case it animates; the report reads results folders and re-derives nothing.
 #
 #   plot      axes, ticks, palette, PNG/SVG/PDF/CSV of a figure (cairo, pango)
 #   gears3d   helical gear meshes, OSMesa frames, plane of action, animation
 #   figures   a results folder read back, and every figure of the report
 #   report    index.html and report.css from a results folder
-function(gdr_add_layer name)
-  cmake_parse_arguments(L "" "" "SOURCES;LINKS" ${ARGN})
-  add_library(geardyn_${name} STATIC ${L_SOURCES})
-  target_include_directories(geardyn_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name})
-  target_compile_options(geardyn_${name} PRIVATE ${GD_WARNINGS})
-  target_link_libraries(geardyn_${name} PUBLIC ${L_LINKS})
-endfunction()
 
-gdr_add_layer(plot
+gd_add_layer(plot
   SOURCES plot/gdr_png.c plot/gdr_ticks.c plot/gdr_palette.c plot/gdr_plot.c
           plot/gdr_plot_draw.c
   LINKS geardyn_base PkgConfig::CAIRO PkgConfig::PNG PkgConfig::FONTCONFIG m)
 
-gdr_add_layer(gears3d
+gd_add_layer(gears3d
   SOURCES gears3d/gdr_gear_mesh.c gears3d/gdr_gl_frame.c
           gears3d/gdr_plane_of_action.c gears3d/gdr_animation.c
   LINKS geardyn_plot geardyn_core PkgConfig::OSMESA PkgConfig::CGLM PkgConfig::WEBP)
 
-gdr_add_layer(figures
+gd_add_layer(figures
   SOURCES figures/gdr_results.c figures/gdr_fig_common.c figures/gdr_fig_stiffness.c
           figures/gdr_fig_history.c figures/gdr_fig_trend.c figures/gdr_fig_case.c
           figures/gdr_figures.c
@@ -48,7 +42,7 @@ add_custom_command(
   COMMENT "Embedding the report template and style sheet"
   VERBATIM)
 
-gdr_add_layer(report
+gd_add_layer(report
   SOURCES report/gdr_html.c report/gdr_paper.c report/gdr_report_util.c
           report/gdr_report_claims.c report/gdr_report_tables.c
           report/gdr_report_model.c report/gdr_report_assume.c

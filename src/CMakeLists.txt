@@ -15,13 +15,7 @@
 # Every layer is compiled position-independent with hidden visibility, so
 # the same objects make the shared libgeardyn (only the public API of
 # include/geardyn/ exported) and the static archives the tests link.
-function(gd_add_layer name)
-  cmake_parse_arguments(L "" "" "SOURCES;LINKS" ${ARGN})
-  add_library(geardyn_${name} STATIC ${L_SOURCES})
-  target_include_directories(geardyn_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name})
-  target_compile_options(geardyn_${name} PRIVATE ${GD_WARNINGS})
-  target_link_libraries(geardyn_${name} PUBLIC ${L_LINKS})
-endfunction()
+# (gd_add_layer: the top-level CMakeLists.txt.)
 
 gd_add_layer(base
   SOURCES base/gd_status.c base/gd_clock.c base/gd_atomic_file.c base/gd_json.c

@@ -565,30 +565,27 @@ gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error
 
 /* ---- audit.json -------------------------------------------------------- */
 
-/* Non-finite numbers as null (the format documents it: gd_audit.h). */
-static bool add_num(cJSON *o, const char *key, double x)
-{
-    return gd_json_add(o, key, gd_json_number_or_null(x));
-}
+/* Non-finite numbers are written as null (the format documents it:
+ * gd_audit.h), through gd_json_add_number. */
 
 static cJSON *compare_json(const gd_audit_compare *c)
 {
     cJSON *o = cJSON_CreateObject(), *sig = cJSON_CreateObject();
     bool ok = gd_json_add(o, "signals", sig);
-    ok = ok && add_num(o, "max_rel_change", c->max_rel_change);
+    ok = ok && gd_json_add_number(o, "max_rel_change", c->max_rel_change);
     ok = ok && gd_json_add(o, "worst", cJSON_CreateString(gd_signal_name(c->worst)));
     cJSON *n = ok ? cJSON_CreateArray() : NULL;   /* after a failure: added nowhere, a leak */
     ok = ok && gd_json_add(o, "steps_per_mesh_period", n);
     for (int i = 0; ok && i < 2; i++)
         ok = gd_json_append(n, cJSON_CreateNumber(c->steps_per_mesh_period[i]));
-    ok = ok && add_num(o, "steps", (double)c->steps);
-    ok = ok && add_num(o, "rejected_steps", (double)c->rejected_steps);
+    ok = ok && gd_json_add_number(o, "steps", (double)c->steps);
+    ok = ok && gd_json_add_number(o, "rejected_steps", (double)c->rejected_steps);
     for (int s = 0; ok && s < GD_SIGNAL_COUNT; s++) {
         cJSON *e = cJSON_CreateObject();
         ok = gd_json_add(sig, gd_signal_name((gd_signal)s), e);
-        ok = ok && add_num(e, "base_p2p", c->base_p2p[s]);
-        ok = ok && add_num(e, "other_p2p", c->other_p2p[s]);
-        ok = ok && add_num(e, "rel_change", c->rel_change[s]);
+        ok = ok && gd_json_add_number(e, "base_p2p", c->base_p2p[s]);
+        ok = ok && gd_json_add_number(e, "other_p2p", c->other_p2p[s]);
+        ok = ok && gd_json_add_number(e, "rel_change", c->rel_change[s]);
     }
     ok = ok && gd_json_add(o, "mark", cJSON_CreateNumber(c->mark));
     ok = ok && gd_json_add(o, "pass", cJSON_CreateBool(c->pass));
@@ -598,19 +595,19 @@ static cJSON *compare_json(const gd_audit_compare *c)
 static cJSON *energy_json(const gd_audit_energy *e)
 {
     cJSON *o = cJSON_CreateObject();
-    bool ok = add_num(o, "t_begin_s", e->t_begin_s);
-    ok = ok && add_num(o, "t_end_s", e->t_end_s);
-    ok = ok && add_num(o, "rows", (double)e->rows);
+    bool ok = gd_json_add_number(o, "t_begin_s", e->t_begin_s);
+    ok = ok && gd_json_add_number(o, "t_end_s", e->t_end_s);
+    ok = ok && gd_json_add_number(o, "rows", (double)e->rows);
     ok = ok && gd_json_add(o, "quadrature", cJSON_CreateString("gregory-4"));
-    ok = ok && add_num(o, "W_in_J", e->w_in_J);
-    ok = ok && add_num(o, "W_param_J", e->w_param_J);
-    ok = ok && add_num(o, "D_J", e->dissipated_J);
-    ok = ok && add_num(o, "Delta_E_J", e->delta_e_J);
-    ok = ok && add_num(o, "E_begin_J", e->e_begin_J);
-    ok = ok && add_num(o, "E_end_J", e->e_end_J);
-    ok = ok && add_num(o, "residual_J", e->residual_J);
-    ok = ok && add_num(o, "scale_J", e->scale_J);
-    ok = ok && add_num(o, "rel_residual", e->rel_residual);
+    ok = ok && gd_json_add_number(o, "W_in_J", e->w_in_J);
+    ok = ok && gd_json_add_number(o, "W_param_J", e->w_param_J);
+    ok = ok && gd_json_add_number(o, "D_J", e->dissipated_J);
+    ok = ok && gd_json_add_number(o, "Delta_E_J", e->delta_e_J);
+    ok = ok && gd_json_add_number(o, "E_begin_J", e->e_begin_J);
+    ok = ok && gd_json_add_number(o, "E_end_J", e->e_end_J);
+    ok = ok && gd_json_add_number(o, "residual_J", e->residual_J);
+    ok = ok && gd_json_add_number(o, "scale_J", e->scale_J);
+    ok = ok && gd_json_add_number(o, "rel_residual", e->rel_residual);
     ok = ok && gd_json_add(o, "mark", cJSON_CreateNumber(GD_AUDIT_ENERGY_MARK));
     ok = ok && gd_json_add(o, "pass", cJSON_CreateBool(e->pass));
     return gd_json_finish(o, ok);
@@ -626,14 +623,14 @@ static cJSON *case_json(const gd_audit_result *r)
     ok = gd_json_add(o, "adaptive", ad) && ok;
     ok = ok && gd_json_add(ad, "method",
                            cJSON_CreateString(gd_solve_method_name(r->other_method)));
-    ok = ok && add_num(ad, "rtol", r->adaptive_rtol);
-    ok = ok && add_num(ad, "atol", r->adaptive_atol);
+    ok = ok && gd_json_add_number(ad, "rtol", r->adaptive_rtol);
+    ok = ok && gd_json_add_number(ad, "atol", r->adaptive_atol);
     ok = ok && gd_json_add(o, "energy", energy_json(&r->energy));
     cJSON *p = ok ? cJSON_CreateObject() : NULL;
     ok = ok && gd_json_add(o, "periodicity", p);
     ok = ok && gd_json_add(p, "class", cJSON_CreateString(r->periodicity.class_name));
-    ok = ok && add_num(p, "n", r->periodicity.n);
-    ok = ok && add_num(p, "spread", r->periodicity.spread);
+    ok = ok && gd_json_add_number(p, "n", r->periodicity.n);
+    ok = ok && gd_json_add_number(p, "spread", r->periodicity.spread);
     ok = ok && gd_json_add(p, "pass", cJSON_CreateBool(r->periodicity_pass));
     return gd_json_finish(o, ok);
 }

@@ -224,7 +224,7 @@ static cJSON *figures_json(const double *x)
     cJSON *o = cJSON_CreateObject();
     bool ok = o != NULL;
     for (int h = 0; ok && h < GD_HEADLINE_COUNT; h++)
-        ok = gd_json_add(o, headline_names[h], gd_json_number_or_null(x[h]));
+        ok = gd_json_add_number(o, headline_names[h], x[h]);
     return gd_json_finish(o, ok);
 }
 
@@ -247,8 +247,7 @@ static cJSON *row_json(const gd_sensitivity_row *row)
     ok = ok && gd_json_add(o, "figures", figures_json(row->figures));
     ok = ok && gd_json_add(o, "change", figures_json(row->change));
     ok = ok && gd_json_add(o, "rel_change", figures_json(row->rel_change));
-    ok = ok && gd_json_add(o, "max_abs_rel_change",
-                           gd_json_number_or_null(row->max_abs_rel_change));
+    ok = ok && gd_json_add_number(o, "max_abs_rel_change", row->max_abs_rel_change);
     ok = ok && gd_json_add(o, "status", cJSON_CreateString(row->status == GD_OK ? "ok" : "error"));
     if (row->status != GD_OK)
         ok = ok && gd_json_add(o, "message", cJSON_CreateString(row->message));

@@ -94,6 +94,11 @@ cJSON *gd_json_number_or_null(double x)
     return isfinite(x) ? cJSON_CreateNumber(x) : cJSON_CreateNull();
 }
 
+bool gd_json_add_number(cJSON *obj, const char *key, double x)
+{
+    return gd_json_add(obj, key, gd_json_number_or_null(x));
+}
+
 cJSON *gd_json_number_array(const double *x, size_t n)
 {
     assert(x != NULL || n == 0);

@@ -53,6 +53,10 @@ struct cJSON *gd_json_finish(struct cJSON *o, bool ok);
  * document null). NULL when out of memory. */
 struct cJSON *gd_json_number_or_null(double x);
 
+/* gd_json_add of gd_json_number_or_null(x): a number, or null when x is
+ * not finite; false (nothing added) when out of memory. */
+bool gd_json_add_number(struct cJSON *obj, const char *key, double x);
+
 /* An array of the n numbers x (NULL when out of memory). Non-finite
  * entries are left as numbers: the writer refuses them. */
 struct cJSON *gd_json_number_array(const double *x, size_t n);

@@ -28,10 +28,6 @@
 #include "geardyn/solve.h"
 #include "geardyn/stiffness.h"
 
-static bool add_num(cJSON *o, const char *key, double v)
-{
-    return gd_json_add(o, key, gd_json_number_or_null(v));
-}
 
 gd_status gd_study_write_cases(const char *dir, const gd_model *models, size_t n,
                                gd_error *err)
@@ -58,24 +54,24 @@ static cJSON *inputs_json(const gd_model *m)
     const gd_case_spec *s = &m->spec;
     cJSON *o = cJSON_CreateObject();
     bool ok = o != NULL;
-    ok = ok && add_num(o, "pinion_torque_N_m", s->pinion_torque_N_m);
-    ok = ok && add_num(o, "pinion_speed_rpm", s->pinion_speed_rpm);
-    ok = ok && add_num(o, "helix_angle_rad", s->teeth.helix_angle_rad);
-    ok = ok && add_num(o, "normal_module_m", s->teeth.normal_module_m);
-    ok = ok && add_num(o, "normal_pressure_angle_rad", s->teeth.normal_pressure_angle_rad);
-    ok = ok && add_num(o, "pinion_face_width_m", s->teeth.pinion.face_width_m);
-    ok = ok && add_num(o, "gear_face_width_m", s->teeth.gear.face_width_m);
-    ok = ok && add_num(o, "pinion_density_kg_per_m3", s->pinion.density_kg_per_m3);
-    ok = ok && add_num(o, "gear_density_kg_per_m3", s->gear.density_kg_per_m3);
-    ok = ok && add_num(o, "backlash_m", s->backlash_m);
+    ok = ok && gd_json_add_number(o, "pinion_torque_N_m", s->pinion_torque_N_m);
+    ok = ok && gd_json_add_number(o, "pinion_speed_rpm", s->pinion_speed_rpm);
+    ok = ok && gd_json_add_number(o, "helix_angle_rad", s->teeth.helix_angle_rad);
+    ok = ok && gd_json_add_number(o, "normal_module_m", s->teeth.normal_module_m);
+    ok = ok && gd_json_add_number(o, "normal_pressure_angle_rad", s->teeth.normal_pressure_angle_rad);
+    ok = ok && gd_json_add_number(o, "pinion_face_width_m", s->teeth.pinion.face_width_m);
+    ok = ok && gd_json_add_number(o, "gear_face_width_m", s->teeth.gear.face_width_m);
+    ok = ok && gd_json_add_number(o, "pinion_density_kg_per_m3", s->pinion.density_kg_per_m3);
+    ok = ok && gd_json_add_number(o, "gear_density_kg_per_m3", s->gear.density_kg_per_m3);
+    ok = ok && gd_json_add_number(o, "backlash_m", s->backlash_m);
     ok = ok && gd_json_add(o, "projection",
                            cJSON_CreateString(s->projection == GD_PROJECTION_PITCH
                                                   ? "pitch" : "line_of_action"));
-    ok = ok && add_num(o, "mesh_damping_ratio", s->mesh_damping_ratio);
-    ok = ok && add_num(o, "support_damping_ratio", s->support_damping_ratio);
+    ok = ok && gd_json_add_number(o, "mesh_damping_ratio", s->mesh_damping_ratio);
+    ok = ok && gd_json_add_number(o, "support_damping_ratio", s->support_damping_ratio);
     ok = ok && gd_json_add(o, "start",
                            cJSON_CreateString(m->start == GD_START_STATIC ? "static" : "rest"));
-    ok = ok && add_num(o, "steps_per_mesh_period", m->steps_per_mesh_period);
+    ok = ok && gd_json_add_number(o, "steps_per_mesh_period", m->steps_per_mesh_period);
     return gd_json_finish(o, ok);
 }
 
@@ -83,12 +79,12 @@ static cJSON *gear_geometry_json(const gd_gear_geometry *g)
 {
     cJSON *o = cJSON_CreateObject();
     bool ok = o != NULL;
-    ok = ok && add_num(o, "pitch_radius_m", g->pitch_radius_m);
-    ok = ok && add_num(o, "base_radius_m", g->base_radius_m);
-    ok = ok && add_num(o, "face_width_m", g->face_width_m);
-    ok = ok && add_num(o, "profile_shift", g->profile_shift);
-    ok = ok && add_num(o, "addendum_coeff", g->addendum_coeff);
-    ok = ok && add_num(o, "dedendum_coeff", g->dedendum_coeff);
+    ok = ok && gd_json_add_number(o, "pitch_radius_m", g->pitch_radius_m);
+    ok = ok && gd_json_add_number(o, "base_radius_m", g->base_radius_m);
+    ok = ok && gd_json_add_number(o, "face_width_m", g->face_width_m);
+    ok = ok && gd_json_add_number(o, "profile_shift", g->profile_shift);
+    ok = ok && gd_json_add_number(o, "addendum_coeff", g->addendum_coeff);
+    ok = ok && gd_json_add_number(o, "dedendum_coeff", g->dedendum_coeff);
     return gd_json_finish(o, ok);
 }
 
@@ -96,13 +92,13 @@ static cJSON *geometry_json(const gd_pair_geometry *G)
 {
     cJSON *o = cJSON_CreateObject();
     bool ok = o != NULL;
-    ok = ok && add_num(o, "normal_module_m", G->normal_module_m);
-    ok = ok && add_num(o, "normal_pressure_angle_rad", G->normal_pressure_angle_rad);
-    ok = ok && add_num(o, "transverse_pressure_angle_rad", G->transverse_pressure_angle_rad);
-    ok = ok && add_num(o, "base_helix_angle_rad", G->base_helix_angle_rad);
-    ok = ok && add_num(o, "transverse_contact_ratio", G->transverse_contact_ratio);
-    ok = ok && add_num(o, "overlap_ratio", G->overlap_ratio);
-    ok = ok && add_num(o, "common_face_width_m", G->common_face_width_m);
+    ok = ok && gd_json_add_number(o, "normal_module_m", G->normal_module_m);
+    ok = ok && gd_json_add_number(o, "normal_pressure_angle_rad", G->normal_pressure_angle_rad);
+    ok = ok && gd_json_add_number(o, "transverse_pressure_angle_rad", G->transverse_pressure_angle_rad);
+    ok = ok && gd_json_add_number(o, "base_helix_angle_rad", G->base_helix_angle_rad);
+    ok = ok && gd_json_add_number(o, "transverse_contact_ratio", G->transverse_contact_ratio);
+    ok = ok && gd_json_add_number(o, "overlap_ratio", G->overlap_ratio);
+    ok = ok && gd_json_add_number(o, "common_face_width_m", G->common_face_width_m);
     ok = ok && gd_json_add(o, "pinion", gear_geometry_json(&G->pinion));
     ok = ok && gd_json_add(o, "gear", gear_geometry_json(&G->gear));
     return gd_json_finish(o, ok);
@@ -111,8 +107,8 @@ static cJSON *geometry_json(const gd_pair_geometry *G)
 static cJSON *mass_json(const gd_body *b)
 {
     cJSON *o = cJSON_CreateObject();
-    bool ok = o != NULL && add_num(o, "mass_kg", b->mass_kg) &&
-              add_num(o, "inertia_kg_m2", b->inertia_kg_m2);
+    bool ok = o != NULL && gd_json_add_number(o, "mass_kg", b->mass_kg) &&
+              gd_json_add_number(o, "inertia_kg_m2", b->inertia_kg_m2);
     return gd_json_finish(o, ok);
 }
 
@@ -155,9 +151,9 @@ static cJSON *stiffness_json(const gd_model *m)
                              : 0.0;
     cJSON *o = cJSON_CreateObject();
     bool ok = o != NULL;
-    ok = ok && add_num(o, "load_per_width_N_per_m", w);
-    ok = ok && add_num(o, "samples_per_mesh_period", GD_DERIVED_SAMPLES_PER_PERIOD);
-    ok = ok && add_num(o, "mesh_periods", GD_DERIVED_PERIODS);
+    ok = ok && gd_json_add_number(o, "load_per_width_N_per_m", w);
+    ok = ok && gd_json_add_number(o, "samples_per_mesh_period", GD_DERIVED_SAMPLES_PER_PERIOD);
+    ok = ok && gd_json_add_number(o, "mesh_periods", GD_DERIVED_PERIODS);
     ok = ok && gd_json_add(o, "as_solved_N_per_m", curve_json(&m->stiffness));
 
     gd_stiffness_spec spec = m->spec.stiffness;
@@ -170,10 +166,10 @@ static cJSON *stiffness_json(const gd_model *m)
     if (gd_stiffness_resolve(&spec, G, w, &s, &err) == GD_OK) {
         cJSON *c = ok ? cJSON_CreateObject() : NULL;   /* not made when it would not be added */
         ok = ok && gd_json_add(o, "contact_line", c);
-        ok = ok && add_num(c, "mean_N_per_m", s.mean_N_per_m);
-        ok = ok && add_num(c, "min_N_per_m", s.min_N_per_m);
-        ok = ok && add_num(c, "max_N_per_m", s.max_N_per_m);
-        ok = ok && add_num(c, "iso_mesh_stiffness_N_per_m", s.iso.mesh_stiffness_N_per_m);
+        ok = ok && gd_json_add_number(c, "mean_N_per_m", s.mean_N_per_m);
+        ok = ok && gd_json_add_number(c, "min_N_per_m", s.min_N_per_m);
+        ok = ok && gd_json_add_number(c, "max_N_per_m", s.max_N_per_m);
+        ok = ok && gd_json_add_number(c, "iso_mesh_stiffness_N_per_m", s.iso.mesh_stiffness_N_per_m);
         ok = ok && gd_json_add(c, "samples_N_per_m", curve_json(&s));
         gd_stiffness_fini(&s);
     } else {
@@ -184,7 +180,7 @@ static cJSON *stiffness_json(const gd_model *m)
     if (gd_stiffness_resolve(&spec, G, w, &s, &err) == GD_OK) {
         cJSON *c = ok ? cJSON_CreateObject() : NULL;
         ok = ok && gd_json_add(o, "iso6336", c);
-        ok = ok && add_num(c, "mean_N_per_m", s.mean_N_per_m);
+        ok = ok && gd_json_add_number(c, "mean_N_per_m", s.mean_N_per_m);
         ok = ok && gd_json_add(c, "samples_N_per_m", curve_json(&s));
         gd_stiffness_fini(&s);
     } else {
@@ -197,7 +193,7 @@ static cJSON *stiffness_json(const gd_model *m)
         rel = (s.max_N_per_m - s.min_N_per_m) / (2.0 * s.mean_N_per_m);
         gd_stiffness_fini(&s);
     }
-    ok = ok && add_num(o, "contact_line_unloaded_relative_fluctuation", rel);
+    ok = ok && gd_json_add_number(o, "contact_line_unloaded_relative_fluctuation", rel);
     return gd_json_finish(o, ok);
 }
 
@@ -232,7 +228,7 @@ gd_status gd_study_write_derived_into(const char *folder, const gd_model *m, boo
     ok = ok && gd_json_add(root, "solid_disc", solid_disc_json(m));
     ok = ok && gd_json_add(root, "stiffness", stiffness_json(m));
     ok = ok && gd_json_add(root, "modes", modes_json(m));
-    ok = ok && add_num(root, "printed_sign_min_eigenvalue_per_s2", lam);
+    ok = ok && gd_json_add_number(root, "printed_sign_min_eigenvalue_per_s2", lam);
     if (ok && !written)
         ok = gd_json_add(root, "params", gd_output_params_json(m, err));
     gd_status st = gd_json_write_file(path, ok ? root : NULL, err);
