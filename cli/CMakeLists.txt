@@ -5,7 +5,7 @@ add_executable(geardyn
   geardyn.c
   gd_cli_options.c
   gd_cli_cases.c
-  gd_cli_run.c gd_cli_sweeps.c
+  gd_cli_run.c gd_cli_sweeps.c gd_cli_montecarlo.c
   gd_cli_modes.c
   gd_cli_animate.c
   gd_cli_report.c gd_cli_report_anim.c

@@ -112,6 +112,13 @@ bool gd_cli_sweeps_load(const gd_cli_options *opt, gd_case_list *out);
 /* The sweeps of list into opt->out_dir (none with --case), with their
  * progress and closing lines: GD_EXIT_OK, or GD_EXIT_FAILED when one failed. */
 int gd_cli_sweeps_run(const gd_cli_options *opt, const gd_case_list *list);
+
+/* gd_cli_montecarlo.c. Every [montecarlo NAME] plan of list made (its base
+ * case resolved; none with --case): false after a one-line error. */
+bool gd_cli_montecarlo_check(const gd_cli_options *opt, const gd_case_list *list);
+/* The sections of list into opt->out_dir (none with --case), with their
+ * progress and closing lines: GD_EXIT_OK, or GD_EXIT_FAILED when one failed. */
+int gd_cli_montecarlo_run(const gd_cli_options *opt, const gd_case_list *list);
 int gd_cli_report(int argc, char **argv);
 int gd_cli_animate(int argc, char **argv);
 int gd_cli_modes(int argc, char **argv);

@@ -307,6 +307,8 @@ int gd_cli_report(int argc, char **argv)
     gd_status st = gd_study_run(opt.casefile, &so, dir, on_study, &anim, &o, &err);
     /* The sweeps beside the cases, before the page that draws them. */
     const int sweep_rc = st == GD_OK ? gd_cli_sweeps_run(&opt, &file) : GD_EXIT_OK;
+    /* The Monte Carlo sections after the sweeps (geardyn/montecarlo.h). */
+    const int mc_rc = st == GD_OK ? gd_cli_montecarlo_run(&opt, &file) : GD_EXIT_OK;
     gd_case_list_fini(&file);
     gdr_build_outcome bo = {0};
     double ignored;
@@ -336,6 +338,7 @@ int gd_cli_report(int argc, char **argv)
     if (!report_ok)
         return GD_EXIT_FAILED;
     return after_page(&opt, chromium, dir, &bo,
-                      (o.failed == 0 && side_ok && sweep_rc == GD_EXIT_OK) ? GD_EXIT_OK
-                                                                           : GD_EXIT_FAILED);
+                      (o.failed == 0 && side_ok && sweep_rc == GD_EXIT_OK && mc_rc == GD_EXIT_OK)
+                          ? GD_EXIT_OK
+                          : GD_EXIT_FAILED);
 }

@@ -107,6 +107,7 @@ int gd_cli_run(int argc, char **argv)
     free(s.res);
     gd_cli_models_free(models, n);
     const int sweep_rc = gd_cli_sweeps_run(&opt, &sweeps);
+    const int mc_rc = gd_cli_montecarlo_run(&opt, &sweeps);
     gd_case_list_fini(&sweeps);
-    return rc != GD_EXIT_OK ? rc : sweep_rc;
+    return rc != GD_EXIT_OK ? rc : sweep_rc != GD_EXIT_OK ? sweep_rc : mc_rc;
 }

@@ -1,5 +1,6 @@
 /* gd_cli_sweeps.c — the [sweep NAME] sections of a case file for `run` and
- * `report`: read and checked (every point's model resolved) before anything
+ * `report`: read and checked (every point's model resolved, and the
+ * [montecarlo NAME] plans made, gd_cli_montecarlo.c) before anything
  * is solved, run after the cases with one live progress line on a terminal
  * (rewritten with \r) and one closing line per sweep (README, Commands).
  * Not here: the sweep itself (geardyn/sweep.h), its figures (render/).
@@ -24,6 +25,10 @@ bool gd_cli_sweeps_load(const gd_cli_options *opt, gd_case_list *out)
             gd_case_list_fini(out);
             return false;
         }
+    if (!gd_cli_montecarlo_check(opt, out)) {
+        gd_case_list_fini(out);
+        return false;
+    }
     return true;
 }
 

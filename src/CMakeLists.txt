@@ -6,11 +6,13 @@
 #   base      status, version, clock, JSON writer, atomic files, SHA-256, number formatter,
 #             the ordered parallel loop (--jobs)
 #   gear      ISO 21771 geometry, contact line, ISO 6336 stiffness, stiffness models
-#   case      the case-file reader, its keys, studies, [sensitivity], [sweep NAME]
+#   case      the case-file reader, its keys, studies, [sensitivity], [sweep NAME],
+#             [montecarlo NAME]
 #   model     the resolved 6-DOF model, modes, the time grid
 #   solve     RK4, the adaptive integrator, the response
 #   analysis  summary, spectra, periodicity, resonance, audit, sensitivity
-#   io        the files of a case, the pipeline of one case, the study runner, sweeps
+#   io        the files of a case, the pipeline of one case, the study runner, sweeps,
+#             Monte Carlo sections
 #
 # Every layer is compiled position-independent with hidden visibility, so
 # the same objects make the shared libgeardyn (only the public API of
@@ -34,7 +36,8 @@ gd_add_layer(gear
 gd_add_layer(case
   SOURCES case/gd_case.c case/gd_casekeys.c case/gd_casefile_reader.c
           case/gd_casefile_study.c case/gd_casefile_sensitivity.c
-          case/gd_casefile_value.c case/gd_casefile_sweep.c case/gd_casefile.c
+          case/gd_casefile_value.c case/gd_casefile_sweep.c case/gd_casefile_montecarlo.c
+          case/gd_casefile.c
           case/gd_casefile_value.c case/gd_casefile_review.c
           case/gd_casefile.c
   LINKS geardyn_gear PkgConfig::INIH)
@@ -57,6 +60,7 @@ gd_add_layer(io
   SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_casedir.c io/gd_pipeline.c io/gd_study.c
           io/gd_case_size.c
           io/gd_study_derived.c io/gd_sweep.c io/gd_sweep_output.c io/gd_pe_output.c
+          io/gd_montecarlo.c io/gd_montecarlo_output.c
   LINKS geardyn_analysis)
 
 # -O3 for the solver library in Release (the renderer and the command line

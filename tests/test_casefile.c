@@ -567,11 +567,13 @@ static void test_unknown_names(void **state)
         {NULL, NULL, "[studdy helix]\n",
          "bad.ini:24: unknown section [studdy helix]; the sections are [case], [pair], [pinion], "
          "[gear], [operation], [stiffness], [damping], [excitation], [solver], [analysis], "
-         "[study NAME], [sensitivity], [sweep NAME], [review], [reproduces] and [report]"},
+         "[study NAME], [sensitivity], [sweep NAME], [montecarlo NAME], [review], [reproduces] "
+         "and [report]"},
         {NULL, NULL, "[foo]\n",
          "bad.ini:24: unknown section [foo]; the sections are [case], [pair], [pinion], [gear], "
          "[operation], [stiffness], [damping], [excitation], [solver], [analysis], "
-         "[study NAME], [sensitivity], [sweep NAME], [review], [reproduces] and [report]"},
+         "[study NAME], [sensitivity], [sweep NAME], [montecarlo NAME], [review], [reproduces] "
+         "and [report]"},
     };
     run_bad_cases(cases, sizeof cases / sizeof cases[0]);
 }

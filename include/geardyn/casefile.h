@@ -15,6 +15,10 @@
  * judges against), [reproduces] (the cases reproduce a published study: the
  * report gets its paper chapter) and [report] (animate = ID). They are read
  * into gd_case_list.report.
+ *
+ * [sweep NAME] and [montecarlo NAME] sections are read into the list's
+ * sweeps and montecarlo arrays (geardyn/sweep.h, geardyn/montecarlo.h run
+ * them).
  */
 #ifndef GEARDYN_CASEFILE_H
 #define GEARDYN_CASEFILE_H
@@ -65,6 +69,42 @@ typedef struct {
     double save[GD_SWEEP_MAX_SAVE];            /* swept values whose response.csv is written */
     gd_case_spec base;                         /* the base case (id = name) it varies */
 } gd_sweep_spec;
+/* One [montecarlo NAME] section (README.md's case-file reference,
+ * [montecarlo NAME]): numeric keys of a base case drawn from distributions,
+ * `samples` cases solved independently (geardyn/montecarlo.h runs it).
+ * Parameters are in the key's case-file unit, as written. */
+#define GD_MC_MAX_INPUTS 16
+#define GD_MC_SAMPLES_MAX 100000000
+
+typedef enum {
+    GD_MC_NORMAL,        /* normal MEAN SD */
+    GD_MC_UNIFORM,       /* uniform LOW HIGH */
+    GD_MC_TRUNCNORMAL    /* truncnormal MEAN SD LOW HIGH */
+} gd_mc_distribution;
+
+typedef enum { GD_MC_RANDOM, GD_MC_LATIN_HYPERCUBE } gd_mc_design;
+
+typedef struct {
+    char key[GD_SENSITIVITY_KEY_MAX];      /* "damping.mesh_ratio" */
+    int line;                              /* of its line in the case file */
+    gd_mc_distribution distribution;
+    size_t n_parameters;                   /* 2 or 4 */
+    double parameter[4];                   /* as written: MEAN SD [LOW HIGH] or LOW HIGH */
+    char text[GD_SENSITIVITY_VALUE_MAX];   /* the value as written: "normal 100 10" */
+} gd_mc_input;
+
+typedef struct {
+    char name[GD_CASE_ID_MAX];             /* the folder OUT/<name>/ */
+    int line;                              /* of the [montecarlo NAME] header */
+    size_t samples;                        /* 1 .. GD_MC_SAMPLES_MAX */
+    unsigned long long seed;               /* 0 .. 2^53 */
+    gd_mc_design design;
+    bool save_responses;                   /* each sample's response.csv written */
+    size_t base_case;                      /* index into the list's cases: the base */
+    size_t n_inputs;                       /* 1 .. GD_MC_MAX_INPUTS, in file order */
+    gd_mc_input input[GD_MC_MAX_INPUTS];
+} gd_mc_spec;
+
 /* [review], [reproduces] and [report] of a case file. */
 #define GD_REPORT_TEXT_MAX 256
 
@@ -96,6 +136,8 @@ typedef struct {
     size_t n_sweeps;
     gd_sweep_spec *sweeps;                   /* owned; in file order */
     gd_report_settings report;               /* [review], [reproduces], [report] */
+    size_t n_montecarlo;
+    gd_mc_spec *montecarlo;                  /* owned; in file order */
 } gd_case_list;
 
 /* Reads the case file at path into *out (overwritten; at least one case;

@@ -35,5 +35,6 @@
 #include "geardyn/spectrum.h"
 
 #include "geardyn/study.h"
+#include "geardyn/montecarlo.h"
 
 #endif

@@ -24,8 +24,9 @@
  * latch and the string helpers all the reader's files share are in
  * gd_casefile_reader.c, below them all. It does not
  * read studies or build the case list (gd_casefile_study.c), does not read
- * or check [sensitivity] (gd_casefile_sensitivity.c) or [sweep NAME]
- * (gd_casefile_sweep.c), and does not set or
+ * or check [sensitivity] (gd_casefile_sensitivity.c), [sweep NAME]
+ * (gd_casefile_sweep.c) or [montecarlo NAME] (gd_casefile_montecarlo.c),
+ * and does not set or
  * format single keys outside a file (gd_casefile_value.c).
  */
 #include "geardyn/casefile.h"
@@ -74,9 +75,12 @@ static void close_section(gd_casefile_reader *r)
     }
     if (r->cur_sweep >= 0 && !gd_casefile_failed(r))
         gd_casefile_close_sweep(r);
+    if (r->cur_mc >= 0 && !gd_casefile_failed(r))
+        gd_casefile_close_montecarlo(r);
     r->section = -1;
     r->cur_study = -1;
     r->cur_sweep = -1;
+    r->cur_mc = -1;
     r->in_sens = false;
     r->report_section = 0;
 }
@@ -106,7 +110,8 @@ static void unknown_section(gd_casefile_reader *r, const char *name)
             r, GD_ERR_INPUT,
             "%s:%d: unknown section [%s]; the sections are [case], [pair], [pinion], [gear], "
             "[operation], [stiffness], [damping], [excitation], [solver], [analysis], "
-            "[study NAME], [sensitivity], [sweep NAME], [review], [reproduces] and [report]",
+            "[study NAME], [sensitivity], [sweep NAME], [montecarlo NAME], [review], "
+            "[reproduces] and [report]",
             r->path, r->line, name);
 }
 
@@ -123,6 +128,11 @@ static void open_section(gd_casefile_reader *r, char *name)
     }
     if (strncmp(name, "sweep", 5) == 0 && (name[5] == '\0' || isspace((unsigned char)name[5]))) {
         gd_casefile_open_sweep(r, gd_casefile_trim(name + 5));
+        return;
+    }
+    if (strncmp(name, "montecarlo", 10) == 0 &&
+        (name[10] == '\0' || isspace((unsigned char)name[10]))) {
+        gd_casefile_open_montecarlo(r, gd_casefile_trim(name + 10));
         return;
     }
     if (strncmp(name, "sensitivity", 11) == 0 &&
@@ -305,6 +315,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
         gd_casefile_sensitivity_key(r, name, value);
     else if (r->cur_sweep >= 0)
         gd_casefile_sweep_key(r, name, value);
+    else if (r->cur_mc >= 0)
+        gd_casefile_montecarlo_key(r, name, value);
     else if (r->report_section != 0)
         gd_casefile_report_key(r, name, value);
     else
@@ -318,6 +330,7 @@ static void reader_fini(gd_casefile_reader *r)
 {
     gd_casefile_studies_fini(r);
     gd_casefile_sweeps_fini(r);
+    gd_casefile_montecarlo_fini(r);
     free(r->sens);
     if (r->fp != NULL)
         fclose(r->fp);
@@ -333,6 +346,8 @@ gd_status gd_casefile_load(const char *path, gd_case_list *out, gd_error *err)
     out->sensitivity = NULL;
     out->n_sweeps = 0;
     out->sweeps = NULL;
+    out->n_montecarlo = 0;
+    out->montecarlo = NULL;
     gd_report_settings_default(&out->report);
 
     /* ~3 kB of base case and origins: not on the stack */
@@ -344,6 +359,7 @@ gd_status gd_casefile_load(const char *path, gd_case_list *out, gd_error *err)
     r->section = -1;
     r->cur_study = -1;
     r->cur_sweep = -1;
+    r->cur_mc = -1;
     gd_case_spec_defaults(&r->base);
     gd_report_settings_default(&r->report);
 
@@ -383,6 +399,8 @@ gd_status gd_casefile_load(const char *path, gd_case_list *out, gd_error *err)
     if (!gd_casefile_failed(r))
         gd_casefile_finish_sweeps(r, out);
     if (!gd_casefile_failed(r))
+        gd_casefile_finish_montecarlo(r, out);
+    if (!gd_casefile_failed(r))
         gd_casefile_check_report(r, out);
     if (gd_casefile_failed(r)) {
         gd_case_list_fini(out);
@@ -393,6 +411,9 @@ gd_status gd_casefile_load(const char *path, gd_case_list *out, gd_error *err)
         out->sweeps = r->sweeps;
         out->n_sweeps = r->n_sweeps;
         r->sweeps = NULL;
+        out->montecarlo = r->mc;
+        out->n_montecarlo = r->n_mc;
+        r->mc = NULL;
         out->report = r->report;
     }
 
@@ -413,6 +434,9 @@ void gd_case_list_fini(gd_case_list *list)
     free(list->sweeps);
     list->sweeps = NULL;
     list->n_sweeps = 0;
+    free(list->montecarlo);
+    list->montecarlo = NULL;
+    list->n_montecarlo = 0;
     list->cases = NULL;
     list->origins = NULL;
     list->count = 0;

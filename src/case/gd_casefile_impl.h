@@ -1,7 +1,7 @@
 /* gd_casefile_impl.h — NOT a public header: the case-file reader's state
  * and the few functions its files call across one another
  * (gd_casefile.c, gd_casefile_study.c, gd_casefile_sensitivity.c,
- * gd_casefile_sweep.c, gd_casefile_value.c).
+ * gd_casefile_sweep.c, gd_casefile_montecarlo.c, gd_casefile_value.c).
  * Nothing outside those files includes it; the interface is gd_casefile.h.
  *
  * It holds no logic beyond the reader's error latch: the line reader and
@@ -82,6 +82,10 @@ typedef struct {
     gd_sweep_spec *sweeps;            /* owned until handed to the list */
     int (*sweep_lines)[16];           /* per sweep: the line of each of its keys (0: unset) */
     size_t n_sweeps, cap_sweeps;
+    long cur_mc;                      /* index into mc, or -1 */
+    gd_mc_spec *mc;                   /* owned until handed to the list */
+    struct gd_casefile_mc_extra *mc_extra;   /* per section: key lines, study, case */
+    size_t n_mc, cap_mc;
     int report_section;               /* a gd_casefile_report_section, or 0 */
     gd_report_settings report;
     int report_line[8];               /* of each key of those sections (0: not set) */
@@ -128,6 +132,16 @@ void gd_casefile_close_sweep(gd_casefile_reader *r);
  * against the case ids of list. */
 void gd_casefile_finish_sweeps(gd_casefile_reader *r, const gd_case_list *list);
 void gd_casefile_sweeps_fini(gd_casefile_reader *r);
+
+/* gd_casefile_montecarlo.c */
+void gd_casefile_open_montecarlo(gd_casefile_reader *r, const char *name);
+void gd_casefile_montecarlo_key(gd_casefile_reader *r, const char *name, const char *value);
+/* The checks of the whole section (required keys), at its end. */
+void gd_casefile_close_montecarlo(gd_casefile_reader *r);
+/* Picks each section's base case from list and checks the draws against
+ * the keys' ranges on it, and the names against the case ids. */
+void gd_casefile_finish_montecarlo(gd_casefile_reader *r, const gd_case_list *list);
+void gd_casefile_montecarlo_fini(gd_casefile_reader *r);
 
 /* gd_casefile_study.c: the checks that need a whole case (required keys,
  * t_steady_s < t_end_s, ...); o: where each value came from. */

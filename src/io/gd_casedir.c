@@ -36,7 +36,9 @@ static const char *const case_files[] = {"params.json",        "response.csv", "
                                          "mesh_stiffness.csv", "transmission_error.csv",
                                          /* a sweep folder's (geardyn/sweep.h) */
                                          "sweep.csv",          "orders.csv",   "poincare.csv",
-                                         "jumps.json"};
+                                         "jumps.json",
+                                         /* a Monte Carlo folder's (geardyn/montecarlo.h) */
+                                         "samples.csv",        "statistics.json"};
 #define CASE_FILES (sizeof case_files / sizeof case_files[0])
 #define ANIMATION_DIR "animation"
 
@@ -88,14 +90,15 @@ static bool pattern_4digits(const char *name, const char *prefix, const char *su
            && parse_digits(name + p, 4, &v);
 }
 
-/* "up-<digits>" or "down-<digits>": a sweep's save point folder, which
- * holds response.csv only. */
+/* "up-<digits>" or "down-<digits>": a sweep's save point folder, and
+ * "sample-<digits>" a Monte Carlo sample's; each holds response.csv only. */
 static bool point_folder(const char *name)
 {
     unsigned long v;
-    const char *rest = strncmp(name, "up-", 3) == 0     ? name + 3
-                       : strncmp(name, "down-", 5) == 0 ? name + 5
-                                                        : NULL;
+    const char *rest = strncmp(name, "up-", 3) == 0       ? name + 3
+                       : strncmp(name, "down-", 5) == 0   ? name + 5
+                       : strncmp(name, "sample-", 7) == 0 ? name + 7
+                                                          : NULL;
     return rest != NULL && parse_digits(rest, strlen(rest), &v);
 }
 

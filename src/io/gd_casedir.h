@@ -9,11 +9,13 @@
  * What counts as geardyn's (gd_casedir_is_known): the regular files
  * params.json, response.csv, summary.json, spectrum.csv, modes.json,
  * derived.json, and a sweep folder's sweep.csv, orders.csv, poincare.csv,
- * jumps.json; the per-file temporaries "<one of those>.tmp.<pid>" of a
+ * jumps.json, a Monte Carlo folder's samples.csv, statistics.json; the
+ * per-file temporaries "<one of those>.tmp.<pid>" of a
  * process that no longer runs; an animation/ folder holding only
  * frame_NNNN.png, poa_NNNN.png, contact.webp, frames.json; and a sweep's
- * save-point folders up-<digits>/, down-<digits>/ holding only
- * response.csv (geardyn/sweep.h). Anything else
+ * save-point folders up-<digits>/, down-<digits>/ and a Monte Carlo
+ * section's sample-<digits>/ holding only response.csv (geardyn/sweep.h,
+ * geardyn/montecarlo.h). Anything else
  * in OUT/<id>/ (a user's notes, a folder where a file should be, a
  * symbolic link) makes the case fail before anything is renamed, naming
  * the entry: geardyn never deletes what it did not write.

@@ -1,0 +1,512 @@
+/* gd_montecarlo.c — the plan of a [montecarlo NAME] section, its samples
+ * and the solve of one sample (geardyn/montecarlo.h); the whole section in
+ * process (gd_montecarlo_run).
+ *
+ * The generator. SplitMix64 (Steele, Lea & Flood 2014, "Fast splittable
+ * pseudorandom number generators", OOPSLA) is a counter passed through a
+ * mixing function: its n-th output from seed s is mix(s + n G), G the
+ * golden-ratio increment 0x9e3779b97f4a7c15. Used as a hash of a counter:
+ *   key seed      k_j    = mix(seed + (j + 1) G)      (output j + 1 from seed)
+ *   sample draw   x_ij   = mix(k_j + (i + 1) G)       (output i + 1 from k_j)
+ *   u_ij = ((x_ij >> 11) + 0.5) 2^-53, in (0, 1), exact in a double.
+ * Latin hypercube (McKay, Beckman & Conover 1979): the stratum of sample i
+ * for key j is pi_j(i), pi_j a bijection of 0..N-1: a four-round Feistel
+ * network on 2h bits (2^2h >= N, round keys mix(mix(k_j ^ T) + (r + 1) G),
+ * T a constant) with cycle walking (re-encrypt while >= N; a bijection on
+ * 0..N-1 since the network is one on 0..2^2h-1), and u = (pi_j(i) + u_ij) / N.
+ * Everything is integer arithmetic and one division: the same bits on any
+ * machine, and any process computes any sample alone.
+ *
+ * The inverse CDFs: GSL's gsl_cdf_ugaussian_Pinv (normal), and for
+ * truncnormal MEAN SD LOW HIGH the same between the bounds' CDF values,
+ * taken from the upper tail (Q, Qinv) when LOW is above the mean so that
+ * no digits cancel; the result is clamped into [LOW, HIGH] against the
+ * last-bit rounding of the inverse.
+ *
+ * A sample is the base case with each drawn key set as a case file would
+ * (gd_casefile_apply_override, the value as %.17g text in the key's unit),
+ * resolved and solved streaming: summary.json's figures (gd_summary_acc)
+ * and its periodicity class (the same plan as a case's analysis) from the
+ * rows, no response kept, no file unless save_responses.
+ */
+#include "geardyn/montecarlo.h"
+
+#include <assert.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_cdf.h>
+
+#include "gd_atomic_file.h"
+#include "gd_casedir.h"
+#include "gd_clock.h"
+#include "gd_montecarlo_impl.h"
+#include "gd_output.h"
+#include "gd_parallel.h"
+#include "gd_periodicity.h"
+#include "geardyn/model.h"
+#include "geardyn/solve.h"
+#include "geardyn/summary.h"
+
+#define GOLDEN 0x9e3779b97f4a7c15ULL
+#define FEISTEL_TAG 0x6a09e667f3bcc909ULL   /* sqrt(2)'s fraction, as SHA-256's H0 */
+
+static uint64_t mix(uint64_t z)
+{
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+static const char *const output_names[GD_MC_OUTPUTS] = {
+    "dynamic_factor",        "F_n_max_N",         "delta_rms_m",
+    "delta_p2p_m",           "contact_loss_time_fraction", "backside_time_fraction"};
+
+const char *gd_mc_output_name(int output)
+{
+    return output >= 0 && output < GD_MC_OUTPUTS ? output_names[output] : NULL;
+}
+
+/* ---- the plan ---------------------------------------------------------- */
+
+gd_status gd_mc_plan_make(const gd_case_list *list, size_t section, gd_mc_plan **out,
+                          gd_error *err)
+{
+    assert(list != NULL && out != NULL && section < list->n_montecarlo);
+    *out = NULL;
+    const gd_mc_spec *s = &list->montecarlo[section];
+    assert(s->base_case < list->count);
+    gd_mc_plan *p = calloc(1, sizeof *p);
+    if (p == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "montecarlo '%s': out of memory", s->name);
+    p->spec = *s;
+    p->base = list->cases[s->base_case];
+    snprintf(p->base.id, sizeof p->base.id, "%s", s->name);
+    p->base.omit_response = false;
+    p->report = list->report;
+    gd_model m;
+    gd_error e;
+    gd_error_init(&e);
+    gd_status st = gd_model_resolve(&p->base, &m, &e);
+    if (st != GD_OK) {
+        gd_error_set(err, st, "%s:%d: montecarlo '%s': the base case does not resolve: %s",
+                     p->base.source_path, s->line, s->name, e.message);
+        free(p);
+        return st;
+    }
+    gd_model_fini(&m);
+    const size_t N = s->samples;
+    unsigned bits = 2;
+    while (bits < 64 && (N - 1) >> bits != 0)
+        bits++;
+    bits += bits & 1u;
+    p->half_bits = bits / 2;
+    p->half_mask = (1ULL << p->half_bits) - 1;
+    for (size_t j = 0; j < s->n_inputs; j++) {
+        const uint64_t k = mix(s->seed + (uint64_t)(j + 1) * GOLDEN);
+        p->key_seed[j] = k;
+        for (int r = 0; r < MC_FEISTEL_ROUNDS; r++)
+            p->round_key[j][r] = mix(mix(k ^ FEISTEL_TAG) + ((uint64_t)r + 1) * GOLDEN);
+        const gd_mc_input *in = &s->input[j];
+        if (in->distribution == GD_MC_TRUNCNORMAL) {
+            const double a = (in->parameter[2] - in->parameter[0]) / in->parameter[1];
+            const double b = (in->parameter[3] - in->parameter[0]) / in->parameter[1];
+            p->upper_tail[j] = a > 0.0;
+            p->cdf_lo[j] = a > 0.0 ? gsl_cdf_ugaussian_Q(a) : gsl_cdf_ugaussian_P(a);
+            p->cdf_hi[j] = a > 0.0 ? gsl_cdf_ugaussian_Q(b) : gsl_cdf_ugaussian_P(b);
+        }
+    }
+    *out = p;
+    return GD_OK;
+}
+
+void gd_mc_plan_free(gd_mc_plan *p) { free(p); }
+size_t gd_mc_plan_samples(const gd_mc_plan *p) { return p->spec.samples; }
+size_t gd_mc_plan_inputs(const gd_mc_plan *p) { return p->spec.n_inputs; }
+const gd_mc_spec *gd_mc_plan_spec(const gd_mc_plan *p) { return &p->spec; }
+
+/* ---- sampling ---------------------------------------------------------- */
+
+static double unit(uint64_t x) { return ((double)(x >> 11) + 0.5) * 0x1p-53; }
+
+static uint64_t feistel(const gd_mc_plan *p, size_t j, uint64_t x)
+{
+    uint64_t l = x >> p->half_bits, r = x & p->half_mask;
+    for (int k = 0; k < MC_FEISTEL_ROUNDS; k++) {
+        const uint64_t t = l ^ (mix(r ^ p->round_key[j][k]) & p->half_mask);
+        l = r;
+        r = t;
+    }
+    return (l << p->half_bits) | r;
+}
+
+size_t gd_mc_stratum(const gd_mc_plan *p, size_t i, size_t j)
+{
+    assert(i < p->spec.samples && j < p->spec.n_inputs);
+    uint64_t x = (uint64_t)i;
+    do
+        x = feistel(p, j, x);
+    while (x >= (uint64_t)p->spec.samples);
+    return (size_t)x;
+}
+
+double gd_mc_uniform(const gd_mc_plan *p, size_t i, size_t j)
+{
+    assert(i < p->spec.samples && j < p->spec.n_inputs);
+    const double v = unit(mix(p->key_seed[j] + (uint64_t)(i + 1) * GOLDEN));
+    if (p->spec.design == GD_MC_RANDOM)
+        return v;
+    const double N = (double)p->spec.samples;
+    double u = ((double)gd_mc_stratum(p, i, j) + v) / N;
+    /* (N - 1 + v) / N rounds to 1 for a large N: keep u inside (0, 1). */
+    if (!(u < 1.0))
+        u = 1.0 - 0x1p-54;
+    return u;
+}
+
+double gd_mc_draw(const gd_mc_plan *p, size_t i, size_t j)
+{
+    const gd_mc_input *in = &p->spec.input[j];
+    const double u = gd_mc_uniform(p, i, j), *a = in->parameter;
+    switch (in->distribution) {
+    case GD_MC_NORMAL:
+        return a[0] + a[1] * gsl_cdf_ugaussian_Pinv(u);
+    case GD_MC_UNIFORM: {
+        const double x = a[0] + u * (a[1] - a[0]);
+        return x > a[1] ? a[1] : x;
+    }
+    default: {
+        const double q = p->cdf_lo[j] + u * (p->cdf_hi[j] - p->cdf_lo[j]);
+        const double z = p->upper_tail[j] ? gsl_cdf_ugaussian_Qinv(q) : gsl_cdf_ugaussian_Pinv(q);
+        const double x = a[0] + a[1] * z;
+        return x < a[2] ? a[2] : x > a[3] ? a[3] : x;
+    }
+    }
+}
+
+/* ---- one sample -------------------------------------------------------- */
+
+typedef struct {
+    size_t steady_begin;
+    gd_summary_acc acc;
+    size_t keep_begin, first_row;
+    double t_first_s;
+    double *keep[GD_PERIODICITY_SIGNALS];
+    const gd_signal *psig;
+    gd_output_csv *csv;
+} sample_sink;
+
+static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    sample_sink *k = ctx;
+    if (k->csv != NULL) {
+        gd_status st =
+            gd_output_csv_row_te(k->csv, row->index, row->t_s, row->signal, row->te_m, err);
+        if (st != GD_OK)
+            return st;
+    }
+    const size_t i = row->index;
+    if (i >= k->steady_begin)
+        gd_summary_acc_add_te(&k->acc, row->signal, row->te_m);
+    if (i == k->first_row)
+        k->t_first_s = row->t_s;
+    if (i >= k->keep_begin)
+        for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+            k->keep[q][i - k->keep_begin] = row->signal[k->psig[q]];
+    return GD_OK;
+}
+
+static void fail_row(gd_mc_row *row)
+{
+    for (int o = 0; o < GD_MC_OUTPUTS; o++)
+        row->output[o] = NAN;
+    snprintf(row->periodicity, sizeof row->periodicity, "%s", "failed");
+    row->ok = false;
+}
+
+/* Solves model m into row; csv_path not NULL: its response.csv too. */
+static gd_status solve_model(const gd_model *m, const char *csv_path, gd_mc_row *row,
+                             gd_error *err)
+{
+    gd_solve_layout layout;
+    gd_status st = gd_solve_layout_of(m, &layout, err);
+    if (st != GD_OK)
+        return st;
+    const size_t mp = m->spec.spectrum_periods > 0 ? (size_t)m->spec.spectrum_periods : 0;
+    gd_periodicity_plan plan;
+    st = gd_periodicity_plan_make(layout.rows, layout.steady_begin, layout.dt_row_s,
+                                  m->mesh_period_s, mp > 0 ? mp + 1 : 0, &plan, err);
+    if (st != GD_OK)
+        return st;
+    const size_t keep_begin = plan.keep_begin < layout.rows ? plan.keep_begin : layout.rows;
+    const size_t keep_rows = layout.rows - keep_begin;
+    const size_t n_keep = GD_PERIODICITY_SIGNALS * keep_rows;
+    const size_t n_scratch = GD_PERIODICITY_SIGNALS * (plan.samples + 1);
+    if (keep_rows > (SIZE_MAX / sizeof(double) - n_scratch) / GD_PERIODICITY_SIGNALS)
+        return gd_error_set(err, GD_ERR_NOMEM, "%zu rows do not fit in memory", keep_rows);
+    double *buf = malloc((n_keep + n_scratch + 1) * sizeof *buf);
+    if (buf == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "out of memory for %zu rows", keep_rows);
+    sample_sink k;
+    memset(&k, 0, sizeof k);
+    k.steady_begin = layout.steady_begin;
+    gd_summary_acc_init(&k.acc, m);
+    k.keep_begin = keep_begin;
+    k.first_row = plan.first_row;
+    k.t_first_s = (double)plan.first_row * plan.dt_row_s;
+    k.psig = gd_periodicity_signals();
+    for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+        k.keep[q] = buf + (size_t)q * keep_rows;
+
+    gd_output_csv csv;
+    if (csv_path != NULL) {
+        st = gd_output_csv_open_te(&csv, csv_path, gd_model_has_excitation(m), err);
+        if (st != GD_OK) {
+            free(buf);
+            return st;
+        }
+        k.csv = &csv;
+    }
+    gd_solve_stats stats;
+    st = gd_solve_stream(m, NULL, sink_row, &k, &stats, err);
+    if (st == GD_OK)
+        gd_summary_acc_set_contact(&k.acc, &stats.contact);
+    if (csv_path != NULL) {
+        if (st == GD_OK)
+            st = gd_output_csv_finish(&csv, err);
+        else
+            gd_output_csv_abort(&csv);
+        if (st == GD_OK)
+            st = gd_atomic_file_commit(&csv.file, err);
+    }
+    gd_periodicity per;
+    if (st == GD_OK) {
+        const double *x[GD_PERIODICITY_SIGNALS];
+        for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+            x[q] = k.keep[q];
+        st = gd_periodicity_classify_rows(&plan, x, keep_begin, k.t_first_s, buf + n_keep,
+                                          &per, err);
+    }
+    free(buf);
+    if (st != GD_OK)
+        return st;
+    gd_summary sm;
+    gd_summary_acc_finish(&k.acc, m, &sm);
+    row->output[GD_MC_OUT_DYNAMIC_FACTOR] = sm.dynamic_factor;
+    row->output[GD_MC_OUT_F_N_MAX] = sm.steady[GD_SIG_F_N].max;
+    row->output[GD_MC_OUT_DELTA_RMS] = sm.steady[GD_SIG_DELTA].rms;
+    row->output[GD_MC_OUT_DELTA_P2P] = sm.steady[GD_SIG_DELTA].p2p;
+    row->output[GD_MC_OUT_CONTACT_LOSS] = sm.loss_fraction;
+    row->output[GD_MC_OUT_BACKSIDE] = sm.backside_fraction;
+    snprintf(row->periodicity, sizeof row->periodicity, "%s", per.class_name);
+    row->ok = true;
+    return GD_OK;
+}
+
+/* Whether a failed solve is the sample's (bad values, divergence) and not
+ * the machine's (memory, files). */
+static bool sample_fault(gd_status st) { return st == GD_ERR_INPUT || st == GD_ERR_NUMERIC; }
+
+gd_status gd_mc_solve_sample(const gd_mc_plan *p, size_t i, const char *save_dir,
+                             gd_mc_row *row, gd_error *err)
+{
+    assert(p != NULL && row != NULL && i < p->spec.samples);
+    memset(row, 0, sizeof *row);
+    row->sample = i;
+    gd_error local;
+    gd_error_init(&local);
+    gd_error *e = err != NULL ? err : &local;
+    gd_case_spec *spec = malloc(sizeof *spec);
+    if (spec == NULL) {
+        fail_row(row);
+        return gd_error_set(e, GD_ERR_NOMEM, "montecarlo '%s': sample %zu: out of memory",
+                            p->spec.name, i);
+    }
+    *spec = p->base;
+    gd_status st = GD_OK;
+    for (size_t j = 0; j < p->spec.n_inputs; j++)
+        row->input[j] = gd_mc_draw(p, i, j);
+    for (size_t j = 0; j < p->spec.n_inputs && st == GD_OK; j++) {
+        char text[40];
+        snprintf(text, sizeof text, "%.17g", row->input[j]);
+        st = gd_casefile_apply_override(spec, p->spec.input[j].key, text, e);
+    }
+    char csv_path[GD_ATOMIC_PATH_MAX];
+    const char *csv = NULL;
+    if (st == GD_OK && save_dir != NULL) {
+        char dir[GD_ATOMIC_PATH_MAX];
+        if ((size_t)snprintf(dir, sizeof dir, "%s/sample-%05zu", save_dir, i) >= sizeof dir ||
+            (size_t)snprintf(csv_path, sizeof csv_path, "%s/response.csv", dir) >=
+                sizeof csv_path)
+            st = gd_error_set(e, GD_ERR_IO, "'%s': path too long", save_dir);
+        if (st == GD_OK)
+            st = gd_atomic_file_mkdirs(dir, e);
+        csv = csv_path;
+        if (st != GD_OK) {
+            free(spec);
+            fail_row(row);
+            return st;
+        }
+    }
+    gd_model m;
+    if (st == GD_OK) {
+        st = gd_model_resolve(spec, &m, e);
+        if (st == GD_OK) {
+            st = solve_model(&m, csv, row, e);
+            gd_model_fini(&m);
+        }
+    }
+    free(spec);
+    if (st == GD_OK)
+        return GD_OK;
+    fail_row(row);
+    char msg[GD_ERROR_MESSAGE_MAX];
+    snprintf(msg, sizeof msg, "%s", e->message);
+    gd_error_init(e);
+    gd_error_set(e, st, "montecarlo '%s': sample %zu: %s", p->spec.name, i, msg);
+    return sample_fault(st) ? GD_OK : st;
+}
+
+/* ---- the whole section ------------------------------------------------- */
+
+typedef struct {
+    const gd_mc_plan *plan;
+    gd_mc_row *rows;
+    gd_status *st;
+    gd_error *err;               /* per worker */
+    char **sample_msg;           /* per sample: the failure, or NULL */
+    const char *save_dir;
+    gd_mc_progress_fn progress;
+    void *user;
+    size_t done, failed;
+    gd_status first;
+    gd_error first_err;
+    double t0;
+} run_ctx;
+
+static void work(size_t i, int worker, void *ctx)
+{
+    run_ctx *c = ctx;
+    gd_error *e = &c->err[worker];
+    gd_error_init(e);
+    c->st[i] = gd_mc_solve_sample(c->plan, i, c->save_dir, &c->rows[i], e);
+    if (!c->rows[i].ok) {
+        const size_t len = strlen(e->message);
+        c->sample_msg[i] = malloc(len + 1);
+        if (c->sample_msg[i] != NULL)
+            memcpy(c->sample_msg[i], e->message, len + 1);
+    }
+}
+
+static void done(size_t i, void *ctx)
+{
+    run_ctx *c = ctx;
+    c->done = i + 1;
+    if (c->st[i] != GD_OK && c->first == GD_OK) {
+        c->first = c->st[i];
+        gd_error_init(&c->first_err);
+        gd_error_set(&c->first_err, c->st[i], "%s",
+                     c->sample_msg[i] != NULL ? c->sample_msg[i] : "out of memory");
+    }
+    if (!c->rows[i].ok)
+        c->failed++;
+    if (c->progress == NULL)
+        return;
+    const double t = gd_clock_seconds() - c->t0;
+    if (!c->rows[i].ok && c->st[i] == GD_OK) {
+        gd_mc_event ev = {GD_MC_SAMPLE_FAILED, c->plan->spec.name, i,      c->done,
+                          c->plan->spec.samples, c->failed, t, c->sample_msg[i]};
+        c->progress(&ev, c->user);
+    }
+    gd_mc_event ev = {GD_MC_SAMPLE, c->plan->spec.name, i, c->done, c->plan->spec.samples,
+                      c->failed, t, NULL};
+    c->progress(&ev, c->user);
+}
+
+static void tell(const run_ctx *c, gd_mc_event_kind kind, const char *name, const char *msg)
+{
+    if (c->progress == NULL)
+        return;
+    gd_mc_event ev = {kind, name, 0, c->done, c->plan != NULL ? c->plan->spec.samples : 0,
+                      c->failed, gd_clock_seconds() - c->t0, msg};
+    c->progress(&ev, c->user);
+}
+
+gd_status gd_montecarlo_run(const char *casefile, const gd_case_list *list, size_t section,
+                            int jobs, const char *out_dir, gd_mc_progress_fn progress,
+                            void *user, gd_error *err)
+{
+    assert(list != NULL && section < list->n_montecarlo && out_dir != NULL);
+    const gd_mc_spec *s = &list->montecarlo[section];
+    run_ctx c;
+    memset(&c, 0, sizeof c);
+    c.progress = progress;
+    c.user = user;
+    c.t0 = gd_clock_seconds();
+    gd_error e;
+    gd_error_init(&e);
+    gd_mc_plan *plan = NULL;
+    gd_status st = gd_mc_plan_make(list, section, &plan, &e);
+    if (st == GD_OK && casefile != NULL)
+        snprintf(plan->casefile, sizeof plan->casefile, "%s", casefile);
+    c.plan = plan;
+    const size_t N = s->samples;
+    const int workers = jobs < 1 ? 1 : jobs > GD_PARALLEL_MAX_JOBS ? GD_PARALLEL_MAX_JOBS : jobs;
+    if (st == GD_OK) {
+        c.rows = malloc(N * sizeof *c.rows);
+        c.st = malloc(N * sizeof *c.st);
+        c.sample_msg = calloc(N, sizeof *c.sample_msg);
+        c.err = calloc((size_t)workers, sizeof *c.err);
+        if (c.rows == NULL || c.st == NULL || c.sample_msg == NULL || c.err == NULL)
+            st = gd_error_set(&e, GD_ERR_NOMEM, "montecarlo '%s': out of memory for %zu samples",
+                              s->name, N);
+    }
+    gd_casedir cd;
+    bool begun = false;
+    if (st == GD_OK) {
+        st = gd_casedir_begin(&cd, out_dir, s->name, &e);
+        begun = st == GD_OK;
+    }
+    if (st == GD_OK) {
+        c.save_dir = s->save_responses ? cd.tmp_path : NULL;
+        const gd_parallel_loop loop = {NULL, work, done, &c};
+        st = gd_parallel_run(N, workers, &loop, &e);
+    }
+    if (st == GD_OK && c.first != GD_OK) {
+        st = c.first;
+        e = c.first_err;
+    }
+    char path[GD_ATOMIC_PATH_MAX];
+    if (st == GD_OK &&
+        (size_t)snprintf(path, sizeof path, "%s/samples.csv", cd.tmp_path) >= sizeof path)
+        st = gd_error_set(&e, GD_ERR_IO, "'%s': path too long", cd.tmp_path);
+    if (st == GD_OK)
+        st = gd_mc_write_samples(plan, c.rows, N, path, &e);
+    if (st == GD_OK)
+        st = gd_mc_write_statistics(plan, c.rows, N, cd.tmp_path, &e);
+    if (st == GD_OK)
+        st = gd_mc_write_params(plan, cd.tmp_path, &e);
+    if (st == GD_OK)
+        st = gd_casedir_commit(&cd, &e);
+    else if (begun)
+        gd_casedir_abort(&cd);
+    if (st == GD_OK)
+        tell(&c, GD_MC_WROTE, s->name, NULL);
+    else
+        tell(&c, GD_MC_FAILED, s->name, e.message);
+    if (c.sample_msg != NULL)
+        for (size_t i = 0; i < N; i++)
+            free(c.sample_msg[i]);
+    free(c.sample_msg);
+    free(c.rows);
+    free(c.st);
+    free(c.err);
+    gd_mc_plan_free(plan);
+    if (st != GD_OK && err != NULL)
+        *err = e;
+    return st;
+}
