@@ -406,8 +406,9 @@ static cJSON *probability_json(size_t count, size_t n, double limit, bool has_li
         const double d = 1.0 + z * z / nn;
         const double c = (p + z * z / (2.0 * nn)) / d;
         const double h = z / d * sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn));
-        a = fmax(0.0, c - h);
-        b = fmin(1.0, c + h);
+        /* exactly 0 and 1 at the ends (c - h is round-off there) */
+        a = count == 0 ? 0.0 : fmax(0.0, c - h);
+        b = count == n ? 1.0 : fmin(1.0, c + h);
     }
     cJSON *o = cJSON_CreateObject();
     bool ok = true;
