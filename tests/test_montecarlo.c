@@ -650,6 +650,88 @@ static void test_sdof_closed_form(void **state)
     gd_case_list_fini(&list);
 }
 
+/* geardyn run: the section after the cases; plain progress lines when
+ * stderr is not a terminal (one per tenth of the samples), a failed sample
+ * named and left out, the closing line; nothing with --quiet; the folder
+ * the library's at jobs 1. */
+static void test_cli(void **state)
+{
+    (void)state;
+    char path[512];
+    /* amplitudes above the mean 4.9e8 do not resolve: those samples fail */
+    write_case("cli", NULL, NULL,
+               "[montecarlo tiny]\nsamples = 20\nseed = 2\n"
+               "stiffness.amplitude_N_per_m = uniform 0.8e8 5.1e8\n",
+               path, sizeof path);
+    char cmd[2048], log[600];
+    snprintf(log, sizeof log, "%s/cli.log", work);
+    snprintf(cmd, sizeof cmd, "'%s' run '%s' --out '%s/cli' --jobs 2 2>'%s'", GD_GEARDYN_EXE,
+             path, work, log);
+    assert_int_equal(system(cmd), 0);
+    char *text = gd_test_read_file(log, NULL);
+    assert_non_null(text);
+    assert_null(strchr(text, '\r'));
+    assert_int_equal(strncmp(text, "geardyn: base: wrote ", 21), 0);
+    size_t progress = 0;
+    for (const char *q = text; (q = strstr(q, "geardyn: tiny: ")) != NULL; q++)
+        progress += strncmp(strstr(q, ": ") + 8, "wrote", 5) != 0;
+    assert_int_equal(progress, 10);   /* at 1, 3, ..., 19 of 20 */
+    assert_non_null(strstr(text, "\ngeardyn: tiny: 1 of 20 samples, "));
+    assert_non_null(strstr(text, "\ngeardyn: montecarlo 'tiny': sample "));
+    assert_non_null(strstr(text, "must be smaller than the mean 4.9e+08 N/m\n"));
+    char want[700];
+    snprintf(want, sizeof want,
+             "\ngeardyn: tiny: wrote %s/cli/tiny/ (samples.csv, statistics.json, params.json); "
+             "20 samples in ",
+             work);
+    const char *closing = strstr(text, want);
+    assert_non_null(closing);
+    assert_non_null(strstr(closing, " failed (left out of the statistics)\n"));
+    free(text);
+
+    /* the library's own run at jobs 1: the same bytes */
+    gd_case_list list;
+    load(path, &list);
+    gd_error err;
+    gd_error_init(&err);
+    char out[600];
+    snprintf(out, sizeof out, "%s/lib", work);
+    if (gd_montecarlo_run(path, &list, 0, 1, out, NULL, NULL, &err) != GD_OK)
+        fail_msg("%s", err.message);
+    gd_case_list_fini(&list);
+    const char *const files[] = {"samples.csv", "statistics.json", "params.json"};
+    for (size_t f = 0; f < 3; f++) {
+        char x[700], y[700];
+        snprintf(x, sizeof x, "%s/cli/tiny/%s", work, files[f]);
+        snprintf(y, sizeof y, "%s/tiny/%s", out, files[f]);
+        gd_test_assert_same_file(x, y);
+    }
+    /* failed rows: empty outputs, "failed", counted */
+    char f[700];
+    snprintf(f, sizeof f, "%s/tiny/statistics.json", out);
+    cJSON *j = read_json(f);
+    const double failed = jnum(j, "failed");
+    assert_true(failed > 0.0 && failed < 20.0);
+    const cJSON *df = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(j, "outputs"), "dynamic_factor");
+    assert_true(jnum(df, "count") == 20.0 - failed);
+    cJSON_Delete(j);
+    snprintf(f, sizeof f, "%s/tiny/samples.csv", out);
+    text = gd_test_read_file(f, NULL);
+    assert_non_null(text);
+    assert_non_null(strstr(text, ",,,,,,,failed\n"));
+    free(text);
+
+    snprintf(cmd, sizeof cmd, "'%s' run '%s' --out '%s/cli' --quiet 2>'%s'", GD_GEARDYN_EXE,
+             path, work, log);
+    assert_int_equal(system(cmd), 0);
+    size_t len;
+    text = gd_test_read_file(log, &len);
+    assert_non_null(text);
+    assert_int_equal(len, 0);
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -659,6 +741,7 @@ int main(void)
         cmocka_unit_test(test_latin_hypercube),
         cmocka_unit_test(test_moments),
         cmocka_unit_test(test_sdof_closed_form),
+        cmocka_unit_test(test_cli),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -307,9 +307,10 @@ static gd_status solve_model(const gd_model *m, const char *csv_path, gd_mc_row 
     return GD_OK;
 }
 
-/* Whether a failed solve is the sample's (bad values, divergence) and not
- * the machine's (memory, files). */
-static bool sample_fault(gd_status st) { return st == GD_ERR_INPUT || st == GD_ERR_NUMERIC; }
+/* Whether a failed solve is the sample's (values that do not resolve
+ * together, an unphysical stiffness, a divergence, ...) and not the
+ * machine's (memory, files). */
+static bool sample_fault(gd_status st) { return st != GD_ERR_NOMEM && st != GD_ERR_IO; }
 
 gd_status gd_mc_solve_sample(const gd_mc_plan *p, size_t i, const char *save_dir,
                              gd_mc_row *row, gd_error *err)
