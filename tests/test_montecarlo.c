@@ -672,14 +672,15 @@ static void test_cli(void **state)
     assert_non_null(text);
     assert_null(strchr(text, '\r'));
     assert_int_equal(strncmp(text, "geardyn: base: wrote ", 21), 0);
+    char want[1024];
     size_t progress = 0;
     for (const char *q = text; (q = strstr(q, "geardyn: tiny: ")) != NULL; q++)
         progress += strncmp(strstr(q, ": ") + 8, "wrote", 5) != 0;
     assert_int_equal(progress, 10);   /* at 1, 3, ..., 19 of 20 */
     assert_non_null(strstr(text, "\ngeardyn: tiny: 1 of 20 samples, "));
-    assert_non_null(strstr(text, "\ngeardyn: montecarlo 'tiny': sample "));
+    snprintf(want, sizeof want, "\ngeardyn: %s:41: montecarlo 'tiny': sample ", path);
+    assert_non_null(strstr(text, want));
     assert_non_null(strstr(text, "must be smaller than the mean 4.9e+08 N/m\n"));
-    char want[700];
     snprintf(want, sizeof want,
              "\ngeardyn: tiny: wrote %s/cli/tiny/ (samples.csv, statistics.json, params.json); "
              "20 samples in ",

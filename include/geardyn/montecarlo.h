@@ -92,7 +92,8 @@ typedef struct {
 /* Solves sample i (< samples) into *row. Thread-safe; allocates only for
  * the call; the row's bits depend on (plan, i) alone. A sample that does
  * not resolve or diverges is no error: GD_OK with row->ok false and err
- * set to why (when err is not NULL). save_dir not NULL: also writes the
+ * set to why (when err is not NULL): "FILE:LINE: montecarlo 'NAME':
+ * sample I: why", LINE the section header's. save_dir not NULL: also writes the
  * sample's response.csv into save_dir/sample-NNNNN/ (its number, at least
  * five digits). Other statuses: out of memory, or a file not written. */
 GD_API gd_status gd_mc_solve_sample(const gd_mc_plan *p, size_t i, const char *save_dir,
@@ -146,8 +147,8 @@ typedef void (*gd_mc_progress_fn)(const gd_mc_event *ev, void *user);
  * is written): the samples `jobs` at once (<= 1: on the calling thread;
  * the files are the same bytes whatever jobs is), then samples.csv,
  * statistics.json, params.json, and with save_responses the samples'
- * response.csv. casefile: the path for messages (NULL: the base case's
- * source_path). Failed samples are told (SAMPLE_FAILED), written as
+ * response.csv. casefile: the path the samples' messages name (NULL: the
+ * base case's source_path, the path the case file was loaded from). Failed samples are told (SAMPLE_FAILED), written as
  * failed rows and left out of the statistics: no error. Returns GD_OK
  * when the folder was written, else the first failure (err). */
 GD_API gd_status gd_montecarlo_run(const char *casefile, const gd_case_list *list,

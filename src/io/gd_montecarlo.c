@@ -368,7 +368,9 @@ gd_status gd_mc_solve_sample(const gd_mc_plan *p, size_t i, const char *save_dir
     char msg[GD_ERROR_MESSAGE_MAX];
     snprintf(msg, sizeof msg, "%s", e->message);
     gd_error_init(e);
-    gd_error_set(e, st, "montecarlo '%s': sample %zu: %s", p->spec.name, i, msg);
+    gd_error_set(e, st, "%s:%d: montecarlo '%s': sample %zu: %s",
+                 p->casefile[0] != '\0' ? p->casefile : p->base.source_path, p->spec.line,
+                 p->spec.name, i, msg);
     return sample_fault(st) ? GD_OK : st;
 }
 
