@@ -244,6 +244,24 @@ static void test_parse(void **state)
     gd_case_list_fini(&list);
     assert_int_equal(list.n_montecarlo, 0);
     assert_null(list.montecarlo);
+
+    /* study = picks that study's first case; case = must be one of it */
+    const char *two = "[study tq]\noperation.pinion_torque_N_m = 100, 200\nids = a, b\n"
+                      "[study sp]\noperation.pinion_speed_rpm = 300, 400\nids = c, d\n"
+                      "[montecarlo m]\nsamples = 3\nstudy = sp\n"
+                      "damping.mesh_ratio = uniform 0.03 0.07\n";
+    write_case("parse", NULL, NULL, two, path, sizeof path);
+    load(path, &list);
+    assert_int_equal(list.montecarlo[0].base_case, 2);   /* c */
+    gd_case_list_fini(&list);
+    char text[512];
+    snprintf(text, sizeof text, "%scase = b\n", two);
+    write_case("parse", NULL, NULL, text, path, sizeof path);
+    gd_error_init(&err);
+    assert_int_equal(gd_casefile_load(path, &list, &err), GD_ERR_INPUT);
+    snprintf(want, sizeof want,
+             "%s/parse.ini:51: montecarlo 'm': case = b is not a case of study = sp", work);
+    assert_string_equal(err.message, want);
 }
 
 /* ---- sampling ---------------------------------------------------------- */
