@@ -19,3 +19,7 @@ gd_add_test(test_report_sweep LIBS geardyn_report)
 # report it runs: slow).
 gd_add_test(test_review SLOW LIBS geardyn_report)
 add_dependencies(test_review geardyn)
+# The load-capacity chapter, the rating's design-review columns, the
+# [review] safety minimums and the sweep's safety-factor figures on the
+# hand-made tests/data/rating (with the sweep fixture).
+gd_add_test(test_report_rating LIBS geardyn_report)

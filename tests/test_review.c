@@ -97,7 +97,7 @@ static void test_row(void **state)
     (void)state;
     gdr_case_results c;
     fake_case(&c, "a", 2000.0);
-    gdr_review_limits lim = {true, 1.5, 15.0, 0};
+    gdr_review_limits lim = {true, 1.5, 15.0, 0, NAN, NAN};
     gdr_review_row r;
     gdr_review_row_compute(&c, &lim, &r);
     assert_true(r.solved);
@@ -112,7 +112,7 @@ static void test_row(void **state)
     assert_int_equal(r.contact_badge, GDR_BADGE_PASS);          /* 25 % of the deflection */
     assert_int_equal(r.verdict, GDR_BADGE_WARN);
     /* without limits: the same numbers, no badges */
-    gdr_review_limits none = {false, NAN, NAN, -1};
+    gdr_review_limits none = {false, NAN, NAN, -1, NAN, NAN};
     gdr_review_row_compute(&c, &none, &r);
     assert_int_equal(r.verdict, GDR_BADGE_NONE);
     gd_assert_rel(r.resonance_margin_percent, 15.0, 1e-12);
@@ -133,7 +133,7 @@ static void test_csv_bytes(void **state)
     fake_case(&c[1], "b", 2000.0);
     c[1].summary.dynamic_factor = 1.75;
     c[1].summary.loss_fraction = 0.125;
-    gdr_review_limits lim = {true, 1.5, 15.0, 0};
+    gdr_review_limits lim = {true, 1.5, 15.0, 0, NAN, NAN};
     gdr_review_row rows[3];
     gdr_review_row_compute(&c[0], &lim, &rows[0]);
     gdr_review_row_compute(&c[1], &lim, &rows[1]);
@@ -149,16 +149,17 @@ static void test_csv_bytes(void **state)
         gdr_buf_str(&b),
         "case,solved,dynamic_factor,F_n_max_N,F_n_min_N,contact_margin_m,contact_margin_share,"
         "loss_fraction,backside_fraction,periodicity,resonance_speed_rpm,resonance_margin_percent,"
-        "dynamic_factor_verdict,resonance_verdict,contact_verdict,verdict\n"
+        "dynamic_factor_verdict,resonance_verdict,contact_verdict,verdict,S_H_min_method_B,"
+        "S_F_min_method_B,S_H_min_sim,S_F_min_sim,S_H_limit,S_F_limit,safety_verdict\n"
         "a,true,1.4,2500,1250,9.999999999999972e-07,0.24999999999999958,0,0,period-1,2300,15,"
-        "warn,warn,pass,warn\n"
+        "warn,warn,pass,warn,,,,,,,\n"
         "b,true,1.75,2500,1250,9.999999999999972e-07,0.24999999999999958,0.125,0,period-1,2300,15,"
-        "fail,warn,fail,fail\n"
-        "c,false,,,,,,,,,,,,,,\n");
+        "fail,warn,fail,fail,,,,,,,\n"
+        "c,false,,,,,,,,,,,,,,,,,,,,,\n");
     gdr_buf_fini(&b);
 
     /* review.json: without [review] the limits and every verdict are null */
-    gdr_review_limits none = {false, NAN, NAN, -1};
+    gdr_review_limits none = {false, NAN, NAN, -1, NAN, NAN};
     gdr_review_row_compute(&c[0], &none, &rows[0]);
     cJSON *j = gdr_review_json(rows, 1, &none);
     assert_non_null(j);
@@ -250,7 +251,8 @@ static void test_casefile_sections(void **state)
          "%s:%d: contact_loss_allowed = maybe: must be true or false"},
         {"[review]\ndynamic_factor = 1.5\n",
          "%s:%d: unknown key 'dynamic_factor' in [review]; its keys are dynamic_factor_max, "
-         "resonance_margin_min_percent, contact_loss_allowed"},
+         "resonance_margin_min_percent, contact_loss_allowed, safety_contact_min, "
+         "safety_bending_min"},
         {"[reproduces]\nclaims = paper-2020\n", "%s:%d: claims = paper-2020: must be paper-2019"},
         {"[report]\nanimate = nosuch\n", "%s:%d: animate = nosuch: no case with this id in the file"},
     };

@@ -73,6 +73,8 @@ typedef struct {
     double dynamic_factor_max;            /* NaN: no limit */
     double resonance_margin_min_percent;  /* NaN: no limit */
     int contact_loss_allowed;             /* -1: no limit; 0: false; 1: true */
+    double safety_contact_min;            /* minimum S_H of a rating; NaN: not given */
+    double safety_bending_min;            /* minimum S_F of a rating; NaN: not given */
     bool reproduces;                      /* the file has a [reproduces] section */
     char reference[GD_REPORT_TEXT_MAX];   /* free text, "" if not given */
     char doi[GD_REPORT_TEXT_MAX];         /* free text, "" if not given */

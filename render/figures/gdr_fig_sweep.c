@@ -41,8 +41,7 @@ static const gdr_marker branch_marker[2] = {GDR_MARKER_CIRCLE, GDR_MARKER_TRIANG
 static const gdr_dash branch_dash[2] = {GDR_DASH_SOLID, GDR_DASH_DASHED};
 static const char *const branch_label[2] = {"up sweep", "down sweep"};
 
-/* The x of a point: the speed for a speed sweep, else the swept value. */
-static double point_x(const gdr_sweep *s, const gdr_sweep_point *p)
+double gdr_fig_sweep_x(const gdr_sweep *s, const gdr_sweep_point *p)
 {
     return gdr_sweep_is_speed(s) ? p->pinion_speed_rpm : p->swept_value;
 }
@@ -68,7 +67,7 @@ static void x_range(const gdr_sweep *s, double *lo, double *hi)
     *hi = -INFINITY;
     for (int d = 0; d < 2; ++d)
         for (size_t i = 0; i < s->branch[d].n; ++i) {
-            double x = point_x(s, &s->branch[d].pt[i]);
+            double x = gdr_fig_sweep_x(s, &s->branch[d].pt[i]);
             *lo = fmin(*lo, x);
             *hi = fmax(*hi, x);
         }
@@ -98,7 +97,7 @@ static gd_status add_branch(const gdr_sweep *s, gdr_axes *a, int d, size_t off, 
         return gd_error_set(err, GD_ERR_NOMEM, "sweep figure: out of memory");
     }
     for (size_t i = 0; i < b->n; ++i) {
-        x[i] = point_x(s, &b->pt[i]);
+        x[i] = gdr_fig_sweep_x(s, &b->pt[i]);
         y[i] = scale * *(const double *)(const void *)((const char *)&b->pt[i] + off);
     }
     gdr_series_style st = {.label = label ? label : branch_label[d],
@@ -177,7 +176,7 @@ static double branch_at(const gdr_sweep *s, int d, double x)
 {
     const gdr_sweep_branch *b = &s->branch[d];
     for (size_t i = 0; i + 1 < b->n; ++i) {
-        double x0 = point_x(s, &b->pt[i]), x1 = point_x(s, &b->pt[i + 1]);
+        double x0 = gdr_fig_sweep_x(s, &b->pt[i]), x1 = gdr_fig_sweep_x(s, &b->pt[i + 1]);
         double lo = fmin(x0, x1), hi = fmax(x0, x1);
         if (x >= lo && x <= hi && hi > lo) {
             double u = (x - x0) / (x1 - x0);
@@ -204,7 +203,7 @@ static size_t contact_loss_bands(const gdr_sweep *s, gdr_axes *a, gd_error *err)
     for (int d = 0; d < 2; ++d)
         for (size_t i = 0; i < s->branch[d].n; ++i) {
             const gdr_sweep_point *p = &s->branch[d].pt[i];
-            double v = point_x(s, p);
+            double v = gdr_fig_sweep_x(s, p);
             size_t k = 0;
             while (k < m && x[k] != v)
                 k++;
@@ -243,12 +242,9 @@ done:
     return bands;
 }
 
-/* A figure of one panel against the swept value, SWEEP_FIG_H high, its
- * legend outside the data: the frame the single-panel sweep figures share.
- * NULL (err set) when the figure cannot be made. */
-static gdr_figure *single_panel(gdr_fig_ctx *ctx, const gdr_sweep *s, const char *title,
-                                const char *y_markup, const char *y_unit, gdr_axes **axes,
-                                gd_error *err)
+gdr_figure *gdr_fig_sweep_single_panel(gdr_fig_ctx *ctx, const gdr_sweep *s, const char *title,
+                                       const char *y_markup, const char *y_unit,
+                                       gdr_axes **axes, gd_error *err)
 {
     char tm[2 * GDR_FIGURE_TEXT_MAX];
     gdr_plot_escape(title, tm, sizeof tm, err);
@@ -270,7 +266,7 @@ static gd_status fig_dynamic_factor(gdr_fig_ctx *ctx, const gdr_sweep *s, gd_err
     snprintf(title, sizeof title, "Sweep %s: dynamic factor", s->name);
     snprintf(name, sizeof name, "sweep_%s_dynamic_factor", s->name);
     gdr_axes *a = NULL;
-    gdr_figure *f = single_panel(ctx, s, title, "dynamic factor", "", &a, err);
+    gdr_figure *f = gdr_fig_sweep_single_panel(ctx, s, title, "dynamic factor", "", &a, err);
     if (f == NULL)
         return err->status;
     for (int d = 0; d < 2; ++d)
@@ -388,7 +384,7 @@ static gd_status fig_bifurcation(gdr_fig_ctx *ctx, const gdr_sweep *s, gd_error 
              s->name);
     snprintf(name, sizeof name, "sweep_%s_bifurcation", s->name);
     gdr_axes *a = NULL;
-    gdr_figure *f = single_panel(ctx, s, title, "<i>δ</i> once per mesh period", "m", &a, err);
+    gdr_figure *f = gdr_fig_sweep_single_panel(ctx, s, title, "<i>δ</i> once per mesh period", "m", &a, err);
     if (f == NULL)
         return err->status;
     for (int d = 0; d < 2; ++d) {
@@ -465,7 +461,7 @@ static gd_status fig_orders(gdr_fig_ctx *ctx, const gdr_sweep *s, gd_error *err)
         /* ascending x: the down branch's rows reversed */
         for (size_t i = 0; i < b->n; ++i) {
             size_t r = d == GDR_SWEEP_UP ? i : b->n - 1 - i;
-            x[i] = point_x(s, &b->pt[r]);
+            x[i] = gdr_fig_sweep_x(s, &b->pt[r]);
             for (int k = 0; k < GDR_SWEEP_ORDERS; ++k)
                 z[(size_t)k * b->n + i] = b->pt[r].order_m[k];
         }
@@ -489,7 +485,7 @@ static gd_status fig_contact_loss(gdr_fig_ctx *ctx, const gdr_sweep *s, gd_error
     snprintf(title, sizeof title, "Sweep %s: time share of contact loss", s->name);
     snprintf(name, sizeof name, "sweep_%s_contact_loss", s->name);
     gdr_axes *a = NULL;
-    gdr_figure *f = single_panel(ctx, s, title, "time share", "", &a, err);
+    gdr_figure *f = gdr_fig_sweep_single_panel(ctx, s, title, "time share", "", &a, err);
     if (f == NULL)
         return err->status;
     bool backside = false;
@@ -508,7 +504,7 @@ static gd_status fig_contact_loss(gdr_fig_ctx *ctx, const gdr_sweep *s, gd_error
             double *x = malloc(b->n * sizeof *x), *y = malloc(b->n * sizeof *y);
             if (x != NULL && y != NULL) {
                 for (size_t i = 0; i < b->n; ++i) {
-                    x[i] = point_x(s, &b->pt[i]);
+                    x[i] = gdr_fig_sweep_x(s, &b->pt[i]);
                     y[i] = b->pt[i].backside_time_fraction;
                 }
                 gdr_series_style st = {.label = back_label[d], .style = GDR_STYLE_LINE_MARKERS,
@@ -554,6 +550,8 @@ static gd_status draw_one(gdr_fig_ctx *ctx, const gdr_sweep *s, gd_error *err)
         st = fig_orders(ctx, s, err);
     if (st == GD_OK)
         st = fig_contact_loss(ctx, s, err);
+    if (st == GD_OK) /* the safety factors of rating.csv, when the sweep has one */
+        st = gdr_fig_sweep_rating(ctx, s, err);
     return st;
 }
 

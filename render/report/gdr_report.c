@@ -2,8 +2,8 @@
  * draws on the claims check, the template fill, and the two files
  * (index.html, report.css) written atomically beside the figures.
  *
- * Which chapters: the design review, the studies and the cases always
- * (each only with content); the paper's chapters only when the case file
+ * Which chapters: the design review, the load capacity, the studies and
+ * the cases always (each only with content); the paper's chapters only when the case file
  * has [reproduces] (report_settings.json). The navigation lists exactly
  * the chapters written (gdr_rep_section_open).
  *
@@ -221,6 +221,7 @@ static const struct {
     section_fn fn;
 } sections[] = {
     {always, gdr_report_sec_summary},
+    {always, gdr_report_sec_rating},
     {paper_only, gdr_report_sec_paper},
     {always, gdr_report_sec_studies},
     {always, gdr_report_sec_cases},

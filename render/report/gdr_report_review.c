@@ -47,6 +47,35 @@ static void review_cell(gdr_buf *b, const char *key, double value, double scale,
     gdr_buf_append(b, "</td>");
 }
 
+static double smaller(double a, double b)
+{
+    return isnan(b) ? a : isnan(a) ? b : fmin(a, b);
+}
+
+/* The smallest S_H and S_F of a rated case under either K_v, with the
+ * rating's badge and a link to its chapter; "—" for a case without one. */
+static void safety_cell(gdr_buf *b, const gdr_review_row *r)
+{
+    gdr_buf_append(b, "<td class=\"num\">");
+    if (r->rating == 0) {
+        gdr_buf_append(b, "—</td>");
+        return;
+    }
+    gdr_buf_append(b, "<a href=\"#rating-");
+    gdr_buf_escape(b, r->case_id);
+    gdr_buf_append(b, "\">");
+    if (r->rating < 0) {
+        gdr_buf_append(b, "unreadable");
+    } else {
+        gdr_buf_number(b, smaller(r->S_H_min_B, r->S_H_min_sim), 3);
+        gdr_buf_append(b, ", ");
+        gdr_buf_number(b, smaller(r->S_F_min_B, r->S_F_min_sim), 3);
+    }
+    gdr_buf_append(b, "</a>");
+    badge(b, r->safety_badge);
+    gdr_buf_append(b, "</td>");
+}
+
 static void limits_text(const gdr_review_limits *l, gdr_buf *b)
 {
     if (!l->set) {
@@ -239,8 +268,16 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
                       "<th class=\"num\">contact margin (μm)</th><th class=\"num\">of mean δ (%)</th>"
                       "<th class=\"num\">contact-loss time share (%)</th><th class=\"num\">back-side time share (%)</th>"
                       "<th>periodicity</th><th class=\"num\">nearest resonance (rpm)</th>"
-                      "<th class=\"num\">margin (%)</th><th>verdict</th></tr></thead><tbody>\n");
-    const int failed_span = 11;
+                      "<th class=\"num\">margin (%)</th>");
+    /* the load capacity's column only when some case is rated (gdr_report_rating.c) */
+    bool rated = false;
+    for (size_t i = 0; i < res->count && ctx->rows; i++)
+        rated = rated || ctx->rows[i].rating != 0;
+    if (rated)
+        gdr_buf_append(b, "<th class=\"num\">smallest <var>S</var><sub>H</sub>, "
+                          "<var>S</var><sub>F</sub></th>");
+    gdr_buf_append(b, "<th>verdict</th></tr></thead><tbody>\n");
+    const int failed_span = rated ? 12 : 11;
     for (size_t i = 0; i < res->count && ctx->rows; i++) {
         const gdr_case_results *c = &res->cases[i];
         const gdr_review_row *r = &ctx->rows[i];
@@ -270,6 +307,8 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
         review_cell(b, "resonance_speed_rpm", r->resonance_speed_rpm, 1.0, 4, GDR_BADGE_NONE);
         review_cell(b, "resonance_margin_percent", r->resonance_margin_percent, 1.0, 3,
                     r->resonance_badge);
+        if (rated)
+            safety_cell(b, r);
         gdr_buf_append(b, "<td>");
         if (r->verdict == GDR_BADGE_NONE)
             gdr_buf_append(b, "—");

@@ -2,7 +2,8 @@
  * (gdr_review.h says what each number is read from and how a badge is
  * decided). The numbers are picked from the case's summary.json,
  * params.json and modes.json as the study wrote them; the only arithmetic
- * here is the margins (a difference and a ratio of two of them).
+ * here is the margins (a difference and a ratio of two of them) and the
+ * smallest of a rating's safety factors.
  *
  * review.csv and review.json print every number as the shortest text that
  * reads back the same double (gd_json_format_number), so that the two files
@@ -19,6 +20,7 @@
 
 #include "gd_atomic_file.h"
 #include "gd_json.h"
+#include "gdr_rating_results.h"
 
 const char *gdr_badge_name(gdr_badge b)
 {
@@ -43,12 +45,16 @@ void gdr_review_limits_from_json(const cJSON *settings, gdr_review_limits *out)
     out->dynamic_factor_max = NAN;
     out->resonance_margin_min_percent = NAN;
     out->contact_loss_allowed = -1;
+    out->safety_contact_min = NAN;
+    out->safety_bending_min = NAN;
     const cJSON *r = cJSON_GetObjectItemCaseSensitive(settings, "review");
     if (!cJSON_IsObject(r))
         return;
     out->set = true;
     out->dynamic_factor_max = jnum(r, "dynamic_factor_max");
     out->resonance_margin_min_percent = jnum(r, "resonance_margin_min_percent");
+    out->safety_contact_min = jnum(r, "safety_contact_min");
+    out->safety_bending_min = jnum(r, "safety_bending_min");
     const cJSON *c = cJSON_GetObjectItemCaseSensitive(r, "contact_loss_allowed");
     if (cJSON_IsBool(c))
         out->contact_loss_allowed = cJSON_IsTrue(c) ? 1 : 0;
@@ -101,6 +107,8 @@ void gdr_review_row_compute(const gdr_case_results *c, const gdr_review_limits *
     row->loss_fraction = row->backside_fraction = NAN;
     row->resonance_speed_rpm = row->resonance_margin_percent = NAN;
     row->resonance_mode = -1;
+    row->S_H_min_B = row->S_F_min_B = row->S_H_min_sim = row->S_F_min_sim = NAN;
+    row->S_H_limit = row->S_F_limit = NAN;
     row->solved = !c->failed;
     if (c->failed)
         return;
@@ -145,6 +153,58 @@ void gdr_review_row_compute(const gdr_case_results *c, const gdr_review_limits *
     row->verdict = worst(worst(row->dynamic_factor_badge, row->resonance_badge), row->contact_badge);
 }
 
+double gdr_review_safety_contact_limit(const gdr_review_limits *lim)
+{
+    return isnan(lim->safety_contact_min) ? GDR_RATING_SAFETY_CONTACT_DEFAULT
+                                          : lim->safety_contact_min;
+}
+
+double gdr_review_safety_bending_limit(const gdr_review_limits *lim)
+{
+    return isnan(lim->safety_bending_min) ? GDR_RATING_SAFETY_BENDING_DEFAULT
+                                          : lim->safety_bending_min;
+}
+
+/* The smaller of two safety factors; NaN when either is (not computed). */
+static double smaller(double a, double b)
+{
+    return isnan(a) || isnan(b) ? NAN : fmin(a, b);
+}
+
+void gdr_review_row_rating(const char *rating_path, const gdr_review_limits *lim,
+                           gdr_review_row *row)
+{
+    if (!row->solved || !gdr_rating_file_exists(rating_path))
+        return;
+    row->S_H_limit = gdr_review_safety_contact_limit(lim);
+    row->S_F_limit = gdr_review_safety_bending_limit(lim);
+    gdr_rating r;
+    gd_error e;
+    gd_error_init(&e);
+    if (gdr_rating_load(rating_path, &r, &e) != GD_OK) {
+        row->rating = -1; /* the chapter says why */
+        row->safety_badge = GDR_BADGE_FAIL;
+        row->verdict = GDR_BADGE_FAIL;
+        return;
+    }
+    row->rating = 1;
+    const gdr_rating_stress *b = r.method_B.wheel;
+    row->S_H_min_B = smaller(b[0].S_H, b[1].S_H);
+    row->S_F_min_B = smaller(b[0].S_F, b[1].S_F);
+    gdr_badge g = worst(gdr_review_badge_min(row->S_H_min_B, row->S_H_limit),
+                        gdr_review_badge_min(row->S_F_min_B, row->S_F_limit));
+    if (r.simulated.present) {
+        const gdr_rating_stress *m = r.simulated.wheel;
+        row->S_H_min_sim = smaller(m[0].S_H, m[1].S_H);
+        row->S_F_min_sim = smaller(m[0].S_F, m[1].S_F);
+        g = worst(g, worst(gdr_review_badge_min(row->S_H_min_sim, row->S_H_limit),
+                           gdr_review_badge_min(row->S_F_min_sim, row->S_F_limit)));
+    }
+    row->safety_badge = g;
+    row->verdict = worst(row->verdict, g);
+    gdr_rating_fini(&r);
+}
+
 gdr_review_row *gdr_review_rows(const gdr_results *res, const gdr_review_limits *lim)
 {
     if (res->count == 0)
@@ -152,8 +212,12 @@ gdr_review_row *gdr_review_rows(const gdr_results *res, const gdr_review_limits 
     gdr_review_row *rows = calloc(res->count, sizeof *rows);
     if (rows == NULL)
         return NULL;
-    for (size_t i = 0; i < res->count; i++)
+    for (size_t i = 0; i < res->count; i++) {
         gdr_review_row_compute(&res->cases[i], lim, &rows[i]);
+        char path[GD_PATH_MAX + GD_CASE_ID_MAX + 16];
+        snprintf(path, sizeof path, "%s/%s/rating.json", res->dir, res->cases[i].info.id);
+        gdr_review_row_rating(path, lim, &rows[i]);
+    }
     return rows;
 }
 
@@ -174,7 +238,9 @@ void gdr_review_csv(const gdr_review_row *rows, size_t n, gdr_buf *out)
     gdr_buf_append(out, "case,solved,dynamic_factor,F_n_max_N,F_n_min_N,contact_margin_m,"
                         "contact_margin_share,loss_fraction,backside_fraction,periodicity,"
                         "resonance_speed_rpm,resonance_margin_percent,dynamic_factor_verdict,"
-                        "resonance_verdict,contact_verdict,verdict\n");
+                        "resonance_verdict,contact_verdict,verdict,S_H_min_method_B,"
+                        "S_F_min_method_B,S_H_min_sim,S_F_min_sim,S_H_limit,S_F_limit,"
+                        "safety_verdict\n");
     for (size_t i = 0; i < n; i++) {
         const gdr_review_row *r = &rows[i];
         /* ids are [A-Za-z0-9._-] and the classes plain words: no quoting */
@@ -189,9 +255,16 @@ void gdr_review_csv(const gdr_review_row *rows, size_t n, gdr_buf *out)
         gdr_buf_printf(out, ",%s", r->solved ? r->periodicity : "");
         csv_num(out, r->resonance_speed_rpm);
         csv_num(out, r->resonance_margin_percent);
-        gdr_buf_printf(out, ",%s,%s,%s,%s\n", gdr_badge_name(r->dynamic_factor_badge),
+        gdr_buf_printf(out, ",%s,%s,%s,%s", gdr_badge_name(r->dynamic_factor_badge),
                        gdr_badge_name(r->resonance_badge), gdr_badge_name(r->contact_badge),
                        gdr_badge_name(r->verdict));
+        csv_num(out, r->S_H_min_B);
+        csv_num(out, r->S_F_min_B);
+        csv_num(out, r->S_H_min_sim);
+        csv_num(out, r->S_F_min_sim);
+        csv_num(out, r->S_H_limit);
+        csv_num(out, r->S_F_limit);
+        gdr_buf_printf(out, ",%s\n", gdr_badge_name(r->safety_badge));
     }
 }
 
@@ -214,6 +287,8 @@ cJSON *gdr_review_json(const gdr_review_row *rows, size_t n, const gdr_review_li
                                lim->contact_loss_allowed < 0
                                    ? cJSON_CreateNull()
                                    : cJSON_CreateBool(lim->contact_loss_allowed));
+        ok = ok && gd_json_add_number(l, "safety_contact_min", lim->safety_contact_min);
+        ok = ok && gd_json_add_number(l, "safety_bending_min", lim->safety_bending_min);
     } else {
         ok = ok && gd_json_add(root, "limits", cJSON_CreateNull());
     }
@@ -244,6 +319,13 @@ cJSON *gdr_review_json(const gdr_review_row *rows, size_t n, const gdr_review_li
         ok = ok && gd_json_add(c, "resonance_verdict", badge_or_null(r->resonance_badge));
         ok = ok && gd_json_add(c, "contact_verdict", badge_or_null(r->contact_badge));
         ok = ok && gd_json_add(c, "verdict", badge_or_null(r->verdict));
+        ok = ok && gd_json_add_number(c, "S_H_min_method_B", r->S_H_min_B);
+        ok = ok && gd_json_add_number(c, "S_F_min_method_B", r->S_F_min_B);
+        ok = ok && gd_json_add_number(c, "S_H_min_sim", r->S_H_min_sim);
+        ok = ok && gd_json_add_number(c, "S_F_min_sim", r->S_F_min_sim);
+        ok = ok && gd_json_add_number(c, "S_H_limit", r->S_H_limit);
+        ok = ok && gd_json_add_number(c, "S_F_limit", r->S_F_limit);
+        ok = ok && gd_json_add(c, "safety_verdict", badge_or_null(r->safety_badge));
     }
     return gd_json_finish(root, ok);
 }

@@ -18,14 +18,20 @@
  *                                margin |n_res − n| / n in % (ISO 6336-1's
  *                                resonance ratio N = n / n_E1 uses the same
  *                                first harmonic of the mesh-coupled mode)
+ *   smallest safety factors      rating.json (only for a case that has one):
+ *                                min over pinion and gear of S_H and of S_F,
+ *                                under method B's K_v and under K_v,sim
  *
  * Verdicts ("badges"): a limit L that a value must not exceed (the dynamic
  * factor) passes below 0.9 L, warns in [0.9 L, L] and fails above L; a limit
  * M that a value must reach (the resonance margin) fails below M, warns in
  * [M, 1.1 M) and passes from 1.1 M: warn = within 10 % of the limit. With
  * contact_loss_allowed = false, any contact loss or back-side contact
- * fails, a contact margin below 10 % of the mean deflection warns. A
- * case's verdict is its worst badge. Without a limit, no badge.
+ * fails, a contact margin below 10 % of the mean deflection warns. The
+ * safety factors of a rated case must reach safety_contact_min (S_H) and
+ * safety_bending_min (S_F), each the default of gdr_rating_results.h when
+ * the file gives none; a rating.json that cannot be read fails. A case's
+ * verdict is its worst badge. Without a limit, no badge.
  *
  * Not here: the page around the table (gdr_report.c) and any solving.
  */
@@ -56,6 +62,8 @@ typedef struct {
     double dynamic_factor_max;            /* NaN: no limit */
     double resonance_margin_min_percent;  /* NaN: no limit */
     int contact_loss_allowed;             /* -1: no limit, 0 false, 1 true */
+    double safety_contact_min;            /* NaN: not given (a rating gets the default) */
+    double safety_bending_min;            /* NaN likewise */
 } gdr_review_limits;
 
 /* From report_settings.json's "review" (NULL or null: no limits). */
@@ -73,6 +81,11 @@ typedef struct {
     double resonance_margin_percent;      /* NaN likewise */
     int resonance_mode;                   /* -1 likewise */
     gdr_badge dynamic_factor_badge, resonance_badge, contact_badge, verdict;
+    /* The rating (gdr_review_row_rating): 0 none, 1 read, -1 unreadable. */
+    int rating;
+    double S_H_min_B, S_F_min_B, S_H_min_sim, S_F_min_sim;   /* NaN: not computed */
+    double S_H_limit, S_F_limit;          /* the limits applied; NaN without a rating */
+    gdr_badge safety_badge;               /* the worst of the four against the limits */
 } gdr_review_row;
 
 /* value must not exceed limit / must reach limit (NaN limit: NONE; NaN
@@ -86,6 +99,16 @@ gdr_badge gdr_review_badge_contact(int allowed, double loss_fraction, double bac
 /* One case's row (a failed case: solved false, numbers NaN, no badges). */
 void gdr_review_row_compute(const gdr_case_results *c, const gdr_review_limits *lim,
                             gdr_review_row *row);
+
+/* The limits a rating is judged against: the given ones, else the defaults. */
+double gdr_review_safety_contact_limit(const gdr_review_limits *lim);
+double gdr_review_safety_bending_limit(const gdr_review_limits *lim);
+
+/* Adds a solved row's rating from the file rating_path (absent: nothing
+ * changes): the smallest safety factors, their badge, and the verdict
+ * made the worst of it and the row's others. */
+void gdr_review_row_rating(const char *rating_path, const gdr_review_limits *lim,
+                           gdr_review_row *row);
 
 /* review.csv of rows (header line first, README.md "Design review"). */
 void gdr_review_csv(const gdr_review_row *rows, size_t n, gdr_buf *out);

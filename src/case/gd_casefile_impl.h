@@ -54,6 +54,9 @@ typedef struct {
     char first_list[96];              /* the list that set length, for messages */
 } gd_casefile_study;
 
+/* [review], [reproduces] and [report] keys (gd_casefile_review.c), and the [reproduces] line. */
+#define GD_CF_REPORT_LINES 10
+
 typedef struct {
     const char *path;                 /* as the user gave it: every message starts with it */
     char dir[GD_PATH_MAX];            /* its folder, "" for the current one */
@@ -84,7 +87,7 @@ typedef struct {
     size_t n_sweeps, cap_sweeps;
     int report_section;               /* a gd_casefile_report_section, or 0 */
     gd_report_settings report;
-    int report_line[8];               /* of each key of those sections (0: not set) */
+    int report_line[GD_CF_REPORT_LINES]; /* of each key of those sections (0: not set) */
 } gd_casefile_reader;
 
 /* The sections of gd_casefile_review.c (0: none of them). */

@@ -3,8 +3,10 @@
  * review"):
  *
  *   [review]      dynamic_factor_max, resonance_margin_min_percent,
- *                 contact_loss_allowed: the limits the design review
- *                 judges each case against;
+ *                 contact_loss_allowed, safety_contact_min,
+ *                 safety_bending_min: the limits the design review
+ *                 judges each case against (the last two the minimum
+ *                 safety factors S_H, S_F of a case's ISO 6336 rating);
  *   [reproduces]  reference, doi (free text), claims (the compiled-in claim
  *                 set, "paper-2019"): the cases reproduce a published study,
  *                 and the report gets the paper chapter;
@@ -30,6 +32,8 @@ void gd_report_settings_default(gd_report_settings *s)
     s->dynamic_factor_max = NAN;
     s->resonance_margin_min_percent = NAN;
     s->contact_loss_allowed = -1;
+    s->safety_contact_min = NAN;
+    s->safety_bending_min = NAN;
 }
 
 /* The keys, by section; the index is the slot of r->report_line. */
@@ -40,13 +44,17 @@ static const struct {
     {GD_CF_REVIEW, "dynamic_factor_max"},
     {GD_CF_REVIEW, "resonance_margin_min_percent"},
     {GD_CF_REVIEW, "contact_loss_allowed"},
+    {GD_CF_REVIEW, "safety_contact_min"},
+    {GD_CF_REVIEW, "safety_bending_min"},
     {GD_CF_REPRODUCES, "reference"},
     {GD_CF_REPRODUCES, "doi"},
     {GD_CF_REPRODUCES, "claims"},
     {GD_CF_REPORT, "animate"},
 };
 enum { N_KEYS = sizeof keys / sizeof keys[0] };
-_Static_assert(N_KEYS < 8, "r->report_line holds the keys and the [reproduces] line");
+_Static_assert(N_KEYS < GD_CF_REPORT_LINES, "r->report_line holds the keys and the [reproduces] line");
+/* the slots of the keys the switch below and gd_casefile_check_report name */
+enum { K_SAFETY_CONTACT = 3, K_SAFETY_BENDING = 4, K_ANIMATE = 8 };
 
 static const char *section_name(int s)
 {
@@ -148,13 +156,24 @@ void gd_casefile_report_key(gd_casefile_reader *r, const char *name, const char 
                              "%s:%d: contact_loss_allowed = %s: must be true or false", r->path,
                              r->line, value);
         break;
-    case 3:
-        text(r, name, value, s->reference, sizeof s->reference);
-        break;
-    case 4:
-        text(r, name, value, s->doi, sizeof s->doi);
+    case K_SAFETY_CONTACT:
+    case K_SAFETY_BENDING:
+        /* a safety factor is a positive ratio; above 10 is a slip of the keyboard */
+        if (!number(value, &v) || !(v > 0.0) || v > 10.0)
+            gd_casefile_fail(r, GD_ERR_INPUT, "%s:%d: %s = %s: must be a number in (0, 10]",
+                             r->path, r->line, name, value);
+        if (k == K_SAFETY_CONTACT)
+            s->safety_contact_min = v;
+        else
+            s->safety_bending_min = v;
         break;
     case 5:
+        text(r, name, value, s->reference, sizeof s->reference);
+        break;
+    case 6:
+        text(r, name, value, s->doi, sizeof s->doi);
+        break;
+    case 7:
         /* the one claim set compiled into the report (render/report/gdr_paper.c) */
         if (strcmp(value, "paper-2019") != 0)
             gd_casefile_fail(r, GD_ERR_INPUT, "%s:%d: claims = %s: must be paper-2019", r->path,
@@ -183,5 +202,5 @@ void gd_casefile_check_report(gd_casefile_reader *r, const gd_case_list *list)
                          r->path, r->report_line[N_KEYS]);
     if (r->report.animate[0] != '\0' && gd_case_list_find(list, r->report.animate) < 0)
         gd_casefile_fail(r, GD_ERR_INPUT, "%s:%d: animate = %s: no case with this id in the file",
-                         r->path, r->report_line[6], r->report.animate);
+                         r->path, r->report_line[K_ANIMATE], r->report.animate);
 }

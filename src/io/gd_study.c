@@ -169,6 +169,8 @@ static gd_status write_report_settings(const char *dir, const gd_report_settings
         ok = ok && gd_json_add(r, "contact_loss_allowed",
                                s->contact_loss_allowed < 0 ? cJSON_CreateNull()
                                                            : cJSON_CreateBool(s->contact_loss_allowed));
+        ok = ok && gd_json_add_number(r, "safety_contact_min", s->safety_contact_min);
+        ok = ok && gd_json_add_number(r, "safety_bending_min", s->safety_bending_min);
     } else {
         ok = ok && gd_json_add(root, "review", cJSON_CreateNull());
     }
