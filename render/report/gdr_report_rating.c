@@ -347,7 +347,7 @@ static void dynamic_table(gdr_report_ctx *ctx, gdr_buf *b, const gdr_rating *r, 
         }
         gdr_buf_append(b, "</tr>\n");
     }
-    gdr_buf_append(b, "<tr class=\"verdict\"><th scope=\"row\" colspan=\"2\">verdict</th>");
+    gdr_buf_append(b, "<tr class=\"rating-verdict\"><th scope=\"row\" colspan=\"2\">verdict</th>");
     for (int m = 0; m < 2; m++) {
         if (!kv[m]->present) {
             gdr_buf_append(b, "<td colspan=\"2\">—</td>");
