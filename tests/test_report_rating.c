@@ -5,6 +5,8 @@
  * safety-factor figures (render/figures/gdr_fig_rating.c), on the
  * hand-made fixtures tests/data/rating (two cases' rating.json, "pass" and
  * "fail", and a rating.csv for the sweep tests/data/sweep/run-up):
+ *   - the design review's table gets the smallest S_H, S_F per rated case
+ *     and its findings the smallest over the cases;
  *   - the chapter holds the files' numbers as the report formats them
  *     (4 significant digits, safety factors 3) under the ISO symbols, the
  *     two K_v side by side, and the badges: the "fail" case's S_F of 1.31
@@ -210,6 +212,13 @@ static void test_chapter(void **state)
     assert_has(html, "<th class=\"num\">smallest <var>S</var><sub>H</sub>, <var>S</var><sub>F</sub></th>");
     assert_has(html, "<td class=\"num\"><a href=\"#rating-fail\">0.931, 0.976</a>" BADGE("fail") "</td>");
     assert_has(html, "<td class=\"num\"><a href=\"#rating-pass\">1.36, 2.00</a>" BADGE("pass") "</td>");
+    /* the finding at the top, and the limits without [review] */
+    assert_has(html, "<li>Load capacity (<a href=\"#rating\">ISO 6336</a>, either dynamic factor): "
+                     "smallest <var>S</var><sub>H</sub> <strong>0.931</strong> (<span "
+                     "class=\"caseid\">fail</span>), smallest <var>S</var><sub>F</sub> "
+                     "<strong>0.976</strong> (<span class=\"caseid\">fail</span>).</li>");
+    assert_has(html, "set limits), but for the safety factors of the rated cases, judged against "
+                     "the minimums commonly required");
     free(html);
 
     /* with [review] safety_bending_min = 1.2: 1.31 is within 10 % of it */
@@ -282,6 +291,8 @@ static void test_review_columns(void **state)
              "read</strong> (its verdict fails): %s: operating.pinion_speed_rpm: missing</p>",
              broken);
     assert_has(html, want);
+    assert_has(html, "(<span class=\"caseid\">fail</span>); 1 rating could not be read.</li>");
+    assert_has(html, "<td class=\"num\"><a href=\"#rating-broken\">unreadable</a>" BADGE("fail"));
     free(html);
     results_fini(&res);
     assert_int_equal(gd_test_remove_dir(dir), 0);

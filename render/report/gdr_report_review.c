@@ -76,12 +76,60 @@ static void safety_cell(gdr_buf *b, const gdr_review_row *r)
     gdr_buf_append(b, "</td>");
 }
 
-static void limits_text(const gdr_review_limits *l, gdr_buf *b)
+/* "Load capacity: smallest S_H ... (case), smallest S_F ... (case)". */
+static void safety_finding(const gdr_report_ctx *ctx, gdr_buf *b)
+{
+    const gdr_review_row *h = NULL, *f = NULL;
+    double sh = NAN, sf = NAN;
+    size_t unreadable = 0;
+    for (size_t i = 0; i < ctx->res->count; i++) {
+        const gdr_review_row *r = &ctx->rows[i];
+        unreadable += r->rating < 0;
+        if (r->rating <= 0)
+            continue;
+        double vh = smaller(r->S_H_min_B, r->S_H_min_sim), vf = smaller(r->S_F_min_B, r->S_F_min_sim);
+        if (!isnan(vh) && (h == NULL || vh < sh)) {
+            h = r;
+            sh = vh;
+        }
+        if (!isnan(vf) && (f == NULL || vf < sf)) {
+            f = r;
+            sf = vf;
+        }
+    }
+    gdr_buf_append(b, "<li>Load capacity (<a href=\"#rating\">ISO 6336</a>, either dynamic factor):");
+    if (h != NULL) {
+        gdr_buf_append(b, " smallest <var>S</var><sub>H</sub> <strong>");
+        gdr_buf_number(b, sh, 3);
+        gdr_buf_append(b, "</strong> (<span class=\"caseid\">");
+        gdr_buf_escape(b, h->case_id);
+        gdr_buf_append(b, "</span>)");
+    }
+    if (f != NULL) {
+        gdr_buf_append(b, h != NULL ? "," : "");
+        gdr_buf_append(b, " smallest <var>S</var><sub>F</sub> <strong>");
+        gdr_buf_number(b, sf, 3);
+        gdr_buf_append(b, "</strong> (<span class=\"caseid\">");
+        gdr_buf_escape(b, f->case_id);
+        gdr_buf_append(b, "</span>)");
+    }
+    if (unreadable > 0)
+        gdr_buf_printf(b, "%s %zu rating%s could not be read", h != NULL || f != NULL ? ";" : "",
+                       unreadable, unreadable == 1 ? "" : "s");
+    gdr_buf_append(b, ".</li>\n");
+}
+
+static void limits_text(const gdr_review_limits *l, bool rated, gdr_buf *b)
 {
     if (!l->set) {
         gdr_buf_append(b, "<p class=\"limits\">The case file has no <code>[review]</code> section: the "
                           "numbers are shown without verdicts (README, “Design review”, says how to "
-                          "set limits).</p>\n");
+                          "set limits)");
+        if (rated)
+            gdr_buf_append(b, ", but for the safety factors of the rated cases, judged against "
+                              "the minimums commonly required (<a href=\"#rating\">load "
+                              "capacity</a>)");
+        gdr_buf_append(b, ".</p>\n");
         return;
     }
     gdr_buf_append(b, "<p class=\"limits\">Limits of the case file's <code>[review]</code>: ");
@@ -184,7 +232,12 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
         gdr_rep_failed_notes(res, b, NULL, "this report");
         gdr_buf_append(b, "</div>\n");
     }
-    limits_text(lim, b);
+    /* the load capacity's column and finding only when some case is rated
+     * (gdr_report_rating.c) */
+    bool rated = false;
+    for (size_t i = 0; i < res->count && ctx->rows; i++)
+        rated = rated || ctx->rows[i].rating != 0;
+    limits_text(lim, rated, b);
     /* cases solved once for another of the same operating point (provenance.json "same_as") */
     const cJSON *pc;
     bool twin = false;
@@ -240,6 +293,8 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
                               "<span class=\"badge fail\">%zu fail</span>.</li>\n",
                            count[GDR_BADGE_PASS], count[GDR_BADGE_WARN], count[GDR_BADGE_FAIL]);
     }
+    if (rated)
+        safety_finding(ctx, b);
     size_t at = 0, ap = audit_pass(res->audit, &at);
     if (at > 0)
         gdr_buf_printf(b, "<li>Numerics: %zu of %zu <a href=\"#audit\">audit</a> checks pass.</li>\n", ap, at);
@@ -269,10 +324,6 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
                       "<th class=\"num\">contact-loss time share (%)</th><th class=\"num\">back-side time share (%)</th>"
                       "<th>periodicity</th><th class=\"num\">nearest resonance (rpm)</th>"
                       "<th class=\"num\">margin (%)</th>");
-    /* the load capacity's column only when some case is rated (gdr_report_rating.c) */
-    bool rated = false;
-    for (size_t i = 0; i < res->count && ctx->rows; i++)
-        rated = rated || ctx->rows[i].rating != 0;
     if (rated)
         gdr_buf_append(b, "<th class=\"num\">smallest <var>S</var><sub>H</sub>, "
                           "<var>S</var><sub>F</sub></th>");
