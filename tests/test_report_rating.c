@@ -21,8 +21,10 @@
  *     errors word for word;
  *   - the figures are drawn from rating.csv (PNG of 1200 x 700 px, their
  *     data files hold rating.csv's numbers) and sit in the sweep chapter;
+ *     drawn for a results folder they take its [review]'s minimum;
  *     a rating.csv row at another speed than sweep.csv's is refused at its
  *     line;
+ *   - a rating.json without the simulated K_v shows method B alone;
  *   - a folder without rating.json has no chapter.
  */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
@@ -38,6 +40,7 @@
 #include <cjson/cJSON.h>
 
 #include "geardyn/casefile.h"
+#include "gdr_fig_impl.h"
 #include "gdr_fig_sweep.h"
 #include "gdr_plot.h"
 #include "gdr_rating_results.h"
@@ -298,6 +301,48 @@ static void test_review_columns(void **state)
     assert_int_equal(gd_test_remove_dir(dir), 0);
 }
 
+/* A rating.json without "simulated": method B alone, the other columns
+ * say so, and review.csv's K_v,sim columns are empty. */
+static void test_method_B_only(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gd_reprating_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    static const char *const ids[] = {"pass"};
+    gdr_results res;
+    make_results(&res, dir, ids, 1);
+    char path[600];
+    snprintf(path, sizeof path, "%s/pass/rating.json", dir);
+    char *text = gd_test_read_file(path, NULL);
+    assert_non_null(text);
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    assert_non_null(j);
+    cJSON_ReplaceItemInObject(cJSON_GetObjectItem(j, "dynamic"), "simulated", cJSON_CreateNull());
+    char *out = cJSON_Print(j);
+    cJSON_Delete(j);
+    write_text(path, out);
+    free(out);
+    char *html = render(&res, NULL);
+    assert_has(html, "<var>K</var><sub>v</sub></th><td>dynamic factor</td>" CELL2(
+                         "pass", "dynamic.method_B.K_v", "1.118") "<td colspan=\"2\" "
+                         "rowspan=\"11\">not in rating.json</td></tr>");
+    assert_has(html, "data-rating-verdict=\"method_B\"><span class=\"badge pass\">pass</span></td>"
+                     "<td colspan=\"2\">—</td></tr>");
+    free(html);
+    gdr_review_limits lim;
+    gdr_review_limits_from_json(NULL, &lim);
+    gdr_review_row *rows = gdr_review_rows(&res, &lim);
+    assert_non_null(rows);
+    gdr_buf csv = {0};
+    gdr_review_csv(rows, 1, &csv);
+    assert_non_null(strstr(gdr_buf_str(&csv), ",pass,1.357,1.998,,,1,1.4,pass\n"));
+    gdr_buf_fini(&csv);
+    free(rows);
+    results_fini(&res);
+    assert_int_equal(gd_test_remove_dir(dir), 0);
+}
+
 static void test_no_rating_no_chapter(void **state)
 {
     (void)state;
@@ -486,6 +531,18 @@ static void test_figures(void **state)
     assert_has(html, "<img src=\"figures/sweep_run-up_safety_bending.png\"");
     free(html);
     gdr_figure_list_fini(&figs);
+
+    /* drawn for a results folder, the limit is its [review]'s */
+    res.settings = cJSON_Parse("{\"review\": {\"safety_bending_min\": 1.2}}");
+    assert_non_null(res.settings);
+    gdr_figure_list all = {0};
+    gdr_fig_ctx ctx = {.res = &res, .figdir = figdir, .input_hash = "", .list = &all};
+    assert_int_equal(gdr_fig_sweeps(&ctx, &err), GD_OK);
+    assert_int_equal(all.count, 7);
+    assert_non_null(strstr(all.items[6].caption, "the minimum S_F = 1.2 (the case file's [review])"));
+    assert_non_null(strstr(all.items[5].caption, "the minimum S_H = 1 (commonly required"));
+    gdr_figure_list_fini(&all);
+    cJSON_Delete(res.settings);
     assert_int_equal(gd_test_remove_dir(dir), 0);
 }
 
@@ -543,6 +600,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_chapter),
         cmocka_unit_test(test_review_columns),
+        cmocka_unit_test(test_method_B_only),
         cmocka_unit_test(test_no_rating_no_chapter),
         cmocka_unit_test(test_casefile_keys),
         cmocka_unit_test(test_figures),
