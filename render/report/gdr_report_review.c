@@ -1,6 +1,7 @@
 /* gdr_report_review.c — the report's chapters that any case file gets:
  * the design-review summary at the top (gdr_review.h: the numbers and
- * their badges), one chapter per study that is not one of the paper's
+ * their badges; when some case has a rating.json, a column and a finding
+ * of its smallest safety factors, gdr_report_rating.c having the rest), one chapter per study that is not one of the paper's
  * (its cases against the keys it varies, and every figure of the study),
  * and one chapter per case outside any study.
  *

@@ -5,7 +5,8 @@
  *     (settle and record periods, the points not settled, named);
  *   - its extremes from summary.json (largest dynamic factor, first
  *     contact loss per direction);
- *   - its five figures (gdr_fig_sweep.h);
+ *   - its figures (gdr_fig_sweep.h: five, and two of the safety factors
+ *     when the sweep folder has a rating.csv);
  *   - the jumps table of jumps.json (interval, jump-up and jump-down
  *     speeds, largest relative difference of the branches);
  *   - the resonance table of jumps.json (mode, natural frequency, kind,
