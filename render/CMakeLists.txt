@@ -37,6 +37,7 @@ gd_add_layer(figures
           figures/gdr_fig_history.c figures/gdr_fig_spectra.c figures/gdr_fig_trend.c
           figures/gdr_fig_tornado.c figures/gdr_fig_case.c figures/gdr_fig_te.c
           figures/gdr_figures.c figures/gdr_sweep_results.c figures/gdr_fig_sweep.c
+          figures/gdr_mc_results.c figures/gdr_fig_montecarlo.c
   LINKS geardyn_plot geardyn_core)
 
 # The report's template and style sheet are compiled in (an installed
@@ -61,6 +62,7 @@ gd_add_layer(report
           report/gdr_report_claims.c report/gdr_report_tables.c
           report/gdr_report_model.c report/gdr_report_assume.c
           report/gdr_report_sens.c report/gdr_report_animation.c report/gdr_report_sweep.c
+          report/gdr_report_montecarlo.c
           report/gdr_report_sens.c report/gdr_report_animation.c
           report/gdr_review.c report/gdr_report_review.c
           report/gdr_report.c report/gdr_report_build.c ${GDR_TEMPLATES_C}

@@ -19,3 +19,6 @@ gd_add_test(test_report_sweep LIBS geardyn_report)
 # report it runs: slow).
 gd_add_test(test_review SLOW LIBS geardyn_report)
 add_dependencies(test_review geardyn)
+# The tolerance-study chapter and its figures on a Monte Carlo folder the
+# test writes (samples.csv of 200 rows, a hand-written statistics.json).
+gd_add_test(test_report_montecarlo LIBS geardyn_report)

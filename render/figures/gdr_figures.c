@@ -28,6 +28,7 @@
 
 #include "gd_atomic_file.h"
 #include "gdr_fig_impl.h"
+#include "gdr_fig_montecarlo.h"
 #include "gdr_fig_sweep.h"
 
 static size_t list_studies(const gdr_results *res, const char **names)
@@ -187,6 +188,8 @@ gd_status gdr_figures_draw_all_opts(const gdr_results *res, const char *figdir,
     }
     if (st == GD_OK) /* the sweep folders beside the cases */
         st = gdr_fig_sweeps(&ctx, err);
+    if (st == GD_OK) /* the tolerance-study folders likewise */
+        st = gdr_fig_montecarlos(&ctx, err);
     if (st == GD_OK)
         st = gdr_fig_sensitivity_tornado(&ctx, err);
 done:

@@ -22,6 +22,7 @@ typedef enum {
     GDR_SECTION_CASES,      /* per-case figures: delta with the backlash band, phase portrait */
     GDR_SECTION_SWEEPS,     /* per-sweep figures (gdr_fig_sweep.h): case_id is the sweep's name */
     GDR_SECTION_SENSITIVITY, /* the tornado chart of sensitivity.json */
+    GDR_SECTION_MONTECARLO, /* per tolerance study (gdr_fig_montecarlo.h): case_id is its name */
     GDR_SECTION_COUNT
 } gdr_section;
 

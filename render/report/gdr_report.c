@@ -233,6 +233,7 @@ static const struct {
     {always, gdr_report_sec_spectra},
     {always, gdr_report_sec_modes},
     {always, gdr_report_sec_sweeps},
+    {always, gdr_report_sec_montecarlo},
     {paper_only, gdr_report_sec_claims},
     {always, gdr_report_sec_animation},
     {always, gdr_report_sec_audit},

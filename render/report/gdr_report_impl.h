@@ -143,6 +143,7 @@ void gdr_report_sec_torque(gdr_report_ctx *ctx, gdr_buf *b);
 void gdr_report_sec_spectra(gdr_report_ctx *ctx, gdr_buf *b);
 void gdr_report_sec_modes(gdr_report_ctx *ctx, gdr_buf *b);
 void gdr_report_sec_sweeps(gdr_report_ctx *ctx, gdr_buf *b); /* gdr_report_sweep.c */
+void gdr_report_sec_montecarlo(gdr_report_ctx *ctx, gdr_buf *b); /* gdr_report_montecarlo.c */
 void gdr_report_sec_claims(gdr_report_ctx *ctx, gdr_buf *b);
 void gdr_report_sec_audit(gdr_report_ctx *ctx, gdr_buf *b);
 void gdr_report_sec_animation(gdr_report_ctx *ctx, gdr_buf *b);

@@ -1,0 +1,506 @@
+/* test_report_montecarlo.c — the tolerance-study chapter of the report
+ * (render/report/gdr_report_montecarlo.c), its figures
+ * (render/figures/gdr_fig_montecarlo.c) and the folder reader
+ * (render/figures/gdr_mc_results.c) on a fixture this test writes: a
+ * folder "tolerances" with 200 samples of three drawn inputs (file order
+ * pair.backlash_um, stiffness.mean_N_per_m, damping.mesh_ratio) whose
+ * outputs follow a closed form of the inputs, and a hand-written
+ * statistics.json (the report prints it; it computes none of it):
+ *   - the reader gives back the files' numbers exactly, and a header that
+ *     does not name statistics.json's inputs in order, a number that does
+ *     not parse and a quantile without its interval are one-line errors
+ *     naming file and line or key, word for word;
+ *   - the Freedman–Diaconis bin count on data with a known IQR, the sqrt(n)
+ *     fallback when the IQR is 0, one bin for equal values;
+ *   - the five figures are listed and written (PNG 1200 px wide, more
+ *     than 20 kB); the histogram's CSV counts all 200 samples and the
+ *     CDF ends at 1; the scatter is drawn against the most influential
+ *     input (stiffness.mean_N_per_m, |rho| 0.912) in its unit;
+ *   - the chapter holds the numbers as formatted: "p = 8.5 % (5.4–13.2 %,
+ *     95 %)" for contact loss, the 99 % quantile of the dynamic factor with
+ *     its interval, delta in µm, the inputs table, the ranking stiffness
+ *     (+0.912), damping (−0.371), backlash (+0.054) in that order, the
+ *     boxes amber where samples exceed a limit;
+ *   - a results folder without a statistics.json folder has no chapter and
+ *     no navigation entry.
+ */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp, strdup */
+
+#include "gd_test.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <cjson/cJSON.h>
+
+#include "gdr_fig_montecarlo.h"
+#include "gdr_mc_results.h"
+#include "gdr_plot.h"
+#include "gdr_report.h"
+
+#define ROWS 200
+
+/* The i-th of ROWS stratified draws of key j (a fixed permutation of the
+ * strata per key, as a Latin hypercube has): u in (0, 1). */
+static double draw(size_t i, size_t j)
+{
+    static const size_t mult[3] = {37, 73, 131}; /* coprime to ROWS */
+    return ((double)((i * mult[j] + 11 * j) % ROWS) + 0.5) / ROWS;
+}
+
+static void row_values(size_t i, double in[3], double out[6])
+{
+    in[0] = 80.0 + 40.0 * draw(i, 0);       /* backlash, µm */
+    in[1] = 4.5e8 + 1.0e8 * draw(i, 1);     /* stiffness, N/m */
+    in[2] = 0.02 + 0.08 * draw(i, 2);       /* damping ratio */
+    double df = 1.2 + 0.3 * (in[1] - 4.5e8) / 1e8 - 2.0 * (in[2] - 0.05) +
+                0.001 * (in[0] - 100.0);
+    out[0] = df;
+    out[1] = 1000.0 * df;
+    out[2] = 2.0e-6 * df;
+    out[3] = 4.0e-6 * df;
+    out[4] = df > 1.45 ? 0.5 * (df - 1.45) : 0.0;
+    out[5] = 0.0;
+}
+
+static const char *const statistics_json =
+    "{\"name\": \"tolerances\", \"samples\": 200, \"seed\": 1, \"design\": \"latin_hypercube\", "
+    "\"confidence\": 0.95,\n"
+    "\"inputs\": [{\"key\": \"pair.backlash_um\", \"distribution\": \"normal\", \"parameters\": "
+    "[100, 10]},\n"
+    " {\"key\": \"stiffness.mean_N_per_m\", \"distribution\": \"uniform\", \"parameters\": "
+    "[450000000, 550000000]},\n"
+    " {\"key\": \"damping.mesh_ratio\", \"distribution\": \"truncnormal\", \"parameters\": "
+    "[0.05, 0.01, 0.02, 0.1]}],\n"
+    "\"outputs\": {\n"
+    " \"dynamic_factor\": {\"mean\": 1.3502, \"sd\": 0.0931, \"min\": 1.1103, \"max\": 1.5897, "
+    "\"quantiles\": {\"1\": {\"value\": 1.1362, \"ci\": [1.1103, 1.1487]}, \"5\": {\"value\": 1.1991, "
+    "\"ci\": [1.1801, 1.2136]}, \"50\": {\"value\": 1.3498, \"ci\": [1.3347, 1.3655]}, \"95\": "
+    "{\"value\": 1.5012, \"ci\": [1.4857, 1.5201]}, \"99\": {\"value\": 1.5633, \"ci\": [1.5412, "
+    "1.5897]}}},\n"
+    " \"F_n_max_N\": {\"mean\": 1350.2, \"sd\": 93.1, \"min\": 1110.3, \"max\": 1589.7, "
+    "\"quantiles\": {\"1\": {\"value\": 1136.2, \"ci\": [1110.3, 1148.7]}, \"5\": {\"value\": 1199.1, "
+    "\"ci\": [1180.1, 1213.6]}, \"50\": {\"value\": 1349.8, \"ci\": [1334.7, 1365.5]}, \"95\": "
+    "{\"value\": 1501.2, \"ci\": [1485.7, 1520.1]}, \"99\": {\"value\": 1563.3, \"ci\": [1541.2, "
+    "1589.7]}}},\n"
+    " \"delta_p2p_m\": {\"mean\": 5.4008e-06, \"sd\": 3.724e-07, \"min\": 4.4412e-06, \"max\": "
+    "6.3588e-06, \"quantiles\": {\"1\": {\"value\": 4.5448e-06, \"ci\": [4.4412e-06, 4.5948e-06]}, "
+    "\"5\": {\"value\": 4.7964e-06, \"ci\": [4.7204e-06, 4.8544e-06]}, \"50\": {\"value\": "
+    "5.3992e-06, \"ci\": [5.3388e-06, 5.462e-06]}, \"95\": {\"value\": 6.0048e-06, \"ci\": "
+    "[5.9428e-06, 6.0804e-06]}, \"99\": {\"value\": 6.2532e-06, \"ci\": [6.1648e-06, null]}}},\n"
+    " \"contact_loss_time_fraction\": {\"mean\": 0.0021, \"sd\": 0.0083, \"min\": 0, \"max\": "
+    "0.0699, \"quantiles\": {\"1\": {\"value\": 0, \"ci\": [0, 0]}, \"5\": {\"value\": 0, \"ci\": [0, "
+    "0]}, \"50\": {\"value\": 0, \"ci\": [0, 0]}, \"95\": {\"value\": 0.0256, \"ci\": [0.0179, "
+    "0.0351]}, \"99\": {\"value\": 0.0567, \"ci\": [0.0456, 0.0699]}}}},\n"
+    "\"probabilities\": {\"contact_loss\": {\"count\": 17, \"p\": 0.085, \"ci\": [0.0537, "
+    "0.1321]},\n"
+    " \"review.dynamic_factor_max\": {\"count\": 3, \"p\": 0.015, \"ci\": [0.0051, 0.0432]},\n"
+    " \"review.contact_loss_allowed\": {\"count\": 17, \"p\": 0.085, \"ci\": [0.0537, 0.1321]}},\n"
+    "\"rank_correlations\": {\"pair.backlash_um\": {\"dynamic_factor\": 0.054, \"F_n_max_N\": "
+    "0.054, \"delta_p2p_m\": 0.054, \"contact_loss_time_fraction\": 0.031, "
+    "\"backside_time_fraction\": null},\n"
+    " \"stiffness.mean_N_per_m\": {\"dynamic_factor\": 0.912, \"F_n_max_N\": 0.912, "
+    "\"delta_p2p_m\": 0.912, \"contact_loss_time_fraction\": 0.402, \"backside_time_fraction\": "
+    "null},\n"
+    " \"damping.mesh_ratio\": {\"dynamic_factor\": -0.371, \"F_n_max_N\": -0.371, "
+    "\"delta_p2p_m\": -0.371, \"contact_loss_time_fraction\": -0.166, \"backside_time_fraction\": "
+    "null}}}\n";
+
+#define HEADER                                                                              \
+    "sample,pair.backlash_um,stiffness.mean_N_per_m,damping.mesh_ratio,dynamic_factor,"     \
+    "F_n_max_N,delta_rms_m,delta_p2p_m,contact_loss_time_fraction,backside_time_fraction,"  \
+    "periodicity"
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fputs(text, fp) >= 0, 1);
+    assert_int_equal(fclose(fp), 0);
+}
+
+/* dir/<name>/ with samples.csv, statistics.json and params.json; the
+ * folder's path into out. */
+static void write_fixture(const char *dir, const char *name, char *out, size_t n)
+{
+    snprintf(out, n, "%s/%s", dir, name);
+    assert_int_equal(mkdir(out, 0777), 0);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/statistics.json", out);
+    write_text(path, statistics_json);
+    snprintf(path, sizeof path, "%s/params.json", out);
+    write_text(path, "{}\n");
+    snprintf(path, sizeof path, "%s/samples.csv", out);
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fprintf(fp, "%s\n", HEADER);
+    for (size_t i = 0; i < ROWS; ++i) {
+        double in[3], o[6];
+        row_values(i, in, o);
+        fprintf(fp, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,period-1\n", i,
+                in[0], in[1], in[2], o[0], o[1], o[2], o[3], o[4], o[5]);
+    }
+    assert_int_equal(fclose(fp), 0);
+}
+
+static void assert_has(const char *text, const char *what)
+{
+    if (strstr(text, what) == NULL)
+        fail_msg("missing: %s", what);
+}
+
+static char *make_dir(void)
+{
+    char tmpl[] = "/tmp/gd_repmc_XXXXXX";
+    assert_non_null(mkdtemp(tmpl));
+    char *d = strdup(tmpl);
+    assert_non_null(d);
+    return d;
+}
+
+/* ---- the reader ----------------------------------------------------- */
+
+static void test_reader(void **state)
+{
+    (void)state;
+    char *dir = make_dir(), mdir[600];
+    write_fixture(dir, "tolerances", mdir, sizeof mdir);
+    gdr_mc *m = malloc(sizeof *m);
+    assert_non_null(m);
+    gd_error err;
+    gd_error_init(&err);
+    assert_int_equal(gdr_mc_load(mdir, m, &err), GD_OK);
+    assert_string_equal(m->name, "tolerances");
+    assert_int_equal(m->samples, 200);
+    assert_int_equal(m->rows, ROWS);
+    assert_int_equal(m->n_inputs, 3);
+    assert_string_equal(m->inputs[2].key, "damping.mesh_ratio");
+    assert_string_equal(m->inputs[2].distribution, "truncnormal");
+    assert_int_equal(m->inputs[2].n_parameters, 4);
+    assert_true(m->inputs[2].parameters[3] == 0.1);
+    assert_true(m->out[GDR_MC_DYNAMIC_FACTOR].present);
+    assert_false(m->out[GDR_MC_DELTA_RMS].present); /* statistics.json leaves it out */
+    assert_true(m->out[GDR_MC_DYNAMIC_FACTOR].q[4].value == 1.5633);
+    assert_true(m->out[GDR_MC_DELTA_P2P].q[4].ci_lo == 6.1648e-06);
+    assert_true(isnan(m->out[GDR_MC_DELTA_P2P].q[4].ci_hi)); /* null */
+    assert_int_equal(m->n_probabilities, 3);
+    assert_string_equal(m->probabilities[1].key, "review.dynamic_factor_max");
+    assert_true(m->probabilities[1].count == 3.0 && m->probabilities[1].ci_hi == 0.0432);
+    assert_true(m->rho[2][GDR_MC_DYNAMIC_FACTOR] == -0.371);
+    assert_true(isnan(m->rho[0][GDR_MC_BACKSIDE]));
+    assert_int_equal(gdr_mc_most_influential(m, GDR_MC_DYNAMIC_FACTOR), 1);
+    /* the rows bit for bit */
+    for (size_t i = 0; i < ROWS; i += 37) {
+        double in[3], o[6];
+        row_values(i, in, o);
+        for (size_t k = 0; k < 3; ++k)
+            assert_true(m->input_value[i * 3 + k] == in[k]);
+        for (size_t k = 0; k < 6; ++k)
+            assert_true(m->output_value[i * GDR_MC_OUTPUTS + k] == o[k]);
+    }
+    gdr_mc_fini(m);
+    assert_string_equal(gdr_mc_key_unit("pair.backlash_um", NULL), "µm");
+    size_t stem = 0;
+    assert_string_equal(gdr_mc_key_unit("stiffness.mean_N_per_m", &stem), "N/m");
+    assert_int_equal(stem, strlen("stiffness.mean"));
+    assert_string_equal(gdr_mc_key_unit("damping.mesh_ratio", NULL), "");
+
+    /* the folders a results folder holds */
+    char other[700];
+    snprintf(other, sizeof other, "%s/a-sweep", dir);
+    assert_int_equal(mkdir(other, 0777), 0);
+    gdr_mc_names names;
+    assert_int_equal(gdr_mc_find(dir, &names, &err), GD_OK);
+    assert_int_equal(names.count, 1);
+    assert_string_equal(names.names[0], "tolerances");
+    gdr_mc_names_fini(&names);
+
+    /* errors, word for word */
+    char path[1024], want[2048];
+    snprintf(path, sizeof path, "%s/samples.csv", mdir);
+    write_text(path, "sample,damping.mesh_ratio\n0,1\n");
+    gd_error_init(&err);
+    assert_int_equal(gdr_mc_load(mdir, m, &err), GD_ERR_INPUT);
+    snprintf(want, sizeof want, "%s:1: the header is not \"" HEADER "\" (statistics.json's "
+                                "inputs in order)", path);
+    assert_string_equal(err.message, want);
+    write_text(path, HEADER "\n0,100,5e8,0.05,1.3,1300,2e-6,4e-6,0,0,period-1\n"
+                            "1,x,5e8,0.05,1.3,1300,2e-6,4e-6,0,0,period-1\n");
+    gd_error_init(&err);
+    assert_int_equal(gdr_mc_load(mdir, m, &err), GD_ERR_INPUT);
+    snprintf(want, sizeof want, "%s:3: pair.backlash_um is not a finite number: \"x\"", path);
+    assert_string_equal(err.message, want);
+    /* an unsolved sample reads as NaN; rows must rise */
+    write_text(path, HEADER "\n0,100,5e8,0.05,nan,,,,,,\n0,100,5e8,0.05,1,1,1,1,0,0,period-1\n");
+    gd_error_init(&err);
+    assert_int_equal(gdr_mc_load(mdir, m, &err), GD_ERR_INPUT);
+    snprintf(want, sizeof want, "%s:3: sample 0 is not a whole number above the row before's",
+             path);
+    assert_string_equal(err.message, want);
+    snprintf(path, sizeof path, "%s/statistics.json", mdir);
+    char *broken = strdup(statistics_json);
+    assert_non_null(broken);
+    char *ci = strstr(broken, "\"ci\": [1.1103, 1.1487]");
+    assert_non_null(ci);
+    memcpy(ci, "\"cj\"", 4);
+    write_text(path, broken);
+    free(broken);
+    gd_error_init(&err);
+    assert_int_equal(gdr_mc_load(mdir, m, &err), GD_ERR_INPUT);
+    snprintf(want, sizeof want, "%s: key \"outputs.dynamic_factor.quantiles.1.ci\": not [lo, hi] "
+                                "with lo <= hi", path);
+    assert_string_equal(err.message, want);
+    gdr_mc_fini(m);
+    free(m);
+    gd_test_remove_dir(dir);
+    free(dir);
+}
+
+static void test_bins(void **state)
+{
+    (void)state;
+    double v[100];
+    /* 0..99 reversed: IQR 74.25 - 24.75 = 49.5, width 99 / 100^(1/3) = 21.3,
+     * range 99: ceil(4.64) = 5 bins */
+    for (int i = 0; i < 100; ++i)
+        v[i] = 99.0 - i;
+    assert_int_equal(gdr_mc_histogram_bins(v, 100), 5);
+    /* 90 zeros and 10 ones: IQR 0, sqrt(100) = 10 bins */
+    for (int i = 0; i < 100; ++i)
+        v[i] = i < 90 ? 0.0 : 1.0;
+    assert_int_equal(gdr_mc_histogram_bins(v, 100), 10);
+    for (int i = 0; i < 100; ++i)
+        v[i] = 2.5;
+    assert_int_equal(gdr_mc_histogram_bins(v, 100), 1);
+    /* 1000 values: the cap */
+    double *w = malloc(1000 * sizeof *w);
+    assert_non_null(w);
+    for (int i = 0; i < 1000; ++i)
+        w[i] = i == 999 ? 1e9 : (double)i;
+    assert_int_equal(gdr_mc_histogram_bins(w, 1000), GDR_MC_BINS_MAX);
+    free(w);
+}
+
+/* ---- the figures ---------------------------------------------------- */
+
+static const gdr_mc_limits limits = {1.5, 0};
+
+/* The PNG's width and height from its IHDR chunk; its size in bytes. */
+static size_t png_size(const char *path, unsigned *w, unsigned *h)
+{
+    size_t len = 0;
+    unsigned char *p = (unsigned char *)gd_test_read_file(path, &len);
+    assert_non_null(p);
+    assert_true(len > 24 && memcmp(p + 1, "PNG", 3) == 0);
+    *w = (unsigned)p[16] << 24 | (unsigned)p[17] << 16 | (unsigned)p[18] << 8 | p[19];
+    *h = (unsigned)p[20] << 24 | (unsigned)p[21] << 16 | (unsigned)p[22] << 8 | p[23];
+    free(p);
+    return len;
+}
+
+static void draw_figures(const char *dir, const char *mdir, gdr_figure_list *figs)
+{
+    gdr_mc *m = malloc(sizeof *m);
+    assert_non_null(m);
+    gd_error err;
+    gd_error_init(&err);
+    assert_int_equal(gdr_mc_load(mdir, m, &err), GD_OK);
+    char figdir[600];
+    snprintf(figdir, sizeof figdir, "%s/figures", dir);
+    if (gdr_figures_draw_montecarlo(m, &limits, figdir, "", figs, &err) != GD_OK)
+        fail_msg("%s", err.message);
+    gdr_mc_fini(m);
+    free(m);
+}
+
+static void test_figures(void **state)
+{
+    (void)state;
+    char *dir = make_dir(), mdir[600];
+    write_fixture(dir, "tolerances", mdir, sizeof mdir);
+    gdr_figure_list figs = {0};
+    draw_figures(dir, mdir, &figs);
+    static const char *const names[] = {"mc_tolerances_df", "mc_tolerances_fn",
+                                        "mc_tolerances_p2p", "mc_tolerances_loss",
+                                        "mc_tolerances_scatter"};
+    assert_int_equal(figs.count, 5);
+    for (size_t i = 0; i < 5; ++i) {
+        assert_string_equal(figs.items[i].name, names[i]);
+        assert_int_equal(figs.items[i].section, GDR_SECTION_MONTECARLO);
+        assert_string_equal(figs.items[i].case_id, "tolerances");
+        char path[1024];
+        snprintf(path, sizeof path, "%s/figures/%s.png", dir, names[i]);
+        unsigned w = 0, h = 0;
+        size_t bytes = png_size(path, &w, &h);
+        assert_int_equal(w, 1200);
+        assert_int_equal(h, i < 4 ? 560 : 640);
+        if (bytes < 20000)
+            fail_msg("%s: %zu bytes, an empty figure?", path, bytes);
+    }
+    assert_has(figs.items[0].caption, "(9 equal bins from the smallest to the largest sample, "
+                                      "Freedman–Diaconis rule: width 2 IQR/n^(1/3))");
+    assert_has(figs.items[3].caption, "(15 equal bins from the smallest to the largest sample, "
+                                      "sqrt(n) rule: the interquartile range is 0)");
+    assert_has(figs.items[0].caption, "Dashed: the [review] limit 1.5.");
+    assert_has(figs.items[3].caption, "no contact loss allowed");
+    assert_has(figs.items[4].caption, "against stiffness.mean_N_per_m (N/m)");
+    assert_has(figs.items[4].caption, "rho = 0.912");
+
+    /* the dynamic factor's histogram counts every sample; the CDF ends at 1 */
+    char path[1024];
+    snprintf(path, sizeof path, "%s/figures/mc_tolerances_df.csv", dir);
+    char *csv = gd_test_read_file(path, NULL);
+    assert_non_null(csv);
+    double total = 0.0, last_cdf = -1.0, cdf_points = 0;
+    for (char *line = strtok(csv, "\n"); line != NULL; line = strtok(NULL, "\n")) {
+        if (strncmp(line, "panel,", 6) == 0)
+            continue; /* the header */
+        int panel = atoi(line); /* 1: the histogram, 2: the CDF (one series each) */
+        const char *y = strrchr(line, ',');
+        assert_non_null(y);
+        if (panel == 1)
+            total += strtod(y + 1, NULL);
+        if (panel == 2) {
+            last_cdf = strtod(y + 1, NULL);
+            cdf_points++;
+        }
+    }
+    free(csv);
+    assert_true(total == ROWS);
+    assert_true(last_cdf == 1.0);
+    assert_true(cdf_points == ROWS + 1);
+    gdr_figure_list_fini(&figs);
+    gd_test_remove_dir(dir);
+    free(dir);
+}
+
+/* ---- the chapter ---------------------------------------------------- */
+
+static char *render(const char *dir, bool with_mc)
+{
+    gdr_figure_list figs = {0};
+    char mdir[600];
+    if (with_mc) {
+        write_fixture(dir, "tolerances", mdir, sizeof mdir);
+        draw_figures(dir, mdir, &figs);
+    }
+    gdr_results res;
+    memset(&res, 0, sizeof res);
+    snprintf(res.dir, sizeof res.dir, "%s", dir);
+    res.settings = cJSON_Parse("{\"review\": {\"dynamic_factor_max\": 1.5, "
+                               "\"contact_loss_allowed\": false}}");
+    assert_non_null(res.settings);
+    gdr_buf html = {0};
+    gd_error err;
+    gd_error_init(&err);
+    assert_int_equal(gdr_report_render(&res, &figs, NULL, &html, &err), GD_OK);
+    cJSON_Delete(res.settings);
+    gdr_figure_list_fini(&figs);
+    char *out = strdup(gdr_buf_str(&html));
+    gdr_buf_fini(&html);
+    assert_non_null(out);
+    return out;
+}
+
+#define SRC(key, scale) \
+    "<td class=\"num\" data-mc=\"tolerances\" data-mc-file=\"statistics.json\" data-key=\"" key \
+    "\" data-scale=\"" scale "\">"
+
+static void test_chapter(void **state)
+{
+    (void)state;
+    char *dir = make_dir();
+    char *html = render(dir, true);
+    assert_has(html, "<li><a href=\"#montecarlo\">Tolerance study</a></li>");
+    assert_has(html, "<section id=\"montecarlo\">");
+    assert_has(html, "<section class=\"montecarlo\" id=\"mc-tolerances\">");
+    assert_has(html, "<p>200 samples of the base case, drawn by Latin hypercube");
+    assert_has(html, ", seed 1: the same seed draws the same samples.");
+    /* probabilities as "p = 1.2 % (0.9–1.6 %, 95 %)" */
+    assert_has(html, "<li>Probability of contact loss (the teeth separate): 17 of 200 samples, "
+                     "<span class=\"nw\">p = 8.5&#8239;% (5.4–13.2&#8239;%, 95&#8239;%)</span>."
+                     "</li>");
+    assert_has(html, "<li>Probability of dynamic factor above the [review] limit 1.5: 3 of 200 "
+                     "samples, <span class=\"nw\">p = 1.5&#8239;% (0.5–4.3&#8239;%, "
+                     "95&#8239;%)</span>.</li>");
+    assert_has(html, "<div class=\"box v-trend\"><span class=\"n\">1.5&#8239;%</span>dynamic "
+                     "factor above the [review] limit 1.5: 3 of 200 samples</div>");
+    assert_has(html, "The dynamic factor exceeded by 1&#8239;% of the builds (its 99&#8239;% "
+                     "quantile): <strong>1.563</strong> (1.541–1.590, 95&#8239;%); the median "
+                     "build: 1.350.");
+    /* the inputs table */
+    assert_has(html, "<tr><td><code>pair.backlash_um</code></td><td>µm</td><td>normal</td>"
+                     "<td>mean 100, SD 10</td></tr>");
+    assert_has(html, "<tr><td><code>stiffness.mean_N_per_m</code></td><td>N/m</td><td>uniform"
+                     "</td><td>from 4.5&#8202;×&#8202;10<sup>8</sup> to 5.5&#8202;×&#8202;10<sup>8</sup></td></tr>");
+    assert_has(html, "<tr><td><code>damping.mesh_ratio</code></td><td>—</td><td>truncnormal"
+                     "</td><td>mean 0.05, SD 0.01, cut to 0.02–0.1</td></tr>");
+    /* the outputs table: values with their intervals, delta in µm, shares in % */
+    assert_has(html, SRC("outputs.dynamic_factor.mean", "1") "1.350</td>");
+    assert_has(html, SRC("outputs.dynamic_factor.quantiles.99.value", "1")
+                     "1.563<br><small class=\"ci\">1.541–1.590</small></td>");
+    assert_has(html, SRC("outputs.delta_p2p_m.mean", "1e+06") "5.401</td>");
+    assert_has(html, SRC("outputs.delta_p2p_m.quantiles.99.value", "1e+06")
+                     "6.253<br><small class=\"ci\">≥ 6.165</small></td>");
+    assert_has(html, SRC("outputs.contact_loss_time_fraction.quantiles.95.value", "100")
+                     "2.560<br><small class=\"ci\">1.790–3.510</small></td>");
+    assert_null(strstr(html, "outputs.delta_rms_m")); /* not in statistics.json: no row */
+    /* the ranking: by |rho| with the dynamic factor, with its sign */
+    const char *r1 = strstr(html, "<tr><td class=\"num\">1</td><td><code>stiffness.mean_N_per_m");
+    const char *r2 = strstr(html, "<tr><td class=\"num\">2</td><td><code>damping.mesh_ratio");
+    const char *r3 = strstr(html, "<tr><td class=\"num\">3</td><td><code>pair.backlash_um");
+    assert_non_null(r1);
+    assert_non_null(r2);
+    assert_non_null(r3);
+    assert_true(r1 < r2 && r2 < r3);
+    assert_has(r2, "data-key=\"rank_correlations.damping.mesh_ratio.dynamic_factor\">−0.371"
+                   "</td>");
+    assert_has(r1, "data-key=\"rank_correlations.stiffness.mean_N_per_m.dynamic_factor\">"
+                   "+0.912</td>");
+    assert_has(html, "The input that moves the dynamic factor most: <code>stiffness.mean_N_per_m"
+                     "</code> (ρ = +0.912).");
+    /* the figures, in the chapter */
+    assert_has(html, "<img src=\"figures/mc_tolerances_df.png\"");
+    assert_has(html, "<img src=\"figures/mc_tolerances_scatter.png\"");
+    free(html);
+    gd_test_remove_dir(dir);
+    free(dir);
+}
+
+static void test_no_chapter(void **state)
+{
+    (void)state;
+    char *dir = make_dir();
+    char sub[600];
+    snprintf(sub, sizeof sub, "%s/not-a-study", dir); /* a folder without statistics.json */
+    assert_int_equal(mkdir(sub, 0777), 0);
+    char *html = render(dir, false);
+    assert_null(strstr(html, "id=\"montecarlo\""));
+    assert_null(strstr(html, "#montecarlo"));
+    assert_null(strstr(html, "data-mc"));
+    free(html);
+    gd_test_remove_dir(dir);
+    free(dir);
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    gdr_plot_release_caches();
+    return 0;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_reader),
+        cmocka_unit_test(test_bins),
+        cmocka_unit_test(test_figures),
+        cmocka_unit_test(test_chapter),
+        cmocka_unit_test(test_no_chapter),
+    };
+    return cmocka_run_group_tests(tests, NULL, teardown);
+}
