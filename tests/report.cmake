@@ -22,3 +22,7 @@ add_dependencies(test_review geardyn)
 # The tolerance-study chapter and its figures on a Monte Carlo folder the
 # test writes (samples.csv of 200 rows, a hand-written statistics.json).
 gd_add_test(test_report_montecarlo LIBS geardyn_report)
+# The same folder beside a shortened one-case report, through
+# `geardyn report --from` (two reports: slow).
+gd_add_test(test_report_montecarlo_cli SLOW)
+add_dependencies(test_report_montecarlo_cli geardyn)
