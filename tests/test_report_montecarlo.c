@@ -21,6 +21,9 @@
  *     its interval, delta in µm, the inputs table, the ranking stiffness
  *     (+0.912), damping (−0.371), backlash (+0.054) in that order, the
  *     boxes amber where samples exceed a limit;
+ *   - a sample that did not solve (NaN outputs) is left out of the figures
+ *     (199 counted) and named in the chapter; a limit no sample exceeds
+ *     gets a green box "0 %" with its interval "0–1.9 %";
  *   - a results folder without a statistics.json folder has no chapter and
  *     no navigation entry.
  */
@@ -275,12 +278,18 @@ static void test_figures(void **state)
 
 /* ---- the chapter ---------------------------------------------------- */
 
-static char *render(const char *dir, bool with_mc)
+/* index.html of a results folder at dir with no cases; with_mc puts the
+ * fixture at dir/tolerances (then patch(its path) when not NULL) and its
+ * figures in dir/figures (into *figs_out when not NULL, else freed). */
+static char *render_patched(const char *dir, bool with_mc, void (*patch)(const char *mdir),
+                            gdr_figure_list *figs_out)
 {
     gdr_figure_list figs = {0};
     char mdir[600];
     if (with_mc) {
         write_fixture(dir, "tolerances", mdir, sizeof mdir);
+        if (patch != NULL)
+            patch(mdir);
         draw_figures(dir, mdir, &figs);
     }
     gdr_results res;
@@ -294,11 +303,19 @@ static char *render(const char *dir, bool with_mc)
     gd_error_init(&err);
     assert_int_equal(gdr_report_render(&res, &figs, NULL, &html, &err), GD_OK);
     cJSON_Delete(res.settings);
-    gdr_figure_list_fini(&figs);
+    if (figs_out != NULL)
+        *figs_out = figs;
+    else
+        gdr_figure_list_fini(&figs);
     char *out = strdup(gdr_buf_str(&html));
     gdr_buf_fini(&html);
     assert_non_null(out);
     return out;
+}
+
+static char *render(const char *dir, bool with_mc)
+{
+    return render_patched(dir, with_mc, NULL, NULL);
 }
 
 #define SRC(key, scale) \
@@ -366,6 +383,73 @@ static void test_chapter(void **state)
     free(dir);
 }
 
+/* Sample 5 did not solve (its outputs "nan" and empty), and no sample
+ * exceeds the dynamic factor's limit. */
+static void unsolved_and_none(const char *mdir)
+{
+    char path[700];
+    snprintf(path, sizeof path, "%s/samples.csv", mdir);
+    char *csv = gd_test_read_file(path, NULL);
+    assert_non_null(csv);
+    char *row = strstr(csv, "\n5,");
+    assert_non_null(row);
+    char *end = strchr(row + 1, '\n');
+    assert_non_null(end);
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fprintf(fp, "%.*s\n5,100,500000000,0.05,nan,nan,,,,,%s", (int)(row - csv), csv, end);
+    assert_int_equal(fclose(fp), 0);
+    free(csv);
+    snprintf(path, sizeof path, "%s/statistics.json", mdir);
+    char *js = gd_test_read_file(path, NULL);
+    assert_non_null(js);
+    const char *from = "\"review.dynamic_factor_max\": {\"count\": 3, \"p\": 0.015, \"ci\": "
+                       "[0.0051, 0.0432]}";
+    char *at = strstr(js, from);
+    assert_non_null(at);
+    fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fprintf(fp, "%.*s\"review.dynamic_factor_max\": {\"count\": 0, \"p\": 0, \"ci\": [0, "
+                "0.0188]}%s", (int)(at - js), js, at + strlen(from));
+    assert_int_equal(fclose(fp), 0);
+    free(js);
+}
+
+static void test_unsolved_and_none(void **state)
+{
+    (void)state;
+    char *dir = make_dir();
+    gdr_figure_list figs = {0};
+    char *html = render_patched(dir, true, unsolved_and_none, &figs);
+    assert_has(html, " <strong>1 of 200 samples did not solve</strong> (no numbers in "
+                     "samples.csv).");
+    assert_has(html, "<div class=\"box v-ok\"><span class=\"n\">0&#8239;%</span>dynamic "
+                     "factor above the [review] limit 1.5: 0 of 200 samples</div>");
+    assert_has(html, "<div class=\"box v-trend\"><span class=\"n\">8.5&#8239;%</span>contact "
+                     "loss (the teeth separate): 17 of 200 samples</div>");
+    assert_has(html, "limit 1.5: 0 of 200 samples, <span class=\"nw\">p = 0&#8239;% "
+                     "(0–1.9&#8239;%, 95&#8239;%)</span>.</li>");
+    /* the figures leave the sample out and say so */
+    assert_int_equal(figs.count, 5);
+    assert_has(figs.items[0].caption, "The dynamic factor of the 199 solved samples");
+    assert_has(figs.items[0].caption, "1 of 200 samples did not solve and are left out.");
+    assert_has(figs.items[4].caption, "each of the 199 solved samples");
+    char path[700];
+    snprintf(path, sizeof path, "%s/figures/mc_tolerances_df.csv", dir);
+    char *csv = gd_test_read_file(path, NULL);
+    assert_non_null(csv);
+    double total = 0.0;
+    for (char *line = strtok(csv, "\n"); line != NULL; line = strtok(NULL, "\n"))
+        if (atoi(line) == 1)
+            total += strtod(strrchr(line, ',') + 1, NULL);
+    free(csv);
+    assert_true(total == ROWS - 1);
+    gdr_figure_list_fini(&figs);
+    free(html);
+    gd_test_remove_dir(dir);
+    free(dir);
+}
+
 static void test_no_chapter(void **state)
 {
     (void)state;
@@ -396,6 +480,7 @@ int main(void)
         cmocka_unit_test(test_bins),
         cmocka_unit_test(test_figures),
         cmocka_unit_test(test_chapter),
+        cmocka_unit_test(test_unsolved_and_none),
         cmocka_unit_test(test_no_chapter),
     };
     return cmocka_run_group_tests(tests, NULL, teardown);
