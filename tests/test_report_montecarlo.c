@@ -348,7 +348,8 @@ static void test_chapter(void **state)
     assert_has(html, "<tr><td><code>pair.backlash_um</code></td><td>µm</td><td>normal</td>"
                      "<td>mean 100, SD 10</td></tr>");
     assert_has(html, "<tr><td><code>stiffness.mean_N_per_m</code></td><td>N/m</td><td>uniform"
-                     "</td><td>from 4.5&#8202;×&#8202;10<sup>8</sup> to 5.5&#8202;×&#8202;10<sup>8</sup></td></tr>");
+                     "</td><td>from 4.5&#8202;×&#8202;10<sup>8</sup> to "
+                     "5.5&#8202;×&#8202;10<sup>8</sup></td></tr>");
     assert_has(html, "<tr><td><code>damping.mesh_ratio</code></td><td>—</td><td>truncnormal"
                      "</td><td>mean 0.05, SD 0.01, cut to 0.02–0.1</td></tr>");
     /* the outputs table: values with their intervals, delta in µm, shares in % */

@@ -381,7 +381,8 @@ static gd_status fig_scatter(gdr_fig_ctx *ctx, const gdr_mc *m, const gdr_mc_lim
         gdr_axes_set_limits(a, GDR_AXIS_X, xlo - 0.02 * (xhi - xlo), xhi + 0.02 * (xhi - xlo));
     gdr_axes_set_label(a, GDR_AXIS_Y, "dynamic factor", "", err);
     char label[96];
-    snprintf(label, sizeof label, "samples (Spearman ρ = %.3f)", m->rho[in][GDR_MC_DYNAMIC_FACTOR]);
+    snprintf(label, sizeof label, "samples (Spearman ρ = %.3f)",
+             m->rho[in][GDR_MC_DYNAMIC_FACTOR]);
     gdr_series_style ss = {.label = label, .style = GDR_STYLE_MARKERS, .color = GDR_OI_BLUE,
                            .marker = GDR_MARKER_CIRCLE, .marker_size_pt = 3.0};
     gdr_axes_add_series(a, x, y, n, &ss, err);

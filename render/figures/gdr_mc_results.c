@@ -399,7 +399,8 @@ static gd_status grow(gdr_mc *m, size_t *cap, gd_error *err)
     return GD_OK;
 }
 
-/* field i of line (the fields NUL-separated by split) */
+/* A field of line `line` as a finite number; with nan_ok an empty field
+ * or "nan" (an output of a sample that did not solve) gives NaN. */
 static gd_status parse_number(const char *path, size_t line, const char *field, const char *name,
                               bool nan_ok, double *v, gd_error *err)
 {
@@ -424,12 +425,12 @@ static gd_status read_samples(gdr_mc *m, gd_error *err)
     if (fp == NULL)
         return gd_error_set(err, GD_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     /* the header statistics.json implies */
-    size_t hlen = 16;
+    size_t hlen = sizeof "sample" + sizeof ",periodicity";
     for (size_t i = 0; i < m->n_inputs; ++i)
         hlen += strlen(m->inputs[i].key) + 1;
     for (int o = 0; o < GDR_MC_OUTPUTS; ++o)
         hlen += strlen(outputs[o].key) + 1;
-    char *header = malloc(hlen + 16);
+    char *header = malloc(hlen);
     char *line = NULL;
     size_t cap = 0, rows_cap = 0, lineno = 1;
     const size_t ncol = 1 + m->n_inputs + GDR_MC_OUTPUTS + 1;
