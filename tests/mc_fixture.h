@@ -3,7 +3,8 @@
  * drawn inputs (file order pair.backlash_um, stiffness.mean_N_per_m,
  * damping.mesh_ratio) whose outputs follow a closed form of the inputs
  * (row_values), and a hand-written statistics.json in the layout of README
- * "Output files" (the report prints its numbers; it computes none).
+ * "Output files" (the report prints its numbers; it computes none): contact
+ * loss without "samples" and "limit", the dynamic factor's limit with both.
  * Included by one test file each (static functions).
  */
 #ifndef MC_FIXTURE_H
@@ -41,7 +42,8 @@ static void row_values(size_t i, double in[3], double out[6])
 }
 
 static const char *const statistics_json =
-    "{\"name\": \"tolerances\", \"samples\": 200, \"seed\": 1, \"design\": \"latin_hypercube\", "
+    "{\"name\": \"tolerances\", \"samples\": 200, \"failed\": 0, \"seed\": 1, "
+    "\"design\": \"latin_hypercube\", "
     "\"confidence\": 0.95,\n"
     "\"inputs\": [{\"key\": \"pair.backlash_um\", \"distribution\": \"normal\", \"parameters\": "
     "[100, 10]},\n"
@@ -50,7 +52,8 @@ static const char *const statistics_json =
     " {\"key\": \"damping.mesh_ratio\", \"distribution\": \"truncnormal\", \"parameters\": "
     "[0.05, 0.01, 0.02, 0.1]}],\n"
     "\"outputs\": {\n"
-    " \"dynamic_factor\": {\"mean\": 1.3502, \"sd\": 0.0931, \"min\": 1.1103, \"max\": 1.5897, "
+    " \"dynamic_factor\": {\"count\": 200, \"mean\": 1.3502, \"sd\": 0.0931, \"min\": 1.1103, "
+    "\"max\": 1.5897, "
     "\"quantiles\": {\"1\": {\"value\": 1.1362, \"ci\": [1.1103, 1.1487]}, "
     "\"5\": {\"value\": 1.1991, "
     "\"ci\": [1.1801, 1.2136]}, \"50\": {\"value\": 1.3498, \"ci\": [1.3347, 1.3655]}, \"95\": "
@@ -74,8 +77,10 @@ static const char *const statistics_json =
     "0.0351]}, \"99\": {\"value\": 0.0567, \"ci\": [0.0456, 0.0699]}}}},\n"
     "\"probabilities\": {\"contact_loss\": {\"count\": 17, \"p\": 0.085, \"ci\": [0.0537, "
     "0.1321]},\n"
-    " \"review.dynamic_factor_max\": {\"count\": 3, \"p\": 0.015, \"ci\": [0.0051, 0.0432]},\n"
-    " \"review.contact_loss_allowed\": {\"count\": 17, \"p\": 0.085, \"ci\": [0.0537, 0.1321]}},\n"
+    " \"review.dynamic_factor_max\": {\"count\": 3, \"samples\": 200, \"p\": 0.015, \"ci\": "
+    "[0.0051, 0.0432], \"limit\": 1.5},\n"
+    " \"review.contact_loss_allowed\": {\"count\": 17, \"p\": 0.085, \"ci\": [0.0537, 0.1321], "
+    "\"limit\": false}},\n"
     "\"rank_correlations\": {\"pair.backlash_um\": {\"dynamic_factor\": 0.054, \"F_n_max_N\": "
     "0.054, \"delta_p2p_m\": 0.054, \"contact_loss_time_fraction\": 0.031, "
     "\"backside_time_fraction\": null},\n"

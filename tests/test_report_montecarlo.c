@@ -23,7 +23,8 @@
  *     boxes amber where samples exceed a limit;
  *   - a sample that did not solve (NaN outputs) is left out of the figures
  *     (199 counted) and named in the chapter; a limit no sample exceeds
- *     gets a green box "0 %" with its interval "0–1.9 %";
+ *     gets a green box "0 %" with its interval "0–1.9 %", counted among
+ *     the file's "samples" (199, those that solved);
  *   - a results folder without a statistics.json folder has no chapter and
  *     no navigation entry.
  */
@@ -88,6 +89,12 @@ static void test_reader(void **state)
     assert_int_equal(m->n_probabilities, 3);
     assert_string_equal(m->probabilities[1].key, "review.dynamic_factor_max");
     assert_true(m->probabilities[1].count == 3.0 && m->probabilities[1].ci_hi == 0.0432);
+    assert_true(m->probabilities[1].samples == 200.0 && m->probabilities[1].limit == 1.5);
+    assert_true(isnan(m->probabilities[0].samples) && isnan(m->probabilities[0].limit));
+    assert_true(isnan(m->probabilities[2].limit)); /* a boolean limit: not a number */
+    assert_true(m->failed == 0.0);
+    assert_true(m->out[GDR_MC_DYNAMIC_FACTOR].count == 200.0);
+    assert_true(isnan(m->out[GDR_MC_F_N_MAX].count));
     assert_true(m->rho[2][GDR_MC_DYNAMIC_FACTOR] == -0.371);
     assert_true(isnan(m->rho[0][GDR_MC_BACKSIDE]));
     assert_int_equal(gdr_mc_most_influential(m, GDR_MC_DYNAMIC_FACTOR), 1);
@@ -404,14 +411,14 @@ static void unsolved_and_none(const char *mdir)
     snprintf(path, sizeof path, "%s/statistics.json", mdir);
     char *js = gd_test_read_file(path, NULL);
     assert_non_null(js);
-    const char *from = "\"review.dynamic_factor_max\": {\"count\": 3, \"p\": 0.015, \"ci\": "
-                       "[0.0051, 0.0432]}";
+    const char *from = "\"review.dynamic_factor_max\": {\"count\": 3, \"samples\": 200, "
+                       "\"p\": 0.015, \"ci\": [0.0051, 0.0432], \"limit\": 1.5}";
     char *at = strstr(js, from);
     assert_non_null(at);
     fp = fopen(path, "wb");
     assert_non_null(fp);
-    fprintf(fp, "%.*s\"review.dynamic_factor_max\": {\"count\": 0, \"p\": 0, \"ci\": [0, "
-                "0.0188]}%s", (int)(at - js), js, at + strlen(from));
+    fprintf(fp, "%.*s\"review.dynamic_factor_max\": {\"count\": 0, \"samples\": 199, \"p\": 0, "
+                "\"ci\": [0, 0.0189], \"limit\": 1.5}%s", (int)(at - js), js, at + strlen(from));
     assert_int_equal(fclose(fp), 0);
     free(js);
 }
@@ -425,10 +432,10 @@ static void test_unsolved_and_none(void **state)
     assert_has(html, " <strong>1 of 200 samples did not solve</strong> (no numbers in "
                      "samples.csv).");
     assert_has(html, "<div class=\"box v-ok\"><span class=\"n\">0&#8239;%</span>dynamic "
-                     "factor above the [review] limit 1.5: 0 of 200 samples</div>");
+                     "factor above the [review] limit 1.5: 0 of 199 samples</div>");
     assert_has(html, "<div class=\"box v-trend\"><span class=\"n\">8.5&#8239;%</span>contact "
                      "loss (the teeth separate): 17 of 200 samples</div>");
-    assert_has(html, "limit 1.5: 0 of 200 samples, <span class=\"nw\">p = 0&#8239;% "
+    assert_has(html, "limit 1.5: 0 of 199 samples, <span class=\"nw\">p = 0&#8239;% "
                      "(0–1.9&#8239;%, 95&#8239;%)</span>.</li>");
     /* the figures leave the sample out and say so */
     assert_int_equal(figs.count, 5);

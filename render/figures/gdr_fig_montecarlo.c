@@ -160,10 +160,11 @@ static void x_limits(const double *s, size_t n, const gdr_mc_stats *st, double l
     *lo = s[0];
     *hi = s[n - 1];
     if (st->present)
-        for (int k = 0; k < GDR_MC_QUANTILES; ++k) {
-            *lo = fmin(*lo, st->q[k].value);
-            *hi = fmax(*hi, st->q[k].value);
-        }
+        for (int k = 0; k < GDR_MC_QUANTILES; ++k)
+            if (isfinite(st->q[k].value)) {
+                *lo = fmin(*lo, st->q[k].value);
+                *hi = fmax(*hi, st->q[k].value);
+            }
     if (isfinite(limit)) {
         *lo = fmin(*lo, limit);
         *hi = fmax(*hi, limit);
@@ -185,8 +186,8 @@ static void marks(gdr_axes *a, const gdr_mc_stats *st, double limit, bool legend
     bool first = true;
     for (int k = 0; k < 3 && st->present; ++k) {
         double v = st->q[shown[k]].value;
-        if (k > 0 && v == st->q[shown[k - 1]].value)
-            continue; /* drawn with the one before, which names both */
+        if (!isfinite(v) || (k > 0 && v == st->q[shown[k - 1]].value))
+            continue; /* none, or drawn with the one before, which names both */
         char label[32];
         int w = snprintf(label, sizeof label, "%d", gdr_mc_quantile_percent[shown[k]]);
         for (int j = k + 1; j < 3 && st->q[shown[j]].value == v && w > 0; ++j)

@@ -235,13 +235,18 @@ static gd_status read_outputs(const char *path, const cJSON *j, gdr_mc *m, gd_er
         gdr_mc_stats *s = &m->out[o];
         char where[160];
         snprintf(where, sizeof where, "outputs.%s.", outputs[o].key);
-        st = json_num(path, e, "mean", where, false, &s->mean, err);
+        s->count = NAN;
+        if (cJSON_GetObjectItemCaseSensitive(e, "count") != NULL)
+            st = json_num(path, e, "count", where, false, &s->count, err);
+        /* null: no sample gave a value (every one failed) */
         if (st == GD_OK)
-            st = json_num(path, e, "sd", where, false, &s->sd, err);
+            st = json_num(path, e, "mean", where, true, &s->mean, err);
         if (st == GD_OK)
-            st = json_num(path, e, "min", where, false, &s->min, err);
+            st = json_num(path, e, "sd", where, true, &s->sd, err);
         if (st == GD_OK)
-            st = json_num(path, e, "max", where, false, &s->max, err);
+            st = json_num(path, e, "min", where, true, &s->min, err);
+        if (st == GD_OK)
+            st = json_num(path, e, "max", where, true, &s->max, err);
         const cJSON *qs = cJSON_GetObjectItemCaseSensitive(e, "quantiles");
         if (st == GD_OK && !cJSON_IsObject(qs))
             st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"%squantiles\": missing or not an "
@@ -258,7 +263,7 @@ static gd_status read_outputs(const char *path, const cJSON *j, gdr_mc *m, gd_er
                                   path, where, pk);
                 break;
             }
-            st = json_num(path, q, "value", qw, false, &s->q[k].value, err);
+            st = json_num(path, q, "value", qw, true, &s->q[k].value, err);
             if (st == GD_OK)
                 st = json_ci(path, q, qw, &s->q[k].ci_lo, &s->q[k].ci_hi, err);
         }
@@ -295,8 +300,14 @@ static gd_status read_probabilities(const char *path, const cJSON *j, gdr_mc *m,
         snprintf(where, sizeof where, "probabilities.%s.", p->key);
         st = json_num(path, e, "count", where, false, &p->count, err);
         if (st == GD_OK)
-            st = json_num(path, e, "p", where, false, &p->p, err);
-        if (st == GD_OK && !(p->p >= 0.0 && p->p <= 1.0))
+            st = json_num(path, e, "p", where, true, &p->p, err);
+        p->samples = p->limit = NAN;
+        if (st == GD_OK && cJSON_GetObjectItemCaseSensitive(e, "samples") != NULL)
+            st = json_num(path, e, "samples", where, false, &p->samples, err);
+        if (st == GD_OK && cJSON_GetObjectItemCaseSensitive(e, "limit") != NULL &&
+            !cJSON_IsBool(cJSON_GetObjectItemCaseSensitive(e, "limit")))
+            st = json_num(path, e, "limit", where, true, &p->limit, err);
+        if (st == GD_OK && !isnan(p->p) && !(p->p >= 0.0 && p->p <= 1.0))
             st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"%sp\": %.17g is not in [0, 1]", path,
                               where, p->p);
         if (st == GD_OK)
@@ -363,6 +374,9 @@ static gd_status read_statistics(gdr_mc *m, gd_error *err)
     if (st == GD_OK && !(m->seed >= 0.0 && m->seed == floor(m->seed)))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"seed\": %.17g is not a whole number >= 0",
                           path, m->seed);
+    m->failed = NAN;
+    if (st == GD_OK && cJSON_GetObjectItemCaseSensitive(j, "failed") != NULL)
+        st = json_num(path, j, "failed", "", false, &m->failed, err);
     if (st == GD_OK)
         st = json_str(path, j, "design", "", m->design, sizeof m->design, err);
     if (st == GD_OK)

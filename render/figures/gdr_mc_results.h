@@ -78,13 +78,16 @@ typedef struct {
 
 typedef struct {
     bool present;                    /* statistics.json has the output */
-    double mean, sd, min, max;
+    double count;                    /* samples with a value; NaN when not given */
+    double mean, sd, min, max;       /* NaN where the file has null (no value) */
     gdr_mc_quantile q[GDR_MC_QUANTILES];
 } gdr_mc_stats;
 
 typedef struct {
     char key[GDR_MC_KEY_MAX];        /* "contact_loss", "review.dynamic_factor_max" */
-    double count, p, ci_lo, ci_hi;
+    double count, p, ci_lo, ci_hi;   /* p NaN where null (no sample solved) */
+    double samples;                  /* the count's denominator; NaN when not given */
+    double limit;                    /* the [review] limit it checks; NaN when not given */
 } gdr_mc_probability;
 
 typedef struct {
@@ -93,6 +96,7 @@ typedef struct {
     /* statistics.json */
     size_t samples;
     double seed;                     /* a whole number */
+    double failed;                   /* samples that did not solve; NaN when not given */
     char design[32];                 /* "random", "latin_hypercube" */
     double confidence;               /* 0.95 */
     size_t n_inputs;

@@ -123,24 +123,28 @@ static void probability_text(gdr_buf *b, const gdr_mc *m, const gdr_mc_probabili
     gdr_buf_printf(b, "&#8239;%%, %g&#8239;%%)</span>", 100.0 * m->confidence);
 }
 
-/* What a probability's key stands for, as HTML. */
-static void probability_what(gdr_report_ctx *ctx, gdr_buf *b, const char *key)
+/* What a probability stands for, as HTML; its limit is the file's
+ * ("limit"), else the case file's [review] as the report read it. */
+static void probability_what(gdr_report_ctx *ctx, gdr_buf *b, const gdr_mc_probability *p)
 {
+    const char *key = p->key;
     if (strcmp(key, "contact_loss") == 0) {
         gdr_buf_append(b, "contact loss (the teeth separate)");
     } else if (strcmp(key, "review.dynamic_factor_max") == 0) {
         gdr_buf_append(b, "dynamic factor above the [review] limit");
-        if (isfinite(ctx->limits.dynamic_factor_max)) {
+        double lim = isfinite(p->limit) ? p->limit : ctx->limits.dynamic_factor_max;
+        if (isfinite(lim)) {
             gdr_buf_append(b, " ");
-            gdr_buf_value(b, ctx->limits.dynamic_factor_max);
+            gdr_buf_value(b, lim);
         }
     } else if (strcmp(key, "review.contact_loss_allowed") == 0) {
         gdr_buf_append(b, "contact loss or back-side contact, which [review] does not allow");
     } else if (strcmp(key, "review.resonance_margin_min_percent") == 0) {
         gdr_buf_append(b, "resonance margin below the [review] minimum");
-        if (isfinite(ctx->limits.resonance_margin_min_percent)) {
+        double lim = isfinite(p->limit) ? p->limit : ctx->limits.resonance_margin_min_percent;
+        if (isfinite(lim)) {
             gdr_buf_append(b, " ");
-            gdr_buf_value(b, ctx->limits.resonance_margin_min_percent);
+            gdr_buf_value(b, lim);
             gdr_buf_append(b, "&#8239;%");
         }
     } else {
@@ -148,6 +152,13 @@ static void probability_what(gdr_report_ctx *ctx, gdr_buf *b, const char *key)
         gdr_buf_escape(b, key);
         gdr_buf_append(b, "</code>");
     }
+}
+
+/* The samples a probability counts among: the file's "samples" (those
+ * that solved), else all of statistics.json's. */
+static double denominator(const gdr_mc *m, const gdr_mc_probability *p)
+{
+    return isfinite(p->samples) ? p->samples : (double)m->samples;
 }
 
 /* A distribution's parameters in words ("mean 100, SD 10"). */
@@ -259,6 +270,10 @@ static void outputs_table(gdr_report_ctx *ctx, gdr_buf *b, const gdr_mc *m)
             gdr_buf_printf(b, "\" data-mc-file=\"statistics.json\" data-key=\"outputs.%s."
                               "quantiles.%d.value\" data-scale=\"%g\">",
                            ok, gdr_mc_quantile_percent[k], sc);
+            if (!isfinite(s->q[k].value)) {
+                gdr_buf_append(b, "—</td>");
+                continue;
+            }
             gdr_buf_number(b, s->q[k].value * sc, 4);
             gdr_buf_append(b, "<br><small class=\"ci\">");
             ci_text(b, s->q[k].ci_lo, s->q[k].ci_hi, sc);
@@ -287,14 +302,14 @@ static void probabilities_table(gdr_report_ctx *ctx, gdr_buf *b, const gdr_mc *m
         const gdr_mc_probability *p = &m->probabilities[i];
         char key[GDR_MC_KEY_MAX + 32];
         gdr_buf_append(b, "<tr><td>");
-        probability_what(ctx, b, p->key);
+        probability_what(ctx, b, p);
         gdr_buf_append(b, "</td>");
         snprintf(key, sizeof key, "probabilities.%s.count", p->key);
         gdr_buf_append(b, "<td class=\"num\" data-mc=\"");
         gdr_buf_escape(b, m->name);
         gdr_buf_append(b, "\" data-mc-file=\"statistics.json\" data-key=\"");
         gdr_buf_escape(b, key);
-        gdr_buf_printf(b, "\">%.0f of %zu</td><td>", p->count, m->samples);
+        gdr_buf_printf(b, "\">%.0f of %.0f</td><td>", p->count, denominator(m, p));
         probability_text(b, m, p);
         gdr_buf_append(b, "</td></tr>\n");
     }
@@ -368,8 +383,8 @@ static void boxes(gdr_report_ctx *ctx, gdr_buf *b, const gdr_mc *m)
                                                                                       : "v-ok");
             pct(b, p->p, d);
             gdr_buf_append(b, "&#8239;%</span>");
-            probability_what(ctx, b, p->key);
-            gdr_buf_printf(b, ": %.0f of %zu samples</div>", p->count, m->samples);
+            probability_what(ctx, b, p);
+            gdr_buf_printf(b, ": %.0f of %.0f samples</div>", p->count, denominator(m, p));
         }
     if (any)
         gdr_buf_append(b, "</div>\n");
@@ -419,13 +434,13 @@ static void one_study(gdr_report_ctx *ctx, gdr_buf *b, const gdr_mc *m)
         const gdr_mc_probability *p = &m->probabilities[i];
         gdr_buf_append(b, "<li>");
         gdr_buf_append(b, "Probability of ");
-        probability_what(ctx, b, p->key);
-        gdr_buf_printf(b, ": %.0f of %zu samples, ", p->count, m->samples);
+        probability_what(ctx, b, p);
+        gdr_buf_printf(b, ": %.0f of %.0f samples, ", p->count, denominator(m, p));
         probability_text(b, m, p);
         gdr_buf_append(b, ".</li>\n");
     }
     const gdr_mc_stats *df = &m->out[GDR_MC_DYNAMIC_FACTOR];
-    if (df->present) {
+    if (df->present && isfinite(df->q[4].value) && isfinite(df->q[2].value)) {
         gdr_buf_append(b, "<li>The dynamic factor exceeded by 1&#8239;% of the builds (its "
                           "99&#8239;% quantile): <strong>");
         gdr_buf_number(b, df->q[4].value, 4);
