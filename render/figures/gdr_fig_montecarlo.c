@@ -222,9 +222,16 @@ static gd_status fig_distribution(gdr_fig_ctx *ctx, const gdr_mc *m, gdr_mc_outp
     double lo = s[0], hi = s[n - 1];
     double xlo, xhi;
     x_limits(s, n, st, limit, &xlo, &xhi);
-    if (!(hi > lo)) { /* one bin around the single value */
-        double w = 0.1 * (xhi - xlo);
-        lo -= w;
+    if (o == GDR_MC_CONTACT_LOSS || o == GDR_MC_BACKSIDE) {
+        /* a share: from 0, and at least to 0.05 so that none reads as none
+         * (as the sweep's contact-loss figure) */
+        double top = fmax(0.05, xhi);
+        xlo = -0.02 * top;
+        xhi = 1.04 * top;
+    }
+    if (!(hi > lo)) { /* one narrow bin around the single value */
+        double w = 0.025 * (xhi - xlo);
+        lo = fmax(lo - w, xlo); /* inside the frame (a share's starts near 0) */
         hi += w;
     }
     double width = (hi - lo) / (double)k;
@@ -272,7 +279,7 @@ static gd_status fig_distribution(gdr_fig_ctx *ctx, const gdr_mc *m, gdr_mc_outp
     const char *unit = gdr_mc_output_unit(o);
     gdr_axes *h = gdr_figure_axes(f, 0, 0), *c = gdr_figure_axes(f, 0, 1);
     char hist_label[96];
-    snprintf(hist_label, sizeof hist_label, "%zu samples, %zu bins", n, k);
+    snprintf(hist_label, sizeof hist_label, "%zu samples, %zu bin%s", n, k, k == 1 ? "" : "s");
     gdr_series_style hs = {.label = hist_label, .style = GDR_STYLE_STEP, .color = GDR_OI_BLUE,
                            .line_width_pt = 1.4};
     gdr_series_style cs = {.label = "empirical CDF", .style = GDR_STYLE_STEP,
@@ -354,8 +361,9 @@ static gd_status fig_scatter(gdr_fig_ctx *ctx, const gdr_mc *m, const gdr_mc_lim
     if (n == 0)
         goto done;
     char title[GDR_FIGURE_TEXT_MAX], tm[2 * GDR_FIGURE_TEXT_MAX], name[GDR_FIGURE_NAME_MAX];
-    snprintf(title, sizeof title, "Tolerance study %s: dynamic factor against %s", m->name,
-             inp->key);
+    /* the key is on the x axis: the title stays short enough for the width */
+    snprintf(title, sizeof title, "Tolerance study %s: dynamic factor against its most "
+             "influential input", m->name);
     snprintf(name, sizeof name, "mc_%s_scatter", m->name);
     gdr_plot_escape(title, tm, sizeof tm, err);
     gdr_figure *f = gdr_fig_begin(ctx, 1, 1, MC_SCATTER_H, tm, m->name, err);

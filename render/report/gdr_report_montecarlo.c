@@ -346,13 +346,18 @@ static void ranking_table(gdr_report_ctx *ctx, gdr_buf *b, const gdr_mc *m)
     gdr_buf_escape(&cb, m->name);
     gdr_buf_append(&cb, "</span> ranked by their influence on the dynamic factor: the Spearman "
                         "rank correlation ρ of each input with each output (statistics.json), "
-                        "sorted by |ρ| with the dynamic factor; + : the output grows with the "
-                        "input, − : it falls; — : not defined (an output that does not vary).");
+                        "sorted by |ρ| with the dynamic factor (<var>F</var><sub>n,max</sub>: the "
+                        "largest mesh force; <var>δ</var> p2p: its peak-to-peak; contact loss: its "
+                        "time share); + : the output grows with the input, − : it falls; — : not "
+                        "defined (an output that does not vary).");
     gdr_rep_table_open_class(ctx, b, "mc-ranking", gdr_buf_str(&cb));
     gdr_buf_fini(&cb);
     gdr_buf_append(b, "<thead><tr><th class=\"num\">rank</th><th>input</th>");
+    /* short heads: the table must fit the column beside long keys */
+    static const char *const head[] = {"dynamic factor", "<var>F</var><sub>n,max</sub>",
+                                       "<var>δ</var> p2p", "contact loss"};
     for (size_t c = 0; c < sizeof cols / sizeof cols[0]; ++c)
-        gdr_buf_printf(b, "<th class=\"num\">ρ, %s</th>", shown[cols[c]].html);
+        gdr_buf_printf(b, "<th class=\"num\">ρ, %s</th>", head[c]);
     gdr_buf_append(b, "</tr></thead><tbody>\n");
     for (size_t r = 0; r < m->n_inputs; ++r) {
         gdr_buf_printf(b, "<tr><td class=\"num\">%zu</td><td><code>", r + 1);
