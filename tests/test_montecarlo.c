@@ -647,6 +647,31 @@ static void test_sdof_closed_form(void **state)
              csv);
     assert_string_equal(err.message, want);
     gd_mc_plan_free(p2);
+    /* a row that does not parse, a last line cut short: named by line */
+    char *whole = gd_test_read_file(csv, NULL);
+    assert_non_null(whole);
+    char *third = strchr(strchr(whole, '\n') + 1, '\n') + 1;   /* line 3: sample 1 */
+    const char *const bad[] = {"1,0.05,x,1,1,1,0,0,period-1\n", "1,0.05,1,1,1,1,0,0\n",
+                               "200,0.05,1,1,1,1,0,0,period-1\n", "1,0.05,1,1,1,1,0,0,period-1"};
+    for (size_t b = 0; b < sizeof bad / sizeof bad[0]; b++) {
+        FILE *f = fopen(a2, "w");
+        assert_non_null(f);
+        fwrite(whole, 1, (size_t)(third - whole), f);
+        fputs(bad[b], f);
+        fclose(f);
+        gd_error_init(&err);
+        assert_int_equal(gd_mc_read_samples(p, a2, &rows, &n, &err), GD_ERR_INPUT);
+        if (b < 3)
+            snprintf(want, sizeof want,
+                     "%s:3: not a row of montecarlo 'zeta' (sample in [0, 200), 7 numbers, the "
+                     "periodicity)",
+                     a2);
+        else
+            snprintf(want, sizeof want, "%s:3: the line does not end", a2);
+        assert_string_equal(err.message, want);
+        assert_null(rows);
+    }
+    free(whole);
     gd_mc_plan_free(p);
 
     /* the small section (save_responses) at jobs 1 and 2: the same bytes */
