@@ -766,6 +766,23 @@ static void test_cli(void **state)
     assert_non_null(strstr(text, ",,,,,,,failed\n"));
     free(text);
 
+    /* On a terminal (script(1) gives it one): the line rewritten with \r,
+     * always once at the last sample, then the closing line on its own. */
+    if (system("command -v script >/dev/null 2>&1") == 0) {
+        snprintf(cmd, sizeof cmd,
+                 "script -qec \"'%s' run '%s' --out '%s/cli' --jobs 2\" /dev/null >'%s' "
+                 "2>&1",
+                 GD_GEARDYN_EXE, path, work, log);
+        assert_int_equal(system(cmd), 0);
+        text = gd_test_read_file(log, NULL);
+        assert_non_null(text);
+        assert_non_null(strstr(text, "\rgeardyn: tiny: 20 of 20 samples, "));
+        assert_null(strstr(text, "\ngeardyn: tiny: 1 of 20 samples"));   /* no plain lines */
+        snprintf(want, sizeof want, "left   \r\ngeardyn: tiny: wrote %s/cli/tiny/", work);
+        assert_non_null(strstr(text, want));
+        free(text);
+    }
+
     snprintf(cmd, sizeof cmd, "'%s' run '%s' --out '%s/cli' --quiet 2>'%s'", GD_GEARDYN_EXE,
              path, work, log);
     assert_int_equal(system(cmd), 0);
