@@ -51,6 +51,8 @@ gd_add_layer(analysis
   SOURCES analysis/gd_summary.c analysis/gd_spectrum.c analysis/gd_periodicity.c
           analysis/gd_resonance.c analysis/gd_audit.c analysis/gd_audit_sdof.c
           analysis/gd_audit_pe.c analysis/gd_sensitivity.c
+          analysis/gd_rating.c analysis/gd_rating_kv.c analysis/gd_rating_iso6336_2.c
+          analysis/gd_rating_iso6336_3.c
   LINKS geardyn_solve PkgConfig::FFTW)
 
 gd_add_layer(io

@@ -39,6 +39,30 @@ typedef enum {
 /* Mesh orders a harmonic excitation may list. */
 #define GD_TE_ORDERS_MAX 8
 
+/* [rating] (README.md, case-file reference): the ISO 6336-2/-3 load
+ * capacity rating of every case of the file. Material class of both gears
+ * (one material for the pair). Values in the case file's units. */
+typedef enum { GD_RATING_CASE_HARDENED, GD_RATING_NITRIDED } gd_rating_material;
+typedef enum { GD_RATING_ML, GD_RATING_MQ, GD_RATING_ME } gd_rating_quality;
+
+typedef struct {
+    bool enabled;                          /* the file has a [rating] section */
+    double application_factor;             /* K_A */
+    gd_rating_material material;
+    gd_rating_quality quality;
+    double hardness_HV;                    /* surface hardness, in the ISO 6336-5 figure's range */
+    double sigma_H_lim_MPa;                /* 0: from the material, quality and hardness */
+    double sigma_F_lim_MPa;                /* 0: from the material, quality and hardness */
+    double nu_40_mm2_per_s;                /* kinematic viscosity at 40 deg C */
+    double Rz_flank_um;                    /* mean peak-to-valley roughness of the flanks */
+    double Rz_root_um;                     /* of the root fillets */
+    double required_life_cycles;           /* N_L of the pinion; the gear's is N_L / u */
+    double K_Hbeta;                        /* 0: estimate (ISO 6336-1 from F_beta_y) */
+    double S_H_min, S_F_min;
+    int accuracy_grade;                    /* ISO 1328-1 Q: f_pb, f_falpha, f_Hbeta */
+    double rack_fillet_radius_coeff;       /* rho_fP / m_n of the basic rack */
+} gd_rating_spec;
+
 /* One body: mass, supports (the tooth data live in gd_pair_teeth). */
 typedef struct {
     double density_kg_per_m3;
@@ -97,6 +121,8 @@ typedef struct {
      * steady window, so that their memory does not grow with t_end
      * (README.md, case-file reference). 0 (a spec built by hand): all. */
     int spectrum_periods;
+
+    gd_rating_spec rating;                 /* [rating]; enabled false: no rating */
 } gd_case_spec;
 
 /* Fills every field of *spec with the defaults the case-file reference

@@ -74,4 +74,23 @@ void gd_case_spec_defaults(gd_case_spec *spec)
     /* More than the paper's steady window (70 periods: README, case-file
      * reference), a resolution of 1 % of the mesh frequency. */
     spec->spectrum_periods = 100;
+
+    /* [rating]: README, case-file reference. */
+    gd_rating_spec *r = &spec->rating;
+    r->enabled = false;
+    r->application_factor = 1.0;
+    r->material = GD_RATING_CASE_HARDENED;
+    r->quality = GD_RATING_MQ;
+    r->hardness_HV = 700.0;                     /* 60 HRC, mid of ISO 6336-5's Eh range */
+    r->sigma_H_lim_MPa = 0.0;                   /* from the material */
+    r->sigma_F_lim_MPa = 0.0;
+    r->nu_40_mm2_per_s = 220.0;                 /* ISO VG 220 */
+    r->Rz_flank_um = 3.0;                       /* ground flanks */
+    r->Rz_root_um = 10.0;
+    r->required_life_cycles = 1e9;
+    r->K_Hbeta = 0.0;                           /* estimate */
+    r->S_H_min = 1.0;
+    r->S_F_min = 1.0;
+    r->accuracy_grade = 6;
+    r->rack_fillet_radius_coeff = 0.38;         /* ISO 53 profile A */
 }
