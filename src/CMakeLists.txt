@@ -35,7 +35,7 @@ gd_add_layer(case
   SOURCES case/gd_case.c case/gd_casekeys.c case/gd_casefile_reader.c
           case/gd_casefile_study.c case/gd_casefile_sensitivity.c
           case/gd_casefile_value.c case/gd_casefile_sweep.c case/gd_casefile.c
-          case/gd_casefile_value.c case/gd_casefile_review.c
+          case/gd_casefile_value.c case/gd_casefile_review.c case/gd_casefile_rating.c
           case/gd_casefile.c
   LINKS geardyn_gear PkgConfig::INIH)
 
@@ -59,6 +59,7 @@ gd_add_layer(io
   SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_casedir.c io/gd_pipeline.c io/gd_study.c
           io/gd_case_size.c
           io/gd_study_derived.c io/gd_sweep.c io/gd_sweep_output.c io/gd_pe_output.c
+          io/gd_rating_output.c
   LINKS geardyn_analysis)
 
 # -O3 for the solver library in Release (the renderer and the command line

@@ -566,11 +566,11 @@ static void test_unknown_names(void **state)
         {"[gear]", "[Gear]", NULL, "bad.ini:12: unknown section [Gear]; did you mean [gear]?"},
         {NULL, NULL, "[studdy helix]\n",
          "bad.ini:24: unknown section [studdy helix]; the sections are [case], [pair], [pinion], "
-         "[gear], [operation], [stiffness], [damping], [excitation], [solver], [analysis], "
+         "[gear], [operation], [stiffness], [damping], [excitation], [solver], [analysis], [rating], "
          "[study NAME], [sensitivity], [sweep NAME], [review], [reproduces] and [report]"},
         {NULL, NULL, "[foo]\n",
          "bad.ini:24: unknown section [foo]; the sections are [case], [pair], [pinion], [gear], "
-         "[operation], [stiffness], [damping], [excitation], [solver], [analysis], "
+         "[operation], [stiffness], [damping], [excitation], [solver], [analysis], [rating], "
          "[study NAME], [sensitivity], [sweep NAME], [review], [reproduces] and [report]"},
     };
     run_bad_cases(cases, sizeof cases / sizeof cases[0]);

@@ -105,7 +105,7 @@ static void unknown_section(gd_casefile_reader *r, const char *name)
         gd_casefile_fail(
             r, GD_ERR_INPUT,
             "%s:%d: unknown section [%s]; the sections are [case], [pair], [pinion], [gear], "
-            "[operation], [stiffness], [damping], [excitation], [solver], [analysis], "
+            "[operation], [stiffness], [damping], [excitation], [solver], [analysis], [rating], "
             "[study NAME], [sensitivity], [sweep NAME], [review], [reproduces] and [report]",
             r->path, r->line, name);
 }
@@ -138,6 +138,11 @@ static void open_section(gd_casefile_reader *r, char *name)
         return;
     }
     r->section = s;
+    if (s == GD_SEC_RATING && !r->base.rating.enabled) {
+        /* [rating] rates every case of the file (README.md, case-file reference). */
+        r->base.rating.enabled = true;
+        r->rating_line = r->line;
+    }
 }
 
 /* ---- the line reader --------------------------------------------------- */

@@ -85,6 +85,7 @@ typedef struct {
     int report_section;               /* a gd_casefile_report_section, or 0 */
     gd_report_settings report;
     int report_line[8];               /* of each key of those sections (0: not set) */
+    int rating_line;                  /* of the first [rating] header, 0: none */
 } gd_casefile_reader;
 
 /* The sections of gd_casefile_review.c (0: none of them). */
@@ -133,6 +134,11 @@ void gd_casefile_sweeps_fini(gd_casefile_reader *r);
  * t_steady_s < t_end_s, ...); o: where each value came from. */
 void gd_casefile_check_case(gd_casefile_reader *r, const gd_case_spec *c,
                             const gd_casefile_origin *o);
+/* gd_casefile_rating.c: whether a case with [rating] is inside the ISO 6336
+ * formulas' range (helix angle, contact ratio, profile shifts, torque,
+ * the material's hardness range). */
+void gd_casefile_check_rating(gd_casefile_reader *r, const gd_case_spec *c,
+                              const gd_casefile_origin *o);
 /* gd_casefile_review.c: [review], [reproduces], [report]. open returns
  * whether name is one of them (and opens it). */
 bool gd_casefile_open_report_section(gd_casefile_reader *r, const char *name);

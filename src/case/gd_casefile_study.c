@@ -415,6 +415,8 @@ static void check_case(gd_casefile_reader *r, const gd_case_spec *c, const gd_ca
                      "reaches 0",
                      c->stiffness.mean_N_per_m);
     }
+    if (!gd_casefile_failed(r) && c->rating.enabled)
+        gd_casefile_check_rating(r, c, o);
 }
 
 /* "helix-10" from the study name and the first list's value as written. */

@@ -150,6 +150,11 @@ gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *section
         snprintf(buf, size, "derived");
         return GD_OK;
     }
+    const char *word = gd_casekeys_word((size_t)k);   /* rating.K_Hbeta = estimate */
+    if (word != NULL && v == 0.0) {
+        snprintf(buf, size, "%s", word);
+        return GD_OK;
+    }
     /* %.15g, so that 0.05 reads as 0.05; more digits only when that text
      * does not read back to v, as where it rounds a value just inside an
      * open end of the key's range onto the end (44.99999999999999 deg in

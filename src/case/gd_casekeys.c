@@ -37,7 +37,8 @@ typedef enum {
     K_TEXT,       /* char[size] */
     K_ID,         /* char[size], id charset */
     K_PATH,       /* char[size], resolved against the case file's folder, readable */
-    K_LIST        /* up to GD_TE_ORDERS_MAX reals (commas or blanks), stored by store_list */
+    K_LIST,       /* up to GD_TE_ORDERS_MAX reals (commas or blanks), stored by store_list */
+    K_WORD_REAL   /* double, or the word choices[0], stored as 0 */
 } key_kind;
 
 typedef enum {
@@ -66,6 +67,10 @@ static const char *const method_names[] = {"rk4", "adaptive", NULL};
 static const char *const start_names[] = {"static", "zero", NULL};
 static const char *const te_source_names[] = {"none", "static_te", "harmonic", "table", NULL};
 static const char *const relief_shape_names[] = {"linear", "parabolic", NULL};
+static const char *const material_names[] = {"case_hardened", "nitrided", NULL};
+static const char *const quality_names[] = {"ML", "MQ", "ME", NULL};
+static const char *const estimate_word[] = {"estimate", NULL};
+static const char *const material_word[] = {"material", NULL};
 
 #define OFF(m) offsetof(gd_case_spec, m)
 #define SZ(m) sizeof(((gd_case_spec *)0)->m)
@@ -181,6 +186,35 @@ static const key_desc keys[] = {
      SZ(te_phase_rad), NULL, GD_NEED_NO},
     {GD_SEC_EXCITATION, "te_table", K_PATH, R_ANY, 0, 0, 1, OFF(te_table_path),
      SZ(te_table_path), NULL, GD_NEED_TE_TABLE},
+
+    /* [rating]: ISO 6336-2/-3 (README.md, case-file reference). The ranges
+     * are the formulas' own where they have one (R_z of Y_R_rel_T, the
+     * accuracy grades of ISO 1328-1). */
+    REAL(GD_SEC_RATING, "application_factor", R_CC, 1, 4, 1, rating.application_factor,
+         GD_NEED_NO),
+    {GD_SEC_RATING, "material", K_CHOICE, R_ANY, 0, 0, 1, OFF(rating.material),
+     SZ(rating.material), material_names, GD_NEED_NO},
+    {GD_SEC_RATING, "quality", K_CHOICE, R_ANY, 0, 0, 1, OFF(rating.quality),
+     SZ(rating.quality), quality_names, GD_NEED_NO},
+    REAL(GD_SEC_RATING, "hardness_HV", R_CC, 100, 1000, 1, rating.hardness_HV, GD_NEED_NO),
+    {GD_SEC_RATING, "sigma_H_lim_MPa", K_WORD_REAL, R_CC, 200, 2500, 1,
+     OFF(rating.sigma_H_lim_MPa), SZ(rating.sigma_H_lim_MPa), material_word, GD_NEED_NO},
+    {GD_SEC_RATING, "sigma_F_lim_MPa", K_WORD_REAL, R_CC, 100, 1000, 1,
+     OFF(rating.sigma_F_lim_MPa), SZ(rating.sigma_F_lim_MPa), material_word, GD_NEED_NO},
+    REAL(GD_SEC_RATING, "nu_40_mm2_per_s", R_CC, 10, 3200, 1, rating.nu_40_mm2_per_s,
+         GD_NEED_NO),
+    REAL(GD_SEC_RATING, "Rz_flank_um", R_CC, 0.5, 40, 1, rating.Rz_flank_um, GD_NEED_NO),
+    REAL(GD_SEC_RATING, "Rz_root_um", R_CC, 1, 40, 1, rating.Rz_root_um, GD_NEED_NO),
+    REAL(GD_SEC_RATING, "required_life_cycles", R_CC, 1, 1e13, 1, rating.required_life_cycles,
+         GD_NEED_NO),
+    {GD_SEC_RATING, "K_Hbeta", K_WORD_REAL, R_CC, 1, 5, 1, OFF(rating.K_Hbeta),
+     SZ(rating.K_Hbeta), estimate_word, GD_NEED_NO},
+    REAL(GD_SEC_RATING, "S_H_min", R_CC, 1, 3, 1, rating.S_H_min, GD_NEED_NO),
+    REAL(GD_SEC_RATING, "S_F_min", R_CC, 1, 3, 1, rating.S_F_min, GD_NEED_NO),
+    {GD_SEC_RATING, "accuracy_grade", K_INT, R_CC, 1, 12, 1, OFF(rating.accuracy_grade),
+     SZ(rating.accuracy_grade), NULL, GD_NEED_NO},
+    REAL(GD_SEC_RATING, "rack_fillet_radius_coeff", R_CC, 0.1, 0.5, 1,
+         rating.rack_fillet_radius_coeff, GD_NEED_NO),
 };
 
 #define KEY_COUNT (sizeof keys / sizeof keys[0])
@@ -188,7 +222,7 @@ _Static_assert(KEY_COUNT <= GD_CASEKEYS_MAX, "raise GD_CASEKEYS_MAX");
 
 static const char *const section_names[GD_SEC_COUNT] = {
     "case", "pair", "pinion", "gear", "operation", "stiffness", "damping", "solver",
-    "analysis", "excitation",
+    "analysis", "excitation", "rating",
 };
 
 const char *gd_casekeys_section_name(int section)
@@ -217,12 +251,23 @@ int gd_casekeys_section_of(size_t key)
 const char *gd_casekeys_name(size_t key) { return keys[key].name; }
 gd_casekey_need gd_casekeys_need(size_t key) { return keys[key].need; }
 
+/* [rating] applies to every case of the file: a study or a sensitivity
+ * entry that varied it would rate twins of one solve differently. */
 bool gd_casekeys_variable(size_t key)
 {
-    return !(keys[key].section == GD_SEC_CASE && keys[key].kind == K_ID);
+    return !(keys[key].section == GD_SEC_CASE && keys[key].kind == K_ID) &&
+           keys[key].section != GD_SEC_RATING;
 }
 
-bool gd_casekeys_real(size_t key) { return keys[key].kind == K_REAL; }
+bool gd_casekeys_real(size_t key)
+{
+    return keys[key].kind == K_REAL && keys[key].section != GD_SEC_RATING;
+}
+
+const char *gd_casekeys_word(size_t key)
+{
+    return keys[key].kind == K_WORD_REAL ? keys[key].choices[0] : NULL;
+}
 
 long gd_casekeys_find(int section, const char *name)
 {
@@ -336,6 +381,25 @@ static gd_status apply_real(gd_case_spec *spec, size_t key, const char *value,
     return GD_OK;
 }
 
+/* The word (stored as 0) or a number in the key's range. */
+static gd_status apply_word_real(gd_case_spec *spec, size_t key, const char *value,
+                                 const gd_casekey_where *w, gd_error *err)
+{
+    const key_desc *d = &keys[key];
+    double v;
+    if (strcmp(value, d->choices[0]) == 0) {
+        *(double *)(void *)((char *)spec + d->offset) = 0.0;
+        return GD_OK;
+    }
+    char bound[96];
+    describe_range(d, bound, sizeof bound);
+    if (!parse_real(value, &v) || !isfinite(v) || !in_range(d, v))
+        return fail(w, key, value, GD_ERR_INPUT, err, "must be '%s' or a number %s",
+                    d->choices[0], bound);
+    *(double *)(void *)((char *)spec + d->offset) = v * d->to_si;
+    return GD_OK;
+}
+
 static gd_status apply_int(gd_case_spec *spec, size_t key, const char *value,
                            const gd_casekey_where *w, gd_error *err)
 {
@@ -431,6 +495,12 @@ static gd_status apply_choice(gd_case_spec *spec, size_t key, const char *value,
     case OFF(stiffness.pe.gear.tip_relief_shape):
         spec->stiffness.pe.gear.tip_relief_shape =
             idx == 0 ? GD_RELIEF_LINEAR : GD_RELIEF_PARABOLIC;
+        break;
+    case OFF(rating.material):
+        spec->rating.material = idx == 0 ? GD_RATING_CASE_HARDENED : GD_RATING_NITRIDED;
+        break;
+    case OFF(rating.quality):
+        spec->rating.quality = idx == 0 ? GD_RATING_ML : idx == 1 ? GD_RATING_MQ : GD_RATING_ME;
         break;
     default:
         assert(0 && "choice key without a store");
@@ -564,6 +634,7 @@ gd_status gd_casekeys_apply(gd_case_spec *spec, size_t key, const char *value,
     assert(key < KEY_COUNT);
     switch (keys[key].kind) {
     case K_REAL: return apply_real(spec, key, value, where, err);
+    case K_WORD_REAL: return apply_word_real(spec, key, value, where, err);
     case K_INT:
     case K_AUTO_INT: return apply_int(spec, key, value, where, err);
     case K_CHOICE: return apply_choice(spec, key, value, where, err);
@@ -587,7 +658,7 @@ gd_status gd_casekeys_apply(gd_case_spec *spec, size_t key, const char *value,
 double gd_casekeys_file_value(const gd_case_spec *spec, size_t key)
 {
     const key_desc *d = &keys[key];
-    assert(d->kind == K_REAL);
+    assert(d->kind == K_REAL || d->kind == K_WORD_REAL);
     return *(const double *)(const void *)((const char *)spec + d->offset) / d->to_si;
 }
 

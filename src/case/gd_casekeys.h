@@ -25,12 +25,13 @@ typedef enum {
     GD_SEC_SOLVER,
     GD_SEC_ANALYSIS,
     GD_SEC_EXCITATION,
+    GD_SEC_RATING,
     GD_SEC_COUNT
 } gd_casekey_section;
 
 /* More than the number of keys (a compile-time check in gd_casekeys.c):
  * callers size per-key arrays with it. */
-#define GD_CASEKEYS_MAX 96
+#define GD_CASEKEYS_MAX 128
 
 /* When a key must be stated. */
 typedef enum {
@@ -63,6 +64,9 @@ gd_casekey_need gd_casekeys_need(size_t key);
 bool gd_casekeys_variable(size_t key);
 /* true for the keys that hold a real number (what a [sweep] may step). */
 bool gd_casekeys_real(size_t key);
+/* The word a number-or-word key stores as 0 ("estimate" for
+ * rating.K_Hbeta, "material" for the limit stresses), or NULL. */
+const char *gd_casekeys_word(size_t key);
 /* The key `name` of `section`, or -1. */
 long gd_casekeys_find(int section, const char *name);
 
@@ -72,7 +76,7 @@ long gd_casekeys_find(int section, const char *name);
 gd_status gd_casekeys_apply(gd_case_spec *spec, size_t key, const char *value,
                             const gd_casekey_where *where, gd_error *err);
 
-/* The number stored for a real-valued key, in the unit of its name (the
+/* The number stored for a real-valued (or number-or-word) key, in the unit of its name (the
  * inverse of the SI conversion): what messages about cross-key checks print. */
 double gd_casekeys_file_value(const gd_case_spec *spec, size_t key);
 

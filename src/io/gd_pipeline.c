@@ -28,6 +28,7 @@
 #include "gd_casedir.h"
 #include "gd_clock.h"
 #include "gd_output.h"
+#include "gd_rating_output.h"
 #include "geardyn/solve.h"
 #include "geardyn/summary.h"
 
@@ -85,7 +86,11 @@ static gd_status write_files(const gd_model *m, const char *dir, gd_window windo
 {
     char path[GD_ATOMIC_PATH_MAX];
     gd_solve_layout layout;
-    gd_status st = gd_solve_layout_of(m, &layout, err);
+    /* [rating]: a pair the ISO 6336 formulas do not cover is refused
+     * before it is solved. */
+    gd_status st = gd_rating_output_check(m, err);
+    if (st == GD_OK)
+        st = gd_solve_layout_of(m, &layout, err);
     if (st != GD_OK)
         return st;
     gd_analysis_plan plan;
@@ -173,6 +178,8 @@ static gd_status write_files(const gd_model *m, const char *dir, gd_window windo
         st = path_in(path, sizeof path, dir, "summary.json", err);
     if (st == GD_OK)
         st = gd_output_write_summary(path, m, &s, gd_analysis_summary_extend, &analysis, err);
+    if (st == GD_OK)   /* [rating] only: rating.json with K_v,sim = dynamic_factor */
+        st = gd_rating_output_write(dir, m, s.dynamic_factor, err);
     if (st == GD_OK)
         st = path_in(path, sizeof path, dir, "spectrum.csv", err);
     if (st == GD_OK)

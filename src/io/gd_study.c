@@ -52,6 +52,7 @@
 #include "gd_pipeline.h"
 #include "gd_sensitivity.h"
 #include "gd_sha256.h"
+#include "gd_rating_output.h"
 #include "gd_study_derived.h"
 #include "geardyn/casefile.h"
 #include "geardyn/solve.h"
@@ -341,6 +342,8 @@ static gd_status copy_case(const char *dir, const char *from, const gd_model *m,
     if (st != GD_OK)
         return st;
     st = copy_case_files(dir, from, cd.tmp_path, m, err);
+    if (st == GD_OK)   /* [rating]: rating.json under m's own id */
+        st = gd_rating_output_write_from_summary(cd.tmp_path, m, err);
     if (st == GD_OK)
         return gd_casedir_commit(&cd, err);
     gd_casedir_abort(&cd);
