@@ -30,13 +30,16 @@
 #include <unistd.h>
 
 /* mesh_stiffness.csv and transmission_error.csv: stiffness.model =
- * potential_energy (gd_pe_output.c). */
+ * potential_energy (gd_pe_output.c); rating.json and rating.csv: a file
+ * with [rating]. */
 static const char *const case_files[] = {"params.json",        "response.csv", "summary.json",
                                          "spectrum.csv",       "modes.json",   "derived.json",
                                          "mesh_stiffness.csv", "transmission_error.csv",
                                          /* a sweep folder's (geardyn/sweep.h) */
                                          "sweep.csv",          "orders.csv",   "poincare.csv",
-                                         "jumps.json"};
+                                         "jumps.json",
+                                         /* [rating] (gd_rating_output.c) */
+                                         "rating.json",        "rating.csv"};
 #define CASE_FILES (sizeof case_files / sizeof case_files[0])
 #define ANIMATION_DIR "animation"
 

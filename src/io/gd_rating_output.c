@@ -199,3 +199,22 @@ gd_status gd_rating_output_write_from_summary(const char *dir, const gd_model *m
     cJSON_Delete(root);
     return gd_rating_output_write(dir, m, kv, err);
 }
+
+gd_status gd_rating_output_sweep_point(const gd_sweep_spec *s, double swept_value,
+                                       double k_v_sim, gd_rating_result *out, gd_error *err)
+{
+    gd_case_spec spec = s->base;
+    char value[64];
+    snprintf(value, sizeof value, "%.17g", swept_value);
+    gd_status st = gd_casefile_apply_override(&spec, s->key, value, err);
+    gd_model m;
+    if (st == GD_OK)
+        st = gd_model_resolve(&spec, &m, err);
+    if (st != GD_OK)
+        return st;
+    gd_rating_input in;
+    gd_rating_output_input(&m, &in);
+    st = gd_rating_compute(&m.geometry, &in, k_v_sim, out, err);
+    gd_model_fini(&m);
+    return st;
+}

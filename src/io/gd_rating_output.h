@@ -6,6 +6,7 @@
 #ifndef GD_RATING_OUTPUT_H
 #define GD_RATING_OUTPUT_H
 
+#include "geardyn/casefile.h"
 #include "geardyn/model.h"
 #include "geardyn/rating.h"
 #include "geardyn/status.h"
@@ -30,5 +31,10 @@ gd_status gd_rating_output_write(const char *dir, const gd_model *m, double k_v_
  * folder, whose summary is a copy). */
 gd_status gd_rating_output_write_from_summary(const char *dir, const gd_model *m,
                                               gd_error *err);
+
+/* The rating of sweep s's point at swept_value (the base case with the
+ * swept key set to it, resolved) with K_v,sim = k_v_sim. */
+gd_status gd_rating_output_sweep_point(const gd_sweep_spec *s, double swept_value,
+                                       double k_v_sim, gd_rating_result *out, gd_error *err);
 
 #endif

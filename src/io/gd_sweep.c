@@ -36,6 +36,7 @@
 #include "gd_atomic_file.h"
 #include "gd_output.h"
 #include "gd_periodicity.h"
+#include "gd_rating_output.h"
 #include "gd_step.h"
 #include "geardyn/solve.h"
 #include "geardyn/summary.h"
@@ -359,9 +360,11 @@ gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
         gd_error e;
         gd_error_init(&e);
         st = point_model(s, values[i], &m, &settle, &e);
-        if (st == GD_OK)
+        if (st == GD_OK) {
+            st = gd_rating_output_check(&m, &e);   /* [rating]: rating.csv rates every point */
             gd_model_fini(&m);
-        else
+        }
+        if (st != GD_OK)
             gd_error_set(err, st, "%s:%d: sweep '%s': %s = %.15g: %s", s->base.source_path,
                          s->line, s->name, s->key, values[i], e.message);
     }

@@ -38,6 +38,7 @@
 #include "gd_json.h"
 #include "gd_output.h"
 #include "gd_parallel.h"
+#include "gd_rating_output.h"
 #include "gd_resonance.h"
 #include "geardyn/modes.h"
 
@@ -146,6 +147,38 @@ static gd_status write_sweep_csv(const char *dir, const sweep_run *w, gd_error *
             puts_(&t, "\n");
         }
     gd_status st = write_text(dir, "sweep.csv", &t, err);
+    free(t.p);
+    return st;
+}
+
+/* rating.csv (the file has [rating]): each point rated at its own value of
+ * the swept key, K_v,sim = its dynamic_factor, method B's K_v at its
+ * speed. */
+static gd_status write_rating_csv(const char *dir, const sweep_run *w, gd_error *err)
+{
+    text t = {0};
+    puts_(&t, "direction,index,pinion_speed_rpm,K_v_method_B,K_v_sim,S_H_pinion_B,S_H_gear_B,"
+              "S_F_pinion_B,S_F_gear_B,S_H_pinion_sim,S_H_gear_sim,S_F_pinion_sim,"
+              "S_F_gear_sim\n");
+    gd_status st = GD_OK;
+    for (size_t d = 0; d < w->n_dirs && st == GD_OK; d++)
+        for (size_t k = 0; k < (size_t)w->s->points && st == GD_OK; k++) {
+            const gd_sweep_point *p = &w->points[d][k];
+            gd_rating_result r;
+            st = gd_rating_output_sweep_point(w->s, p->swept_value, p->dynamic_factor, &r, err);
+            if (st != GD_OK)
+                break;
+            put_head(&t, dir_name(w->dirs[d]), k, p->pinion_speed_rpm);
+            const gd_rating_dynamic *b = &r.method_B, *m = &r.simulated;
+            const double v[] = {b->K_v,       m->K_v,       b->pinion.S_H, b->gear.S_H,
+                                b->pinion.S_F, b->gear.S_F, m->pinion.S_H, m->gear.S_H,
+                                m->pinion.S_F, m->gear.S_F};
+            for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+                put_num(&t, v[i]);
+            puts_(&t, "\n");
+        }
+    if (st == GD_OK)
+        st = write_text(dir, "rating.csv", &t, err);
     free(t.p);
     return st;
 }
@@ -405,6 +438,8 @@ static gd_status write_sweep_files(const sweep_run *w, const char *dir, gd_error
         st = gd_output_write_params(path, &base, err);
     if (st == GD_OK)
         st = write_sweep_csv(dir, w, err);
+    if (st == GD_OK && w->s->base.rating.enabled)
+        st = write_rating_csv(dir, w, err);
     if (st == GD_OK)
         st = write_orders_csv(dir, w, err);
     if (st == GD_OK)
