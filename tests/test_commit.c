@@ -518,6 +518,10 @@ static void full_disk(void **state)
     assert_non_null(out);
     char line[512];
     while (fgets(line, sizeof line, in) != NULL) {
+        /* the file's last section, [rating], adds rating.json: not what
+         * this test counts */
+        if (strncmp(line, "[rating]", 8) == 0)
+            break;
         if (strncmp(line, "t_end_s", 7) == 0)
             fputs("t_end_s = 0.1\n", out);
         else if (strncmp(line, "t_steady_s", 10) == 0)

@@ -17,6 +17,11 @@
  * method B formulas (the derivation is in the comment of
  * test_example_1_bending), never against invented "printed" digits.
  *
+ * The [rating] section (load, defaults, refusals word for word), rating.json
+ * against the library on the solved case (K_v,sim = summary.json's
+ * dynamic_factor, bit for bit; the exact top-level layout; also for a twin
+ * solved once), no rating.json without [rating], and a sweep's rating.csv.
+ *
  * The geometry: the example states a = 500 mm and tip diameters 159.66 and
  * 872.35 mm. Our geometry from x = 0.145 gives a_w = 499.9983 mm (x is
  * printed to 3 decimals: test_geometry), eps_alpha = 1.54954. The test
@@ -24,14 +29,23 @@
  * test_stiffness does for c_gamma_alpha), so that Z_H, Z_eps and sigma_H0
  * are compared on the example's own data.
  */
+#define _GNU_SOURCE /* mkdtemp */
+
 #include "gd_test.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
+#include <cjson/cJSON.h>
+
+#include "gd_rating_output.h"
 #include "geardyn/case.h"
+#include "geardyn/casefile.h"
 #include "geardyn/geometry.h"
+#include "geardyn/model.h"
 #include "geardyn/rating.h"
 
 #define PI 3.14159265358979323846
@@ -377,9 +391,379 @@ static void test_refusals(void **state)
     gd_assert_rel(r.pinion.Y_B, 1.6 * log(2.242 / 0.8), 1e-9);
 }
 
+/* ---- the case file and the files ------------------------------------ */
+
+static char work[256];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(work, sizeof work, "/tmp/gd_test_rating_XXXXXX");
+    return mkdtemp(work) == NULL ? -1 : 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    return gd_test_remove_dir(work);
+}
+
+/* work/name.ini = tests/data/bad_inputs/base.ini (40 lines: extra starts
+ * at line 41) with extra appended. */
+static void write_case(const char *name, const char *extra, char *path, size_t cap)
+{
+    char *base = gd_test_read_file(GD_SOURCE_DIR "/tests/data/bad_inputs/base.ini", NULL);
+    assert_non_null(base);
+    snprintf(path, cap, "%s/%s.ini", work, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(base, f);
+    fputs(extra, f);
+    fclose(f);
+    free(base);
+}
+
+static void expect_load_error(const char *extra, const char *message)
+{
+    char path[512];
+    write_case("bad", extra, path, sizeof path);
+    gd_case_list list;
+    gd_error err;
+    gd_error_init(&err);
+    assert_int_equal(gd_casefile_load(path, &list, &err), GD_ERR_INPUT);
+    char want[1024];
+    snprintf(want, sizeof want, "%s/bad.ini:%s", work, message);
+    assert_string_equal(err.message, want);
+}
+
+static void format_is(const gd_case_spec *c, const char *key, const char *want)
+{
+    char buf[64];
+    gd_error e = {0};
+    assert_int_equal(gd_casefile_format_value(c, key, buf, sizeof buf, &e), GD_OK);
+    assert_string_equal(buf, want);
+}
+
+static void test_section(void **state)
+{
+    (void)state;
+    char path[512];
+    gd_case_list list;
+    gd_error e = {0};
+    write_case("plain", "", path, sizeof path);
+    assert_int_equal(gd_casefile_load(path, &list, &e), GD_OK);
+    assert_false(list.cases[0].rating.enabled);
+    gd_case_list_fini(&list);
+
+    write_case("defaults", "[rating]\n", path, sizeof path);
+    assert_int_equal(gd_casefile_load(path, &list, &e), GD_OK);
+    const gd_rating_spec *d = &list.cases[0].rating;
+    assert_true(d->enabled);
+    gd_assert_abs(d->application_factor, 1.0, 0.0);
+    assert_int_equal(d->material, GD_RATING_CASE_HARDENED);
+    assert_int_equal(d->quality, GD_RATING_MQ);
+    gd_assert_abs(d->hardness_HV, 700.0, 0.0);
+    gd_assert_abs(d->sigma_H_lim_MPa, 0.0, 0.0);
+    gd_assert_abs(d->nu_40_mm2_per_s, 220.0, 0.0);
+    gd_assert_abs(d->Rz_flank_um, 3.0, 0.0);
+    gd_assert_abs(d->Rz_root_um, 10.0, 0.0);
+    gd_assert_abs(d->required_life_cycles, 1e9, 0.0);
+    gd_assert_abs(d->K_Hbeta, 0.0, 0.0);
+    gd_assert_abs(d->S_H_min, 1.0, 0.0);
+    assert_int_equal(d->accuracy_grade, 6);
+    gd_assert_abs(d->rack_fillet_radius_coeff, 0.38, 0.0);
+    format_is(&list.cases[0], "rating.K_Hbeta", "estimate");
+    format_is(&list.cases[0], "rating.sigma_F_lim_MPa", "material");
+    format_is(&list.cases[0], "rating.material", "case_hardened");
+    gd_case_list_fini(&list);
+
+    /* Every case of the file, a study's too. */
+    write_case("set",
+               "[rating]\napplication_factor = 1.25\nmaterial = nitrided\nquality = ME\n"
+               "hardness_HV = 800\nsigma_F_lim_MPa = 400\nK_Hbeta = 1.3\nS_F_min = 1.4\n"
+               "accuracy_grade = 7\nrack_fillet_radius_coeff = 0.25\n"
+               "[study t]\noperation.pinion_torque_N_m = 50, 150\n",
+               path, sizeof path);
+    assert_int_equal(gd_casefile_load(path, &list, &e), GD_OK);
+    assert_int_equal(list.count, 2);
+    for (size_t i = 0; i < list.count; i++) {
+        const gd_rating_spec *r = &list.cases[i].rating;
+        assert_true(r->enabled);
+        gd_assert_abs(r->application_factor, 1.25, 0.0);
+        assert_int_equal(r->material, GD_RATING_NITRIDED);
+        assert_int_equal(r->quality, GD_RATING_ME);
+        gd_assert_abs(r->sigma_F_lim_MPa, 400.0, 0.0);
+        gd_assert_abs(r->K_Hbeta, 1.3, 0.0);
+        gd_assert_abs(r->S_F_min, 1.4, 0.0);
+        assert_int_equal(r->accuracy_grade, 7);
+        gd_assert_abs(r->rack_fillet_radius_coeff, 0.25, 0.0);
+    }
+    format_is(&list.cases[1], "rating.quality", "ME");
+    format_is(&list.cases[1], "rating.K_Hbeta", "1.3");
+    gd_case_list_fini(&list);
+}
+
+static void test_section_errors(void **state)
+{
+    (void)state;
+    expect_load_error("[rating]\napplication_factor = 0.5\n",
+                      "42: application_factor = 0.5: must be in [1, 4]");
+    expect_load_error("[rating]\nmaterial = carburised\n",
+                      "42: material = carburised: must be one of case_hardened, nitrided");
+    expect_load_error("[rating]\nK_Hbeta = 0.9\n",
+                      "42: K_Hbeta = 0.9: must be 'estimate' or a number in [1, 5]");
+    expect_load_error("[rating]\nsigma_H_lim_MPa = high\n",
+                      "42: sigma_H_lim_MPa = high: must be 'material' or a number in [200, 2500]");
+    expect_load_error("[rating]\naccuracy_grade = 13\n",
+                      "42: accuracy_grade = 13: must be an integer in [1, 12]");
+    expect_load_error("[rating]\nRz_root_um = 50\n", "42: Rz_root_um = 50: must be in [1, 40]");
+    expect_load_error("[rating]\nS_H_min = 1\nS_H_min = 1.2\n",
+                      "43: S_H_min is set twice in [rating] (first at line 42)");
+    expect_load_error("[rating]\nhardness_HV = 550\n",
+                      "42: hardness_HV = 550: [rating]: the ISO 6336-5 case-hardened lines cover "
+                      "HV 600 to 800; give sigma_H_lim_MPa and sigma_F_lim_MPa for another "
+                      "hardness");
+    /* Given limits: the hardness is not read. */
+    char path[512];
+    write_case("given", "[rating]\nhardness_HV = 550\nsigma_H_lim_MPa = 1200\n"
+               "sigma_F_lim_MPa = 350\n", path, sizeof path);
+    gd_case_list list;
+    gd_error e = {0};
+    assert_int_equal(gd_casefile_load(path, &list, &e), GD_OK);
+    gd_case_list_fini(&list);
+    expect_load_error("[rating]\nmaterial = nitrided\nhardness_HV = 620\n",
+                      "43: hardness_HV = 620: [rating]: the ISO 6336-5 nitrided lines cover HV "
+                      "650 to 900; give sigma_H_lim_MPa and sigma_F_lim_MPa for another hardness");
+    expect_load_error("[rating]\nmaterial = nitrided\n[study h]\nrating.hardness_HV = 700\n",
+                      "44: study 'h': rating.hardness_HV cannot be varied: [rating] applies to "
+                      "every case of the file");
+    expect_load_error("[rating]\n[study s]\npair.helix_angle_deg = 10, 35\n",
+                      "43: study 's': pair.helix_angle_deg = 35: [rating]: the rating needs a "
+                      "helix angle <= 30 deg (ISO 6336-3's Y_beta holds up to 30 deg)");
+    expect_load_error("[rating]\n[study s]\noperation.pinion_torque_N_m = 100, 0\n",
+                      "43: study 's': operation.pinion_torque_N_m = 0: [rating]: the rating "
+                      "needs a positive driving torque");
+    expect_load_error("[gear]\nprofile_shift = -0.6\n[rating]\n",
+                      "42: profile_shift = -0.6: [rating]: x1 + x2 = -0.6 outside [-0.5, 2], "
+                      "where ISO 6336-1 Table 9's c' (for method B K_v) holds");
+
+    expect_load_error("[gear]\nprofile_shift = 0.6\n[pinion]\nprofile_shift = 1.5\n[rating]\n",
+                      "44: profile_shift = 1.5: [rating]: x1 + x2 = 2.1 outside [-0.5, 2], where "
+                      "ISO 6336-1 Table 9's c' (for method B K_v) holds");
+    /* eps_alpha by hand: z 28/70, m_n 4, beta 18 deg, h_a 0.3 m_n, a = r1 + r2:
+     * g_alpha / (pi m_t cos(alpha_t)) = 0.52062. */
+    expect_load_error("[pinion]\naddendum_coeff = 0.3\n[gear]\naddendum_coeff = 0.3\n"
+                      "[rating]\n",
+                      "42: addendum_coeff = 0.3: [rating]: case 'base': eps_alpha = 0.52062 "
+                      "outside [1, 2.5), where ISO 6336-2's Z_eps and ISO 6336-1's method B K_v "
+                      "hold");
+}
+
+static cJSON *read_json(const char *path)
+{
+    char *text = gd_test_read_file(path, NULL);
+    assert_non_null(text);
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    assert_non_null(j);
+    return j;
+}
+
+static double num_at(const cJSON *o, const char *a, const char *b, const char *c)
+{
+    const cJSON *x = cJSON_GetObjectItemCaseSensitive(o, a);
+    if (b != NULL)
+        x = cJSON_GetObjectItemCaseSensitive(x, b);
+    if (c != NULL)
+        x = cJSON_GetObjectItemCaseSensitive(x, c);
+    assert_true(cJSON_IsNumber(x));
+    return x->valuedouble;
+}
+
+static void keys_are(const cJSON *o, const char *const *names, size_t n)
+{
+    size_t i = 0;
+    for (const cJSON *c = o->child; c != NULL; c = c->next, i++) {
+        assert_true(i < n);
+        assert_string_equal(c->string, names[i]);
+    }
+    assert_int_equal(i, n);
+}
+
+static void run_ok(const char *ini, const char *out)
+{
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "'%s' run '%s' --out '%s' --no-response 2>/dev/null",
+             GD_GEARDYN_EXE, ini, out);
+    assert_int_equal(system(cmd), 0);
+}
+
+static bool exists(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0;
+}
+
+/* rating.json of the base case and of a twin (a study over case.title:
+ * both cases are one solve) against the library on the model. */
+static void test_rating_json(void **state)
+{
+    (void)state;
+    char ini[512], out[600], path[800];
+    write_case("plain", "", ini, sizeof ini);
+    snprintf(out, sizeof out, "%s/plain-out", work);
+    run_ok(ini, out);
+    snprintf(path, sizeof path, "%s/base/summary.json", out);
+    assert_true(exists(path));
+    snprintf(path, sizeof path, "%s/base/rating.json", out);
+    assert_false(exists(path));
+
+    write_case("rated", "[rating]\n[study twin]\ncase.title = one, two\nids = one, two\n", ini,
+               sizeof ini);
+    snprintf(out, sizeof out, "%s/rated-out", work);
+    run_ok(ini, out);
+    gd_case_list list;
+    gd_error e = {0};
+    assert_int_equal(gd_casefile_load(ini, &list, &e), GD_OK);
+    assert_int_equal(list.count, 2);
+    for (size_t i = 0; i < list.count; i++) {
+        const char *id = list.cases[i].id;
+        snprintf(path, sizeof path, "%s/%s/summary.json", out, id);
+        cJSON *sum = read_json(path);
+        const double kv_sim = num_at(sum, "dynamic_factor", NULL, NULL);
+        cJSON_Delete(sum);
+        snprintf(path, sizeof path, "%s/%s/rating.json", out, id);
+        cJSON *j = read_json(path);
+        static const char *const top[] = {"case", "standard", "operating", "factors",
+                                          "pinion", "gear", "dynamic"};
+        keys_are(j, top, 7);
+        assert_string_equal(cJSON_GetObjectItemCaseSensitive(j, "case")->valuestring, id);
+        assert_string_equal(cJSON_GetObjectItemCaseSensitive(j, "standard")->valuestring,
+                            "ISO 6336-1:2019, ISO 6336-2:2019, ISO 6336-3:2019 (method B)");
+        static const char *const op[] = {"torque_N_m", "pinion_speed_rpm", "F_t_N", "v_m_per_s",
+                                         "u"};
+        keys_are(cJSON_GetObjectItemCaseSensitive(j, "operating"), op, 5);
+        const cJSON *dyn = cJSON_GetObjectItemCaseSensitive(j, "dynamic");
+        static const char *const dk[] = {"method_B", "simulated"};
+        keys_are(dyn, dk, 2);
+        static const char *const sk[] = {"K_v", "definition", "K_Halpha", "K_Falpha", "pinion",
+                                         "gear"};
+        const cJSON *sim = cJSON_GetObjectItemCaseSensitive(dyn, "simulated");
+        keys_are(sim, sk, 6);
+        assert_string_equal(cJSON_GetObjectItemCaseSensitive(sim, "definition")->valuestring,
+                            "max F_n / F_static over the steady window");
+        static const char *const gk[] = {"sigma_H0_MPa", "sigma_H_MPa", "S_H",
+                                         "sigma_F0_MPa", "sigma_F_MPa", "S_F"};
+        keys_are(cJSON_GetObjectItemCaseSensitive(sim, "gear"), gk, 6);
+        assert_non_null(cJSON_GetObjectItemCaseSensitive(
+            cJSON_GetObjectItemCaseSensitive(j, "gear"), "Z_D"));
+        assert_non_null(cJSON_GetObjectItemCaseSensitive(
+            cJSON_GetObjectItemCaseSensitive(j, "pinion"), "Z_B"));
+
+        /* The library on the resolved case, with the summary's K_v,sim. */
+        gd_model m;
+        assert_int_equal(gd_model_resolve(&list.cases[i], &m, &e), GD_OK);
+        gd_rating_input in;
+        gd_rating_output_input(&m, &in);
+        gd_rating_result r;
+        assert_int_equal(gd_rating_compute(&m.geometry, &in, kv_sim, &r, &e), GD_OK);
+        gd_model_fini(&m);
+        gd_assert_abs(num_at(j, "dynamic", "simulated", "K_v"), kv_sim, 0.0);
+        gd_assert_abs(num_at(j, "dynamic", "method_B", "K_v"), r.method_B.K_v, 0.0);
+        gd_assert_abs(num_at(j, "factors", "Z_H", NULL), r.Z_H, 0.0);
+        gd_assert_abs(num_at(j, "factors", "K_Hbeta", NULL), r.K_Hbeta, 0.0);
+        gd_assert_abs(num_at(j, "pinion", "Y_F", NULL), r.pinion.Y_F, 0.0);
+        gd_assert_abs(num_at(j, "gear", "sigma_HP_MPa", NULL), r.gear.sigma_HP_MPa, 0.0);
+        gd_assert_abs(num_at(j, "operating", "F_t_N", NULL), r.F_t_N, 0.0);
+        const cJSON *mb = cJSON_GetObjectItemCaseSensitive(dyn, "method_B");
+        gd_assert_abs(num_at(mb, "pinion", "S_H", NULL), r.method_B.pinion.S_H, 0.0);
+        gd_assert_abs(num_at(mb, "gear", "S_F", NULL), r.method_B.gear.S_F, 0.0);
+        gd_assert_abs(num_at(sim, "pinion", "S_F", NULL), r.simulated.pinion.S_F, 0.0);
+        gd_assert_abs(num_at(sim, "K_Halpha", NULL, NULL), r.simulated.K_Halpha, 0.0);
+        /* The paper's pair at 18 deg, 100 N m, 300 rpm: a subcritical
+         * method B K_v a little above 1, and the simulated one near 1. */
+        gd_assert_abs(r.method_B.K_v, 1.0964, 5e-5);
+        assert_true(kv_sim > 0.99 && kv_sim < 1.1);
+        cJSON_Delete(j);
+    }
+    gd_case_list_fini(&list);
+}
+
+/* A sweep's rating.csv: the header word for word, a row per point and
+ * direction, K_v_sim = sweep.csv's dynamic_factor (the same text), and each
+ * row the library's rating of the point. */
+static void test_rating_csv(void **state)
+{
+    (void)state;
+    char ini[512], out[600], path[800];
+    write_case("sweep",
+               "[rating]\n[sweep tiny]\nkey = operation.pinion_speed_rpm\nfrom = 3000\nto = "
+               "3200\npoints = 3\ndirection = both\nsettle_periods = 2\nrecord_periods = 4\n",
+               ini, sizeof ini);
+    snprintf(out, sizeof out, "%s/sweep-out", work);
+    run_ok(ini, out);
+    snprintf(path, sizeof path, "%s/tiny/rating.csv", out);
+    char *text = gd_test_read_file(path, NULL);
+    assert_non_null(text);
+    snprintf(path, sizeof path, "%s/tiny/sweep.csv", out);
+    char *sweep = gd_test_read_file(path, NULL);
+    assert_non_null(sweep);
+    const char *head = "direction,index,pinion_speed_rpm,K_v_method_B,K_v_sim,S_H_pinion_B,"
+                       "S_H_gear_B,S_F_pinion_B,S_F_gear_B,S_H_pinion_sim,S_H_gear_sim,"
+                       "S_F_pinion_sim,S_F_gear_sim\n";
+    assert_int_equal(strncmp(text, head, strlen(head)), 0);
+    gd_case_list list;
+    gd_error e = {0};
+    assert_int_equal(gd_casefile_load(ini, &list, &e), GD_OK);
+    assert_int_equal(list.n_sweeps, 1);
+    char *line = strchr(text, '\n') + 1, *sline = strchr(sweep, '\n') + 1;
+    int rows = 0;
+    static const char *const dirs[] = {"up", "up", "up", "down", "down", "down"};
+    static const double speeds[] = {3000, 3100, 3200, 3200, 3100, 3000};
+    for (; *line != '\0'; rows++) {
+        char *end = strchr(line, '\n'), *send = strchr(sline, '\n');
+        assert_non_null(end);
+        assert_non_null(send);
+        *end = '\0';
+        *send = '\0';
+        char *f[13], *g[19];
+        int nf = 0, ng = 0;
+        for (char *t = strtok(line, ","); t != NULL && nf < 13; t = strtok(NULL, ","))
+            f[nf++] = t;
+        for (char *t = strtok(sline, ","); t != NULL && ng < 19; t = strtok(NULL, ","))
+            g[ng++] = t;
+        assert_int_equal(nf, 13);
+        assert_int_equal(ng, 19);
+        assert_true(rows < 6);
+        assert_string_equal(f[0], dirs[rows]);
+        assert_int_equal(atoi(f[1]), rows % 3);
+        gd_assert_abs(strtod(f[2], NULL), speeds[rows], 0.0);
+        assert_string_equal(f[4], g[9]);   /* K_v_sim = dynamic_factor */
+        gd_rating_result r;
+        assert_int_equal(gd_rating_output_sweep_point(&list.sweeps[0], speeds[rows],
+                                                      strtod(g[9], NULL), &r, &e),
+                         GD_OK);
+        gd_assert_abs(strtod(f[3], NULL), r.method_B.K_v, 0.0);
+        gd_assert_abs(strtod(f[5], NULL), r.method_B.pinion.S_H, 0.0);
+        gd_assert_abs(strtod(f[8], NULL), r.method_B.gear.S_F, 0.0);
+        gd_assert_abs(strtod(f[10], NULL), r.simulated.gear.S_H, 0.0);
+        gd_assert_abs(strtod(f[12], NULL), r.simulated.gear.S_F, 0.0);
+        line = end + 1;
+        sline = send + 1;
+    }
+    assert_int_equal(rows, 6);
+    free(text);
+    free(sweep);
+    gd_case_list_fini(&list);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_section, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_section_errors, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_rating_json, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_rating_csv, setup, teardown),
         cmocka_unit_test(test_example_1_pitting),
         cmocka_unit_test(test_example_1_bending),
         cmocka_unit_test(test_kv_ranges),

@@ -81,14 +81,6 @@ gd_status gd_rating_check(const gd_pair_geometry *g, const gd_rating_input *in, 
                  beta_deg);
         return refuse(err, "pair.helix_angle_deg", why);
     }
-    const double ea = g->transverse_contact_ratio;
-    if (!(ea >= 1.0 && ea < 2.5)) {
-        snprintf(why, sizeof why,
-                 "transverse contact ratio eps_alpha = %.6g outside [1, 2.5): ISO 6336-2's "
-                 "Z_eps and ISO 6336-1's C_v (method B K_v) cover neither",
-                 ea);
-        return refuse(err, "pinion.addendum_coeff,gear.addendum_coeff", why);
-    }
     const double xs = g->pinion.profile_shift + g->gear.profile_shift;
     if (!(xs >= -0.5 && xs <= 2.0)) {
         snprintf(why, sizeof why,
@@ -96,6 +88,14 @@ gd_status gd_rating_check(const gd_pair_geometry *g, const gd_rating_input *in, 
                  "is fitted there",
                  xs);
         return refuse(err, "pinion.profile_shift,gear.profile_shift", why);
+    }
+    const double ea = g->transverse_contact_ratio;
+    if (!(ea >= 1.0 && ea < 2.5)) {
+        snprintf(why, sizeof why,
+                 "transverse contact ratio eps_alpha = %.6g outside [1, 2.5): ISO 6336-2's "
+                 "Z_eps and ISO 6336-1's C_v (method B K_v) cover neither",
+                 ea);
+        return refuse(err, "pinion.addendum_coeff,gear.addendum_coeff", why);
     }
     if (!(in->torque_N_m > 0.0) || !isfinite(in->torque_N_m)) {
         snprintf(why, sizeof why,

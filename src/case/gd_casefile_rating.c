@@ -87,18 +87,25 @@ void gd_casefile_check_rating(gd_casefile_reader *r, const gd_case_spec *c,
     gd_error_init(&e);
     if (gd_geometry_resolve(&c->teeth, &g, &e) != GD_OK)
         return;   /* the model's resolve reports the geometry with its key */
+    const double xs = c->teeth.pinion.profile_shift + c->teeth.gear.profile_shift;
+    if (!(xs >= -0.5 && xs <= 2.0)) {
+        /* the pinion's shift, unless only the gear's was written */
+        const long kp = gd_casekeys_find(GD_SEC_PINION, "profile_shift");
+        const long kg = gd_casekeys_find(GD_SEC_GEAR, "profile_shift");
+        assert(kp >= 0 && kg >= 0);
+        const bool gear = o[kp].line == 0 && o[kg].line > 0;
+        blame(r, o, gear ? "gear" : "pinion", "profile_shift",
+              gear ? c->teeth.gear.profile_shift : c->teeth.pinion.profile_shift,
+              "x1 + x2 = %.6g outside [-0.5, 2], where ISO 6336-1 Table 9's c' (for method "
+              "B K_v) holds",
+              xs);
+        return;
+    }
     const double ea = g.transverse_contact_ratio;
     if (!(ea >= 1.0 && ea < 2.5)) {
         blame(r, o, "pinion", "addendum_coeff", c->teeth.pinion.addendum_coeff,
               "case '%s': eps_alpha = %.6g outside [1, 2.5), where ISO 6336-2's Z_eps and "
               "ISO 6336-1's method B K_v hold",
               c->id, ea);
-        return;
     }
-    const double xs = c->teeth.pinion.profile_shift + c->teeth.gear.profile_shift;
-    if (!(xs >= -0.5 && xs <= 2.0))
-        blame(r, o, "pinion", "profile_shift", c->teeth.pinion.profile_shift,
-              "x1 + x2 = %.6g outside [-0.5, 2], where ISO 6336-1 Table 9's c' (for method "
-              "B K_v) holds",
-              xs);
 }

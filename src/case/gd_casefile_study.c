@@ -257,9 +257,15 @@ void gd_casefile_study_key(gd_casefile_reader *r, const char *name, const char *
         return;
     }
     if (!gd_casekeys_variable((size_t)k)) {
-        gd_casefile_fail(r, GD_ERR_INPUT,
-                         "%s:%d: study '%s': %s cannot be varied; name the cases with ids = ...",
-                         r->path, r->line, s->name, name);
+        if (gd_casekeys_section_of((size_t)k) == GD_SEC_RATING)
+            gd_casefile_fail(r, GD_ERR_INPUT,
+                             "%s:%d: study '%s': %s cannot be varied: [rating] applies to every "
+                             "case of the file",
+                             r->path, r->line, s->name, name);
+        else
+            gd_casefile_fail(r, GD_ERR_INPUT,
+                             "%s:%d: study '%s': %s cannot be varied; name the cases with ids = ...",
+                             r->path, r->line, s->name, name);
         return;
     }
     for (size_t i = 0; i < s->n_lists; i++)

@@ -91,7 +91,16 @@ static bool format_special(const gd_case_spec *c, const char *name, char *buf, s
                 break;
             used += (size_t)w;
         }
-    } else if (strcmp(name, "stiffness.slices") == 0)
+    } else if (strcmp(name, "rating.material") == 0)
+        snprintf(buf, size, "%s",
+                 c->rating.material == GD_RATING_NITRIDED ? "nitrided" : "case_hardened");
+    else if (strcmp(name, "rating.quality") == 0)
+        snprintf(buf, size, "%s", c->rating.quality == GD_RATING_ML   ? "ML"
+                                  : c->rating.quality == GD_RATING_MQ ? "MQ"
+                                                                      : "ME");
+    else if (strcmp(name, "rating.accuracy_grade") == 0)
+        snprintf(buf, size, "%d", c->rating.accuracy_grade);
+    else if (strcmp(name, "stiffness.slices") == 0)
         snprintf(buf, size, "%d", c->stiffness.slices);
     else if (strcmp(name, "pinion.tip_relief_shape") == 0 ||
              strcmp(name, "gear.tip_relief_shape") == 0) {
