@@ -60,10 +60,11 @@ static void print_one(size_t i, void *ctx)
     if (!s->opt->quiet)
         fprintf(stderr,
                 "geardyn: %s: wrote %s/%s/ (params.json, %ssummary.json, "
-                "spectrum.csv, modes.json; %zu rows, %lu steps; solve %.3f s, analysis "
+                "spectrum.csv, modes.json%s; %zu rows, %lu steps; solve %.3f s, analysis "
                 "%.3f s, write %.3f s)\n",
                 m->spec.id, s->opt->out_dir, m->spec.id,
-                !m->spec.omit_response ? "response.csv, " : "", r->t.rows, r->t.steps,
+                !m->spec.omit_response ? "response.csv, " : "",
+                m->spec.rating.enabled ? ", rating.json" : "", r->t.rows, r->t.steps,
                 r->t.solve_s, r->t.analysis_s, r->t.write_s);
 }
 

@@ -590,12 +590,17 @@ static void keys_are(const cJSON *o, const char *const *names, size_t n)
     assert_int_equal(i, n);
 }
 
-static void run_ok(const char *ini, const char *out)
+/* geardyn run; returns its stderr (the caller frees). */
+static char *run_ok(const char *ini, const char *out)
 {
-    char cmd[2048];
-    snprintf(cmd, sizeof cmd, "'%s' run '%s' --out '%s' --no-response 2>/dev/null",
-             GD_GEARDYN_EXE, ini, out);
+    char cmd[2048], log[600];
+    snprintf(log, sizeof log, "%s.log", out);
+    snprintf(cmd, sizeof cmd, "'%s' run '%s' --out '%s' --no-response 2>'%s'", GD_GEARDYN_EXE,
+             ini, out, log);
     assert_int_equal(system(cmd), 0);
+    char *text = gd_test_read_file(log, NULL);
+    assert_non_null(text);
+    return text;
 }
 
 static bool exists(const char *path)
@@ -612,7 +617,9 @@ static void test_rating_json(void **state)
     char ini[512], out[600], path[800];
     write_case("plain", "", ini, sizeof ini);
     snprintf(out, sizeof out, "%s/plain-out", work);
-    run_ok(ini, out);
+    char *said = run_ok(ini, out);
+    assert_null(strstr(said, "rating.json"));
+    free(said);
     snprintf(path, sizeof path, "%s/base/summary.json", out);
     assert_true(exists(path));
     snprintf(path, sizeof path, "%s/base/rating.json", out);
@@ -621,7 +628,10 @@ static void test_rating_json(void **state)
     write_case("rated", "[rating]\n[study twin]\ncase.title = one, two\nids = one, two\n", ini,
                sizeof ini);
     snprintf(out, sizeof out, "%s/rated-out", work);
-    run_ok(ini, out);
+    said = run_ok(ini, out);
+    assert_non_null(strstr(said, "geardyn: one: wrote "));
+    assert_non_null(strstr(said, "summary.json, spectrum.csv, modes.json, rating.json; "));
+    free(said);
     gd_case_list list;
     gd_error e = {0};
     assert_int_equal(gd_casefile_load(ini, &list, &e), GD_OK);
@@ -701,7 +711,7 @@ static void test_rating_csv(void **state)
                "3200\npoints = 3\ndirection = both\nsettle_periods = 2\nrecord_periods = 4\n",
                ini, sizeof ini);
     snprintf(out, sizeof out, "%s/sweep-out", work);
-    run_ok(ini, out);
+    free(run_ok(ini, out));
     snprintf(path, sizeof path, "%s/tiny/rating.csv", out);
     char *text = gd_test_read_file(path, NULL);
     assert_non_null(text);

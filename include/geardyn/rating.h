@@ -6,7 +6,7 @@
  * The formulas and their sources are in the comment blocks of
  * src/analysis/gd_rating*.c.
  *
- * Pure functions: no allocation, no state, no files (gd_rating_write in the
+ * Pure functions: no allocation, no state, no files (src/io/gd_rating_output.c in the
  * io layer writes rating.json). Units: SI in the geometry, and the ISO
  * units (N, mm, um, MPa) in the factors, as the standard prints them.
  */

@@ -18,9 +18,9 @@
  *         C_ZR = 0.15 below 1000 MPa, 0.08 above 1200 MPa,
  *         0.32 - 0.0002 sigma_H,lim between
  *
- * ISO 6336-5:2016 limit stresses (Figures 9 and 13 for case-hardened
- * wrought steel, Figures 11 and 15 for nitriding steel), written as the
- * figures' lines sigma = A HV + B. Both lines are flat over their
+ * ISO 6336-5:2016 limit stresses (its sigma_H,lim and sigma_F,lim figures
+ * for case-hardened wrought steel and for nitrided nitriding steel),
+ * written as the figures' lines sigma = A HV + B. Both lines are flat over their
  * hardness range (A = 0), so the hardness only has to lie in it:
  *   case hardened, HV 600..800: sigma_H,lim ML 1300, MQ 1500, ME 1650;
  *                               sigma_F,lim ML 312, MQ 425, ME 525 MPa
