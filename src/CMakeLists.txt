@@ -37,9 +37,7 @@ gd_add_layer(case
   SOURCES case/gd_case.c case/gd_casekeys.c case/gd_casefile_reader.c
           case/gd_casefile_study.c case/gd_casefile_sensitivity.c
           case/gd_casefile_value.c case/gd_casefile_sweep.c case/gd_casefile_montecarlo.c
-          case/gd_casefile.c
-          case/gd_casefile_value.c case/gd_casefile_review.c
-          case/gd_casefile.c
+          case/gd_casefile_review.c case/gd_casefile_rating.c case/gd_casefile.c
   LINKS geardyn_gear PkgConfig::INIH)
 
 gd_add_layer(model
@@ -54,6 +52,8 @@ gd_add_layer(analysis
   SOURCES analysis/gd_summary.c analysis/gd_spectrum.c analysis/gd_periodicity.c
           analysis/gd_resonance.c analysis/gd_audit.c analysis/gd_audit_sdof.c
           analysis/gd_audit_pe.c analysis/gd_sensitivity.c
+          analysis/gd_rating.c analysis/gd_rating_kv.c analysis/gd_rating_iso6336_2.c
+          analysis/gd_rating_iso6336_3.c
   LINKS geardyn_solve PkgConfig::FFTW)
 
 gd_add_layer(io
@@ -61,6 +61,7 @@ gd_add_layer(io
           io/gd_case_size.c
           io/gd_study_derived.c io/gd_sweep.c io/gd_sweep_output.c io/gd_pe_output.c
           io/gd_montecarlo.c io/gd_montecarlo_output.c
+          io/gd_rating_output.c
   LINKS geardyn_analysis)
 
 # -O3 for the solver library in Release (the renderer and the command line

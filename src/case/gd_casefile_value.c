@@ -91,7 +91,16 @@ static bool format_special(const gd_case_spec *c, const char *name, char *buf, s
                 break;
             used += (size_t)w;
         }
-    } else if (strcmp(name, "stiffness.slices") == 0)
+    } else if (strcmp(name, "rating.material") == 0)
+        snprintf(buf, size, "%s",
+                 c->rating.material == GD_RATING_NITRIDED ? "nitrided" : "case_hardened");
+    else if (strcmp(name, "rating.quality") == 0)
+        snprintf(buf, size, "%s", c->rating.quality == GD_RATING_ML   ? "ML"
+                                  : c->rating.quality == GD_RATING_MQ ? "MQ"
+                                                                      : "ME");
+    else if (strcmp(name, "rating.accuracy_grade") == 0)
+        snprintf(buf, size, "%d", c->rating.accuracy_grade);
+    else if (strcmp(name, "stiffness.slices") == 0)
         snprintf(buf, size, "%d", c->stiffness.slices);
     else if (strcmp(name, "pinion.tip_relief_shape") == 0 ||
              strcmp(name, "gear.tip_relief_shape") == 0) {
@@ -148,6 +157,11 @@ gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *section
                                     strcmp(key, "mesh_N_s_per_m") == 0;
     if ((derive_if_zero && v == 0.0) || (derive_if_negative && v < 0.0)) {
         snprintf(buf, size, "derived");
+        return GD_OK;
+    }
+    const char *word = gd_casekeys_word((size_t)k);   /* rating.K_Hbeta = estimate */
+    if (word != NULL && v == 0.0) {
+        snprintf(buf, size, "%s", word);
         return GD_OK;
     }
     /* %.15g, so that 0.05 reads as 0.05; more digits only when that text

@@ -30,7 +30,8 @@
 #include <unistd.h>
 
 /* mesh_stiffness.csv and transmission_error.csv: stiffness.model =
- * potential_energy (gd_pe_output.c). */
+ * potential_energy (gd_pe_output.c); rating.json and rating.csv: a file
+ * with [rating]. */
 static const char *const case_files[] = {"params.json",        "response.csv", "summary.json",
                                          "spectrum.csv",       "modes.json",   "derived.json",
                                          "mesh_stiffness.csv", "transmission_error.csv",
@@ -38,7 +39,9 @@ static const char *const case_files[] = {"params.json",        "response.csv", "
                                          "sweep.csv",          "orders.csv",   "poincare.csv",
                                          "jumps.json",
                                          /* a Monte Carlo folder's (geardyn/montecarlo.h) */
-                                         "samples.csv",        "statistics.json"};
+                                         "samples.csv",        "statistics.json",
+                                         /* [rating] (gd_rating_output.c) */
+                                         "rating.json",        "rating.csv"};
 #define CASE_FILES (sizeof case_files / sizeof case_files[0])
 #define ANIMATION_DIR "animation"
 
