@@ -10,3 +10,7 @@ add_dependencies(test_figures geardyn)
 gd_add_test(test_sweep_figures LIBS geardyn_figures PkgConfig::PNG)
 target_compile_definitions(test_sweep_figures PRIVATE
   GDR_ARTEFACT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+# The figures written on 1, 2 and 3 threads: the same bytes; the folder
+# read on two threads: the first bad case's error.
+gd_add_test(test_figure_threads SLOW LIBS geardyn_figures PkgConfig::CAIRO)
+add_dependencies(test_figure_threads geardyn)

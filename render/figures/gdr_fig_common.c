@@ -15,6 +15,7 @@
 
 #include "gd_atomic_file.h"
 #include "gd_clock.h"
+#include "gd_parallel.h"
 #include "gdr_fig_impl.h"
 
 static const double pi = 3.14159265358979323846;
@@ -50,17 +51,16 @@ static gd_status append_info(gdr_fig_ctx *ctx, const gdr_figure_info *info, gd_e
     return GD_OK;
 }
 
-gd_status gdr_fig_emit(gdr_fig_ctx *ctx, gdr_figure *fig, const char *name,
-                       const char *title, const char *caption, const char *case_id,
-                       gdr_section section, gd_error *err)
+/* The four files of fig as figdir/<name>.*; touches nothing shared, so
+ * that gdr_fig_flush can call it from several threads. */
+static gd_status write_files(const char *figdir, gdr_figure *fig, const char *name,
+                             gd_error *err)
 {
-    double t_write = gd_clock_seconds();
-    ctx->list->draw_seconds += t_write - ctx->t_mark;
-    gd_status st = err != NULL ? err->status : GD_OK; /* an add_* failure earlier */
+    gd_status st = GD_OK;
     char path[GD_PATH_MAX + GDR_FIGURE_NAME_MAX + 16];
     static const char *const ext[4] = {"png", "svg", "pdf", "csv"};
     for (int i = 0; i < 4 && st == GD_OK; ++i) {
-        snprintf(path, sizeof path, "%s/%s.%s", ctx->figdir, name, ext[i]);
+        snprintf(path, sizeof path, "%s/%s.%s", figdir, name, ext[i]);
         switch (i) {
         case 0: st = gdr_figure_write_png(fig, path, err); break;
         case 1: st = gdr_figure_write_svg(fig, path, err); break;
@@ -68,6 +68,37 @@ gd_status gdr_fig_emit(gdr_fig_ctx *ctx, gdr_figure *fig, const char *name,
         default: st = gdr_figure_write_csv(fig, path, err); break;
         }
     }
+    return st;
+}
+
+static gd_status queue_job(gdr_fig_ctx *ctx, gdr_figure *fig, const char *name, gd_error *err)
+{
+    if (ctx->n_jobs == ctx->jobs_cap) {
+        size_t cap = ctx->jobs_cap ? 2 * ctx->jobs_cap : 32;
+        gdr_fig_job *p = realloc(ctx->jobs, cap * sizeof *p);
+        if (p == NULL) {
+            gdr_figure_free(fig);
+            return gd_error_set(err, GD_ERR_NOMEM, "figure queue: out of memory for %zu", cap);
+        }
+        ctx->jobs = p;
+        ctx->jobs_cap = cap;
+    }
+    gdr_fig_job *j = &ctx->jobs[ctx->n_jobs++];
+    j->fig = fig;
+    snprintf(j->name, sizeof j->name, "%s", name);
+    gd_error_init(&j->err);
+    return GD_OK;
+}
+
+gd_status gdr_fig_emit(gdr_fig_ctx *ctx, gdr_figure *fig, const char *name,
+                       const char *title, const char *caption, const char *case_id,
+                       gdr_section section, gd_error *err)
+{
+    double t_write = gd_clock_seconds();
+    ctx->list->draw_seconds += t_write - ctx->t_mark;
+    gd_status st = err != NULL ? err->status : GD_OK; /* an add_* failure earlier */
+    if (st == GD_OK && !ctx->defer)
+        st = write_files(ctx->figdir, fig, name, err);
     gdr_figure_info info;
     memset(&info, 0, sizeof info);
     snprintf(info.name, sizeof info.name, "%s", name);
@@ -76,10 +107,44 @@ gd_status gdr_fig_emit(gdr_fig_ctx *ctx, gdr_figure *fig, const char *name,
     snprintf(info.case_id, sizeof info.case_id, "%s", case_id);
     info.section = section;
     gdr_figure_size(fig, &info.width_px, &info.height_px);
-    gdr_figure_free(fig);
+    if (st == GD_OK && ctx->defer)
+        st = queue_job(ctx, fig, name, err); /* fig is the queue's now */
+    else
+        gdr_figure_free(fig);
     if (st == GD_OK)
         st = append_info(ctx, &info, err);
     ctx->list->write_seconds += gd_clock_seconds() - t_write;
+    return st;
+}
+
+static void flush_work(size_t i, int worker, void *user)
+{
+    (void)worker;
+    gdr_fig_ctx *ctx = user;
+    gdr_fig_job *j = &ctx->jobs[i];
+    write_files(ctx->figdir, j->fig, j->name, &j->err);
+    gdr_figure_free(j->fig);
+    j->fig = NULL;
+}
+
+gd_status gdr_fig_flush(gdr_fig_ctx *ctx, gd_error *err)
+{
+    double t0 = gd_clock_seconds();
+    gd_parallel_loop loop = {.work = flush_work, .ctx = ctx};
+    int threads = ctx->opt.threads < 1 ? 1 : ctx->opt.threads;
+    gd_status st = ctx->n_jobs > 0 ? gd_parallel_run(ctx->n_jobs, threads, &loop, err) : GD_OK;
+    for (size_t i = 0; i < ctx->n_jobs; ++i) {
+        if (st == GD_OK && ctx->jobs[i].err.status != GD_OK) {
+            if (err != NULL)
+                *err = ctx->jobs[i].err;
+            st = ctx->jobs[i].err.status;
+        }
+        gdr_figure_free(ctx->jobs[i].fig); /* NULL once written; the loop's failure: not */
+    }
+    free(ctx->jobs);
+    ctx->jobs = NULL;
+    ctx->n_jobs = ctx->jobs_cap = 0;
+    ctx->list->write_seconds += gd_clock_seconds() - t0;
     return st;
 }
 

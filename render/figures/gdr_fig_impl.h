@@ -18,6 +18,13 @@
 #define GDR_FIG_H 700
 #define GDR_FIG_DPI 150.0
 
+/* A figure built and waiting to be written (gdr_fig_flush). */
+typedef struct {
+    gdr_figure *fig;           /* owned until written */
+    char name[GDR_FIGURE_NAME_MAX];
+    gd_error err;              /* the writing's own: threads write side by side */
+} gdr_fig_job;
+
 typedef struct {
     const gdr_results *res;
     const char *figdir;
@@ -26,6 +33,13 @@ typedef struct {
     size_t cap;
     gdr_figure_options opt;    /* resolved: margin > 0 */
     double t_mark;             /* wall clock when the current figure started */
+    /* Deferred writing (gdr_figures_draw_all sets it): gdr_fig_emit
+     * records the figure in the list at once, in order, and queues its
+     * files here; gdr_fig_flush writes the queue on opt.threads threads.
+     * false (a context of zeros): each figure is written in gdr_fig_emit. */
+    bool defer;
+    gdr_fig_job *jobs;
+    size_t n_jobs, jobs_cap;
 } gdr_fig_ctx;
 
 /* A figure of rows x cols panels of GDR_FIG_W x height_px, with the title
@@ -36,10 +50,20 @@ gdr_figure *gdr_fig_begin(gdr_fig_ctx *ctx, int rows, int cols, int height_px,
 /* Writes fig's PNG, SVG, PDF and CSV as figdir/<name>.*, appends its entry
  * (title and caption as plain text) to the list, adds the time since
  * gdr_fig_begin to draw_seconds and the writing to write_seconds, and frees
- * fig (also on failure). */
+ * fig (also on failure). With ctx->defer the entry is appended and the
+ * writing queued for gdr_fig_flush instead (fig freed there). */
 gd_status gdr_fig_emit(gdr_fig_ctx *ctx, gdr_figure *fig, const char *name,
                        const char *title, const char *caption, const char *case_id,
                        gdr_section section, gd_error *err);
+
+/* With ctx->defer: writes every queued figure's four files, on
+ * ctx->opt.threads threads (< 1: one), frees them and empties the queue
+ * (also on failure). The files are the same bytes whatever the number of
+ * threads (each figure's are written by one thread, from its own data;
+ * the SVG's root id is fixed, see gdr_plot.h). On failure err holds the
+ * first failed figure's error in list order. Adds the call's wall time to
+ * write_seconds. */
+gd_status gdr_fig_flush(gdr_fig_ctx *ctx, gd_error *err);
 
 /* Pango markup of a signal's symbol ("<i>F</i><sub>z</sub>") and its SI
  * unit ("N"); static strings. */

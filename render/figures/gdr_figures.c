@@ -9,7 +9,9 @@
  * Time split: draw_seconds is the building of the figures (data chosen,
  * decimated, added to axes), write_seconds the rendering and writing of
  * the four files (cairo draws while it writes, so the two cannot be
- * separated further without rendering twice).
+ * separated further without rendering twice): the wall time of writing
+ * them all on gdr_figure_options.threads threads once every figure is
+ * built (gdr_fig_flush).
  *
  * Not here: the HTML report (gdr_report) and any solving.
  */
@@ -29,6 +31,7 @@
 #include "gd_atomic_file.h"
 #include "gdr_fig_impl.h"
 #include "gdr_fig_sweep.h"
+#include "gd_parallel.h"
 
 static size_t list_studies(const gdr_results *res, const char **names)
 {
@@ -138,6 +141,14 @@ gd_status gdr_figures_draw_all_opts(const gdr_results *res, const char *figdir,
         ctx.opt = *opt;
     if (!(ctx.opt.resonance_margin_percent > 0.0))
         ctx.opt.resonance_margin_percent = 10.0;
+    if (ctx.opt.threads <= 0)
+        ctx.opt.threads = gd_parallel_cores();
+    if (ctx.opt.threads > GDR_FIGURE_THREADS_MAX)
+        ctx.opt.threads = GDR_FIGURE_THREADS_MAX;
+    /* The figures are built here one after the other and written at the
+     * end on ctx.opt.threads threads: the writing (cairo rendering each
+     * figure three times, zlib, the CSV's numbers) is most of the time. */
+    ctx.defer = true;
     const cJSON *h = cJSON_GetObjectItemCaseSensitive(res->provenance, "input_sha256");
     if (cJSON_IsString(h) && h->valuestring != NULL)
         ctx.input_hash = h->valuestring;
@@ -189,7 +200,12 @@ gd_status gdr_figures_draw_all_opts(const gdr_results *res, const char *figdir,
         st = gdr_fig_sweeps(&ctx, err);
     if (st == GD_OK)
         st = gdr_fig_sensitivity_tornado(&ctx, err);
+    if (st == GD_OK)
+        st = gdr_fig_flush(&ctx, err);
 done:
+    for (size_t i = 0; i < ctx.n_jobs; ++i) /* a failure before the writing */
+        gdr_figure_free(ctx.jobs[i].fig);
+    free(ctx.jobs);
     free(idx);
     free(studies);
     if (st != GD_OK)

@@ -56,7 +56,14 @@ typedef struct {
      * of it (the report passes [review] resonance_margin_min_percent);
      * 0: 10 %. */
     double resonance_margin_percent;
+    /* Threads writing the figures' files (PNG, SVG, PDF, CSV; the data
+     * are chosen on the calling thread, in order). 0: the online cores,
+     * at most GDR_FIGURE_THREADS_MAX; 1: the calling thread alone. The
+     * files are the same bytes for every count. */
+    int threads;
 } gdr_figure_options;
+
+#define GDR_FIGURE_THREADS_MAX 8
 
 /* The tornado chart of res's sensitivity.json (figdir/sensitivity_tornado.*,
  * appended to out, which gdr_figures_draw_all fills; it draws this one too).

@@ -10,6 +10,11 @@
  * A case that provenance.json marks "written": false is loaded as failed
  * (its info and the message): the study went on without it.
  *
+ * The cases are read on two threads (each case's files and slot are its
+ * own): what is read is the same as one case after the other, and a
+ * folder with a bad case gets the error of its first bad case in file
+ * order.
+ *
  * Not here: any check that the folder was written from one case file
  * beyond the case ids and the row counts (provenance.json carries the
  * input's hash for that), and any computation of the solver's (the study
@@ -28,6 +33,8 @@
 #include <string.h>
 
 #include <cjson/cJSON.h>
+
+#include "gd_parallel.h"
 
 #define RESPONSE_HEADER \
     "t_s,y_p_m,z_p_m,theta_p_rad,y_g_m,z_g_m,theta_g_rad,delta_m,k_N_per_m,F_n_N,F_y_N,F_z_N"
@@ -797,6 +804,64 @@ static gd_status load_case(const char *dir, const cJSON *entry, const cJSON *pro
     return st;
 }
 
+/* The cases of cases.json side by side: each case's files are its own
+ * (parsing response.csv is most of the reading), so they are read on up
+ * to CASE_THREADS threads into their own slots and errors. */
+#define CASE_THREADS 2
+
+typedef struct {
+    const char *dir;
+    const cJSON **entries;
+    const cJSON *prov;
+    gdr_case_results *cases;
+    gd_error *errs;
+} case_loop;
+
+static void load_case_work(size_t i, int worker, void *user)
+{
+    (void)worker;
+    case_loop *l = user;
+    load_case(l->dir, l->entries[i], l->prov, &l->cases[i], &l->errs[i]);
+}
+
+/* Every case into out->cases[0..count) (out->count = count, so that fini
+ * frees them all). On failure err holds the first failed case's error in
+ * file order, the one a case-by-case reading would have stopped at. */
+static gd_status load_cases(const char *dir, const cJSON *cases, size_t count,
+                            gdr_results *out, gd_error *err)
+{
+    const cJSON **entries = malloc((count ? count : 1) * sizeof *entries);
+    gd_error *errs = malloc((count ? count : 1) * sizeof *errs);
+    if (entries == NULL || errs == NULL) {
+        free(entries);
+        free(errs);
+        return gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory for %zu cases", dir, count);
+    }
+    size_t i = 0;
+    const cJSON *entry;
+    cJSON_ArrayForEach(entry, cases)
+    {
+        entries[i] = entry;
+        gd_error_init(&errs[i]);
+        i++;
+    }
+    out->count = count;
+    case_loop l = {dir, entries, out->provenance, out->cases, errs};
+    gd_parallel_loop loop = {.work = load_case_work, .ctx = &l};
+    gd_status st = gd_parallel_run(count, CASE_THREADS, &loop, err);
+    for (i = 0; i < count && st == GD_OK; ++i) {
+        if (errs[i].status != GD_OK) {
+            if (err != NULL)
+                *err = errs[i];
+            st = errs[i].status;
+        }
+        out->failed_count += out->cases[i].failed;
+    }
+    free(entries);
+    free(errs);
+    return st;
+}
+
 static void case_fini(gdr_case_results *c)
 {
     free(c->info.derived.k_as_solved_N_per_m);
@@ -842,17 +907,9 @@ gd_status gdr_results_load(const char *dir, gdr_results *out, gd_error *err)
     st = read_json(path, true, &out->provenance, err);
     if (st != GD_OK)
         goto fail;
-    size_t i = 0;
-    const cJSON *entry;
-    cJSON_ArrayForEach(entry, cases)
-    {
-        out->count = i + 1; /* so that fini frees a partly loaded case */
-        st = load_case(dir, entry, out->provenance, &out->cases[i], err);
-        if (st != GD_OK)
-            goto fail;
-        out->failed_count += out->cases[i].failed;
-        i++;
-    }
+    st = load_cases(dir, cases, count, out, err);
+    if (st != GD_OK)
+        goto fail;
     snprintf(path, sizeof path, "%s/audit.json", dir);
     st = read_json(path, true, &out->audit, err);
     if (st != GD_OK)

@@ -31,6 +31,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "gd_atomic_file.h"
 #include "geardyn/version.h"
 #include "gdr_png.h"
 
@@ -604,6 +605,60 @@ gd_status gdr_figure_write_png(gdr_figure *f, const char *path, gd_error *err)
 
 typedef enum { VEC_SVG, VEC_PDF } vec_kind;
 
+/* The SVG as cairo writes it, in memory. */
+typedef struct {
+    char *data;
+    size_t len, cap;
+    bool failed;
+} svg_buf;
+
+static cairo_status_t svg_append(void *user, const unsigned char *data, unsigned int n)
+{
+    svg_buf *b = user;
+    if (b->len + n > b->cap) {
+        size_t cap = b->cap ? b->cap : 64 * 1024;
+        while (cap < b->len + n)
+            cap *= 2;
+        char *p = realloc(b->data, cap);
+        if (p == NULL) {
+            b->failed = true;
+            return CAIRO_STATUS_NO_MEMORY;
+        }
+        b->data = p;
+        b->cap = cap;
+    }
+    memcpy(b->data + b->len, data, n);
+    b->len += n;
+    return CAIRO_STATUS_SUCCESS;
+}
+
+/* cairo names the SVG's root group after the surface's serial number,
+ * which it takes from one process-wide counter ("surface1032"): the
+ * number says how many surfaces the process made before, so it changes
+ * with anything drawn earlier and, with figures written on several
+ * threads, from run to run. It is referred to nowhere else in the file;
+ * every figure's root group is "surface1" here. Returns the bytes cut. */
+static size_t svg_fix_root_id(svg_buf *b)
+{
+    static const char key[] = "<g id=\"surface";
+    const size_t kn = sizeof key - 1;
+    for (size_t i = 0; i + kn < b->len; ++i) {
+        if (b->data[i] != '<' || memcmp(b->data + i, key, kn) != 0)
+            continue;
+        size_t d = i + kn, e = d;
+        while (e < b->len && b->data[e] >= '0' && b->data[e] <= '9')
+            e++;
+        if (e == d || e >= b->len || b->data[e] != '"')
+            return 0;
+        b->data[d] = '1';
+        memmove(b->data + d + 1, b->data + e, b->len - e);
+        size_t cut = e - d - 1;
+        b->len -= cut;
+        return cut;
+    }
+    return 0;
+}
+
 static gd_status write_vector(gdr_figure *f, const char *path, vec_kind kind, gd_error *err)
 {
     assert(f != NULL && path != NULL);
@@ -613,8 +668,9 @@ static gd_status write_vector(gdr_figure *f, const char *path, vec_kind kind, gd
     double k = 72.0 / f->dpi; /* points per PNG pixel */
     double wpt = f->width_px * k, hpt = f->height_px * k;
     cairo_surface_t *s;
+    svg_buf svg = {0};
     if (kind == VEC_SVG) {
-        s = cairo_svg_surface_create(tmp, wpt, hpt);
+        s = cairo_svg_surface_create_for_stream(svg_append, &svg, wpt, hpt);
         cairo_svg_surface_set_document_unit(s, CAIRO_SVG_UNIT_PT);
     } else {
         s = cairo_pdf_surface_create(tmp, wpt, hpt);
@@ -641,6 +697,7 @@ static gd_status write_vector(gdr_figure *f, const char *path, vec_kind kind, gd
         cairo_surface_destroy(s);
         remove(tmp);
         free(tmp);
+        free(svg.data);
         return st;
     }
     cairo_t *cr = cairo_create(s);
@@ -652,12 +709,18 @@ static gd_status write_vector(gdr_figure *f, const char *path, vec_kind kind, gd
     if (cs == CAIRO_STATUS_SUCCESS)
         cs = cairo_surface_status(s);
     cairo_surface_destroy(s);
-    if (cs != CAIRO_STATUS_SUCCESS) {
-        st = gd_error_set(err, GD_ERR_IO, "%s: cairo: %s", tmp, cairo_status_to_string(cs));
-        remove(tmp);
+    if (cs == CAIRO_STATUS_SUCCESS && kind == VEC_SVG) {
+        svg_fix_root_id(&svg);
+        st = gd_atomic_file_write_all(path, svg.data, svg.len, err);
+    } else if (cs != CAIRO_STATUS_SUCCESS) {
+        st = gd_error_set(err, GD_ERR_IO, "%s: cairo: %s", kind == VEC_SVG ? path : tmp,
+                          cairo_status_to_string(cs));
+        if (kind == VEC_PDF)
+            remove(tmp);
     } else {
         st = finish_rename(tmp, path, err);
     }
+    free(svg.data);
     free(tmp);
     return st;
 }
