@@ -2,7 +2,9 @@
  * of the 3D contact frame at 800x600 (supersampled 2x2, the default mesh
  * density) for the paper's pair at 18 deg, and the wall time of a 48-frame
  * animation of the paper's case (3D frames, plane-of-action frames, PNGs,
- * animated WebP, frames.json), split by stage.
+ * animated WebP, frames.json), split by stage, with its CPU time (every
+ * thread of the process: llvmpipe's and the encoder's) and against the
+ * target of 2.5 s wall.
  *
  *     gdr_bench_frames [OUT_DIR]      (default /tmp/gdr_bench_frames)
  */
@@ -10,6 +12,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "gd_clock.h"
 #include "paper_case.h"
@@ -20,6 +23,9 @@
 #include "gdr_plot.h"
 
 int main(int argc, char **argv);
+
+/* The 48-frame 800x600 animation under 2.5 s wall (README, Speed). */
+#define TARGET_ANIMATION_S 2.5
 
 /* The pose of response row `row`. */
 static gdr_frame_state row_state(const gd_response *r, size_t row)
@@ -95,13 +101,21 @@ int main(int argc, char **argv)
     free(rgba);
 
     gdr_animate_stats stats;
-    if (gdr_animate_case_stats(&m, &r, &opt, out, &stats, &err) != GD_OK) {
+    struct timespec c0, c1;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+    gd_status ast = gdr_animate_case_stats(&m, &r, &opt, out, &stats, &err);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+    if (ast != GD_OK) {
         fprintf(stderr, "gdr_bench_frames: %s\n", err.message);
         return 1;
     }
     printf("48-frame animation into %s: %.2f s wall (setup %.2f, 3D %.2f, plane of action %.2f, "
            "PNG %.2f, WebP %.2f)\n", out, stats.total_s, stats.setup_s, stats.render_s,
            stats.poa_s, stats.png_s, stats.webp_s);
+    double cpu = (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
+    printf("48-frame animation: %.2f s wall, %.2f s CPU (target < %.1f s wall: %s)\n",
+           stats.total_s, cpu, TARGET_ANIMATION_S,
+           stats.total_s < TARGET_ANIMATION_S ? "met" : "MISSED");
     gd_response_fini(&r);
     gd_model_fini(&m);
     gdr_plot_release_caches(); /* fontconfig's caches: clean exit under LeakSanitizer */

@@ -1,24 +1,43 @@
 /* gdr_bench_report.c — wall time of the whole paper report: `geardyn
  * report examples/paper.ini` (six cases, audit, sensitivity, every figure,
- * index.html) run R times (argv[1], default 3) into a temporary folder,
- * then `geardyn report --from` once. Prints each run's split as geardyn's
- * final line gives it (solve, analysis, audit, sensitivity, reading,
- * drawing, writing) and the best total against the 5 s target.
+ * index.html, its animation in a child process) run R times (argv[1],
+ * default 3) into a temporary folder, then `geardyn report --from` R
+ * times. Prints each run's wall and CPU time (user + system of the
+ * program and its children, from getrusage: on a loaded machine the CPU
+ * time says what the wall time cannot) and the split as geardyn's final
+ * line gives it (solve, analysis, audit, sensitivity, reading, drawing,
+ * writing), then the best wall times against the targets: the report
+ * under 2.0 s, `--from` under 0.8 s.
  *
  * It times the program itself rather than calling the libraries, so the
  * figure is what a user waits for (process start and all file I/O included).
  */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp, clock_gettime, popen */
 
+#include <sys/resource.h>
+
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "gd_clock.h"
 
-/* Runs cmd, returns its wall time; the last stderr line into last[size]. */
-static double run(const char *cmd, char *last, size_t size, int *status)
+/* The CPU time (user + system) of the children waited for so far. */
+static double children_cpu(void)
 {
+    struct rusage ru;
+    if (getrusage(RUSAGE_CHILDREN, &ru) != 0)
+        return 0.0;
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+           (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
+/* Runs cmd, returns its wall time and its CPU time (*cpu); the last stderr
+ * line into last[size]. */
+static double run(const char *cmd, char *last, size_t size, int *status, double *cpu)
+{
+    double c0 = children_cpu();
     double t0 = gd_clock_seconds();
     FILE *p = popen(cmd, "r");
     last[0] = '\0';
@@ -31,8 +50,14 @@ static double run(const char *cmd, char *last, size_t size, int *status)
         if (strncmp(line, "geardyn report: wrote", 21) == 0)
             snprintf(last, size, "%s", line);
     *status = pclose(p);
-    return gd_clock_seconds() - t0;
+    double t = gd_clock_seconds() - t0;
+    *cpu = children_cpu() - c0;
+    return t;
 }
+
+/* The report under 2.0 s wall, --from under 0.8 s (README, Speed). */
+#define TARGET_REPORT_S 2.0
+#define TARGET_FROM_S 0.8
 
 int main(int argc, char **argv)
 {
@@ -45,28 +70,39 @@ int main(int argc, char **argv)
         return 1;
     }
     char cmd[4096], last[2048];
-    double best = 1e300;
+    double best = 1e300, best_from = 1e300, cpu = 0.0;
     int status = 0;
     printf("geardyn report %s/examples/paper.ini, %d run(s), output in %s\n", GD_SOURCE_DIR, runs, dir);
     for (int i = 0; i < runs; i++) {
         snprintf(cmd, sizeof cmd, "'%s' report '%s/examples/paper.ini' --out '%s/out' 2>&1",
                  GD_GEARDYN_EXE, GD_SOURCE_DIR, dir);
-        double t = run(cmd, last, sizeof last, &status);
+        double t = run(cmd, last, sizeof last, &status, &cpu);
         if (status != 0) {
             fprintf(stderr, "run %d failed (status %d)\n", i + 1, status);
             return 1;
         }
         if (t < best)
             best = t;
-        printf("run %d: wall %.3f s | %s", i + 1, t, last);
+        printf("run %d: wall %.3f s, CPU %.3f s (with the animation) | %s", i + 1, t, cpu, last);
     }
-    snprintf(cmd, sizeof cmd, "'%s' report --from '%s/out' 2>&1", GD_GEARDYN_EXE, dir);
-    double tf = run(cmd, last, sizeof last, &status);
-    printf("--from: wall %.3f s | %s", tf, last);
-    printf("best wall time of the whole report: %.3f s (target < 5 s: %s)\n", best,
-           best < 5.0 ? "met" : "MISSED");
+    for (int i = 0; i < runs; i++) {
+        snprintf(cmd, sizeof cmd, "'%s' report --from '%s/out' 2>&1", GD_GEARDYN_EXE, dir);
+        double t = run(cmd, last, sizeof last, &status, &cpu);
+        if (status != 0) {
+            fprintf(stderr, "--from run %d failed (status %d)\n", i + 1, status);
+            return 1;
+        }
+        if (t < best_from)
+            best_from = t;
+        printf("--from %d: wall %.3f s, CPU %.3f s | %s", i + 1, t, cpu, last);
+    }
+    bool met = best < TARGET_REPORT_S && best_from < TARGET_FROM_S;
+    printf("best wall time of the whole report: %.3f s (target < %.1f s: %s)\n", best,
+           TARGET_REPORT_S, best < TARGET_REPORT_S ? "met" : "MISSED");
+    printf("best wall time of report --from: %.3f s (target < %.1f s: %s)\n", best_from,
+           TARGET_FROM_S, best_from < TARGET_FROM_S ? "met" : "MISSED");
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0)
         return 1;
-    return best < 5.0 ? 0 : 2;
+    return met ? 0 : 2;
 }

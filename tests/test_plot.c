@@ -3,7 +3,9 @@
  * provenance tEXt chunks and is the same bytes when drawn twice; the SVG is
  * well-formed XML with an <svg> root of the stated size in points; the PDF
  * is a PDF; the CSV holds every point; the legend avoids data or moves out;
- * tick counts follow the pixel length; errors name the path.
+ * tick counts follow the pixel length; errors name the path. The PNG
+ * writer: transparent RGBA round-trips as RGBA, opaque as RGB with the
+ * same pixels, and cairo's opaque ARGB32 words give the same file.
  */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
 #include "gd_test.h"
@@ -31,7 +33,8 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    static const char *const names[] = {"a.png", "b.png", "a.svg", "a.pdf", "a.csv", "t.png"};
+    static const char *const names[] = {"a.png", "b.png", "a.svg", "a.pdf", "a.csv", "t.png",
+                                        "t2.png"};
     char p[128];
     for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
         snprintf(p, sizeof p, "%s/%s", dir, names[i]);
@@ -54,6 +57,7 @@ typedef struct {
     char keys[8][80];
     char values[8][256];
     int n_text;
+    int color_type;
 } png_read;
 
 static int read_png(const char *path, png_read *out)
@@ -73,12 +77,21 @@ static int read_png(const char *path, png_read *out)
     png_read_png(png, info, PNG_TRANSFORM_IDENTITY, NULL);
     out->w = (int)png_get_image_width(png, info);
     out->h = (int)png_get_image_height(png, info);
-    assert_int_equal(png_get_color_type(png, info), PNG_COLOR_TYPE_RGB_ALPHA);
+    /* opaque images are stored as RGB, others as RGBA (gdr_png.c) */
+    out->color_type = png_get_color_type(png, info);
+    assert_true(out->color_type == PNG_COLOR_TYPE_RGB ||
+                out->color_type == PNG_COLOR_TYPE_RGB_ALPHA);
     assert_int_equal(png_get_bit_depth(png, info), 8);
     png_bytepp rows = png_get_rows(png, info);
     out->rgba = malloc((size_t)out->w * (size_t)out->h * 4u);
+    size_t ch = out->color_type == PNG_COLOR_TYPE_RGB ? 3 : 4;
     for (int y = 0; y < out->h; ++y)
-        memcpy(out->rgba + (size_t)y * (size_t)out->w * 4u, rows[y], (size_t)out->w * 4u);
+        for (int x = 0; x < out->w; ++x) {
+            unsigned char *px = out->rgba + ((size_t)y * (size_t)out->w + (size_t)x) * 4u;
+            memcpy(px, rows[y] + ch * (size_t)x, ch);
+            if (ch == 3)
+                px[3] = 255;
+        }
     png_textp text;
     int n = 0;
     png_get_text(png, info, &text, &n);
@@ -154,6 +167,7 @@ static void test_png_decodes_with_provenance(void **state)
     assert_int_equal(read_png(pa, &img), 0);
     assert_int_equal(img.w, 640);
     assert_int_equal(img.h, 480);
+    assert_int_equal(img.color_type, PNG_COLOR_TYPE_RGB); /* drawn on white: opaque */
     /* not blank: many colours (anti-aliased text and lines), and a share
      * of non-white pixels that a real plot has (frame, text, curves: a few
      * per cent; an all-black or all-white image fails) */
@@ -477,6 +491,7 @@ static void test_png_writer_round_trip(void **state)
     assert_int_equal(img.w, 3);
     assert_int_equal(img.h, 2);
     assert_memory_equal(img.rgba, px, sizeof px);
+    assert_int_equal(img.color_type, PNG_COLOR_TYPE_RGB_ALPHA); /* transparent pixels */
     assert_string_equal(text_value(&img, "geardyn:case"), "rt");
     assert_string_equal(text_value(&img, "Comment"), "ü"); /* via iTXt, UTF-8 intact */
     free(img.rgba);
@@ -494,6 +509,29 @@ static void test_png_writer_round_trip(void **state)
     char tmp[160];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", p, (long)getpid());
     assert_int_equal(access(tmp, F_OK), -1);
+    /* every pixel opaque: stored as RGB, the same pixels read back */
+    uint8_t op[sizeof px];
+    memcpy(op, px, sizeof op);
+    for (size_t i = 3; i < sizeof op; i += 4)
+        op[i] = 255;
+    assert_int_equal(gdr_png_write_rgba(p, 3, 2, 12, op, tx, 2, &err), GD_OK);
+    assert_int_equal(read_png(p, &img), 0);
+    assert_int_equal(img.color_type, PNG_COLOR_TYPE_RGB);
+    assert_memory_equal(img.rgba, op, sizeof op);
+    free(img.rgba);
+    /* cairo's opaque ARGB32 words written as they are: the same file */
+    uint32_t argb[6];
+    for (int i = 0; i < 6; ++i)
+        argb[i] = 0xff000000u | (uint32_t)op[4 * i] << 16 | (uint32_t)op[4 * i + 1] << 8 |
+                  op[4 * i + 2];
+    assert_true(gdr_png_argb32_opaque(3, 2, 12, (const uint8_t *)argb));
+    char q[128];
+    path_of(q, sizeof q, "t2.png");
+    assert_int_equal(gdr_png_write_argb32_opaque(q, 3, 2, 12, (const uint8_t *)argb, tx, 2,
+                                                 &err), GD_OK);
+    gd_test_assert_same_file(p, q);
+    argb[4] &= 0x7fffffffu; /* one pixel not opaque */
+    assert_false(gdr_png_argb32_opaque(3, 2, 12, (const uint8_t *)argb));
     /* errors name the path; a bad key is refused */
     gdr_png_text bad = {"", "x"};
     assert_int_equal(gdr_png_write_rgba(p, 3, 2, 12, px, &bad, 1, &err), GD_ERR_INPUT);

@@ -1,6 +1,6 @@
 /* gdr_plot.c — the figure and axes objects, and the files they become:
- * PNG (cairo image surface -> unpremultiplied RGBA -> gdr_png with tEXt
- * provenance), SVG and PDF (cairo vector surfaces, scaled so that one
+ * PNG (cairo image surface -> gdr_png with tEXt provenance: an opaque
+ * figure's bytes as they are, stored as RGB, else unpremultiplied RGBA), SVG and PDF (cairo vector surfaces, scaled so that one
  * drawing routine in PNG-pixel units serves all three) and the CSV of the
  * data behind the figure. Every file is written under a temporary name and
  * renamed into place.
@@ -548,11 +548,12 @@ static void argb_to_rgba(const unsigned char *src, int stride, int w, int h,
     }
 }
 
-gd_status gdr_figure_render_rgba(gdr_figure *f, unsigned char *rgba, gd_error *err)
+/* f drawn on a new image surface (*out; the caller destroys it). */
+static gd_status render_surface(gdr_figure *f, cairo_surface_t **out, gd_error *err)
 {
-    assert(f != NULL && rgba != NULL);
     cairo_surface_t *s =
         cairo_image_surface_create(CAIRO_FORMAT_ARGB32, f->width_px, f->height_px);
+    *out = NULL;
     if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
         gd_status st = gd_error_set(err, GD_ERR_NOMEM, "figure %d x %d: cairo: %s",
                                     f->width_px, f->height_px,
@@ -565,41 +566,67 @@ gd_status gdr_figure_render_rgba(gdr_figure *f, unsigned char *rgba, gd_error *e
     cairo_status_t cs = cairo_status(cr);
     cairo_destroy(cr);
     cairo_surface_flush(s);
-    gd_status st = GD_OK;
-    if (cs != CAIRO_STATUS_SUCCESS)
-        st = gd_error_set(err, GD_ERR_IO, "figure: cairo: %s", cairo_status_to_string(cs));
-    else
-        argb_to_rgba(cairo_image_surface_get_data(s), cairo_image_surface_get_stride(s),
-                     f->width_px, f->height_px, rgba);
+    if (cs != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(s);
+        return gd_error_set(err, GD_ERR_IO, "figure: cairo: %s", cairo_status_to_string(cs));
+    }
+    *out = s;
+    return GD_OK;
+}
+
+gd_status gdr_figure_render_rgba(gdr_figure *f, unsigned char *rgba, gd_error *err)
+{
+    assert(f != NULL && rgba != NULL);
+    cairo_surface_t *s;
+    gd_status st = render_surface(f, &s, err);
+    if (st != GD_OK)
+        return st;
+    argb_to_rgba(cairo_image_surface_get_data(s), cairo_image_surface_get_stride(s),
+                 f->width_px, f->height_px, rgba);
     cairo_surface_destroy(s);
-    return st;
+    return GD_OK;
 }
 
 gd_status gdr_figure_write_png(gdr_figure *f, const char *path, gd_error *err)
 {
     assert(f != NULL && path != NULL);
+    cairo_surface_t *s;
+    gd_status st = render_surface(f, &s, err);
+    if (st != GD_OK)
+        return st;
+    const unsigned char *argb = cairo_image_surface_get_data(s);
+    size_t argb_stride = (size_t)cairo_image_surface_get_stride(s);
+    bool opaque = gdr_png_argb32_opaque(f->width_px, f->height_px, argb_stride, argb);
+    /* A figure is drawn on white, so opaque: cairo's bytes go to libpng as
+     * they are. Otherwise they are unpremultiplied into RGBA first. */
     size_t stride = (size_t)f->width_px * 4u;
-    unsigned char *rgba = malloc(stride * (size_t)f->height_px);
-    if (rgba == NULL)
+    unsigned char *rgba = opaque ? NULL : malloc(stride * (size_t)f->height_px);
+    if (!opaque && rgba == NULL) {
+        cairo_surface_destroy(s);
         return gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory for %d x %d pixels", path,
                             f->width_px, f->height_px);
-    gd_status st = gdr_figure_render_rgba(f, rgba, err);
-    if (st == GD_OK) {
-        char *title = gdr_plot_plain_text(f->title);
-        gdr_png_text texts[5];
-        size_t n = 0;
-        texts[n++] = (gdr_png_text){"Software", "geardyn " GD_VERSION};
-        texts[n++] = (gdr_png_text){"geardyn:version", GD_VERSION};
-        if (f->case_id)
-            texts[n++] = (gdr_png_text){"geardyn:case", f->case_id};
-        if (f->input_hash)
-            texts[n++] = (gdr_png_text){"geardyn:input-hash", f->input_hash};
-        if (title && title[0])
-            texts[n++] = (gdr_png_text){"Title", title};
-        st = gdr_png_write_rgba(path, f->width_px, f->height_px, stride, rgba, texts, n, err);
-        free(title);
     }
+    if (!opaque)
+        argb_to_rgba(argb, (int)argb_stride, f->width_px, f->height_px, rgba);
+    char *title = gdr_plot_plain_text(f->title);
+    gdr_png_text texts[5];
+    size_t n = 0;
+    texts[n++] = (gdr_png_text){"Software", "geardyn " GD_VERSION};
+    texts[n++] = (gdr_png_text){"geardyn:version", GD_VERSION};
+    if (f->case_id)
+        texts[n++] = (gdr_png_text){"geardyn:case", f->case_id};
+    if (f->input_hash)
+        texts[n++] = (gdr_png_text){"geardyn:input-hash", f->input_hash};
+    if (title && title[0])
+        texts[n++] = (gdr_png_text){"Title", title};
+    if (opaque)
+        st = gdr_png_write_argb32_opaque(path, f->width_px, f->height_px, argb_stride, argb,
+                                         texts, n, err);
+    else
+        st = gdr_png_write_rgba(path, f->width_px, f->height_px, stride, rgba, texts, n, err);
+    free(title);
     free(rgba);
+    cairo_surface_destroy(s);
     return st;
 }
 

@@ -1,16 +1,22 @@
-/* gdr_png.c — RGBA8 -> PNG through libpng, with tEXt chunks, written
- * atomically: the image goes to "<path>.tmp.<pid>" in the same folder, is
- * flushed and closed, and only then renamed over <path>, so a reader never
- * sees a half-written figure and a failed write leaves any old file intact.
+/* gdr_png.c — RGBA8 (or cairo's ARGB32) -> PNG through libpng, with tEXt
+ * chunks, written atomically: the image goes to "<path>.tmp.<pid>" in the
+ * same folder, is flushed and closed, and only then renamed over <path>,
+ * so a reader never sees a half-written figure and a failed write leaves
+ * any old file intact.
  *
- * Deterministic: no tIME chunk, fixed zlib level and filter (Sub), so the
+ * An image whose every pixel is opaque (every figure: drawn on white;
+ * every 3D frame) is written as 8-bit RGB, the alpha byte stripped by
+ * libpng as it writes; any other as RGBA. Lossless either way: a reader
+ * that asks for RGBA gets the same pixels back.
+ *
+ * Deterministic: no tIME chunk, fixed zlib level and filter (Up), so the
  * same pixels and texts give byte-identical files (the plot tests rely on it).
  *
  * ASCII values go into tEXt chunks; values with other (UTF-8) bytes into
  * uncompressed iTXt, since tEXt is Latin-1 only.
  *
- * Does not: convert from premultiplied ARGB (the caller does, see gdr_plot.c),
- * compress text, or interlace.
+ * Does not: convert from premultiplied ARGB other than opaque (the caller
+ * does, see gdr_plot.c), compress text, or interlace.
  */
 #define _POSIX_C_SOURCE 200809L /* getpid */
 #include "gdr_png.h"
@@ -51,10 +57,18 @@ static int text_ok(const gdr_png_text *t)
     return n >= 1 && n <= 79 && t->value != NULL;
 }
 
+/* The pixel layouts handed to libpng. */
+typedef enum {
+    LAYOUT_RGBA,        /* R G B A bytes, straight alpha */
+    LAYOUT_RGB_FILLER,  /* R G B x: opaque RGBA, the alpha byte stripped */
+    LAYOUT_ARGB32       /* cairo's native-endian 32-bit 0xAARRGGBB, opaque */
+} pixel_layout;
+
 /* The libpng part, with everything it touches after setjmp volatile or
  * set up before, as setjmp requires. Returns 0 on success. */
 static int write_png_stream(FILE *fp, int width, int height, size_t stride,
-                            const uint8_t *rgba, const gdr_png_text *texts, size_t n_texts,
+                            const uint8_t *rgba, pixel_layout layout,
+                            const gdr_png_text *texts, size_t n_texts,
                             png_ctx *ctx, png_bytep *rows, png_textp ptext)
 {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, ctx, on_png_error,
@@ -75,16 +89,18 @@ static int write_png_stream(FILE *fp, int width, int height, size_t stride,
     }
     png_init_io(png, fp);
     png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8,
-                 PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-                 PNG_FILTER_TYPE_DEFAULT);
-    /* Speed over the last bytes: one filter (Sub) instead of libpng's
-     * adaptive choice among all five for each row, and zlib level 3. On the
-     * 96 PNGs of a 48-frame 800x600 animation (bench/gdr_bench_frames) the
-     * writing went from 2.0 s to 0.6 s and the files grew by 12-18 %
-     * (3D frames 4.42 -> 5.21 MB, plane-of-action frames 3.11 -> 3.48 MB);
-     * level 1 or no filter save little more time and cost more bytes. */
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-    png_set_compression_level(png, 3);
+                 layout == LAYOUT_RGBA ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    /* Speed over the last bytes: one filter for every row instead of
+     * libpng's adaptive choice among all five, and zlib level 1. On the
+     * report's 26 figures (1200 px wide) and 48 frames of its animation,
+     * re-encoded from the same pixels (CPU time, the machine loaded):
+     * Sub at level 3 as RGBA, the earlier choice, 0.34 s and 3.28 MB
+     * (figures), 0.24 s and 3.11 MB (frames); Up at level 1 as RGB
+     * 0.23 s and 2.64 MB, 0.16 s and 2.78 MB. Sub at level 1 or Z_RLE cost
+     * more bytes for no less time. */
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_set_compression_level(png, 1);
     for (size_t i = 0; i < n_texts; ++i) {
         /* tEXt is Latin-1: a UTF-8 value ("δ" in a title) goes into an
          * uncompressed iTXt chunk instead, which readers return alike */
@@ -104,14 +120,37 @@ static int write_png_stream(FILE *fp, int width, int height, size_t stride,
     for (int y = 0; y < height; ++y)
         rows[y] = (png_bytep)(uintptr_t)(rgba + (size_t)y * stride);
     png_set_rows(png, info, rows);
-    png_write_png(png, info, PNG_TRANSFORM_IDENTITY, NULL);
+    int transforms = PNG_TRANSFORM_IDENTITY;
+    if (layout == LAYOUT_RGB_FILLER) {
+        transforms = PNG_TRANSFORM_STRIP_FILLER_AFTER;
+    } else if (layout == LAYOUT_ARGB32) {
+        /* 0xAARRGGBB in memory: B G R A on a little-endian machine,
+         * A R G B on a big-endian one */
+        const uint32_t one = 1;
+        const bool little = *(const uint8_t *)&one == 1;
+        transforms = little ? PNG_TRANSFORM_STRIP_FILLER_AFTER | PNG_TRANSFORM_BGR
+                            : PNG_TRANSFORM_STRIP_FILLER_BEFORE;
+    }
+    png_write_png(png, info, transforms, NULL);
     png_destroy_write_struct(&png, &info);
     return 0;
 }
 
-gd_status gdr_png_write_rgba(const char *path, int width, int height, size_t stride,
-                             const uint8_t *rgba, const gdr_png_text *texts,
-                             size_t n_texts, gd_error *err)
+/* Whether every pixel's alpha byte (at offset `alpha` of 4) is 255. */
+static bool opaque(int width, int height, size_t stride, const uint8_t *px, int alpha)
+{
+    for (int y = 0; y < height; ++y) {
+        const uint8_t *row = px + (size_t)y * stride + alpha;
+        for (int x = 0; x < width; ++x)
+            if (row[4 * x] != 255)
+                return false;
+    }
+    return true;
+}
+
+static gd_status write_any(const char *path, int width, int height, size_t stride,
+                           const uint8_t *rgba, pixel_layout layout,
+                           const gdr_png_text *texts, size_t n_texts, gd_error *err)
 {
     assert(path != NULL && rgba != NULL);
     assert(n_texts == 0 || texts != NULL);
@@ -147,7 +186,7 @@ gd_status gdr_png_write_rgba(const char *path, int width, int height, size_t str
     }
     png_ctx ctx;
     ctx.message[0] = '\0';
-    if (write_png_stream(fp, width, height, stride, rgba, texts, n_texts, &ctx, rows,
+    if (write_png_stream(fp, width, height, stride, rgba, layout, texts, n_texts, &ctx, rows,
                          ptext) != 0) {
         st = gd_error_set(err, GD_ERR_IO, "%s: libpng: %s", path, ctx.message);
         fclose(fp);
@@ -174,4 +213,32 @@ done:
     free(ptext);
     free(rows);
     return st;
+}
+
+gd_status gdr_png_write_rgba(const char *path, int width, int height, size_t stride,
+                             const uint8_t *rgba, const gdr_png_text *texts,
+                             size_t n_texts, gd_error *err)
+{
+    assert(path != NULL && rgba != NULL);
+    pixel_layout layout = LAYOUT_RGBA;
+    if (width > 0 && height > 0 && stride >= (size_t)width * 4u &&
+        opaque(width, height, stride, rgba, 3))
+        layout = LAYOUT_RGB_FILLER;
+    return write_any(path, width, height, stride, rgba, layout, texts, n_texts, err);
+}
+
+bool gdr_png_argb32_opaque(int width, int height, size_t stride, const uint8_t *argb)
+{
+    const uint32_t one = 1;
+    const bool little = *(const uint8_t *)&one == 1;
+    return width > 0 && height > 0 && stride >= (size_t)width * 4u &&
+           opaque(width, height, stride, argb, little ? 3 : 0);
+}
+
+gd_status gdr_png_write_argb32_opaque(const char *path, int width, int height, size_t stride,
+                                      const uint8_t *argb, const gdr_png_text *texts,
+                                      size_t n_texts, gd_error *err)
+{
+    assert(path != NULL && argb != NULL);
+    return write_any(path, width, height, stride, argb, LAYOUT_ARGB32, texts, n_texts, err);
 }
