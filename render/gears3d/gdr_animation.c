@@ -41,6 +41,11 @@
  * wheel cut at z = 0: 10-83 %, the worst line of each instant 10-29 %).
  * What a tooth still hides is drawn dashed through it (gdr_gl_frame.c).
  *
+ * Encoding: frame i's two PNGs and its WebP frame are written on a
+ * second thread while frame i + 1 renders (two slots of frames between
+ * the threads, encoded in frame order, so the files are those of one
+ * thread; gdr_animate_options.encode_beside).
+ *
  * Does not: draw shafts, housings or tooth deflection; the contact lines
  * sit where the rigid kinematics put them (the vibratory theta, about a
  * milliradian, moves the teeth by tens of micrometres: invisible at frame
@@ -52,6 +57,7 @@
 #include <cairo.h>
 #include <cjson/cJSON.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -108,6 +114,7 @@ void gdr_animate_options_default(gdr_animate_options *opt)
     opt->webp_quality = 80;
     opt->write_webp = true;
     opt->write_poa = true;
+    opt->encode_beside = true;
 }
 
 static void pose_offsets(gdr_scene *s)
@@ -622,6 +629,129 @@ gd_status gdr_animate_case(const gd_model *m, const gd_response *r,
     return gdr_animate_case_stats(m, r, opt, out_dir, NULL, err);
 }
 
+/* ---- The encoder thread: frame i's PNGs and WebP frame are written
+ * while frame i + 1 renders. Two slots: the renderer fills one while the
+ * encoder empties the other, in frame order, so the files and the WebP
+ * (its frames added in order) are those of one thread. */
+#define ENC_SLOTS 2
+
+typedef struct {
+    uint8_t *rgba, *poa;       /* the 3D frame, the plane-of-action frame */
+    int index;
+    char t_txt[64];
+    bool full;
+} enc_slot;
+
+typedef struct {
+    pthread_mutex_t lock;
+    pthread_cond_t cond;
+    enc_slot slot[ENC_SLOTS];
+    int frames;                /* frames to encode */
+    bool stop;                 /* the renderer failed: encode nothing more */
+    /* read-only while the thread runs */
+    const gdr_animate_options *opt;
+    const char *out_dir, *case_id;
+    WebPAnimEncoder *enc;
+    int frame_ms;
+    /* the encoder's own */
+    gd_status st;
+    gd_error err;
+    double png_s, webp_s;
+} encoder;
+
+static gd_status encode_frame(encoder *e, const enc_slot *sl)
+{
+    const gdr_animate_options *opt = e->opt;
+    char path[GD_ATOMIC_PATH_MAX], name[64];
+    gdr_png_text texts[3] = {{"geardyn:case", e->case_id}, {"geardyn:version", GD_VERSION},
+                             {"geardyn:t_s", sl->t_txt}};
+    gd_status st;
+    double b = gd_clock_seconds();
+    snprintf(name, sizeof name, "frame_%04d.png", sl->index);
+    if ((st = join(path, sizeof path, e->out_dir, name, &e->err)) != GD_OK) return st;
+    if ((st = gdr_png_write_rgba(path, opt->width, opt->height, (size_t)opt->width * 4, sl->rgba, texts, 3, &e->err)) != GD_OK) return st;
+    double c = gd_clock_seconds();
+    e->png_s += c - b;
+    if (e->enc) {
+        WebPConfig cfg;
+        WebPPicture pic;
+        if (!WebPConfigInit(&cfg) || !WebPPictureInit(&pic)) return gd_error_set(&e->err, GD_ERR_NUMERIC, "libwebp: version mismatch");
+        cfg.quality = opt->webp_quality;
+        cfg.method = 1;   /* fast: the frames are smooth shading and flat background */
+        pic.use_argb = 1;
+        pic.width = opt->width;
+        pic.height = opt->height;
+        int ok = WebPPictureImportRGBA(&pic, sl->rgba, opt->width * 4) &&
+                 WebPAnimEncoderAdd(e->enc, &pic, sl->index * e->frame_ms, &cfg);
+        WebPPictureFree(&pic);
+        if (!ok) return gd_error_set(&e->err, GD_ERR_NUMERIC, "libwebp: frame %d: %s", sl->index, WebPAnimEncoderGetError(e->enc));
+    }
+    double d = gd_clock_seconds();
+    e->webp_s += d - c;
+    if (opt->write_poa) {
+        snprintf(name, sizeof name, "poa_%04d.png", sl->index);
+        if ((st = join(path, sizeof path, e->out_dir, name, &e->err)) != GD_OK) return st;
+        if ((st = gdr_png_write_rgba(path, opt->width, opt->height, (size_t)opt->width * 4, sl->poa, texts, 3, &e->err)) != GD_OK) return st;
+        e->png_s += gd_clock_seconds() - d;
+    }
+    return GD_OK;
+}
+
+static void *encoder_main(void *p)
+{
+    encoder *e = p;
+    for (int i = 0; i < e->frames; i++) {
+        enc_slot *sl = &e->slot[i % ENC_SLOTS];
+        pthread_mutex_lock(&e->lock);
+        while (!sl->full && !e->stop)
+            pthread_cond_wait(&e->cond, &e->lock);
+        bool stop = !sl->full;
+        pthread_mutex_unlock(&e->lock);
+        if (stop)
+            break;
+        gd_status st = encode_frame(e, sl);
+        pthread_mutex_lock(&e->lock);
+        sl->full = false;
+        if (st != GD_OK) {
+            e->st = st;
+            e->stop = true;
+        }
+        pthread_cond_broadcast(&e->cond);
+        pthread_mutex_unlock(&e->lock);
+        if (st != GD_OK)
+            break;
+    }
+    return NULL;
+}
+
+/* The renderer's side: waits until slot k is empty; false when the
+ * encoder has failed. */
+static bool slot_wait_empty(encoder *e, enc_slot *sl)
+{
+    pthread_mutex_lock(&e->lock);
+    while (sl->full && !e->stop)
+        pthread_cond_wait(&e->cond, &e->lock);
+    bool ok = !e->stop;
+    pthread_mutex_unlock(&e->lock);
+    return ok;
+}
+
+static void slot_post(encoder *e, enc_slot *sl)
+{
+    pthread_mutex_lock(&e->lock);
+    sl->full = true;
+    pthread_cond_broadcast(&e->cond);
+    pthread_mutex_unlock(&e->lock);
+}
+
+static void encoder_stop(encoder *e)
+{
+    pthread_mutex_lock(&e->lock);
+    e->stop = true;
+    pthread_cond_broadcast(&e->cond);
+    pthread_mutex_unlock(&e->lock);
+}
+
 gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
                                  const gdr_animate_options *opt, const char *out_dir,
                                  gdr_animate_stats *stats, gd_error *err)
@@ -639,7 +769,11 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
 
     size_t npx = (size_t)opt->width * (size_t)opt->height;
     gdr_scene *scene = NULL;
-    uint8_t *rgba = NULL;
+    uint8_t *pixels = NULL;   /* the slots' frames */
+    encoder ecd;
+    memset(&ecd, 0, sizeof ecd);
+    bool ecd_sync = false, ecd_thread = false;
+    pthread_t ecd_tid;
     double *tv = calloc((size_t)N * 9, sizeof(double));
     gdr_frame_state *fs = calloc((size_t)N, sizeof *fs);
     WebPAnimEncoder *enc = NULL;
@@ -647,8 +781,8 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
     cJSON *root = NULL;
     if (!tv || !fs) { st = gd_error_set(err, GD_ERR_NOMEM, "animation of %d frames", N); goto done; }
     if ((st = gdr_scene_alloc(m, opt, &scene, err)) != GD_OK) goto done;
-    rgba = malloc(npx * 4);
-    if (!rgba) { st = gd_error_set(err, GD_ERR_NOMEM, "a %dx%d frame", opt->width, opt->height); goto done; }
+    pixels = malloc(npx * 4 * 2 * ENC_SLOTS);
+    if (!pixels) { st = gd_error_set(err, GD_ERR_NOMEM, "a %dx%d frame", opt->width, opt->height); goto done; }
 
     /* Frame states and the colour scale over all of them. */
     size_t i0 = r->steady_begin < r->rows ? r->steady_begin : 0;
@@ -684,54 +818,64 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
         if (!enc) { st = gd_error_set(err, GD_ERR_NOMEM, "libwebp: animation encoder %dx%d", opt->width, opt->height); goto done; }
     }
     int frame_ms = 1000 / (opt->fps > 0 ? opt->fps : 16);
+    for (int k = 0; k < ENC_SLOTS; k++) {
+        ecd.slot[k].rgba = pixels + npx * 4 * (size_t)(2 * k);
+        ecd.slot[k].poa = pixels + npx * 4 * (size_t)(2 * k + 1);
+    }
+    ecd.frames = N;
+    ecd.opt = opt;
+    ecd.out_dir = out_dir;
+    ecd.case_id = m->spec.id;
+    ecd.enc = enc;
+    ecd.frame_ms = frame_ms;
+    gd_error_init(&ecd.err);
+    if (pthread_mutex_init(&ecd.lock, NULL) != 0) { st = gd_error_set(err, GD_ERR_NOMEM, "animation: a mutex"); goto done; }
+    if (pthread_cond_init(&ecd.cond, NULL) != 0) {
+        pthread_mutex_destroy(&ecd.lock);
+        st = gd_error_set(err, GD_ERR_NOMEM, "animation: a condition variable");
+        goto done;
+    }
+    ecd_sync = true;
+    /* No thread: each frame is encoded right after it is rendered. */
+    ecd_thread = opt->encode_beside && pthread_create(&ecd_tid, NULL, encoder_main, &ecd) == 0;
     stt.setup_s = gd_clock_seconds() - t_start;
-    char path[GD_ATOMIC_PATH_MAX], name[64];
-    char case_txt[GD_CASE_ID_MAX + 8], t_txt[64];
     for (int i = 0; i < N; i++) {
+        enc_slot *sl = &ecd.slot[i % ENC_SLOTS];
+        if (ecd_thread && !slot_wait_empty(&ecd, sl)) break;   /* the encoder failed */
         double a = gd_clock_seconds();
         gdr_frame_info in;
-        if ((st = gdr_scene_render(scene, &fs[i], rgba, &in, err)) != GD_OK) goto done;
+        if ((st = gdr_scene_render(scene, &fs[i], sl->rgba, &in, err)) != GD_OK) goto done;
         double b = gd_clock_seconds();
         stt.render_s += b - a;
-        snprintf(case_txt, sizeof case_txt, "%s", m->spec.id);
-        snprintf(t_txt, sizeof t_txt, "%.9f", fs[i].t_s);
-        gdr_png_text texts[3] = {{"geardyn:case", case_txt}, {"geardyn:version", GD_VERSION},
-                                 {"geardyn:t_s", t_txt}};
-        snprintf(name, sizeof name, "frame_%04d.png", i);
-        if ((st = join(path, sizeof path, out_dir, name, err)) != GD_OK) goto done;
-        if ((st = gdr_png_write_rgba(path, opt->width, opt->height, (size_t)opt->width * 4, rgba, texts, 3, err)) != GD_OK) goto done;
-        double c = gd_clock_seconds();
-        stt.png_s += c - b;
-        if (enc) {
-            WebPConfig cfg;
-            WebPPicture pic;
-            if (!WebPConfigInit(&cfg) || !WebPPictureInit(&pic)) { st = gd_error_set(err, GD_ERR_NUMERIC, "libwebp: version mismatch"); goto done; }
-            cfg.quality = opt->webp_quality;
-            cfg.method = 1;   /* fast: the frames are smooth shading and flat background */
-            pic.use_argb = 1;
-            pic.width = opt->width;
-            pic.height = opt->height;
-            int ok = WebPPictureImportRGBA(&pic, rgba, opt->width * 4) &&
-                     WebPAnimEncoderAdd(enc, &pic, i * frame_ms, &cfg);
-            WebPPictureFree(&pic);
-            if (!ok) { st = gd_error_set(err, GD_ERR_NUMERIC, "libwebp: frame %d: %s", i, WebPAnimEncoderGetError(enc)); goto done; }
-        }
-        double d = gd_clock_seconds();
-        stt.webp_s += d - c;
         if (opt->write_poa) {
-            if ((st = gdr_scene_render_poa(scene, &fs[i], rgba, err)) != GD_OK) goto done;
-            double e = gd_clock_seconds();
-            stt.poa_s += e - d;
-            snprintf(name, sizeof name, "poa_%04d.png", i);
-            if ((st = join(path, sizeof path, out_dir, name, err)) != GD_OK) goto done;
-            if ((st = gdr_png_write_rgba(path, opt->width, opt->height, (size_t)opt->width * 4, rgba, texts, 3, err)) != GD_OK) goto done;
-            stt.png_s += gd_clock_seconds() - e;
+            if ((st = gdr_scene_render_poa(scene, &fs[i], sl->poa, err)) != GD_OK) goto done;
+            stt.poa_s += gd_clock_seconds() - b;
+        }
+        sl->index = i;
+        snprintf(sl->t_txt, sizeof sl->t_txt, "%.9f", fs[i].t_s);
+        if (ecd_thread) {
+            slot_post(&ecd, sl);
+        } else if ((st = encode_frame(&ecd, sl)) != GD_OK) {
+            *err = ecd.err;
+            goto done;
         }
         T[i] = fs[i].t_s; TAU[i] = in.tau; DEL[i] = fs[i].delta_m; K[i] = fs[i].k_N_per_m;
         F[i] = fs[i].F_n_N; L[i] = in.contact_length_m; W[i] = in.load_N_per_m;
         PA[i] = in.pinion_angle_rad; WA[i] = in.wheel_angle_rad;
         if (!in.in_contact) W[i] = 0;
     }
+    if (ecd_thread) {
+        pthread_join(ecd_tid, NULL);
+        ecd_thread = false;
+        if (ecd.st != GD_OK) {
+            *err = ecd.err;
+            st = ecd.st;
+            goto done;
+        }
+    }
+    stt.png_s = ecd.png_s;
+    stt.webp_s = ecd.webp_s;
+    char path[GD_ATOMIC_PATH_MAX];
     if (enc) {
         double c = gd_clock_seconds();
         if (!WebPAnimEncoderAdd(enc, NULL, N * frame_ms, NULL) || !WebPAnimEncoderAssemble(enc, &webp)) {
@@ -781,10 +925,18 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
     if ((st = gd_json_write_file(path, root, err)) != GD_OK) goto done;
     stt.frames = N;
 done:
+    if (ecd_thread) {   /* a render failed: the encoder stops after its frame */
+        encoder_stop(&ecd);
+        pthread_join(ecd_tid, NULL);
+    }
+    if (ecd_sync) {
+        pthread_cond_destroy(&ecd.cond);
+        pthread_mutex_destroy(&ecd.lock);
+    }
     cJSON_Delete(root);
     WebPDataClear(&webp);
     if (enc) WebPAnimEncoderDelete(enc);
-    free(rgba);
+    free(pixels);
     free(fs);
     free(tv);
     gdr_scene_free(scene);

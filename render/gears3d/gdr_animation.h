@@ -50,11 +50,17 @@ typedef struct {
     float webp_quality;          /* 0..100, default 80 */
     bool write_webp;             /* default true */
     bool write_poa;              /* default true */
+    /* default true: frame i's PNGs and WebP frame are encoded on a second
+     * thread while frame i + 1 renders; false: one after the other on the
+     * calling thread. The files are the same bytes either way. */
+    bool encode_beside;
 } gdr_animate_options;
 
 void gdr_animate_options_default(gdr_animate_options *opt);
 
-/* Wall-clock split of one animation (s), for the benchmark. */
+/* Wall-clock split of one animation (s), for the benchmark. png_s and
+ * webp_s are the encoder's (beside the rendering, with encode_beside:
+ * the parts then add up to more than total_s). */
 typedef struct {
     double setup_s, render_s, poa_s, png_s, webp_s, total_s;
     int frames;

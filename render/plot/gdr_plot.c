@@ -32,6 +32,7 @@
 #include <unistd.h>
 
 #include "gd_atomic_file.h"
+#include "gd_format.h"
 #include "geardyn/version.h"
 #include "gdr_png.h"
 
@@ -795,13 +796,17 @@ static char *axis_plain(const gdr_axis_ *ax)
     return out;
 }
 
-/* ",<value>" with %.17g, or "," alone for a value that is not finite. */
+/* ",<value>" with %.17g (gd_format_double17: the same text as printf,
+ * several times faster; the figures' CSVs hold some 10^5 numbers), or ","
+ * alone for a value that is not finite. */
 static void put_number(FILE *fp, double v)
 {
+    char buf[GD_FORMAT_DOUBLE17_MAX + 2];
+    buf[0] = ',';
+    size_t n = 1;
     if (isfinite(v))
-        fprintf(fp, ",%.17g", v);
-    else
-        fputc(',', fp);
+        n += gd_format_double17(v, buf + 1);
+    fwrite(buf, 1, n, fp);
 }
 
 gd_status gdr_figure_write_csv(const gdr_figure *f, const char *path, gd_error *err)
