@@ -6,11 +6,11 @@
  * written, so it runs beside the study and the figures on the second core
  * (24 frames at 640 x 480: about 1.6 s, under the paper report's 2 s of
  * solves and figures; 48 at 800 x 600, the animate defaults, would make
- * the page wait). A process rather than a thread: cairo numbers every
- * surface from one process-wide counter and writes that number into each
- * SVG, so the animation's surfaces drawn beside the figures in one process
- * would make the SVGs differ from run to run and from `--from`; a separate
- * process also keeps OSMesa's memory out of the report's.
+ * the page wait). A process rather than a thread: it keeps OSMesa and
+ * libLLVM (loaded after the fork) and their memory out of the report's
+ * process. (The figures' SVGs no longer carry cairo's process-wide surface
+ * number, which once made them depend on what else the process drew:
+ * gdr_plot.c fixes their root id.)
  */
 #define _XOPEN_SOURCE 700 /* fork, pipe */
 
