@@ -660,31 +660,39 @@ static cairo_status_t svg_append(void *user, const unsigned char *data, unsigned
     return CAIRO_STATUS_SUCCESS;
 }
 
+/* Where needle (n bytes) first occurs in b at or after from, or b->len. */
+static size_t svg_find(const svg_buf *b, size_t from, const char *needle, size_t n)
+{
+    for (size_t i = from; i + n <= b->len; ++i)
+        if (b->data[i] == needle[0] && memcmp(b->data + i, needle, n) == 0)
+            return i;
+    return b->len;
+}
+
 /* cairo names the SVG's root group after the surface's serial number,
  * which it takes from one process-wide counter ("surface1032"): the
  * number says how many surfaces the process made before, so it changes
  * with anything drawn earlier and, with figures written on several
- * threads, from run to run. It is referred to nowhere else in the file;
- * every figure's root group is "surface1" here. Returns the bytes cut. */
-static size_t svg_fix_root_id(svg_buf *b)
+ * threads, from run to run. Our figures refer to it nowhere: every
+ * figure's root group becomes "surface1". An SVG with more than one such
+ * group or a reference to one ("#surface", as cairo writes for a pattern
+ * drawn from another surface) is left as cairo wrote it. */
+static void svg_fix_root_id(svg_buf *b)
 {
     static const char key[] = "<g id=\"surface";
     const size_t kn = sizeof key - 1;
-    for (size_t i = 0; i + kn < b->len; ++i) {
-        if (b->data[i] != '<' || memcmp(b->data + i, key, kn) != 0)
-            continue;
-        size_t d = i + kn, e = d;
-        while (e < b->len && b->data[e] >= '0' && b->data[e] <= '9')
-            e++;
-        if (e == d || e >= b->len || b->data[e] != '"')
-            return 0;
-        b->data[d] = '1';
-        memmove(b->data + d + 1, b->data + e, b->len - e);
-        size_t cut = e - d - 1;
-        b->len -= cut;
-        return cut;
-    }
-    return 0;
+    size_t i = svg_find(b, 0, key, kn);
+    if (i == b->len || svg_find(b, i + kn, key, kn) != b->len ||
+        svg_find(b, 0, "#surface", 8) != b->len)
+        return;
+    size_t d = i + kn, e = d;
+    while (e < b->len && b->data[e] >= '0' && b->data[e] <= '9')
+        e++;
+    if (e == d || e >= b->len || b->data[e] != '"')
+        return;
+    b->data[d] = '1';
+    memmove(b->data + d + 1, b->data + e, b->len - e);
+    b->len -= e - d - 1;
 }
 
 static gd_status write_vector(gdr_figure *f, const char *path, vec_kind kind, gd_error *err)
