@@ -856,7 +856,7 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
         if (ecd_thread) {
             slot_post(&ecd, sl);
         } else if ((st = encode_frame(&ecd, sl)) != GD_OK) {
-            *err = ecd.err;
+            if (err) *err = ecd.err;
             goto done;
         }
         T[i] = fs[i].t_s; TAU[i] = in.tau; DEL[i] = fs[i].delta_m; K[i] = fs[i].k_N_per_m;
@@ -868,7 +868,7 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
         pthread_join(ecd_tid, NULL);
         ecd_thread = false;
         if (ecd.st != GD_OK) {
-            *err = ecd.err;
+            if (err) *err = ecd.err;
             st = ecd.st;
             goto done;
         }
