@@ -1,6 +1,6 @@
 /* gdr_plot.c — the figure and axes objects, and the files they become:
- * PNG (cairo image surface -> unpremultiplied RGBA -> gdr_png with tEXt
- * provenance), SVG and PDF (cairo vector surfaces, scaled so that one
+ * PNG (cairo image surface -> gdr_png with tEXt provenance: an opaque
+ * figure's bytes as they are, stored as RGB, else unpremultiplied RGBA), SVG and PDF (cairo vector surfaces, scaled so that one
  * drawing routine in PNG-pixel units serves all three) and the CSV of the
  * data behind the figure. Every file is written under a temporary name and
  * renamed into place.
@@ -31,6 +31,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "gd_atomic_file.h"
+#include "gd_format.h"
 #include "geardyn/version.h"
 #include "gdr_png.h"
 
@@ -547,11 +549,12 @@ static void argb_to_rgba(const unsigned char *src, int stride, int w, int h,
     }
 }
 
-gd_status gdr_figure_render_rgba(gdr_figure *f, unsigned char *rgba, gd_error *err)
+/* f drawn on a new image surface (*out; the caller destroys it). */
+static gd_status render_surface(gdr_figure *f, cairo_surface_t **out, gd_error *err)
 {
-    assert(f != NULL && rgba != NULL);
     cairo_surface_t *s =
         cairo_image_surface_create(CAIRO_FORMAT_ARGB32, f->width_px, f->height_px);
+    *out = NULL;
     if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
         gd_status st = gd_error_set(err, GD_ERR_NOMEM, "figure %d x %d: cairo: %s",
                                     f->width_px, f->height_px,
@@ -564,45 +567,133 @@ gd_status gdr_figure_render_rgba(gdr_figure *f, unsigned char *rgba, gd_error *e
     cairo_status_t cs = cairo_status(cr);
     cairo_destroy(cr);
     cairo_surface_flush(s);
-    gd_status st = GD_OK;
-    if (cs != CAIRO_STATUS_SUCCESS)
-        st = gd_error_set(err, GD_ERR_IO, "figure: cairo: %s", cairo_status_to_string(cs));
-    else
-        argb_to_rgba(cairo_image_surface_get_data(s), cairo_image_surface_get_stride(s),
-                     f->width_px, f->height_px, rgba);
+    if (cs != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(s);
+        return gd_error_set(err, GD_ERR_IO, "figure: cairo: %s", cairo_status_to_string(cs));
+    }
+    *out = s;
+    return GD_OK;
+}
+
+gd_status gdr_figure_render_rgba(gdr_figure *f, unsigned char *rgba, gd_error *err)
+{
+    assert(f != NULL && rgba != NULL);
+    cairo_surface_t *s;
+    gd_status st = render_surface(f, &s, err);
+    if (st != GD_OK)
+        return st;
+    argb_to_rgba(cairo_image_surface_get_data(s), cairo_image_surface_get_stride(s),
+                 f->width_px, f->height_px, rgba);
     cairo_surface_destroy(s);
-    return st;
+    return GD_OK;
 }
 
 gd_status gdr_figure_write_png(gdr_figure *f, const char *path, gd_error *err)
 {
     assert(f != NULL && path != NULL);
+    cairo_surface_t *s;
+    gd_status st = render_surface(f, &s, err);
+    if (st != GD_OK)
+        return st;
+    const unsigned char *argb = cairo_image_surface_get_data(s);
+    size_t argb_stride = (size_t)cairo_image_surface_get_stride(s);
+    bool opaque = gdr_png_argb32_opaque(f->width_px, f->height_px, argb_stride, argb);
+    /* A figure is drawn on white, so opaque: cairo's bytes go to libpng as
+     * they are. Otherwise they are unpremultiplied into RGBA first. */
     size_t stride = (size_t)f->width_px * 4u;
-    unsigned char *rgba = malloc(stride * (size_t)f->height_px);
-    if (rgba == NULL)
+    unsigned char *rgba = opaque ? NULL : malloc(stride * (size_t)f->height_px);
+    if (!opaque && rgba == NULL) {
+        cairo_surface_destroy(s);
         return gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory for %d x %d pixels", path,
                             f->width_px, f->height_px);
-    gd_status st = gdr_figure_render_rgba(f, rgba, err);
-    if (st == GD_OK) {
-        char *title = gdr_plot_plain_text(f->title);
-        gdr_png_text texts[5];
-        size_t n = 0;
-        texts[n++] = (gdr_png_text){"Software", "geardyn " GD_VERSION};
-        texts[n++] = (gdr_png_text){"geardyn:version", GD_VERSION};
-        if (f->case_id)
-            texts[n++] = (gdr_png_text){"geardyn:case", f->case_id};
-        if (f->input_hash)
-            texts[n++] = (gdr_png_text){"geardyn:input-hash", f->input_hash};
-        if (title && title[0])
-            texts[n++] = (gdr_png_text){"Title", title};
-        st = gdr_png_write_rgba(path, f->width_px, f->height_px, stride, rgba, texts, n, err);
-        free(title);
     }
+    if (!opaque)
+        argb_to_rgba(argb, (int)argb_stride, f->width_px, f->height_px, rgba);
+    char *title = gdr_plot_plain_text(f->title);
+    gdr_png_text texts[5];
+    size_t n = 0;
+    texts[n++] = (gdr_png_text){"Software", "geardyn " GD_VERSION};
+    texts[n++] = (gdr_png_text){"geardyn:version", GD_VERSION};
+    if (f->case_id)
+        texts[n++] = (gdr_png_text){"geardyn:case", f->case_id};
+    if (f->input_hash)
+        texts[n++] = (gdr_png_text){"geardyn:input-hash", f->input_hash};
+    if (title && title[0])
+        texts[n++] = (gdr_png_text){"Title", title};
+    if (opaque)
+        st = gdr_png_write_argb32_opaque(path, f->width_px, f->height_px, argb_stride, argb,
+                                         texts, n, err);
+    else
+        st = gdr_png_write_rgba(path, f->width_px, f->height_px, stride, rgba, texts, n, err);
+    free(title);
     free(rgba);
+    cairo_surface_destroy(s);
     return st;
 }
 
 typedef enum { VEC_SVG, VEC_PDF } vec_kind;
+
+/* The SVG as cairo writes it, in memory. */
+typedef struct {
+    char *data;
+    size_t len, cap;
+    bool failed;
+} svg_buf;
+
+static cairo_status_t svg_append(void *user, const unsigned char *data, unsigned int n)
+{
+    svg_buf *b = user;
+    if (b->len + n > b->cap) {
+        size_t cap = b->cap ? b->cap : 64 * 1024;
+        while (cap < b->len + n)
+            cap *= 2;
+        char *p = realloc(b->data, cap);
+        if (p == NULL) {
+            b->failed = true;
+            return CAIRO_STATUS_NO_MEMORY;
+        }
+        b->data = p;
+        b->cap = cap;
+    }
+    memcpy(b->data + b->len, data, n);
+    b->len += n;
+    return CAIRO_STATUS_SUCCESS;
+}
+
+/* Where needle (n bytes) first occurs in b at or after from, or b->len. */
+static size_t svg_find(const svg_buf *b, size_t from, const char *needle, size_t n)
+{
+    for (size_t i = from; i + n <= b->len; ++i)
+        if (b->data[i] == needle[0] && memcmp(b->data + i, needle, n) == 0)
+            return i;
+    return b->len;
+}
+
+/* cairo names the SVG's root group after the surface's serial number,
+ * which it takes from one process-wide counter ("surface1032"): the
+ * number says how many surfaces the process made before, so it changes
+ * with anything drawn earlier and, with figures written on several
+ * threads, from run to run. Our figures refer to it nowhere: every
+ * figure's root group becomes "surface1". An SVG with more than one such
+ * group or a reference to one ("#surface", as cairo writes for a pattern
+ * drawn from another surface) is left as cairo wrote it. */
+static void svg_fix_root_id(svg_buf *b)
+{
+    static const char key[] = "<g id=\"surface";
+    const size_t kn = sizeof key - 1;
+    size_t i = svg_find(b, 0, key, kn);
+    if (i == b->len || svg_find(b, i + kn, key, kn) != b->len ||
+        svg_find(b, 0, "#surface", 8) != b->len)
+        return;
+    size_t d = i + kn, e = d;
+    while (e < b->len && b->data[e] >= '0' && b->data[e] <= '9')
+        e++;
+    if (e == d || e >= b->len || b->data[e] != '"')
+        return;
+    b->data[d] = '1';
+    memmove(b->data + d + 1, b->data + e, b->len - e);
+    b->len -= e - d - 1;
+}
 
 static gd_status write_vector(gdr_figure *f, const char *path, vec_kind kind, gd_error *err)
 {
@@ -613,8 +704,9 @@ static gd_status write_vector(gdr_figure *f, const char *path, vec_kind kind, gd
     double k = 72.0 / f->dpi; /* points per PNG pixel */
     double wpt = f->width_px * k, hpt = f->height_px * k;
     cairo_surface_t *s;
+    svg_buf svg = {0};
     if (kind == VEC_SVG) {
-        s = cairo_svg_surface_create(tmp, wpt, hpt);
+        s = cairo_svg_surface_create_for_stream(svg_append, &svg, wpt, hpt);
         cairo_svg_surface_set_document_unit(s, CAIRO_SVG_UNIT_PT);
     } else {
         s = cairo_pdf_surface_create(tmp, wpt, hpt);
@@ -641,6 +733,7 @@ static gd_status write_vector(gdr_figure *f, const char *path, vec_kind kind, gd
         cairo_surface_destroy(s);
         remove(tmp);
         free(tmp);
+        free(svg.data);
         return st;
     }
     cairo_t *cr = cairo_create(s);
@@ -652,12 +745,18 @@ static gd_status write_vector(gdr_figure *f, const char *path, vec_kind kind, gd
     if (cs == CAIRO_STATUS_SUCCESS)
         cs = cairo_surface_status(s);
     cairo_surface_destroy(s);
-    if (cs != CAIRO_STATUS_SUCCESS) {
-        st = gd_error_set(err, GD_ERR_IO, "%s: cairo: %s", tmp, cairo_status_to_string(cs));
-        remove(tmp);
+    if (cs == CAIRO_STATUS_SUCCESS && kind == VEC_SVG) {
+        svg_fix_root_id(&svg);
+        st = gd_atomic_file_write_all(path, svg.data, svg.len, err);
+    } else if (cs != CAIRO_STATUS_SUCCESS) {
+        st = gd_error_set(err, GD_ERR_IO, "%s: cairo: %s", kind == VEC_SVG ? path : tmp,
+                          cairo_status_to_string(cs));
+        if (kind == VEC_PDF)
+            remove(tmp);
     } else {
         st = finish_rename(tmp, path, err);
     }
+    free(svg.data);
     free(tmp);
     return st;
 }
@@ -705,13 +804,17 @@ static char *axis_plain(const gdr_axis_ *ax)
     return out;
 }
 
-/* ",<value>" with %.17g, or "," alone for a value that is not finite. */
+/* ",<value>" with %.17g (gd_format_double17: the same text as printf,
+ * several times faster; the figures' CSVs hold some 10^5 numbers), or ","
+ * alone for a value that is not finite. */
 static void put_number(FILE *fp, double v)
 {
+    char buf[GD_FORMAT_DOUBLE17_MAX + 2];
+    buf[0] = ',';
+    size_t n = 1;
     if (isfinite(v))
-        fprintf(fp, ",%.17g", v);
-    else
-        fputc(',', fp);
+        n += gd_format_double17(v, buf + 1);
+    fwrite(buf, 1, n, fp);
 }
 
 gd_status gdr_figure_write_csv(const gdr_figure *f, const char *path, gd_error *err)
