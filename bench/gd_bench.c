@@ -541,8 +541,25 @@ static int command_rows(const char *casefile)
 
 int main(int argc, char **argv)
 {
-    const double t_long = argc > 1 ? atof(argv[1]) : 20.0;
     gd_model m;
+    /* gd_bench --kernel [T]: the hot loop against the kernel only (for
+     * looking at one loop under perf without the rest of the sitting). */
+    if (argc > 1 && strcmp(argv[1], "--kernel") == 0) {
+        const double t = argc > 2 ? atof(argv[2]) : 20.0;
+        if (!resolve(t, 0, GD_METHOD_RK4, &m))
+            return 1;
+        const int np = m.steps_per_mesh_period;
+        gd_model_fini(&m);
+        if (!resolve(t, np, GD_METHOD_RK4, &m))
+            return 1;
+        const int ok = kernel_rows(&m, 9);
+        gd_model_fini(&m);
+        return ok ? 0 : 1;
+    }
+    /* gd_bench --writing: the writing / solve row only. */
+    if (argc > 1 && strcmp(argv[1], "--writing") == 0)
+        return writing_row() ? 0 : 1;
+    const double t_long = argc > 1 ? atof(argv[1]) : 20.0;
 
     /* The formatter's first call builds its table of powers of ten. */
     char first[GD_FORMAT_DOUBLE17_MAX + 1];

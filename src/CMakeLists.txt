@@ -67,6 +67,18 @@ foreach(layer base gear case model solve analysis io)
   target_compile_options(geardyn_${layer} PRIVATE $<$<CONFIG:Release>:-O3>)
 endforeach()
 
+# The scalar hot loop (solve/gd_rk4.c) without GCC's second instruction
+# scheduling pass and with its loops aligned to 32 bytes: the loop is bound
+# by the latency of its chain of dependent products and sums, which the
+# out-of-order core schedules better from GCC's register-allocated order
+# than from the order the pass makes for an in-order model; measured 0.978
+# -> 0.995 of the hand-written kernel at -O3 (medians of five interleaved
+# runs, README "Speed"). Neither flag changes a floating-point result
+# (they move instructions, not operations; test_solve, test_batch,
+# test_stream and test_reference check the bits).
+set_source_files_properties(solve/gd_rk4.c PROPERTIES
+  COMPILE_OPTIONS "$<$<CONFIG:Release>:-fno-schedule-insns2;-falign-loops=32>")
+
 # Every solver layer at once, for the programs that use the whole library
 # (the command line, tests, benchmarks).
 add_library(geardyn_core INTERFACE)
