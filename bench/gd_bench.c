@@ -319,7 +319,7 @@ static double write_rows(const gd_response *r, FILE *f)
  * fwrite, as gd_output.c does; counts the numbers left to snprintf. */
 static double write_rows_fast(const gd_response *r, FILE *f, size_t *fallbacks)
 {
-    char line[(GD_SIGNAL_COUNT + 1) * (GD_FORMAT_DOUBLE17_MAX + 1) + 1];
+    char line[(GD_SIGNAL_COUNT + 1) * (GD_FORMAT_DOUBLE17_MAX + 1) + GD_FORMAT_DOUBLE17_ROOM];
     char probe[GD_FORMAT_DOUBLE17_MAX + 1];
     *fallbacks = 0;
     for (size_t i = 0; i < r->rows; i++) {
@@ -331,10 +331,10 @@ static double write_rows_fast(const gd_response *r, FILE *f, size_t *fallbacks)
     }
     const double t0 = gd_clock_seconds();
     for (size_t i = 0; i < r->rows; i++) {
-        size_t len = gd_format_double17(r->t_s[i], line);
+        size_t len = gd_format_double17_room(r->t_s[i], line);
         for (int c = 0; c < GD_SIGNAL_COUNT; c++) {
             line[len++] = ',';
-            len += gd_format_double17(r->signal[c][i], line + len);
+            len += gd_format_double17_room(r->signal[c][i], line + len);
         }
         line[len++] = '\n';
         fwrite(line, 1, len, f);

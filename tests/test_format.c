@@ -85,6 +85,13 @@ static void check(double x, tally *t)
         fail_msg("%a: returned length %zu for \"%s\"", x, len, mine);
     if (mine[GD_FORMAT_DOUBLE17_MAX + 1] != 'X')
         fail_msg("%a: wrote past GD_FORMAT_DOUBLE17_MAX + 1 bytes", x);
+    char room[GD_FORMAT_DOUBLE17_ROOM + 8];
+    memset(room, 'X', sizeof room);
+    if (gd_format_double17_room(x, room) != len || strcmp(room, ref) != 0)
+        fail_msg("%a: gd_format_double17_room wrote \"%s\", snprintf writes \"%s\"", x, room,
+                 ref);
+    if (room[GD_FORMAT_DOUBLE17_ROOM] != 'X')
+        fail_msg("%a: gd_format_double17_room wrote past GD_FORMAT_DOUBLE17_ROOM bytes", x);
     double back = strtod(mine, NULL);
     if (memcmp(&back, &x, sizeof x) != 0)
         fail_msg("%a: \"%s\" reads back as %a", x, mine, back);

@@ -222,16 +222,6 @@ static const char digit_pairs[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-/* The 8 decimal digits of v < 10^8 into d[0..7]. */
-static inline void digits8(uint32_t v, char *d)
-{
-    uint32_t a = v / 10000u, b = v % 10000u;
-    memcpy(d + 0, digit_pairs + 2 * (a / 100u), 2);
-    memcpy(d + 2, digit_pairs + 2 * (a % 100u), 2);
-    memcpy(d + 4, digit_pairs + 2 * (b / 100u), 2);
-    memcpy(d + 6, digit_pairs + 2 * (b % 100u), 2);
-}
-
 /* floor(log10(M 2^b)) or one off either way, for M in [2^63, 2^64): log2 of
  * it taken as b + 63 + (M / 2^63 - 1) (linear in the significand, low by at
  * most 0.086), in 20-bit fixed point, times 315653 / 2^20 = log10 2 - 8e-7.
@@ -245,30 +235,54 @@ static int log10_estimate(uint64_t m, int b)
     return (int)(v >= 0 ? v / one : -((-v + one - 1) / one));
 }
 
-/* Writes sign, R's 17 digits at exponent E in the %.17g layout; returns the
- * length. The text is composed in `out` with copies of fixed size (which
- * compile to a few moves; variable-length ones cost a byte loop) and
- * handed over as GD_FORMAT_DOUBLE17_MAX + 1 bytes: buf has that room. */
+/* The 8 decimal digits of v < 10^8 as 8 ASCII bytes in a word, the first
+ * digit in the lowest byte (the order memcpy stores them on x86-64), built
+ * in registers: v splits into two 4-digit halves in 32-bit lanes, each
+ * into two 2-digit quarters in 16-bit lanes, each into two digits in bytes;
+ * the divisions are products, exact for the lanes' ranges (x / 100 =
+ * (x 10486) >> 20 for x < 10^4, x / 10 = (x 103) >> 10 for x < 100), and no
+ * lane's product reaches the next lane's bits. */
+static inline uint64_t digits8_word(uint32_t v)
+{
+    uint64_t x = (uint64_t)(v / 10000u) | (uint64_t)(v % 10000u) << 32;
+    uint64_t hi = ((x * 10486u) >> 20) & UINT64_C(0x0000007F0000007F);
+    x = hi | (x - hi * 100u) << 16;
+    hi = ((x * 103u) >> 10) & UINT64_C(0x000F000F000F000F);
+    x = hi | (x - hi * 10u) << 8;
+    return x | UINT64_C(0x3030303030303030);
+}
+
+/* Writes sign, R's 17 digits at exponent E in the %.17g layout into buf,
+ * which has GD_FORMAT_DOUBLE17_ROOM bytes of room; returns the length.
+ * Why this way: the digits are made in registers and stored with fixed-size
+ * stores that may run past the text (at most 36 bytes from buf are
+ * written), and nothing just stored is loaded back. The earlier version
+ * composed the text in a local array and copied it out, and that copy's
+ * 16-byte load of bytes just written by narrower stores cannot be served
+ * from the store buffer: perf put a sixth of the formatter's time on that
+ * one load. */
 static inline size_t layout(char *buf, int negative, uint64_t r, int e)
 {
-    char d[32];
-    uint64_t top = r / 100000000u;                /* 9 digits */
-    d[0] = (char)('0' + top / 100000000u);
-    digits8((uint32_t)(top % 100000000u), d + 1);
-    digits8((uint32_t)(r % 100000000u), d + 9);
-    memset(d + 17, '0', sizeof d - 17);
-    int nd = 17;
-    while (d[nd - 1] == '0')
-        nd--;                                     /* d[0] >= '1': stops there */
+    const uint64_t rest = r % TEN16;                  /* digits 2..17 */
+    const char d0 = (char)('0' + r / TEN16);
+    const uint64_t w1 = digits8_word((uint32_t)(rest / 100000000u));
+    const uint64_t w2 = digits8_word((uint32_t)(rest % 100000000u));
+    /* Trailing zeros: the zero digits are the bytes 0x30; the last digits
+     * are the highest bytes. */
+    const uint64_t z1 = w1 ^ UINT64_C(0x3030303030303030);
+    const uint64_t z2 = w2 ^ UINT64_C(0x3030303030303030);
+    const int nd = z2 != 0 ? 17 - __builtin_clzll(z2) / 8
+                   : z1 != 0 ? 9 - __builtin_clzll(z1) / 8 : 1;
+    const u128 d16 = (u128)w2 << 64 | w1;           /* digits 2..17 as bytes */
 
-    char out[64] = {0};                           /* no byte handed over undefined */
-    char *p = out;
+    char *p = buf;
     *p = '-';
     p += negative;
     if (e < -4 || e >= 17) {
-        p[0] = d[0];
+        p[0] = d0;
         p[1] = '.';
-        memcpy(p + 2, d + 1, 16);
+        memcpy(p + 2, &w1, 8);
+        memcpy(p + 10, &w2, 8);
         p += nd > 1 ? nd + 1 : 1;                 /* no point when nothing follows */
         unsigned ae = (unsigned)(e < 0 ? -e : e);
         p[0] = 'e';
@@ -281,27 +295,35 @@ static inline size_t layout(char *buf, int negative, uint64_t r, int e)
         memcpy(p, digit_pairs + 2 * ae, 2);
         p += 2;
     } else if (e >= 0) {
-        memcpy(p, d, 17);
+        p[0] = d0;
+        memcpy(p + 1, &w1, 8);
+        memcpy(p + 9, &w2, 8);
         if (nd > e + 1) {                         /* then e <= 15 */
-            memcpy(p + e + 2, d + e + 1, 16);
+            /* The fraction, digits e + 2 .. 17, after the point. */
+            const u128 frac = d16 >> (8 * e);
+            const uint64_t f1 = (uint64_t)frac, f2 = (uint64_t)(frac >> 64);
             p[e + 1] = '.';
+            memcpy(p + e + 2, &f1, 8);
+            memcpy(p + e + 10, &f2, 8);
             p += nd + 1;
         } else {
             p += e + 1;
         }
     } else {
-        memcpy(p, "0.0000", 6);                   /* "0." and -e - 1 zeros */
-        memcpy(p + 1 - e, d, 17);
+        memcpy(p, "0.000000", 8);                 /* "0." and -e - 1 zeros */
+        p[1 - e] = d0;
+        memcpy(p + 2 - e, &w1, 8);
+        memcpy(p + 10 - e, &w2, 8);
         p += 1 - e + nd;
     }
     *p = '\0';
-    memcpy(buf, out, GD_FORMAT_DOUBLE17_MAX + 1);
-    return (size_t)(p - out);
+    return (size_t)(p - buf);
 }
 
 /* ------------------------------------------------------------ public API */
 
-size_t gd_format_double17_fast(double x, char *buf)
+/* The fast path into buf of GD_FORMAT_DOUBLE17_ROOM bytes; 0 when undecided. */
+static size_t fast_room(double x, char *buf)
 {
     assert(isfinite(x) && buf != NULL);
     pthread_once(&pow10_once, pow10_init);
@@ -384,12 +406,10 @@ size_t gd_format_double17_fast(double x, char *buf)
     return 0;
 }
 
-size_t gd_format_double17(double x, char *buf)
+/* snprintf decides; it writes the locale's decimal point, the contract '.'.
+ * buf has GD_FORMAT_DOUBLE17_MAX + 1 bytes of room at least. */
+static size_t by_snprintf(double x, char *buf)
 {
-    size_t len = gd_format_double17_fast(x, buf);
-    if (len > 0)
-        return len;
-    /* glibc decides; it writes the locale's decimal point, the contract '.'. */
     char tmp[64];
     int n = snprintf(tmp, sizeof tmp, "%.17g", x);
     assert(n > 0 && (size_t)n < sizeof tmp);
@@ -401,8 +421,29 @@ size_t gd_format_double17(double x, char *buf)
         *at = '.';
         memmove(at + 1, at + plen, strlen(at + plen) + 1);
     }
-    len = strlen(tmp);
+    const size_t len = strlen(tmp);
     assert(len <= GD_FORMAT_DOUBLE17_MAX);
     memcpy(buf, tmp, len + 1);             /* the fallback writes only len + 1 bytes */
     return len;
+}
+
+size_t gd_format_double17_fast(double x, char *buf)
+{
+    char out[GD_FORMAT_DOUBLE17_ROOM];
+    const size_t len = fast_room(x, out);
+    if (len > 0)
+        memcpy(buf, out, GD_FORMAT_DOUBLE17_MAX + 1);
+    return len;
+}
+
+size_t gd_format_double17(double x, char *buf)
+{
+    size_t len = gd_format_double17_fast(x, buf);
+    return len > 0 ? len : by_snprintf(x, buf);
+}
+
+size_t gd_format_double17_room(double x, char *buf)
+{
+    size_t len = fast_room(x, buf);
+    return len > 0 ? len : by_snprintf(x, buf);
 }

@@ -16,13 +16,23 @@
  * "-1.2345678901234567e-308" is 24 characters. */
 #define GD_FORMAT_DOUBLE17_MAX 24
 
+/* Room gd_format_double17_room needs: it may write up to 36 bytes. */
+#define GD_FORMAT_DOUBLE17_ROOM 48
+
 /* Writes finite x as %.17g into buf, NUL-terminated; returns the length.
  * buf must have room for GD_FORMAT_DOUBLE17_MAX + 1 bytes, and all of them
- * may be written (bytes after the NUL are zeros): a caller appending to a
- * line reserves that much, not the text's length. x must be finite (an
+ * may be written (bytes after the NUL are unspecified): a caller appending
+ * to a line reserves that much, not the text's length. x must be finite (an
  * assertion: callers refuse NaN and Inf first). Thread-safe; the first call
  * builds a table once (about 1 ms). */
 size_t gd_format_double17(double x, char *buf);
+
+/* The same text, for writers that append to a buffer with room to spare
+ * (response.csv's): buf must have GD_FORMAT_DOUBLE17_ROOM bytes of room,
+ * any of which may be written (bytes after the NUL are unspecified). The
+ * text is made in place, without gd_format_double17's copy out of a local
+ * array (gd_format.c says why that copy is slow). */
+size_t gd_format_double17_room(double x, char *buf);
 
 /* The fast path alone: as gd_format_double17, but returns 0 and leaves buf
  * unspecified where the 128-bit product cannot decide the rounding (ties,

@@ -35,7 +35,8 @@
 #include "geardyn/solve.h"
 
 #define SAMPLES_N 512          /* mesh.stiffness.samples_N_per_m (contract: N >= 256) */
-#define NUM_MAX 32             /* longest %.17g of a double is 24 characters */
+#define NUM_MAX 48             /* longest %.17g of a double is 24 characters;
+                                  GD_FORMAT_DOUBLE17_ROOM of room for each */
 #define CSV_BUFFER (1u << 20)
 
 static const char *const column_names[GD_SIGNAL_COUNT] = {
@@ -281,7 +282,9 @@ static gd_status stage_summary(const char *path, const gd_model *m, const gd_sum
 
 /* --------------------------------------------------------- response.csv */
 
-/* One row of response.csv is at most this long. */
+/* One row of response.csv is at most this long, with the room each
+ * number's formatting may write past its text. */
+_Static_assert(NUM_MAX >= GD_FORMAT_DOUBLE17_ROOM, "room for gd_format_double17_room");
 #define ROW_MAX ((size_t)(GD_SIGNAL_COUNT + 2) * (NUM_MAX + 1) + 1)   /* with te_m */
 
 static gd_status not_finite_cell(const gd_output_csv *w, size_t row, double t,
@@ -350,16 +353,18 @@ gd_status gd_output_csv_row_te(gd_output_csv *w, size_t row, double t, const dou
             return not_finite_cell(w, row, t, column_names[c], signal[c], err);
     if (w->te && !isfinite(te_m))
         return not_finite_cell(w, row, t, "te_m", te_m, err);
+    /* gd_format_double17_room: ROW_MAX leaves every number NUM_MAX + 1 >=
+     * GD_FORMAT_DOUBLE17_ROOM bytes of room past its start. */
     char *buf = w->buf;
     size_t used = w->used;
-    used += gd_format_double17(t, buf + used);
+    used += gd_format_double17_room(t, buf + used);
     for (int c = 0; c < GD_SIGNAL_COUNT; c++) {
         buf[used++] = ',';
-        used += gd_format_double17(signal[c], buf + used);
+        used += gd_format_double17_room(signal[c], buf + used);
     }
     if (w->te) {
         buf[used++] = ',';
-        used += gd_format_double17(te_m, buf + used);
+        used += gd_format_double17_room(te_m, buf + used);
     }
     buf[used++] = '\n';
     w->used = used;
