@@ -13,7 +13,12 @@
  * `--version`, the report's and the animation's wall time; and the
  * writing / solve ratio of the paper's case.
  *
+ * At the end, every figure with a target beside it, met or not, and the
+ * load average (the machine's other work) at the start and the end.
+ *
  *     gd_bench [seconds_of_simulated_time [casefile]]     (default 20)
+ *     gd_bench --kernel [T] | --writing | --commands [casefile]
+ *                                       (one group of rows alone)
  */
 #define _DEFAULT_SOURCE /* wait4, mkdtemp */
 
@@ -22,6 +27,7 @@
 #include <string.h>
 
 #include <math.h>
+#include <stdarg.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -85,6 +91,53 @@ static double cpu_seconds(void)
     struct timespec ts;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Every figure that has a target, for the closing table: its value as
+ * printed, the target, and whether it was met (1), not met (0), has no
+ * target (-1), or could not be measured at this load (-2). */
+typedef struct {
+    char name[64], value[96], target[32];
+    int met;
+} verdict;
+static verdict verdicts[24];
+static int n_verdicts;
+
+static void add_verdict(const char *name, const char *target, int met, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static void add_verdict(const char *name, const char *target, int met, const char *fmt, ...)
+{
+    if (n_verdicts >= (int)(sizeof verdicts / sizeof verdicts[0]))
+        return;
+    verdict *v = &verdicts[n_verdicts++];
+    snprintf(v->name, sizeof v->name, "%s", name);
+    snprintf(v->target, sizeof v->target, "%s", target);
+    v->met = met;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(v->value, sizeof v->value, fmt, ap);
+    va_end(ap);
+}
+
+/* The 1-minute load average, or -1 when it cannot be read. */
+static double load1(void)
+{
+    double l[3];
+    return getloadavg(l, 3) >= 1 ? l[0] : -1.0;
+}
+
+static void print_verdicts(double load_start)
+{
+    double l[3] = {-1.0, -1.0, -1.0};
+    (void)getloadavg(l, 3);
+    printf("\ntargets (load average %.2f at the start; now %.2f %.2f %.2f over 1, 5, 15 min; "
+           "%ld cores online)\n", load_start, l[0], l[1], l[2], sysconf(_SC_NPROCESSORS_ONLN));
+    for (int i = 0; i < n_verdicts; i++) {
+        const verdict *v = &verdicts[i];
+        printf("  %-44s %-34s %-12s %s\n", v->name, v->value, v->target,
+               v->met == 1 ? "met" : v->met == 0 ? "NOT MET" : v->met == -2 ? "not measurable"
+                                                                          : "-");
+    }
 }
 
 /* The hot loop against the hand-written kernel (gd_ref_kernel.c) at -O2
@@ -158,6 +211,8 @@ static int kernel_rows(const gd_model *m, int runs)
     printf("  hot / kernel -O3             : %.3f   (hot %10.3e steps/s, same sitting; "
            "end states agree to %.1e)\n", best[2] / best[0], steps / best[0],
            scale > 0.0 ? diff / scale : diff);
+    add_verdict("scalar hot loop / kernel at -O3", ">= 1.0", best[2] / best[0] >= 1.0 ? 1 : 0,
+                "%.3f (at -O2 %.3f)", best[2] / best[0], best[1] / best[0]);
     return diff <= 1e-9 * scale;
 }
 
@@ -292,6 +347,9 @@ static int batch_rows(double t_end)
         }
         printf("batched RK4, %d lane%s           : %10.3e case-steps/s per core, %.2f x scalar\n",
                widths[w], widths[w] > 1 ? "s" : " ", (double)steps / best, scalar / best);
+        if (widths[w] == 4)
+            add_verdict("batched RK4 (library call), 4 lanes / scalar", ">= 2.5 x",
+                        scalar / best >= 2.5 ? 1 : 0, "%.2f x", scalar / best);
     }
     for (int i = 0; i < NC; i++)
         gd_model_fini(&m[i]);
@@ -400,6 +458,9 @@ static int whole_paper_run(const char *casefile)
 /* Runs the geardyn program with args (NULL-terminated, after argv[0]) in
  * a child, its output to /dev/null; wall seconds and peak RSS (MiB) out.
  * 0 when it could not be run or failed. */
+/* The child's CPU seconds (user + system) of the last run_geardyn. */
+static double child_cpu_s;
+
 static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
 {
     const char *argv[16] = {GD_GEARDYN_EXE};
@@ -426,6 +487,8 @@ static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
         return 0;
     *wall_s = gd_clock_seconds() - t0;
     *rss_mib = (double)ru.ru_maxrss / 1024.0;
+    child_cpu_s = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
+                  + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
@@ -476,16 +539,20 @@ static int writing_row(void)
     printf("paper case 1 s, stride %d      : solve %.4f s; response.csv %.4f s: %.2f of the "
            "solve; every file and the analysis %.4f s: %.2f (CPU time)\n", m.output_stride,
            solve, full - bare, (full - bare) / solve, full - solve, (full - solve) / solve);
+    add_verdict("response.csv / solve, paper case 1 s (CPU)", "<= 0.5",
+                (full - bare) / solve <= 0.5 ? 1 : 0, "%.2f (%.4f s / %.4f s)",
+                (full - bare) / solve, full - bare, solve);
     gd_model_fini(&m);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     return system(cmd) == 0;
 }
 
-/* The command line end to end, each in a child process: run of a 20-case
- * torque study (the paper's pair, 1 s each) with --jobs 1 and --jobs 2
- * (best of 2 each), the paper report, the animation, and the peak RSS of
- * `geardyn run examples/paper.ini`. */
+/* The command line end to end, each in a child process (wall time, and
+ * the child's CPU time from wait4): run of a 20-case torque study (the
+ * paper's pair, 1 s each) with --jobs 1 and --jobs 2, the peak RSS of
+ * `geardyn run examples/paper.ini` and of --version, the paper report, the
+ * report redrawn from its folder (--from), and the animation. */
 static int command_rows(const char *casefile)
 {
     char dir[] = "/tmp/gd_bench_cli.XXXXXX";
@@ -506,34 +573,69 @@ static int command_rows(const char *casefile)
     fputs("\n", f);
     fclose(in);
     fclose(f);
-    double best[2] = {0.0, 0.0}, wall, rss;
-    for (int rep = 0; rep < 2; rep++)
+    /* --jobs 1 and 2 interleaved, three of each, best wall time, with the
+     * CPU time of the same run and the load average just before it. On a
+     * machine that other jobs load, the wall-time speed-up says how many
+     * free cores there were, not what --jobs 2 can do: the target is judged
+     * only when the load average before the runs was below 0.5 (some idle
+     * core for each worker); besides, 2 CPU(jobs 1) / CPU(jobs 2) is the
+     * speed-up if each worker had a core of its own and the work split
+     * evenly (an upper bound: it ignores the serial start and end). */
+    double best[2] = {0.0, 0.0}, cpu[2] = {0.0, 0.0}, wall, rss, load_max = 0.0;
+    for (int rep = 0; rep < 3; rep++)
         for (int j = 0; j < 2; j++) {
             const char *args[] = {"run", ini, "--out", out, "--jobs", j ? "2" : "1", NULL};
+            load_max = fmax(load_max, load1());
             if (!run_geardyn(args, &wall, &rss))
                 return 0;
             if (best[j] == 0.0 || wall < best[j])
                 best[j] = wall;
+            if (cpu[j] == 0.0 || child_cpu_s < cpu[j])
+                cpu[j] = child_cpu_s;
         }
-    printf("run, 20-case study, --jobs 1   : %.3f s wall\n", best[0]);
-    printf("run, 20-case study, --jobs 2   : %.3f s wall, speed-up %.2f x\n", best[1],
-           best[0] / best[1]);
+    const double speedup = best[0] / best[1], ideal = 2.0 * cpu[0] / cpu[1];
+    printf("run, 20-case study, --jobs 1   : %.3f s wall, %.3f s CPU\n", best[0], cpu[0]);
+    printf("run, 20-case study, --jobs 2   : %.3f s wall, %.3f s CPU, speed-up %.2f x wall; "
+           "%.2f x with a core per worker (2 CPU1 / CPU2); load average up to %.2f\n",
+           best[1], cpu[1], speedup, ideal, load_max);
+    add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x",
+                load_max >= 0.5 ? -2 : speedup >= 1.8 ? 1 : 0,
+                "%.2f x wall, %.2f x CPU-bound (load %.1f)", speedup, ideal, load_max);
     const char *run[] = {"run", casefile, "--out", out, "--jobs", "1", NULL};
     if (!run_geardyn(run, &wall, &rss))
         return 0;
     printf("run %s: %.3f s wall, peak RSS %.1f MiB\n", casefile, wall, rss);
+    add_verdict("run examples/paper.ini, peak RSS", "< 40 MiB", rss < 40.0 ? 1 : 0,
+                "%.1f MiB", rss);
     const char *ver[] = {"--version", NULL};
     if (!run_geardyn(ver, &wall, &rss))
         return 0;
     printf("geardyn --version              : %.3f s wall, peak RSS %.1f MiB\n", wall, rss);
-    const char *rep[] = {"report", casefile, "--out", out, NULL};
+    add_verdict("geardyn --version, peak RSS / wall", "", -1, "%.1f MiB / %.3f s", rss, wall);
+    char rep_out[160];
+    snprintf(rep_out, sizeof rep_out, "%s/report", dir);
+    const char *rep[] = {"report", casefile, "--out", rep_out, NULL};
     if (!run_geardyn(rep, &wall, &rss))
         return 0;
-    printf("report %s: %.2f s wall, peak RSS %.1f MiB\n", casefile, wall, rss);
+    const double rep_cpu = child_cpu_s;
+    printf("report %s: %.2f s wall, %.2f s CPU, peak RSS %.1f MiB\n", casefile, wall, rep_cpu,
+           rss);
+    add_verdict("report examples/paper.ini, wall / CPU / RSS", "", -1,
+                "%.2f s / %.2f s / %.0f MiB", wall, rep_cpu, rss);
+    const char *from[] = {"report", "--from", rep_out, NULL};
+    if (!run_geardyn(from, &wall, &rss))
+        return 0;
+    printf("report --from (same folder)    : %.2f s wall, %.2f s CPU, peak RSS %.1f MiB\n",
+           wall, child_cpu_s, rss);
+    add_verdict("report --from, wall / CPU / RSS", "", -1, "%.2f s / %.2f s / %.0f MiB", wall,
+                child_cpu_s, rss);
     const char *anim[] = {"animate", casefile, "--out", out, NULL};
     if (!run_geardyn(anim, &wall, &rss))
         return 0;
-    printf("animate (48 frames 800x600)    : %.2f s wall, peak RSS %.1f MiB\n", wall, rss);
+    printf("animate (48 frames 800x600)    : %.2f s wall, %.2f s CPU, peak RSS %.1f MiB\n", wall,
+           child_cpu_s, rss);
+    add_verdict("animate (48 frames 800x600), wall / CPU / RSS", "", -1,
+                "%.2f s / %.2f s / %.0f MiB", wall, child_cpu_s, rss);
     char cmd[160];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     return system(cmd) == 0;
@@ -542,6 +644,7 @@ static int command_rows(const char *casefile)
 int main(int argc, char **argv)
 {
     gd_model m;
+    const double load_start = load1();
     /* gd_bench --kernel [T]: the hot loop against the kernel only (for
      * looking at one loop under perf without the rest of the sitting). */
     if (argc > 1 && strcmp(argv[1], "--kernel") == 0) {
@@ -559,6 +662,12 @@ int main(int argc, char **argv)
     /* gd_bench --writing: the writing / solve row only. */
     if (argc > 1 && strcmp(argv[1], "--writing") == 0)
         return writing_row() ? 0 : 1;
+    /* gd_bench --commands [CASEFILE]: the command-line rows only. */
+    if (argc > 1 && strcmp(argv[1], "--commands") == 0) {
+        const int ok = command_rows(argc > 2 ? argv[2] : GD_SOURCE_DIR "/examples/paper.ini");
+        print_verdicts(load_start);
+        return ok ? 0 : 1;
+    }
     const double t_long = argc > 1 ? atof(argv[1]) : 20.0;
 
     /* The formatter's first call builds its table of powers of ten. */
@@ -668,5 +777,7 @@ int main(int argc, char **argv)
         return 1;
     if (!writing_row())
         return 1;
-    return command_rows(casefile) ? 0 : 1;
+    const int ok = command_rows(casefile);
+    print_verdicts(load_start);
+    return ok ? 0 : 1;
 }
