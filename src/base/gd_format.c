@@ -80,6 +80,8 @@
 #include <stdio.h>
 #include <string.h>
 #include <pthread.h>
+#include <stdatomic.h>
+#include <stdbool.h>
 
 __extension__ typedef unsigned __int128 u128;
 
@@ -101,6 +103,10 @@ static pow10_entry pow10_table[K_MAX - K_MIN + 1];
  * internally, past TSan's interceptor, so every first use of the table
  * from a second --jobs thread read as a race). */
 static pthread_once_t pow10_once = PTHREAD_ONCE_INIT;
+/* Set (release) at the end of pow10_init: a number formatted after the
+ * table exists costs an acquire load, not a call of pthread_once (a call
+ * through the PLT each number, with the registers it clobbers). */
+static atomic_bool pow10_ready;
 
 /* ------------------------------------------------------------ the table */
 
@@ -213,6 +219,7 @@ static void pow10_init(void)
             e->q = -127 - len - n;
         }
     }
+    atomic_store_explicit(&pow10_ready, true, memory_order_release);
 }
 
 /* ----------------------------------------------------------- the digits */
@@ -326,7 +333,8 @@ static inline size_t layout(char *buf, int negative, uint64_t r, int e)
 static size_t fast_room(double x, char *buf)
 {
     assert(isfinite(x) && buf != NULL);
-    pthread_once(&pow10_once, pow10_init);
+    if (!atomic_load_explicit(&pow10_ready, memory_order_acquire))
+        pthread_once(&pow10_once, pow10_init);
 
     uint64_t bits;
     memcpy(&bits, &x, sizeof bits);
