@@ -45,14 +45,18 @@
 
 int main(int argc, char **argv);
 
-/* Best solve time of `runs` solves; returns 0 on failure. */
+static double cpu_seconds(void);
+
+/* Best thread CPU time of `runs` solves; returns 0 on failure. */
 static double best_solve(const gd_model *m, int generic, int runs, gd_response *keep)
 {
     double best = 0.0;
     for (int i = 0; i < runs; i++) {
         gd_response r;
         gd_error err = {0};
+        const double c0 = cpu_seconds();
         gd_status st = generic ? gd_solve_generic(m, &r, &err) : gd_solve(m, &r, &err);
+        r.solve_seconds = cpu_seconds() - c0;
         if (st != GD_OK) {
             fprintf(stderr, "gd_bench: %s\n", err.message);
             return 0.0;
@@ -134,7 +138,7 @@ static void print_verdicts(double load_start)
            "%ld cores online)\n", load_start, l[0], l[1], l[2], sysconf(_SC_NPROCESSORS_ONLN));
     for (int i = 0; i < n_verdicts; i++) {
         const verdict *v = &verdicts[i];
-        printf("  %-44s %-34s %-12s %s\n", v->name, v->value, v->target,
+        printf("  %-48s %-40s %-10s %s\n", v->name, v->value, v->target,
                v->met == 1 ? "met" : v->met == 0 ? "NOT MET" : v->met == -2 ? "not measurable"
                                                                           : "-");
     }
@@ -359,10 +363,10 @@ static int batch_rows(double t_end)
 #endif
 
 /* Writes every row of r as response.csv does (12 numbers, %.17g) to f;
- * returns the seconds taken. */
+ * returns the thread CPU seconds taken (the write system calls included). */
 static double write_rows(const gd_response *r, FILE *f)
 {
-    const double t0 = gd_clock_seconds();
+    const double t0 = cpu_seconds();
     for (size_t i = 0; i < r->rows; i++) {
         fprintf(f, "%.17g", r->t_s[i]);
         for (int c = 0; c < GD_SIGNAL_COUNT; c++)
@@ -370,7 +374,7 @@ static double write_rows(const gd_response *r, FILE *f)
         fputc('\n', f);
     }
     fflush(f);
-    return gd_clock_seconds() - t0;
+    return cpu_seconds() - t0;
 }
 
 /* The same rows with gd_format_double17, a row at a time into a buffer and
@@ -387,7 +391,7 @@ static double write_rows_fast(const gd_response *r, FILE *f, size_t *fallbacks)
             if (gd_format_double17_fast(r->signal[c][i], probe) == 0)
                 ++*fallbacks;
     }
-    const double t0 = gd_clock_seconds();
+    const double t0 = cpu_seconds();
     for (size_t i = 0; i < r->rows; i++) {
         size_t len = gd_format_double17_room(r->t_s[i], line);
         for (int c = 0; c < GD_SIGNAL_COUNT; c++) {
@@ -398,7 +402,7 @@ static double write_rows_fast(const gd_response *r, FILE *f, size_t *fallbacks)
         fwrite(line, 1, len, f);
     }
     fflush(f);
-    return gd_clock_seconds() - t0;
+    return cpu_seconds() - t0;
 }
 
 /* The whole examples/paper.ini run through the same pipeline as
@@ -672,9 +676,9 @@ int main(int argc, char **argv)
 
     /* The formatter's first call builds its table of powers of ten. */
     char first[GD_FORMAT_DOUBLE17_MAX + 1];
-    const double t_init = gd_clock_seconds();
+    const double t_init = cpu_seconds();
     gd_format_double17(1.0, first);
-    const double init_s = gd_clock_seconds() - t_init;
+    const double init_s = cpu_seconds() - t_init;
 
     /* Hot path, one row per mesh period: the integration alone. */
     if (!resolve(t_long, 0, GD_METHOD_RK4, &m))
@@ -688,7 +692,7 @@ int main(int argc, char **argv)
         return 1;
     printf("paper case 18 deg: dt = %.4g s (%d steps per mesh period), f_max = %.1f Hz\n",
            m.dt_s, n, m.natural_frequencies_Hz[GD_DOF - 1]);
-    printf("hot RK4, a row per mesh period : %10.3e steps/s (%zu steps in %.3f s, best of 5)\n",
+    printf("hot RK4, a row per mesh period : %10.3e steps/s (%zu steps in %.3f s CPU, best of 5)\n",
            (double)m.n_steps / s, m.n_steps, s);
     if (!kernel_rows(&m, 9)) {
         fprintf(stderr, "gd_bench: the reference kernel does not agree with the solver\n");
