@@ -35,41 +35,64 @@
 #include "gdr_report_impl.h"
 #include "gdr_sweep_results.h"
 
-/* What each key of rating.json stands for (ISO 6336-1, -2, -3 names). A
- * key the file has and this list lacks is shown with its symbol alone. */
+/* What each key of rating.json stands for (ISO 6336-1, -2, -3 names), and
+ * for the keys whose name does not spell their symbol (a unit other than
+ * MPa, a prime, a letter the name does not start with) the symbol as HTML.
+ * A key the file has and this list lacks is shown with its symbol alone. */
 static const struct {
-    const char *key, *meaning;
+    const char *key, *meaning, *html;
 } meanings[] = {
-    {"Z_H", "zone factor"},
-    {"Z_E_sqrt_MPa", "elasticity factor"},
-    {"Z_eps", "contact ratio factor (contact)"},
-    {"Z_beta", "helix angle factor (contact)"},
-    {"K_A", "application factor"},
-    {"K_Hbeta", "face load factor (contact)"},
-    {"K_Fbeta", "face load factor (root)"},
-    {"Z_L", "lubricant factor"},
-    {"Z_v", "velocity factor"},
-    {"Z_R", "roughness factor (contact)"},
-    {"Z_W", "work hardening factor"},
-    {"Y_beta", "helix angle factor (root)"},
-    {"Y_eps", "contact ratio factor (root)"},
-    {"Z_B", "single pair tooth contact factor"},
-    {"Z_D", "single pair tooth contact factor"},
-    {"Z_NT", "life factor (contact)"},
-    {"Z_X", "size factor (contact)"},
-    {"Y_F", "tooth form factor"},
-    {"Y_S", "stress correction factor"},
-    {"Y_B", "rim thickness factor"},
-    {"Y_DT", "deep tooth factor"},
-    {"Y_ST", "stress correction factor of the reference test gear"},
-    {"Y_NT", "life factor (root)"},
-    {"Y_delta_rel_T", "relative notch sensitivity factor"},
-    {"Y_R_rel_T", "relative surface factor"},
-    {"Y_X", "size factor (root)"},
-    {"sigma_H_lim_MPa", "allowable stress number (contact)"},
-    {"sigma_F_lim_MPa", "nominal stress number (bending)"},
-    {"sigma_HP_MPa", "permissible contact stress"},
-    {"sigma_FP_MPa", "permissible tooth-root stress"},
+    {"Z_H", "zone factor", NULL},
+    {"Z_E_sqrt_MPa", "elasticity factor", NULL},
+    {"Z_eps", "contact ratio factor (contact)", NULL},
+    {"Z_beta", "helix angle factor (contact)", NULL},
+    {"K_A", "application factor", NULL},
+    {"K_Hbeta", "face load factor (contact)", NULL},
+    {"K_Fbeta", "face load factor (root)", NULL},
+    {"Z_L", "lubricant factor", NULL},
+    {"Z_v", "velocity factor", NULL},
+    {"Z_R", "roughness factor (contact)", NULL},
+    {"Z_W", "work hardening factor", NULL},
+    {"Y_beta", "helix angle factor (root)", NULL},
+    {"Y_eps", "contact ratio factor (root)", NULL},
+    {"Z_B", "single pair tooth contact factor", NULL},
+    {"Z_D", "single pair tooth contact factor", NULL},
+    {"Z_NT", "life factor (contact)", NULL},
+    {"Z_X", "size factor (contact)", NULL},
+    {"Y_F", "tooth form factor", NULL},
+    {"Y_S", "stress correction factor", NULL},
+    {"Y_B", "rim thickness factor", NULL},
+    {"Y_DT", "deep tooth factor", NULL},
+    {"Y_ST", "stress correction factor of the reference test gear", NULL},
+    {"Y_NT", "life factor (root)", NULL},
+    {"Y_delta_rel_T", "relative notch sensitivity factor", NULL},
+    {"Y_R_rel_T", "relative surface factor", NULL},
+    {"Y_X", "size factor (root)", NULL},
+    {"sigma_H_lim_MPa", "allowable stress number (contact)", NULL},
+    {"sigma_F_lim_MPa", "nominal stress number (bending)", NULL},
+    {"sigma_HP_MPa", "permissible contact stress", NULL},
+    {"sigma_FP_MPa", "permissible tooth-root stress", NULL},
+    {"eps_alpha", "transverse contact ratio", NULL},
+    {"eps_beta", "overlap ratio", NULL},
+    {"c_prime_N_per_mm_um", "single stiffness (ISO 6336-1)",
+     "<var>c</var>\u2032 (N/(mm\u00a0\u00b5m))"},
+    {"c_gamma_alpha_N_per_mm_um", "mesh stiffness (ISO 6336-1)",
+     "<var>c</var><sub>\u03b3\u03b1</sub> (N/(mm\u00a0\u00b5m))"},
+    {"f_pb_um", "transverse base pitch deviation", "<var>f</var><sub>pb</sub> (\u00b5m)"},
+    {"f_falpha_um", "profile form deviation", "<var>f</var><sub>f\u03b1</sub> (\u00b5m)"},
+    {"f_Hbeta_um", "helix slope deviation", "<var>f</var><sub>H\u03b2</sub> (\u00b5m)"},
+    {"C_a_um", "tip relief", "<var>C</var><sub>a</sub> (\u00b5m)"},
+    {"resonance_speed_rpm", "resonance speed (ISO 6336-1, method B)",
+     "<var>n</var><sub>E1</sub> (min<sup>\u22121</sup>)"},
+    {"resonance_ratio_N", "resonance ratio: the speed over the resonance speed", "<var>N</var>"},
+    {"S_H_min", "minimum safety factor (contact)", NULL},
+    {"S_F_min", "minimum safety factor (root)", NULL},
+    {"life_cycles", "number of load cycles", "<var>N</var><sub>L</sub>"},
+    {"q_s", "notch parameter", NULL},
+    {"s_Fn_mm", "tooth root chord at the critical section", "<var>s</var><sub>Fn</sub> (mm)"},
+    {"h_Fe_mm", "bending moment arm", "<var>h</var><sub>Fe</sub> (mm)"},
+    {"rho_F_mm", "root fillet radius at the critical section",
+     "<var>\u03c1</var><sub>F</sub> (mm)"},
 };
 
 static const char *meaning(const char *key)
@@ -80,6 +103,15 @@ static const char *meaning(const char *key)
     return "";
 }
 
+/* The symbol of the list above, NULL when the name spells it. */
+static const char *listed_symbol(const char *key)
+{
+    for (size_t i = 0; i < sizeof meanings / sizeof meanings[0]; i++)
+        if (strcmp(meanings[i].key, key) == 0)
+            return meanings[i].html;
+    return NULL;
+}
+
 /* A key's ISO symbol as HTML: "K_Hbeta" -> K<sub>Hβ</sub>, "sigma_HP_MPa"
  * -> σ<sub>HP</sub> (MPa), "Y_delta_rel_T" -> Y<sub>δ rel T</sub>: the
  * letter before the first "_" in <var>, the rest subscript with Greek
@@ -87,6 +119,11 @@ static const char *meaning(const char *key)
  * goes in brackets after it. Keys are ASCII names of rating.json. */
 static void symbol(gdr_buf *b, const char *key)
 {
+    const char *listed = listed_symbol(key);
+    if (listed != NULL) {
+        gdr_buf_append(b, listed);
+        return;
+    }
     static const struct {
         const char *name, *letter;
     } greek[] = {{"sigma", "σ"}, {"alpha", "α"}, {"beta", "β"}, {"gamma", "γ"},
