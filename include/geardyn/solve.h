@@ -116,9 +116,10 @@ GD_API void gd_contact_time_step(gd_contact_time *c, double D, double x0, double
 /* ---- Batched RK4: many independent cases at once, one SIMD lane each. ---- */
 
 /* True when gd_solve_batch can take m: fixed-step RK4 with the stage
- * table of the hot path (dt = T_m / steps_per_mesh_period) and nothing
- * the batched right-hand side does not model. A case it refuses is
- * solved by gd_solve_stream instead (the rows are the same bits). */
+ * table of the hot path (dt = T_m / steps_per_mesh_period, which every
+ * resolved model has), with or without a transmission-error excitation
+ * and a fluctuating torque. A case it refuses (the adaptive method, a step
+ * changed by hand) is solved by gd_solve_stream instead. */
 GD_API bool gd_rk4_batch_supports(const gd_model *m);
 
 /* One case of a batch: the model and where its rows go (in), what
@@ -143,8 +144,9 @@ typedef struct {
  * cases step together, each with its own step, stiffness table, backlash
  * and stride, and a lane that finishes takes the next case. Each case's
  * rows reach its own sink in row order as they are computed (nothing is
- * buffered: memory is a stiffness table per lane), bit for bit the rows of
- * gd_solve_stream; a case whose sink fails or that diverges stops alone.
+ * buffered: memory is a stage table per lane), bit for bit the rows and
+ * stats.contact of gd_solve_stream; a case whose sink fails or that
+ * diverges stops alone.
  * Returns GD_OK when every case was attempted (then see each status),
  * GD_ERR_INPUT for an unsupported case or lane width (nothing run), or
  * GD_ERR_NOMEM. */
