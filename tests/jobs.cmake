@@ -4,3 +4,6 @@
 # (two reports of a 0.2 s paper case): slow.
 gd_add_test(test_jobs SLOW LIBS geardyn_report)
 add_dependencies(test_jobs geardyn)
+# The study batched in SIMD lanes (batch_lanes, GD_BATCH_LANES) writes the
+# scalar path's bytes: three studies of eight short cases (about 5 s): slow.
+gd_add_test(test_study_batch SLOW)

@@ -31,10 +31,17 @@ typedef struct {
     int jobs;           /* threads solving at once (cases, audits, sensitivity
                          * cases); <= 1: all on the calling thread. Every file
                          * is the same bytes whatever it is (timings apart) */
+    int batch_lanes;    /* cases each thread solves at once in the lanes of the
+                         * batched RK4 (gd_solve_batch): 2, 4 or 8; 0 the
+                         * default (GD_BATCH_LANES_DEFAULT, 4); 1 every case
+                         * alone on the scalar path. The same bytes whatever
+                         * it is (timings apart) */
 } gd_study_options;
 
 /* Fills opt with the defaults (no stride override, rectangular window,
- * jobs 1: a library user opts in to threads). */
+ * jobs 1: a library user opts in to threads; batch_lanes 0, or the value
+ * of the environment variable GD_BATCH_LANES when it is set and not empty:
+ * GD_BATCH_LANES=1 forces the scalar path without a new option). */
 GD_API void gd_study_options_default(gd_study_options *opt);
 
 /* What a progress callback is told. */

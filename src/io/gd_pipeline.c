@@ -14,6 +14,11 @@
  *
  * Every file goes into a temporary case folder committed whole at the end
  * (gd_casedir.h); on any failure it is removed and OUT/<id> is untouched.
+ *
+ * The steps before and after the solve are separate calls (begin, the
+ * row sink, finish), so that a caller can solve several cases at once in
+ * the lanes of gd_solve_batch, each into its own sink; run_case_ex is the
+ * three with gd_solve_stream between them.
  */
 #include "gd_pipeline.h"
 #include "gd_pe_output.h"
@@ -78,92 +83,162 @@ static gd_status path_in(char *dst, size_t cap, const char *dir, const char *nam
     return GD_OK;
 }
 
-/* Solves into the files of folder `dir` (the temporary case folder). */
-static gd_status write_files(const gd_model *m, const char *dir, gd_window window,
-                             gd_spectrum **ws, gd_pipeline_extra_fn extra, void *extra_ctx,
-                             gd_pipeline_timing *timing, gd_error *err)
+/* A case in flight (gd_pipeline.h): its folder, its sink, the open
+ * response.csv and what the steps after the solve need. */
+struct gd_pipeline_case {
+    const gd_model *m;
+    gd_window window;
+    gd_pipeline_extra_fn extra;
+    void *extra_ctx;
+    gd_pipeline_timing *timing;
+    gd_casedir cd;
+    gd_analysis_plan plan;
+    case_sink k;
+    gd_output_csv csv;
+    bool response;
+    double t_write;
+};
+
+/* Ends a case that failed (or was written: st GD_OK) after its folder was
+ * begun: the folder committed or removed, the timing's write share. */
+static gd_status end_case(gd_pipeline_case *pc, gd_status st, gd_error *err)
 {
+    gd_pipeline_timing *timing = pc->timing;
+    free(pc->k.kept);
+    double t0 = gd_clock_seconds();
+    if (st == GD_OK)
+        st = gd_casedir_commit(&pc->cd, err);
+    else
+        gd_casedir_abort(&pc->cd);
+    timing->write_s += gd_clock_seconds() - t0;
+    snprintf(timing->kept_path, sizeof timing->kept_path, "%s", pc->cd.kept_path);
+    free(pc);
+    return st;
+}
+
+gd_status gd_pipeline_case_begin(const gd_model *m, const char *out_dir, gd_window window,
+                                 gd_pipeline_extra_fn extra, void *extra_ctx,
+                                 gd_pipeline_timing *timing, gd_pipeline_case **out,
+                                 gd_error *err)
+{
+    assert(m != NULL && out_dir != NULL && timing != NULL && out != NULL);
+    *out = NULL;
+    *timing = (gd_pipeline_timing){0};
+    gd_pipeline_case *pc = calloc(1, sizeof *pc);
+    if (pc == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "'%s': out of memory", m->spec.id);
+    pc->m = m;
+    pc->window = window;
+    pc->extra = extra;
+    pc->extra_ctx = extra_ctx;
+    pc->timing = timing;
+    gd_status st = gd_casedir_begin(&pc->cd, out_dir, m->spec.id, err);
+    if (st != GD_OK) {
+        free(pc);
+        return st;
+    }
+    /* The temporary case folder's files, from here on. */
+    const char *dir = pc->cd.tmp_path;
     char path[GD_ATOMIC_PATH_MAX];
     gd_solve_layout layout;
-    gd_status st = gd_solve_layout_of(m, &layout, err);
+    st = gd_solve_layout_of(m, &layout, err);
+    if (st == GD_OK)
+        st = gd_analysis_plan_make(m, layout.rows, layout.steady_begin, layout.dt_row_s,
+                                   &pc->plan, err);
     if (st != GD_OK)
-        return st;
-    gd_analysis_plan plan;
-    st = gd_analysis_plan_make(m, layout.rows, layout.steady_begin, layout.dt_row_s, &plan, err);
-    if (st != GD_OK)
-        return st;
+        return end_case(pc, st, err);
 
-    case_sink k = {0};
-    k.steady_begin = layout.steady_begin;
-    gd_summary_acc_init(&k.acc, m);
-    k.keep_begin = plan.keep_begin < layout.rows ? plan.keep_begin : layout.rows;
-    k.keep_rows = layout.rows - k.keep_begin;
+    case_sink *k = &pc->k;
+    k->steady_begin = layout.steady_begin;
+    gd_summary_acc_init(&k->acc, m);
+    k->keep_begin = pc->plan.keep_begin < layout.rows ? pc->plan.keep_begin : layout.rows;
+    k->keep_rows = layout.rows - k->keep_begin;
     /* A library caller is not bounded by the command line's size checks:
      * the product is checked before it is allocated. */
     const size_t row_bytes = (size_t)(1 + GD_SIGNAL_COUNT) * sizeof(double);
-    if (k.keep_rows > SIZE_MAX / row_bytes)
-        return gd_error_set(err, GD_ERR_NOMEM, "analysis: %zu rows do not fit in memory",
-                            k.keep_rows);
-    const size_t kept_bytes = row_bytes * k.keep_rows;
-    k.kept = malloc(kept_bytes);
-    if (k.kept == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "analysis: out of memory for %zu rows",
-                            k.keep_rows);
-    timing->kept_rows = k.keep_rows;
+    if (k->keep_rows > SIZE_MAX / row_bytes)
+        return end_case(pc, gd_error_set(err, GD_ERR_NOMEM,
+                                         "analysis: %zu rows do not fit in memory",
+                                         k->keep_rows), err);
+    const size_t kept_bytes = row_bytes * k->keep_rows;
+    k->kept = malloc(kept_bytes);
+    if (k->kept == NULL)
+        return end_case(pc, gd_error_set(err, GD_ERR_NOMEM,
+                                         "analysis: out of memory for %zu rows", k->keep_rows),
+                        err);
+    timing->kept_rows = k->keep_rows;
     timing->held_bytes = kept_bytes + (size_t)(1u << 20);   /* + the CSV buffer */
 
-    gd_output_csv csv;
     /* solver.write_response = false: no response.csv (README, Output
      * files); the folder is new, so no earlier one survives beside it. */
-    const bool response = !m->spec.omit_response;
-    double t_write = 0.0;
+    pc->response = !m->spec.omit_response;
     double t0 = gd_clock_seconds();
     st = path_in(path, sizeof path, dir, "params.json", err);
     if (st == GD_OK)
         st = gd_output_write_params(path, m, err);
-    if (st == GD_OK && response)
+    if (st == GD_OK && pc->response)
         st = path_in(path, sizeof path, dir, "response.csv", err);
-    if (st == GD_OK && response)
-        st = gd_output_csv_open_te(&csv, path, gd_model_has_excitation(m), err);
-    t_write += gd_clock_seconds() - t0;
-    if (st == GD_OK) {
-        k.csv = response ? &csv : NULL;
-        gd_solve_stats stats;
-        st = gd_solve_stream(m, NULL, sink_row, &k, &stats, err);
-        timing->solve_s = stats.solve_seconds;
-        if (st == GD_OK)
-            gd_summary_acc_set_contact(&k.acc, &stats.contact);   /* the time shares */
-        timing->steps = stats.steps;
-        if (st == GD_OK)
-            timing->rows = stats.layout.rows;
-        t0 = gd_clock_seconds();
-        if (response) {
-            if (st == GD_OK)
-                st = gd_output_csv_finish(&csv, err);
-            else
-                gd_output_csv_abort(&csv);
-            if (st == GD_OK)
-                st = gd_atomic_file_commit(&csv.file, err);
-        }
-        t_write += gd_clock_seconds() - t0;
-    }
+    if (st == GD_OK && pc->response)
+        st = gd_output_csv_open_te(&pc->csv, path, gd_model_has_excitation(m), err);
+    pc->t_write += gd_clock_seconds() - t0;
+    timing->write_s = pc->t_write;
+    if (st != GD_OK)
+        return end_case(pc, st, err);
+    k->csv = pc->response ? &pc->csv : NULL;
+    *out = pc;
+    return GD_OK;
+}
 
+gd_status gd_pipeline_case_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    gd_pipeline_case *pc = ctx;
+    return sink_row(row, &pc->k, err);
+}
+
+gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
+                                  const gd_solve_stats *stats, gd_spectrum **ws, gd_error *err)
+{
+    assert(pc != NULL && stats != NULL && ws != NULL);
+    const gd_model *m = pc->m;
+    gd_pipeline_timing *timing = pc->timing;
+    case_sink *k = &pc->k;
+    const char *dir = pc->cd.tmp_path;
+    char path[GD_ATOMIC_PATH_MAX];
+    gd_status st = solved;
+    timing->solve_s = stats->solve_seconds;
+    if (st == GD_OK)
+        gd_summary_acc_set_contact(&k->acc, &stats->contact);   /* the time shares */
+    timing->steps = stats->steps;
+    if (st == GD_OK)
+        timing->rows = stats->layout.rows;
+    double t0 = gd_clock_seconds();
+    if (pc->response) {
+        if (st == GD_OK)
+            st = gd_output_csv_finish(&pc->csv, err);
+        else
+            gd_output_csv_abort(&pc->csv);
+        if (st == GD_OK)
+            st = gd_atomic_file_commit(&pc->csv.file, err);
+    }
+    pc->t_write += gd_clock_seconds() - t0;
+
+    gd_analysis_plan plan = pc->plan;
     gd_analysis analysis;
     t0 = gd_clock_seconds();
     gd_summary s;
-    gd_summary_acc_finish(&k.acc, m, &s);
-    const size_t n = k.keep_rows;
-    gd_analysis_rows rows = {k.keep_begin, k.kept, {NULL}};
+    gd_summary_acc_finish(&k->acc, m, &s);
+    const size_t n = k->keep_rows;
+    gd_analysis_rows rows = {k->keep_begin, k->kept, {NULL}};
     for (int c = 0; c < GD_SIGNAL_COUNT; c++)
-        rows.signal[c] = k.kept + (size_t)(c + 1) * n;
+        rows.signal[c] = k->kept + (size_t)(c + 1) * n;
     /* The window's start time as the integrator gave it (the plan has
      * begin dt_row, which may differ in the last bit). */
     if (st == GD_OK)
-        plan.spectrum.t_begin_s = k.kept[plan.spectrum.begin - k.keep_begin];
+        plan.spectrum.t_begin_s = k->kept[plan.spectrum.begin - k->keep_begin];
     if (st == GD_OK)
         st = ensure_workspace(ws, plan.spectrum.rows, err);
     if (st == GD_OK)
-        st = gd_analysis_compute_rows(m, &plan, &rows, window, *ws, &analysis, err);
+        st = gd_analysis_compute_rows(m, &plan, &rows, pc->window, *ws, &analysis, err);
     double t1 = gd_clock_seconds();
     timing->analysis_s = t1 - t0;
     if (st == GD_OK)
@@ -176,16 +251,15 @@ static gd_status write_files(const gd_model *m, const char *dir, gd_window windo
     if (st == GD_OK)
         st = path_in(path, sizeof path, dir, "spectrum.csv", err);
     if (st == GD_OK)
-        st = gd_analysis_write_spectrum_rows(path, &plan, &rows, window, *ws, err);
+        st = gd_analysis_write_spectrum_rows(path, &plan, &rows, pc->window, *ws, err);
     if (st == GD_OK)
         st = gd_analysis_write_modes_case(dir, m, err);
     if (st == GD_OK)   /* potential_energy only: mesh_stiffness.csv, transmission_error.csv */
         st = gd_pe_output_write(dir, m, err);
-    if (st == GD_OK && extra != NULL)
-        st = extra(dir, m, extra_ctx, err);
-    timing->write_s = t_write + (gd_clock_seconds() - t1);
-    free(k.kept);
-    return st;
+    if (st == GD_OK && pc->extra != NULL)
+        st = pc->extra(dir, m, pc->extra_ctx, err);
+    timing->write_s = pc->t_write + (gd_clock_seconds() - t1);
+    return end_case(pc, st, err);
 }
 
 gd_status gd_pipeline_run_case_ex(const gd_model *m, const char *out_dir, gd_window window,
@@ -193,20 +267,14 @@ gd_status gd_pipeline_run_case_ex(const gd_model *m, const char *out_dir, gd_win
                                   void *extra_ctx, gd_pipeline_timing *timing, gd_error *err)
 {
     assert(m != NULL && out_dir != NULL && ws != NULL && timing != NULL);
-    *timing = (gd_pipeline_timing){0};
-    gd_casedir cd;
-    gd_status st = gd_casedir_begin(&cd, out_dir, m->spec.id, err);
+    gd_pipeline_case *pc;
+    gd_status st = gd_pipeline_case_begin(m, out_dir, window, extra, extra_ctx, timing, &pc,
+                                          err);
     if (st != GD_OK)
         return st;
-    st = write_files(m, cd.tmp_path, window, ws, extra, extra_ctx, timing, err);
-    double t0 = gd_clock_seconds();
-    if (st == GD_OK)
-        st = gd_casedir_commit(&cd, err);
-    else
-        gd_casedir_abort(&cd);
-    timing->write_s += gd_clock_seconds() - t0;
-    snprintf(timing->kept_path, sizeof timing->kept_path, "%s", cd.kept_path);
-    return st;
+    gd_solve_stats stats;
+    st = gd_solve_stream(m, NULL, gd_pipeline_case_row, pc, &stats, err);
+    return gd_pipeline_case_finish(pc, st, &stats, ws, err);
 }
 
 gd_status gd_pipeline_run_case(const gd_model *m, const char *out_dir, gd_window window,

@@ -10,6 +10,7 @@
 #include <stddef.h>
 
 #include "geardyn/model.h"
+#include "geardyn/solve.h"
 #include "geardyn/spectrum.h"
 #include "geardyn/status.h"
 
@@ -46,5 +47,29 @@ gd_status gd_pipeline_run_case(const gd_model *m, const char *out_dir, gd_window
 gd_status gd_pipeline_run_case_ex(const gd_model *m, const char *out_dir, gd_window window,
                                   gd_spectrum **ws, gd_pipeline_extra_fn extra,
                                   void *extra_ctx, gd_pipeline_timing *timing, gd_error *err);
+
+/* ---- The same in three steps, for a caller that solves the case itself
+ * (several at once in the lanes of gd_solve_batch): begin, then every row
+ * to gd_pipeline_case_row(row, pc, err), then finish. The files are the
+ * bytes gd_pipeline_run_case_ex writes, since it is these three. ---- */
+typedef struct gd_pipeline_case gd_pipeline_case;
+
+/* Begins the case folder, writes params.json and opens response.csv; on
+ * success *out is the case in flight (owned until finish), on failure NULL
+ * with the folder removed (timing filled as run_case_ex fills it). */
+gd_status gd_pipeline_case_begin(const gd_model *m, const char *out_dir, gd_window window,
+                                 gd_pipeline_extra_fn extra, void *extra_ctx,
+                                 gd_pipeline_timing *timing, gd_pipeline_case **out,
+                                 gd_error *err);
+
+/* The case's row sink (gd_row_sink_fn; ctx is the gd_pipeline_case). */
+gd_status gd_pipeline_case_row(const gd_row *row, void *ctx, gd_error *err);
+
+/* Ends the case after its solve: `solved` is the solve's status (err
+ * holding its message when it failed) and *stats its statistics. Writes
+ * the remaining files and commits the folder, or removes it; frees pc.
+ * Returns the case's status, as run_case_ex. */
+gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
+                                  const gd_solve_stats *stats, gd_spectrum **ws, gd_error *err);
 
 #endif

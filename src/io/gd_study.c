@@ -26,6 +26,12 @@
  * or written from them is in case order, so every file is the same bytes
  * as with one thread.
  *
+ * On each thread the cases go in groups of up to opt->batch_lanes (4)
+ * consecutive cases, solved together in the lanes of gd_solve_batch, each
+ * into its own pipeline sink (gd_pipeline_case_begin / _row / _finish):
+ * the rows are the scalar path's bits, so the files are the same bytes
+ * with batching on or off (jobs threads x 4 lanes).
+ *
  * Not here: printing (the progress callback says what happens), figures,
  * the report and the animation (render/, driven by the CLI).
  */
@@ -50,6 +56,7 @@
 #include "gd_analysis_output.h"
 #include "gd_parallel.h"
 #include "gd_pipeline.h"
+#include "geardyn/solve.h"
 #include "gd_sensitivity.h"
 #include "gd_sha256.h"
 #include "gd_study_derived.h"
@@ -76,6 +83,15 @@ void gd_study_options_default(gd_study_options *opt)
     opt->stride = 0;
     opt->window = GD_WINDOW_RECT;
     opt->jobs = 1;
+    /* GD_BATCH_LANES: anything but a lane width is refused by
+     * gd_study_run, naming the variable. */
+    const char *lanes = getenv("GD_BATCH_LANES");
+    opt->batch_lanes = 0;
+    if (lanes != NULL && *lanes != '\0') {
+        char *end;
+        const long v = strtol(lanes, &end, 10);
+        opt->batch_lanes = *end == '\0' && v >= 0 && v <= 8 ? (int)v : -1;
+    }
 }
 
 /* Every case of the file resolved (with the stride override). */
@@ -606,6 +622,8 @@ static gd_status write_derived(const char *folder, const gd_model *m, void *ctx,
     return gd_study_write_derived_into(folder, m, true, err);
 }
 
+#define GD_STUDY_LANES_MAX 8
+
 /* The case loop: solved and written on the workers (each its own spectrum
  * workspace), counted, told and summed in case order. */
 typedef struct {
@@ -620,6 +638,8 @@ typedef struct {
     gd_error *case_err;
     gd_study_outcome *o;
     const long *dup_of;        /* solved once: see the file's comment */
+    int lanes;                 /* of the batched RK4 (1: the scalar path) */
+    size_t group;              /* cases per item of the loop (<= lanes) */
 } case_loop;
 
 static void case_work(size_t i, int worker, void *ctx)
@@ -632,6 +652,55 @@ static void case_work(size_t i, int worker, void *ctx)
      * a failed case gets a folder of derived.json alone. */
     c->ok[i] = gd_pipeline_run_case_ex(&c->models[i], c->dir, c->opt->window, &c->ws[worker],
                                        write_derived, NULL, &c->t[i], &c->case_err[i]) == GD_OK;
+}
+
+/* The loop's item g: cases g group .. (g + 1) group - 1, each begun
+ * (folder, params.json, response.csv), those the lanes take solved
+ * together by gd_solve_batch into their own sinks, each finished; a case
+ * alone in its group, or one the lanes refuse (the adaptive method), goes
+ * through case_work. The files are case_work's bytes. */
+static void case_group_work(size_t g, int worker, void *ctx)
+{
+    case_loop *c = ctx;
+    const size_t lo = g * c->group, hi = lo + c->group < c->n ? lo + c->group : c->n;
+    gd_pipeline_case *pc[GD_STUDY_LANES_MAX];
+    gd_batch_case bc[GD_STUDY_LANES_MAX];
+    size_t idx[GD_STUDY_LANES_MAX], nb = 0, solo = 0;
+    for (size_t i = lo; i < hi; i++)
+        solo += c->dup_of[i] < 0 && gd_rk4_batch_supports(&c->models[i]);
+    for (size_t i = lo; i < hi; i++) {
+        if (solo < 2 || c->dup_of[i] >= 0 || !gd_rk4_batch_supports(&c->models[i])) {
+            case_work(i, worker, ctx);
+            continue;
+        }
+        gd_error_init(&c->case_err[i]);
+        if (gd_pipeline_case_begin(&c->models[i], c->dir, c->opt->window, write_derived, NULL,
+                                   &c->t[i], &pc[nb], &c->case_err[i]) != GD_OK) {
+            c->ok[i] = false;
+            continue;
+        }
+        bc[nb] = (gd_batch_case){.model = &c->models[i], .sink = gd_pipeline_case_row,
+                                 .ctx = pc[nb]};
+        idx[nb++] = i;
+    }
+    if (nb == 0)
+        return;
+    /* The narrowest width that holds the group: no lane runs empty. */
+    const int w = nb <= 2 ? 2 : nb <= 4 || c->lanes == 4 ? 4 : 8;
+    gd_error err;
+    gd_error_init(&err);
+    const gd_status st = gd_solve_batch(bc, nb, w < c->lanes ? w : c->lanes, &err);
+    for (size_t j = 0; j < nb; j++) {
+        const size_t i = idx[j];
+        const gd_solve_stats zero = {0};
+        if (st == GD_OK && bc[j].status != GD_OK)
+            c->case_err[i] = bc[j].err;
+        else if (st != GD_OK)
+            c->case_err[i] = err;
+        c->ok[i] = gd_pipeline_case_finish(pc[j], st == GD_OK ? bc[j].status : st,
+                                           st == GD_OK ? &bc[j].stats : &zero, &c->ws[worker],
+                                           &c->case_err[i]) == GD_OK;
+    }
 }
 
 static void case_done(size_t i, void *ctx)
@@ -654,6 +723,14 @@ static void case_done(size_t i, void *ctx)
         tell(c->rep, GD_STUDY_FILE_FAILED, i, c->n, c->models[i].spec.id, derr.message);
         o->side_ok = false;
     }
+}
+
+/* case_done for each case of item g. */
+static void case_group_done(size_t g, void *ctx)
+{
+    case_loop *c = ctx;
+    for (size_t i = g * c->group; i < (g + 1) * c->group && i < c->n; i++)
+        case_done(i, ctx);
 }
 
 /* case_done for a twin, after its copy. */
@@ -698,9 +775,21 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
         goto done;
     }
     find_duplicates(models, n, dup_of);
-    case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o, dup_of};
-    const gd_parallel_loop loop = {NULL, case_work, case_done, &c};
-    if (ws == NULL || gd_parallel_run(n, jobs, &loop, err) != GD_OK) {
+    const int lanes = opt->batch_lanes == 0 ? GD_BATCH_LANES_DEFAULT : opt->batch_lanes;
+    if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8) {
+        st = gd_error_set(err, GD_ERR_INPUT, "batch lanes %d (GD_BATCH_LANES or "
+                          "gd_study_options.batch_lanes: 0, 1, 2, 4 or 8)", opt->batch_lanes);
+        free(ws);
+        free(dup_of);
+        goto done;
+    }
+    /* Groups of up to `lanes` cases, but no fewer groups than threads. */
+    const size_t per_job = (n + (size_t)jobs - 1) / (size_t)jobs;
+    const size_t group = per_job < (size_t)lanes ? (per_job ? per_job : 1) : (size_t)lanes;
+    case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o, dup_of, lanes, group};
+    const gd_parallel_loop loop = {NULL, lanes == 1 ? case_work : case_group_work,
+                                   lanes == 1 ? case_done : case_group_done, &c};
+    if (ws == NULL || gd_parallel_run((n + group - 1) / group, jobs, &loop, err) != GD_OK) {
         st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", dir);
         free(ws);
         free(dup_of);
