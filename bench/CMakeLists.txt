@@ -1,12 +1,21 @@
 # Benchmarks: programs that print figures, never run as tests.
 
 # The hot RK4 loop and the whole examples/paper.ini run, split by stage.
-add_executable(gd_bench gd_bench.c)
+add_executable(gd_bench gd_bench.c gd_bench_batch.c)
 target_compile_options(gd_bench PRIVATE ${GD_WARNINGS})
 target_link_libraries(gd_bench PRIVATE geardyn_core)
 target_compile_definitions(gd_bench PRIVATE GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GD_GEARDYN_EXE="$<TARGET_FILE:geardyn>")
 add_dependencies(gd_bench geardyn)
+
+# The batched RK4's rows alone (gd_bench_batch.c): case-steps/s per core
+# at 1/2/4/8 lanes against the scalar path, and a 20-case study batched
+# and not.
+add_executable(gd_bench_batch gd_bench_batch.c)
+target_compile_options(gd_bench_batch PRIVATE ${GD_WARNINGS})
+target_link_libraries(gd_bench_batch PRIVATE geardyn_core)
+target_compile_definitions(gd_bench_batch PRIVATE GD_BENCH_BATCH_MAIN
+  GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Frames per second at 800x600 and the wall time of a 48-frame animation
 # of the paper's case.

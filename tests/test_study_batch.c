@@ -16,7 +16,7 @@
  * - the environment: GD_BATCH_LANES=1 gives batch_lanes 1 in
  *   gd_study_options_default, unset 0; GD_BATCH_LANES=3 and =x are refused
  *   by gd_study_run with GD_ERR_INPUT and the message naming the variable,
- *   before anything is solved.
+ *   before anything is written (no results folder).
  */
 #define _GNU_SOURCE /* mkdtemp, setenv */
 
@@ -174,9 +174,7 @@ static void test_environment(void **state)
         gd_error err = {0};
         assert_int_equal(gd_study_run(ini, &opt, dir, NULL, NULL, &o, &err), GD_ERR_INPUT);
         assert_string_equal(err.message, msg[k]);
-        char p[600];
-        snprintf(p, sizeof p, "%s/a", dir);
-        assert_null(fopen(p, "r"));            /* no case solved */
+        assert_null(fopen(dir, "r"));          /* nothing written, not even the folder */
     }
     unsetenv("GD_BATCH_LANES");
 }

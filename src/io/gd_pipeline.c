@@ -277,6 +277,54 @@ gd_status gd_pipeline_run_case_ex(const gd_model *m, const char *out_dir, gd_win
     return gd_pipeline_case_finish(pc, st, &stats, ws, err);
 }
 
+void gd_pipeline_run_group(const gd_model *const *models, size_t count, int lanes,
+                           const char *out_dir, gd_window window, gd_spectrum **ws,
+                           gd_pipeline_extra_fn extra, void *extra_ctx,
+                           gd_pipeline_timing *const *timing, gd_status *st,
+                           gd_error *const *err)
+{
+    assert(count <= GD_PIPELINE_GROUP_MAX);
+    gd_pipeline_case *pc[GD_PIPELINE_GROUP_MAX];
+    gd_batch_case bc[GD_PIPELINE_GROUP_MAX];
+    size_t idx[GD_PIPELINE_GROUP_MAX], nb = 0, batched = 0;
+    const int w = lanes == 0 ? GD_BATCH_LANES_DEFAULT : lanes;
+    for (size_t i = 0; i < count; i++)
+        batched += gd_rk4_batch_supports(models[i]);
+    for (size_t i = 0; i < count; i++) {
+        /* Alone on the lanes, a case runs faster on the scalar path. */
+        if (w <= 1 || batched < 2 || !gd_rk4_batch_supports(models[i])) {
+            st[i] = gd_pipeline_run_case_ex(models[i], out_dir, window, ws, extra, extra_ctx,
+                                            timing[i], err[i]);
+            continue;
+        }
+        st[i] = gd_pipeline_case_begin(models[i], out_dir, window, extra, extra_ctx, timing[i],
+                                       &pc[nb], err[i]);
+        if (st[i] != GD_OK)
+            continue;
+        bc[nb] = (gd_batch_case){.model = models[i], .sink = gd_pipeline_case_row,
+                                 .ctx = pc[nb]};
+        idx[nb++] = i;
+    }
+    if (nb == 0)
+        return;
+    /* The narrowest width that holds the cases, so that no lane runs empty
+     * (more cases than lanes: a lane that finishes takes the next). */
+    const int fit = nb <= 1 ? 1 : nb <= 2 ? 2 : nb <= 4 ? 4 : 8;
+    gd_error berr;
+    gd_error_init(&berr);
+    const gd_status bst = gd_solve_batch(bc, nb, fit < w ? fit : w, &berr);
+    for (size_t j = 0; j < nb; j++) {
+        const size_t i = idx[j];
+        const gd_solve_stats zero = {0};
+        if (bst != GD_OK)
+            *err[i] = berr;
+        else if (bc[j].status != GD_OK)
+            *err[i] = bc[j].err;
+        st[i] = gd_pipeline_case_finish(pc[j], bst == GD_OK ? bc[j].status : bst,
+                                        bst == GD_OK ? &bc[j].stats : &zero, ws, err[i]);
+    }
+}
+
 gd_status gd_pipeline_run_case(const gd_model *m, const char *out_dir, gd_window window,
                                gd_spectrum **ws, gd_pipeline_timing *timing, gd_error *err)
 {

@@ -72,4 +72,17 @@ gd_status gd_pipeline_case_row(const gd_row *row, void *ctx, gd_error *err);
 gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
                                   const gd_solve_stats *stats, gd_spectrum **ws, gd_error *err);
 
+/* Up to GD_PIPELINE_GROUP_MAX cases solved and written on this thread,
+ * the batched RK4 (gd_solve_batch, `lanes` lanes: 0 the default, 1 none)
+ * taking those it supports together, each into its own sink; the others
+ * (and a case that would be alone on the lanes) by run_case_ex. Case i's
+ * status, timing and error in st[i], *timing[i], *err[i]; every file the
+ * bytes run_case_ex writes for it. */
+#define GD_PIPELINE_GROUP_MAX 8
+void gd_pipeline_run_group(const gd_model *const *models, size_t count, int lanes,
+                           const char *out_dir, gd_window window, gd_spectrum **ws,
+                           gd_pipeline_extra_fn extra, void *extra_ctx,
+                           gd_pipeline_timing *const *timing, gd_status *st,
+                           gd_error *const *err);
+
 #endif

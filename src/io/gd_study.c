@@ -622,7 +622,7 @@ static gd_status write_derived(const char *folder, const gd_model *m, void *ctx,
     return gd_study_write_derived_into(folder, m, true, err);
 }
 
-#define GD_STUDY_LANES_MAX 8
+#define GD_STUDY_LANES_MAX GD_PIPELINE_GROUP_MAX
 
 /* The case loop: solved and written on the workers (each its own spectrum
  * workspace), counted, told and summed in case order. */
@@ -654,53 +654,29 @@ static void case_work(size_t i, int worker, void *ctx)
                                        write_derived, NULL, &c->t[i], &c->case_err[i]) == GD_OK;
 }
 
-/* The loop's item g: cases g group .. (g + 1) group - 1, each begun
- * (folder, params.json, response.csv), those the lanes take solved
- * together by gd_solve_batch into their own sinks, each finished; a case
- * alone in its group, or one the lanes refuse (the adaptive method), goes
- * through case_work. The files are case_work's bytes. */
+/* The loop's item g: cases g group .. (g + 1) group - 1 but the twins,
+ * solved together in the batched RK4's lanes (gd_pipeline_run_group); the
+ * files are case_work's bytes. */
 static void case_group_work(size_t g, int worker, void *ctx)
 {
     case_loop *c = ctx;
     const size_t lo = g * c->group, hi = lo + c->group < c->n ? lo + c->group : c->n;
-    gd_pipeline_case *pc[GD_STUDY_LANES_MAX];
-    gd_batch_case bc[GD_STUDY_LANES_MAX];
-    size_t idx[GD_STUDY_LANES_MAX], nb = 0, solo = 0;
-    for (size_t i = lo; i < hi; i++)
-        solo += c->dup_of[i] < 0 && gd_rk4_batch_supports(&c->models[i]);
+    const gd_model *m[GD_STUDY_LANES_MAX] = {NULL};
+    gd_pipeline_timing *t[GD_STUDY_LANES_MAX] = {NULL};
+    gd_status st[GD_STUDY_LANES_MAX];
+    gd_error *e[GD_STUDY_LANES_MAX] = {NULL};
+    size_t idx[GD_STUDY_LANES_MAX], k = 0;
     for (size_t i = lo; i < hi; i++) {
-        if (solo < 2 || c->dup_of[i] >= 0 || !gd_rk4_batch_supports(&c->models[i])) {
-            case_work(i, worker, ctx);
-            continue;
-        }
         gd_error_init(&c->case_err[i]);
-        if (gd_pipeline_case_begin(&c->models[i], c->dir, c->opt->window, write_derived, NULL,
-                                   &c->t[i], &pc[nb], &c->case_err[i]) != GD_OK) {
-            c->ok[i] = false;
-            continue;
-        }
-        bc[nb] = (gd_batch_case){.model = &c->models[i], .sink = gd_pipeline_case_row,
-                                 .ctx = pc[nb]};
-        idx[nb++] = i;
+        if (c->dup_of[i] >= 0)
+            continue; /* copied from its twin after the loop */
+        m[k] = &c->models[i], t[k] = &c->t[i], e[k] = &c->case_err[i];
+        idx[k++] = i;
     }
-    if (nb == 0)
-        return;
-    /* The narrowest width that holds the group: no lane runs empty. */
-    const int w = nb <= 2 ? 2 : nb <= 4 || c->lanes == 4 ? 4 : 8;
-    gd_error err;
-    gd_error_init(&err);
-    const gd_status st = gd_solve_batch(bc, nb, w < c->lanes ? w : c->lanes, &err);
-    for (size_t j = 0; j < nb; j++) {
-        const size_t i = idx[j];
-        const gd_solve_stats zero = {0};
-        if (st == GD_OK && bc[j].status != GD_OK)
-            c->case_err[i] = bc[j].err;
-        else if (st != GD_OK)
-            c->case_err[i] = err;
-        c->ok[i] = gd_pipeline_case_finish(pc[j], st == GD_OK ? bc[j].status : st,
-                                           st == GD_OK ? &bc[j].stats : &zero, &c->ws[worker],
-                                           &c->case_err[i]) == GD_OK;
-    }
+    gd_pipeline_run_group(m, k, c->lanes, c->dir, c->opt->window, &c->ws[worker],
+                          write_derived, NULL, t, st, e);
+    for (size_t j = 0; j < k; j++)
+        c->ok[idx[j]] = st[j] == GD_OK;
 }
 
 static void case_done(size_t i, void *ctx)
@@ -776,13 +752,6 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     }
     find_duplicates(models, n, dup_of);
     const int lanes = opt->batch_lanes == 0 ? GD_BATCH_LANES_DEFAULT : opt->batch_lanes;
-    if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8) {
-        st = gd_error_set(err, GD_ERR_INPUT, "batch lanes %d (GD_BATCH_LANES or "
-                          "gd_study_options.batch_lanes: 0, 1, 2, 4 or 8)", opt->batch_lanes);
-        free(ws);
-        free(dup_of);
-        goto done;
-    }
     /* Groups of up to `lanes` cases, but no fewer groups than threads. */
     const size_t per_job = (n + (size_t)jobs - 1) / (size_t)jobs;
     const size_t group = per_job < (size_t)lanes ? (per_job ? per_job : 1) : (size_t)lanes;
@@ -863,6 +832,10 @@ gd_status gd_study_run(const char *casefile, const gd_study_options *opt,
     size_t n = 0;
     gd_report_settings settings;
     gd_report_settings_default(&settings);
+    const int lanes = opt->batch_lanes;
+    if (lanes != 0 && lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8)
+        return gd_error_set(err, GD_ERR_INPUT, "batch lanes %d (GD_BATCH_LANES or "
+                            "gd_study_options.batch_lanes: 0, 1, 2, 4 or 8)", lanes);
     gd_status st = load_models(casefile, opt, &models, &n, &settings, err);
     if (st != GD_OK)
         return st;
