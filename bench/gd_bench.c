@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "gd_clock.h"
+#include "gd_bench_batch.h"
 #include "gd_ref_kernel.h"
 #include "../tests/paper_case.h"
 
@@ -223,82 +224,6 @@ static gd_status drop_row(const gd_row *row, void *ctx, gd_error *err)
     ++*(size_t *)ctx;
     return GD_OK;
 }
-
-#ifndef GD_BENCH_BASELINE
-/* GD_BENCH_BASELINE: the bench built against a tree that predates the
- * batched RK4 (for the "before" rows of README "Speed"), without its rows. */
-
-/* Batched RK4 (gd_solve_batch) against the scalar hot path on the same 8
- * cases (the paper's pair at 8 torques, a row per mesh period), in thread
- * CPU time, so case-steps per second per core; best of 3. */
-static int batch_rows(double t_end)
-{
-    enum { NC = 8 };
-    gd_model m[NC];
-    gd_batch_case bc[NC];
-    size_t rows = 0;
-    unsigned long steps = 0;
-    for (int i = 0; i < NC; i++) {
-        gd_case_spec s;
-        paper_case(&s, 18.0);
-        s.t_end_s = t_end;
-        s.t_steady_s = 0.0;
-        s.pinion_torque_N_m = 40.0 + 20.0 * i;
-        gd_error err = {0};
-        if (gd_model_resolve(&s, &m[i], &err) != GD_OK) {
-            fprintf(stderr, "gd_bench: %s\n", err.message);
-            return 0;
-        }
-        m[i].output_stride = m[i].steps_per_mesh_period;   /* n_steps: whole periods */
-        steps += (unsigned long)m[i].n_steps;
-    }
-    double scalar = 0.0;
-    for (int run = 0; run < 3; run++) {
-        const double c0 = cpu_seconds();
-        for (int i = 0; i < NC; i++) {
-            gd_solve_stats st;
-            gd_error err = {0};
-            if (gd_solve_stream(&m[i], NULL, drop_row, &rows, &st, &err) != GD_OK) {
-                fprintf(stderr, "gd_bench: %s\n", err.message);
-                return 0;
-            }
-        }
-        const double c = cpu_seconds() - c0;
-        if (scalar == 0.0 || c < scalar)
-            scalar = c;
-    }
-    printf("scalar hot RK4, %d cases       : %10.3e case-steps/s per core\n", NC,
-           (double)steps / scalar);
-    const int widths[] = {1, 2, 4, 8};
-    for (int w = 0; w < 4; w++) {
-        double best = 0.0;
-        for (int run = 0; run < 3; run++) {
-            for (int i = 0; i < NC; i++)
-                bc[i] = (gd_batch_case){.model = &m[i], .sink = drop_row, .ctx = &rows};
-            gd_error err = {0};
-            const double c0 = cpu_seconds();
-            if (gd_solve_batch(bc, NC, widths[w], &err) != GD_OK) {
-                fprintf(stderr, "gd_bench: %s\n", err.message);
-                return 0;
-            }
-            const double c = cpu_seconds() - c0;
-            for (int i = 0; i < NC; i++)
-                if (bc[i].status != GD_OK) {
-                    fprintf(stderr, "gd_bench: %s\n", bc[i].err.message);
-                    return 0;
-                }
-            if (best == 0.0 || c < best)
-                best = c;
-        }
-        printf("batched RK4, %d lane%s           : %10.3e case-steps/s per core, %.2f x scalar\n",
-               widths[w], widths[w] > 1 ? "s" : " ", (double)steps / best, scalar / best);
-    }
-    for (int i = 0; i < NC; i++)
-        gd_model_fini(&m[i]);
-    return 1;
-}
-
-#endif
 
 /* Writes every row of r as response.csv does (12 numbers, %.17g) to f;
  * returns the seconds taken. */
@@ -573,7 +498,10 @@ int main(int argc, char **argv)
         return 1;
 
 #ifndef GD_BENCH_BASELINE
-    if (!batch_rows(t_long / 4.0))
+    /* GD_BENCH_BASELINE: built against a tree that predates the batched
+     * RK4 (the "before" rows of README "Speed"), without its rows. */
+    if (!gd_bench_batch_rows(t_long / 4.0, argc > 2 ? argv[2]
+                                                     : GD_SOURCE_DIR "/examples/paper.ini"))
         return 1;
 #endif
 

@@ -7,6 +7,10 @@
  * against the free space) is checked with the case file
  * (gd_cli_load_models).
  *
+ * Each worker takes groups of up to 4 consecutive cases, solved together
+ * in the lanes of the batched RK4 (gd_pipeline_run_group; the same bytes:
+ * GD_BATCH_LANES=1 solves each alone, README "Speed").
+ *
  * The per-case lines are printed in case order, each when every earlier
  * case has printed, so stderr reads the same whatever --jobs is (only the
  * timings differ); the folders are the same bytes (tests/jobs.cmake).
@@ -24,6 +28,7 @@
 
 #include "gd_cli.h"
 #include "gd_parallel.h"
+#include "geardyn/study.h"
 
 typedef struct {
     gd_status st;
@@ -37,13 +42,28 @@ typedef struct {
     gd_spectrum **ws;        /* one per worker */
     case_result *res;
     size_t failed;
+    size_t n, group;         /* cases, and cases per item of the loop */
+    int lanes;
 } run_state;
 
-static void solve_one(size_t i, int worker, void *ctx)
+/* Item g: cases g group .. (g + 1) group - 1. */
+static void solve_group(size_t g, int worker, void *ctx)
 {
     run_state *s = ctx;
-    case_result *r = &s->res[i];
-    r->st = gd_cli_solve_case_quietly(s->opt, &s->models[i], &s->ws[worker], &r->t, &r->err);
+    const size_t lo = g * s->group, k = lo + s->group < s->n ? s->group : s->n - lo;
+    const gd_model *m[GD_PIPELINE_GROUP_MAX] = {NULL};
+    gd_cli_case_timing *t[GD_PIPELINE_GROUP_MAX] = {NULL};
+    gd_status st[GD_PIPELINE_GROUP_MAX];
+    gd_error *e[GD_PIPELINE_GROUP_MAX] = {NULL};
+    for (size_t j = 0; j < k; j++) {
+        case_result *r = &s->res[lo + j];
+        gd_error_init(&r->err);
+        m[j] = &s->models[lo + j], t[j] = &r->t, e[j] = &r->err;
+    }
+    gd_pipeline_run_group(m, k, s->lanes, s->opt->out_dir, s->opt->window, &s->ws[worker],
+                          NULL, NULL, t, st, e);
+    for (size_t j = 0; j < k; j++)
+        s->res[lo + j].st = st[j];
 }
 
 /* In case order, serialised (gd_parallel.h). */
@@ -67,6 +87,13 @@ static void print_one(size_t i, void *ctx)
                 r->t.solve_s, r->t.analysis_s, r->t.write_s);
 }
 
+static void print_group(size_t g, void *ctx)
+{
+    run_state *s = ctx;
+    for (size_t i = g * s->group; i < (g + 1) * s->group && i < s->n; i++)
+        print_one(i, ctx);
+}
+
 int gd_cli_run(int argc, char **argv)
 {
     gd_cli_options opt;
@@ -84,17 +111,32 @@ int gd_cli_run(int argc, char **argv)
         return GD_EXIT_USAGE;
     }
     const int jobs = (size_t)opt.jobs > n ? (int)(n ? n : 1) : opt.jobs;
+    /* GD_BATCH_LANES as the study reads it (gd_study_options_default). */
+    gd_study_options so;
+    gd_study_options_default(&so);
+    const int lanes = so.batch_lanes == 0 ? GD_BATCH_LANES_DEFAULT : so.batch_lanes;
+    if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8) {
+        fprintf(stderr, "geardyn run: GD_BATCH_LANES=%s: not 0, 1, 2, 4 or 8\n",
+                getenv("GD_BATCH_LANES"));
+        gd_cli_models_free(models, n);
+        gd_case_list_fini(&sweeps);
+        return GD_EXIT_USAGE;
+    }
+    /* Groups of up to `lanes` cases, but no fewer groups than threads. */
+    const size_t per_job = (n + (size_t)jobs - 1) / (size_t)jobs;
+    const size_t group = per_job < (size_t)lanes ? (per_job ? per_job : 1) : (size_t)lanes;
     run_state s = {&opt, models, calloc((size_t)jobs, sizeof(gd_spectrum *)),
-                   calloc(n ? n : 1, sizeof(case_result)), 0};
+                   calloc(n ? n : 1, sizeof(case_result)), 0, n, group, lanes};
     gd_error err;
     gd_error_init(&err);
     int rc = GD_EXIT_OK;
-    const gd_parallel_loop loop = {NULL, solve_one, print_one, &s};
+    /* print_one per case, in case order, after the group that holds it. */
+    const gd_parallel_loop loop = {NULL, solve_group, print_group, &s};
     /* Either failure comes before any case runs: nothing is written. */
     if (s.ws == NULL || s.res == NULL) {
         fprintf(stderr, "geardyn run: out of memory for %zu cases: nothing solved\n", n);
         rc = GD_EXIT_FAILED;
-    } else if (gd_parallel_run(n, jobs, &loop, &err) != GD_OK) {
+    } else if (gd_parallel_run((n + group - 1) / group, jobs, &loop, &err) != GD_OK) {
         fprintf(stderr, "geardyn run: %s: nothing solved\n", err.message);
         rc = GD_EXIT_FAILED;
     } else if (s.failed > 0) {

@@ -7,3 +7,4 @@ add_dependencies(test_jobs geardyn)
 # The study batched in SIMD lanes (batch_lanes, GD_BATCH_LANES) writes the
 # scalar path's bytes: three studies of eight short cases (about 5 s): slow.
 gd_add_test(test_study_batch SLOW)
+add_dependencies(test_study_batch geardyn)

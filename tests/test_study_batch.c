@@ -13,6 +13,11 @@
  *   threads): every file of the three folders byte-identical (diff -r),
  *   provenance.json apart, which holds timings; the three provenance.json
  *   files equal once every "..._s" number and the date are masked;
+ * - `geardyn run` of the same file (its groups of 4 through
+ *   gd_pipeline_run_group) with GD_BATCH_LANES unset and =1, --jobs 2: the
+ *   two folders byte-identical, and identical to the study's case folders
+ *   (the study's own files apart); GD_BATCH_LANES=3: exit status 2, the
+ *   one-line message naming the variable, nothing written;
  * - the environment: GD_BATCH_LANES=1 gives batch_lanes 1 in
  *   gd_study_options_default, unset 0; GD_BATCH_LANES=3 and =x are refused
  *   by gd_study_run with GD_ERR_INPUT and the message naming the variable,
@@ -145,6 +150,35 @@ static void test_batched_study_same_bytes(void **state)
     assert_int_equal(sh("grep -q '\"h\"' '%s.prov' && grep -q T '%s.prov'", a, a), 0);
 }
 
+static void test_run_command_same_bytes(void **state)
+{
+    (void)state;
+    write_case();
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "cd '%s' && env -u GD_BATCH_LANES '%s' run case.ini --out run4 "
+             "--jobs 2 2> run4.err && GD_BATCH_LANES=1 '%s' run case.ini --out run1 --jobs 2 "
+             "2> run1.err", work, GD_GEARDYN_EXE, GD_GEARDYN_EXE);
+    assert_int_equal(system(cmd), 0);
+    char a[512], b[512];
+    snprintf(a, sizeof a, "%s/run1", work);
+    snprintf(b, sizeof b, "%s/run4", work);
+    assert_int_equal(sh("diff -r '%s' '%s'", a, b), 0);
+    assert_int_equal(sh("test $(ls '%s' | wc -l) -eq 8 && test -s '%s/d/response.csv'", a, a),
+                     0);
+    /* the same case files as the study writes (run writes no derived.json) */
+    snprintf(b, sizeof b, "%s/scalar", work);
+    assert_int_equal(sh("for c in a b c d e f g h; do diff -r -x derived.json \"%s/$c\" \"%s/$c\" "
+                        "|| exit 1; done", a, b), 0);
+    snprintf(cmd, sizeof cmd, "cd '%s' && GD_BATCH_LANES=3 '%s' run case.ini --out run3 "
+             "2> run3.err; test $? -eq 2 && test ! -e run3", work, GD_GEARDYN_EXE);
+    assert_int_equal(system(cmd), 0);
+    snprintf(a, sizeof a, "%s/run3.err", work);
+    char *msg = gd_test_read_file(a, NULL);
+    assert_non_null(msg);
+    assert_string_equal(msg, "geardyn run: GD_BATCH_LANES=3: not 0, 1, 2, 4 or 8\n");
+    free(msg);
+}
+
 static void test_environment(void **state)
 {
     (void)state;
@@ -183,6 +217,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_batched_study_same_bytes),
+        cmocka_unit_test(test_run_command_same_bytes),
         cmocka_unit_test(test_environment),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
