@@ -10,7 +10,9 @@
  *   of another case (copied, not solved). Solved with batch_lanes 1 and
  *   jobs 1 (the reference), batch_lanes 4 with jobs 1 (groups of 4), and
  *   batch_lanes 0 (the default, 4) with jobs 2 (groups of 4 on two
- *   threads): every file of the three folders byte-identical (diff -r),
+ *   threads; the audit's RK4 solves batched too, gd_audit_cases_stream):
+ *   every file of the three folders byte-identical (diff -r: the case
+ *   folders, audit.json with the half-step and energy checks, ...),
  *   provenance.json apart, which holds timings; the three provenance.json
  *   files equal once every "..._s" number and the date are masked;
  * - `geardyn run` of the same file (its groups of 4 through

@@ -533,61 +533,270 @@ gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_res
     return st;
 }
 
-gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error *err)
-{
-    assert(m != NULL && out != NULL);
-    const double t0 = gd_clock_seconds();
-    result_begin(m, out);
+/* One streamed audit in its phases (gd_audit_case_stream, and the group
+ * of gd_audit_cases_stream that solves the RK4 solves of several cases in
+ * the batched lanes): begin (the periodicity plan, the kept rows, the
+ * energy balance set up), the energy solve into k, the half-step solve,
+ * then finish (the comparisons, the adaptive solve, the periodicity). */
+typedef struct {
+    const gd_model *m;
+    gd_audit_result *out;
+    double t0;
     gd_solve_layout layout;
-    gd_status st = gd_solve_layout_of(m, &layout, err);
+    gd_periodicity_plan plan;
+    audit_sink k;
+    double *block;
+    size_t kept;
+    energy_acc e;
+    double t_energy0;
+} stream_job;
+
+static gd_status stream_begin(const gd_model *m, gd_audit_result *out, stream_job *j,
+                              gd_error *err)
+{
+    memset(j, 0, sizeof *j);
+    j->m = m;
+    j->out = out;
+    j->t0 = gd_clock_seconds();
+    result_begin(m, out);
+    gd_solve_layout *layout = &j->layout;
+    gd_status st = gd_solve_layout_of(m, layout, err);
     if (st != GD_OK)
         return st;
     /* The periodicity's rows: the plan of the case's own analysis (its
      * trailing spectrum_periods mesh periods and the sample after them),
      * so that the audit classifies what summary.json does. */
     const size_t mp = m->spec.spectrum_periods > 0 ? (size_t)m->spec.spectrum_periods : 0;
-    gd_periodicity_plan plan;
-    st = gd_periodicity_plan_make(layout.rows, layout.steady_begin, layout.dt_row_s,
-                                  m->mesh_period_s, mp > 0 ? mp + 1 : 0, &plan, err);
+    gd_periodicity_plan *plan = &j->plan;
+    st = gd_periodicity_plan_make(layout->rows, layout->steady_begin, layout->dt_row_s,
+                                  m->mesh_period_s, mp > 0 ? mp + 1 : 0, plan, err);
     if (st != GD_OK)
         return st;
-    audit_sink k = {0};
-    gd_audit_range_init(&k.range);
-    k.keep_begin = plan.keep_begin < layout.rows ? plan.keep_begin : layout.rows;
-    k.keep_rows = layout.rows - k.keep_begin;
-    k.first_row = plan.first_row;
-    k.t_first_s = (double)plan.first_row * plan.dt_row_s;
+    audit_sink *k = &j->k;
+    gd_audit_range_init(&k->range);
+    k->keep_begin = plan->keep_begin < layout->rows ? plan->keep_begin : layout->rows;
+    k->keep_rows = layout->rows - k->keep_begin;
+    k->first_row = plan->first_row;
+    k->t_first_s = (double)plan->first_row * plan->dt_row_s;
     /* Checked before the product: a library caller is not bounded by the
      * command line's size checks. */
-    if (k.keep_rows + plan.samples >= SIZE_MAX / sizeof(double) / GD_PERIODICITY_SIGNALS)
+    if (k->keep_rows + plan->samples >= SIZE_MAX / sizeof(double) / GD_PERIODICITY_SIGNALS)
         return gd_error_set(err, GD_ERR_NOMEM, "audit: %zu rows do not fit in memory",
-                            k.keep_rows);
-    const size_t kept = GD_PERIODICITY_SIGNALS * k.keep_rows;
-    const size_t ns = GD_PERIODICITY_SIGNALS * plan.samples;
-    double *block = malloc((kept + ns + 1) * sizeof *block);
-    if (block == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "audit: out of memory for %zu rows", k.keep_rows);
+                            k->keep_rows);
+    j->kept = GD_PERIODICITY_SIGNALS * k->keep_rows;
+    const size_t ns = GD_PERIODICITY_SIGNALS * plan->samples;
+    j->block = malloc((j->kept + ns + 1) * sizeof *j->block);
+    if (j->block == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "audit: out of memory for %zu rows",
+                            k->keep_rows);
     for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
-        k.kept[q] = block + (size_t)q * k.keep_rows;
-    out->held_rows = k.keep_rows;
-    out->held_bytes = (kept + ns + 1) * sizeof *block;
+        k->kept[q] = j->block + (size_t)q * k->keep_rows;
+    out->held_rows = k->keep_rows;
+    out->held_bytes = (j->kept + ns + 1) * sizeof *j->block;
+    /* The energy solve's set-up, as energy_solve. */
+    j->t_energy0 = gd_clock_seconds();
+    if (layout->steady_begin >= layout->rows)
+        return gd_error_set(err, GD_ERR_INPUT, "energy balance: the steady window is empty");
+    energy_init(m, &j->e);
+    k->steady_begin = layout->steady_begin;
+    k->energy = &j->e;
+    return GD_OK;
+}
 
-    st = energy_solve(m, &k, &out->energy, err);
-    const gd_audit_range base = k.range;
-    if (st == GD_OK)
+/* After the energy solve (status st): the balance, as energy_solve. */
+static gd_status stream_energy_done(stream_job *j, gd_status st)
+{
+    j->k.energy = NULL;
+    if (st != GD_OK)
+        return st;
+    energy_finish(&j->e, j->layout.dt_row_s, true, &j->out->energy);
+    j->out->energy.seconds = gd_clock_seconds() - j->t_energy0;
+    return GD_OK;
+}
+
+/* The rest after the energy solve and, when half_done, the half-step check
+ * (else it is run here); frees the job. */
+static gd_status stream_finish(stream_job *j, gd_status st, bool half_done, gd_error *err)
+{
+    const gd_model *m = j->m;
+    gd_audit_result *out = j->out;
+    const gd_audit_range base = j->k.range;
+    if (st == GD_OK && !half_done)
         st = half_step(m, &base, &out->half_step, err);
     if (st == GD_OK)
         st = adaptive(m, &base, &out->adaptive, err);
     if (st == GD_OK) {
         const double *x[GD_PERIODICITY_SIGNALS];
         for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
-            x[q] = k.kept[q];
-        st = gd_periodicity_classify_rows(&plan, x, k.keep_begin, k.t_first_s, block + kept,
-                                          &out->periodicity, err);
+            x[q] = j->k.kept[q];
+        st = gd_periodicity_classify_rows(&j->plan, x, j->k.keep_begin, j->k.t_first_s,
+                                          j->block + j->kept, &out->periodicity, err);
     }
-    free(block);
-    result_end(out, st, t0);
+    free(j->block);
+    j->block = NULL;
+    result_end(out, st, j->t0);
     return st;
+}
+
+gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error *err)
+{
+    assert(m != NULL && out != NULL);
+    stream_job j;
+    gd_status st = stream_begin(m, out, &j, err);
+    if (st != GD_OK) {
+        free(j.block);
+        /* As before the phases: a failed set-up of the energy solve still
+         * ends the result (its time); one before it does not. */
+        if (j.k.kept[0] != NULL)
+            result_end(out, st, j.t0);
+        return st;
+    }
+    gd_solve_stats stats = {0};
+    st = stream_energy_done(&j, solve_into(m, &j.k, &stats, err));
+    return stream_finish(&j, st, false, err);
+}
+
+/* The half-step check's variant of an RK4 case (as half_step resolves
+ * it), its sink and the check's start time. */
+typedef struct {
+    gd_model v;
+    bool resolved;
+    audit_sink k;
+    double t0;
+} half_job;
+
+static gd_status half_begin(const gd_model *m, half_job *h, gd_error *err)
+{
+    memset(h, 0, sizeof *h);
+    h->t0 = gd_clock_seconds();
+    gd_case_spec spec = m->spec;
+    spec.method = GD_METHOD_RK4;
+    spec.steps_per_mesh_period = 2 * m->steps_per_mesh_period;
+    spec.output_stride = 2 * m->output_stride;
+    gd_status st = gd_model_resolve(&spec, &h->v, err);
+    if (st != GD_OK)
+        return st;
+    h->resolved = true;
+    assert(fabs(h->v.dt_s * h->v.output_stride - m->dt_s * m->output_stride)
+           <= 1e-12 * m->dt_s * m->output_stride);
+    gd_solve_layout layout;
+    st = gd_solve_layout_of(&h->v, &layout, err);
+    h->k.steady_begin = layout.steady_begin;
+    gd_audit_range_init(&h->k.range);
+    return st;
+}
+
+/* After the half-step solve (status st, stats): the comparison, as
+ * half_step. */
+static gd_status half_done(const gd_model *m, half_job *h, gd_status st,
+                           const gd_solve_stats *stats, const gd_audit_range *base,
+                           gd_audit_compare *out)
+{
+    if (st != GD_OK)
+        return st;
+    gd_audit_compare_ranges(base, &h->k.range, GD_AUDIT_HALF_STEP_MARK, out);
+    out->steps_per_mesh_period[0] = m->steps_per_mesh_period;
+    out->steps_per_mesh_period[1] = h->v.steps_per_mesh_period;
+    out->steps = stats->steps;
+    out->rejected_steps = stats->rejected_steps;
+    out->seconds = gd_clock_seconds() - h->t0;
+    return GD_OK;
+}
+
+/* gd_audit_cases_stream's limit on a group. */
+#define GROUP_MAX 8
+
+gd_status gd_audit_cases_stream(const gd_model *const *models, size_t count, int lanes,
+                                gd_audit_result *out, gd_status *st, gd_error *err)
+{
+    assert(count <= GROUP_MAX);
+    stream_job *j = calloc(GROUP_MAX, sizeof *j);
+    half_job *h = calloc(GROUP_MAX, sizeof *h);
+    if (j == NULL || h == NULL) {
+        free(j);
+        free(h);
+        for (size_t i = 0; i < count; i++)
+            st[i] = gd_audit_case_stream(models[i], &out[i], &err[i]);
+        return GD_OK;
+    }
+    gd_batch_case bc[2 * GROUP_MAX];
+    size_t who[2 * GROUP_MAX], nb = 0;
+    bool batched[GROUP_MAX] = {false};
+    size_t can = 0;
+    for (size_t i = 0; i < count; i++)
+        can += gd_rk4_batch_supports(models[i]);
+    for (size_t i = 0; i < count; i++) {
+        /* The adaptive method's solves, and a case alone on the lanes, as
+         * gd_audit_case_stream. */
+        if (lanes == 1 || can < 2 || !gd_rk4_batch_supports(models[i])) {
+            st[i] = gd_audit_case_stream(models[i], &out[i], &err[i]);
+            continue;
+        }
+        st[i] = stream_begin(models[i], &out[i], &j[i], &err[i]);
+        if (st[i] != GD_OK) {
+            free(j[i].block);
+            if (j[i].k.kept[0] != NULL)
+                result_end(&out[i], st[i], j[i].t0);
+            continue;
+        }
+        batched[i] = true;
+        bc[nb] = (gd_batch_case){.model = models[i], .sink = sink_row, .ctx = &j[i].k};
+        who[nb++] = i;
+        /* A variant that does not resolve (or that the lanes refuse) is
+         * left to stream_finish, whose half_step resolves and solves it
+         * after the energy solve, so that its error comes where it came. */
+        gd_error herr;
+        gd_error_init(&herr);
+        if (half_begin(models[i], &h[i], &herr) == GD_OK && gd_rk4_batch_supports(&h[i].v)) {
+            bc[nb] = (gd_batch_case){.model = &h[i].v, .sink = sink_row, .ctx = &h[i].k};
+            who[nb++] = GROUP_MAX + i;
+        }
+    }
+    gd_error berr;
+    gd_error_init(&berr);
+    const gd_status bst = nb > 0 ? gd_solve_batch(bc, nb, lanes == 0 ? GD_BATCH_LANES_DEFAULT
+                                                                    : lanes, &berr)
+                                 : GD_OK;
+    gd_status es[GROUP_MAX], hs[GROUP_MAX];
+    gd_solve_stats hstats[GROUP_MAX];
+    bool hsolved[GROUP_MAX] = {false};
+    for (size_t b = 0; b < nb; b++) {
+        const size_t w = who[b];
+        const gd_status s1 = bst != GD_OK ? bst : bc[b].status;
+        gd_error *e1 = bst != GD_OK ? &berr : &bc[b].err;
+        if (w < GROUP_MAX) {
+            es[w] = s1;
+            if (s1 != GD_OK)
+                err[w] = *e1;
+        } else {
+            const size_t i = w - GROUP_MAX;
+            hs[i] = s1;
+            hstats[i] = bc[b].stats;
+            hsolved[i] = true;
+            if (s1 != GD_OK && es[i] == GD_OK)
+                err[i] = *e1;
+        }
+    }
+    for (size_t i = 0; i < count; i++) {
+        if (!batched[i])
+            continue;
+        gd_status s = stream_energy_done(&j[i], es[i]);
+        bool done = false;
+        if (s == GD_OK && hsolved[i]) {
+            s = half_done(models[i], &h[i], hs[i], &hstats[i], &j[i].k.range,
+                          &out[i].half_step);
+            done = true;
+        }
+        /* not batched (its variant did not resolve, or the lanes refuse
+         * it): half_step as gd_audit_case_stream runs it */
+        st[i] = stream_finish(&j[i], s, done, &err[i]);
+    }
+    for (size_t i = 0; i < count; i++)
+        if (h[i].resolved)
+            gd_model_fini(&h[i].v);
+    free(j);
+    free(h);
+    return GD_OK;
 }
 
 /* ---- audit.json -------------------------------------------------------- */

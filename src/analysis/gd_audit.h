@@ -269,6 +269,15 @@ gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_res
  * steady window longer than the analysis window (header, check 4). */
 gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error *err);
 
+/* gd_audit_case_stream of models[0 .. count-1] (count <= 8) on this
+ * thread, with the RK4 solves of the cases the batched RK4 takes (the
+ * energy balance's solve and the half step's) solved together in `lanes`
+ * lanes (gd_solve_batch; 0 the default, 1 none): the same results to the
+ * bit, the same errors. Case i's status in st[i], its result in out[i],
+ * its error in err[i]. Returns GD_OK. */
+gd_status gd_audit_cases_stream(const gd_model *const *models, size_t count, int lanes,
+                                gd_audit_result *out, gd_status *st, gd_error *err);
+
 /* audit.json as a cJSON tree (caller owns: cJSON_Delete), NULL when out of
  * memory; and the file DIR/audit.json written atomically. */
 cJSON *gd_audit_json(const gd_audit_result *results, size_t n);

@@ -30,7 +30,9 @@
  * consecutive cases, solved together in the lanes of gd_solve_batch, each
  * into its own pipeline sink (gd_pipeline_case_begin / _row / _finish):
  * the rows are the scalar path's bits, so the files are the same bytes
- * with batching on or off (jobs threads x 4 lanes).
+ * with batching on or off (jobs threads x 4 lanes). The audits go in the
+ * same groups (gd_audit_cases_stream: the energy and half-step solves of
+ * the group in the lanes).
  *
  * Not here: printing (the progress callback says what happens), figures,
  * the report and the animation (render/, driven by the CLI).
@@ -433,6 +435,8 @@ static cJSON *provenance_json(const char *input, const gd_model *models, size_t 
     return gd_json_finish(root, good);
 }
 
+#define GD_STUDY_LANES_MAX GD_PIPELINE_GROUP_MAX
+
 /* The audit loop's items and results (gd_parallel.h: audited on the
  * workers, told and gathered in case order). */
 typedef struct {
@@ -445,6 +449,8 @@ typedef struct {
     gd_audit_result *res;   /* n, by case */
     gd_status *st;
     gd_error *err;
+    int lanes;              /* of the batched RK4 (1: the scalar path) */
+    size_t group;           /* cases per item of the loop */
 } audit_loop;
 
 static void audit_start(size_t i, void *ctx)
@@ -475,17 +481,67 @@ static void audit_done(size_t i, void *ctx)
         tell(a->rep, GD_STUDY_AUDIT_FAILED, i, a->n, a->models[i].spec.id, a->err[i].message);
 }
 
+/* The audit loop's item g: cases g group .. (g + 1) group - 1, those to
+ * audit audited together (gd_audit_cases_stream: their RK4 solves in the
+ * batched lanes); start and done for each, in case order. Each case's
+ * audit_s is the group's time shared equally. */
+static void audit_group_start(size_t g, void *ctx)
+{
+    audit_loop *a = ctx;
+    for (size_t i = g * a->group; i < (g + 1) * a->group && i < a->n; i++)
+        audit_start(i, ctx);
+}
+
+static void audit_group_work(size_t g, int worker, void *ctx)
+{
+    (void)worker;
+    audit_loop *a = ctx;
+    const gd_model *m[GD_STUDY_LANES_MAX] = {NULL};
+    gd_audit_result res[GD_STUDY_LANES_MAX];
+    gd_status st[GD_STUDY_LANES_MAX];
+    gd_error err[GD_STUDY_LANES_MAX];
+    size_t idx[GD_STUDY_LANES_MAX], k = 0;
+    for (size_t i = g * a->group; i < (g + 1) * a->group && i < a->n; i++) {
+        a->audit_s[i] = 0.0;
+        if (!a->ok[i] || a->dup_of[i] >= 0)
+            continue;
+        gd_error_init(&err[k]);
+        m[k] = &a->models[i];
+        idx[k++] = i;
+    }
+    const double t0 = gd_clock_seconds();
+    (void)gd_audit_cases_stream(m, k, a->lanes, res, st, err);
+    const double each = k > 0 ? (gd_clock_seconds() - t0) / (double)k : 0.0;
+    for (size_t j = 0; j < k; j++) {
+        const size_t i = idx[j];
+        a->res[i] = res[j], a->st[i] = st[j], a->err[i] = err[j];
+        a->audit_s[i] = each;
+    }
+}
+
+static void audit_group_done(size_t g, void *ctx)
+{
+    audit_loop *a = ctx;
+    for (size_t i = g * a->group; i < (g + 1) * a->group && i < a->n; i++)
+        audit_done(i, ctx);
+}
+
 /* Audits every written case into DIR/audit.json, jobs at once. */
 static bool run_audit(const reporter *rep, const char *dir, const gd_model *models, size_t n,
-                      const bool *ok, const long *dup_of, double *audit_s, int jobs)
+                      const bool *ok, const long *dup_of, double *audit_s, int jobs, int lanes,
+                      size_t group)
 {
     audit_loop a = {rep, models, n, ok, dup_of, audit_s, calloc(n ? n : 1, sizeof *a.res),
-                    calloc(n ? n : 1, sizeof *a.st), calloc(n ? n : 1, sizeof *a.err)};
+                    calloc(n ? n : 1, sizeof *a.st), calloc(n ? n : 1, sizeof *a.err),
+                    lanes, group};
     gd_error err;
     gd_error_init(&err);
-    const gd_parallel_loop loop = {audit_start, audit_work, audit_done, &a};
+    const gd_parallel_loop loop = lanes == 1
+        ? (gd_parallel_loop){audit_start, audit_work, audit_done, &a}
+        : (gd_parallel_loop){audit_group_start, audit_group_work, audit_group_done, &a};
     bool all = a.res != NULL && a.st != NULL && a.err != NULL &&
-               gd_parallel_run(n, jobs, &loop, &err) == GD_OK;
+               gd_parallel_run(lanes == 1 ? n : (n + group - 1) / group, jobs, &loop,
+                               &err) == GD_OK;
     for (size_t i = 0; all && i < n; i++) {
         /* a twin: its first case's audit under its own id */
         if (!ok[i] || dup_of[i] < 0)
@@ -621,8 +677,6 @@ static gd_status write_derived(const char *folder, const gd_model *m, void *ctx,
     (void)ctx;
     return gd_study_write_derived_into(folder, m, true, err);
 }
-
-#define GD_STUDY_LANES_MAX GD_PIPELINE_GROUP_MAX
 
 /* The case loop: solved and written on the workers (each its own spectrum
  * workspace), counted, told and summed in case order. */
@@ -788,7 +842,7 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     }
 
     double ta = gd_clock_seconds();
-    bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs);
+    bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs, lanes, group);
     double tb = gd_clock_seconds();
     side = run_sensitivity(rep, dir, casefile, models, n, ok, jobs) && side;
     double tc = gd_clock_seconds();
