@@ -7,12 +7,15 @@
  *   period), a harmonic TE of one and of two orders, a TE of amplitude 0
  *   (te_m column, no excitation in the lanes), two speeds (two steps),
  *   one adaptive case (not batched: solved alone in its group) and a twin
- *   of another case (copied, not solved). Solved with batch_lanes 1 and
+ *   of another case (copied, not solved); and a [sensitivity] of five
+ *   variations of the middle case (one adaptive), which go in the lanes
+ *   too (gd_sensitivity_run_case_lanes). Solved with batch_lanes 1 and
  *   jobs 1 (the reference), batch_lanes 4 with jobs 1 (groups of 4), and
  *   batch_lanes 0 (the default, 4) with jobs 2 (groups of 4 on two
  *   threads; the audit's RK4 solves batched too, gd_audit_cases_stream):
  *   every file of the three folders byte-identical (diff -r: the case
- *   folders, audit.json with the half-step and energy checks, ...),
+ *   folders, audit.json with the half-step and energy checks,
+ *   sensitivity.json, ...),
  *   provenance.json apart, which holds timings; the three provenance.json
  *   files equal once every "..._s" number and the date are masked;
  * - `geardyn run` of the same file (its groups of 4 through
@@ -57,7 +60,10 @@ static const char mixed_study[] =
     "operation.torque_order = 28, 1, 1, 1.3, 2, 1, 3, 1\n"
     "excitation.te_amplitude_um = 0, 5, 0, 2 1, 0, 8, 0, 5\n"
     "operation.pinion_speed_rpm = 300, 300, 450, 300, 600, 300, 300, 300\n"
-    "solver.method = rk4, rk4, rk4, rk4, rk4, rk4, adaptive, rk4\n";
+    "solver.method = rk4, rk4, rk4, rk4, rk4, rk4, adaptive, rk4\n"
+    "\n[sensitivity]\ndamping.mesh_ratio = 0.10\npair.backlash_um = 60\n"
+    "operation.torque_fluctuation_N_m = 5\nsolver.method = adaptive\n"
+    "excitation.te_amplitude_um = 3 1\n";
 
 /* work/case.ini: rattle.ini with 0.1 s, steady from 0.05 s, and the study. */
 static void write_case(void)
@@ -139,6 +145,12 @@ static void test_batched_study_same_bytes(void **state)
     assert_non_null(csv);
     assert_non_null(strstr(csv, "te_m"));
     free(csv);
+    snprintf(b, sizeof b, "%s/scalar/sensitivity.json", work);
+    char *sens = gd_test_read_file(b, NULL);
+    assert_non_null(sens);
+    assert_non_null(strstr(sens, "\"e\""));              /* the middle case */
+    assert_non_null(strstr(sens, "te_amplitude_um"));
+    free(sens);
     const char *others[] = {"lanes4", "jobs2"};
     for (int k = 0; k < 2; k++) {
         snprintf(b, sizeof b, "%s/%s", work, others[k]);

@@ -91,45 +91,68 @@ static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
     return GD_OK;
 }
 
+/* A solve of solve_figures in its phases: resolved with its sink set up
+ * (begin), solved (by gd_solve_stream, or in the batched lanes with other
+ * variations), its figures taken (end). */
+typedef struct {
+    gd_model m;
+    bool resolved;
+    summary_sink k;
+} figures_job;
+
+static gd_status figures_begin(const gd_case_spec *spec, figures_job *j, gd_error *err)
+{
+    j->resolved = false;
+    gd_status st = gd_model_resolve(spec, &j->m, err);
+    if (st != GD_OK)
+        return st;
+    j->resolved = true;
+    gd_solve_layout layout;
+    st = gd_solve_layout_of(&j->m, &layout, err);
+    j->k.steady_begin = layout.steady_begin;
+    gd_summary_acc_init(&j->k.acc, &j->m);
+    return st;
+}
+
+static gd_status figures_end(figures_job *j, gd_status st, const gd_solve_stats *stats,
+                             double figures[GD_HEADLINE_COUNT], double lim[GD_HEADLINE_COUNT])
+{
+    if (st == GD_OK) {
+        gd_summary s;
+        gd_summary_acc_set_contact(&j->k.acc, &stats->contact);
+        gd_summary_acc_finish(&j->k.acc, &j->m, &s);
+        headline_of(&s, figures);
+        if (lim != NULL)
+            headline_floor(&s, lim);
+    }
+    if (j->resolved)
+        gd_model_fini(&j->m);
+    j->resolved = false;
+    return st;
+}
+
 /* Resolves and solves spec into figures[] (and lim[], the round-off floors,
  * unless NULL). Streamed: the summary accumulator gives the bits of
  * gd_summary_compute without holding a row. */
 static gd_status solve_figures(const gd_case_spec *spec, double figures[GD_HEADLINE_COUNT],
                                double lim[GD_HEADLINE_COUNT], gd_error *err)
 {
-    gd_model m;
-    gd_status st = gd_model_resolve(spec, &m, err);
-    if (st != GD_OK)
-        return st;
-    gd_solve_layout layout;
-    st = gd_solve_layout_of(&m, &layout, err);
-    summary_sink k;
-    k.steady_begin = layout.steady_begin;
-    gd_summary_acc_init(&k.acc, &m);
-    gd_solve_stats stats;
+    figures_job j;
+    gd_status st = figures_begin(spec, &j, err);
+    gd_solve_stats stats = {0};
     if (st == GD_OK)
-        st = gd_solve_stream(&m, NULL, sink_row, &k, &stats, err);
-    if (st == GD_OK) {
-        gd_summary s;
-        gd_summary_acc_set_contact(&k.acc, &stats.contact);
-        gd_summary_acc_finish(&k.acc, &m, &s);
-        headline_of(&s, figures);
-        if (lim != NULL)
-            headline_floor(&s, lim);
-    }
-    gd_model_fini(&m);
-    return st;
+        st = gd_solve_stream(&j.m, NULL, sink_row, &j.k, &stats, err);
+    return figures_end(&j, st, &stats, figures, lim);
 }
 
-static void run_variation(const gd_case_spec *base, const double base_fig[GD_HEADLINE_COUNT],
-                          const double base_floor[GD_HEADLINE_COUNT],
-                          const gd_sensitivity_variation *v, gd_sensitivity_row *row)
+/* Row of variation v: the base values and the overrides into *spec;
+ * GD_OK when it is to be solved. */
+static gd_status row_begin(const gd_case_spec *base, const gd_sensitivity_variation *v,
+                           gd_sensitivity_row *row, gd_case_spec *spec, gd_error *e)
 {
-    const double t0 = gd_clock_seconds();
     memset(row, 0, sizeof *row);
     row->variation = *v;
-    gd_error e = {0};
-    gd_case_spec spec = *base;
+    *spec = *base;
     gd_status st = GD_OK;
     for (size_t k = 0; k < v->n_keys; k++) {
         /* The base's value first, for the register; a key that does not
@@ -137,14 +160,21 @@ static void run_variation(const gd_case_spec *base, const double base_fig[GD_HEA
         (void)gd_casefile_format_value(base, v->key[k], row->base_value[k],
                                        sizeof row->base_value[k], NULL);
         if (st == GD_OK)
-            st = gd_casefile_apply_override(&spec, v->key[k], v->value[k], &e);
+            st = gd_casefile_apply_override(spec, v->key[k], v->value[k], e);
     }
-    if (st == GD_OK)
-        st = solve_figures(&spec, row->figures, NULL, &e);
+    return st;
+}
+
+/* The row's figures (solved with status st, e its message, in `seconds`)
+ * against the base's. */
+static void row_end(const double base_fig[GD_HEADLINE_COUNT],
+                    const double base_floor[GD_HEADLINE_COUNT], gd_status st,
+                    const gd_error *e, gd_sensitivity_row *row, double seconds)
+{
     row->status = st;
     row->max_abs_rel_change = NAN;
     if (st != GD_OK) {
-        snprintf(row->message, sizeof row->message, "%s", e.message);
+        snprintf(row->message, sizeof row->message, "%s", e->message);
         for (int h = 0; h < GD_HEADLINE_COUNT; h++)
             row->figures[h] = row->change[h] = row->rel_change[h] = NAN;
     } else {
@@ -159,11 +189,83 @@ static void run_variation(const gd_case_spec *base, const double base_fig[GD_HEA
                     isnan(row->max_abs_rel_change) ? a : fmax(row->max_abs_rel_change, a);
         }
     }
-    row->seconds = gd_clock_seconds() - t0;
+    row->seconds = seconds;
+}
+
+/* Variations per batch: each holds its resolved model until the batch
+ * ends. */
+#define BATCH_MAX 8
+
+/* Rows first .. first + count - 1 (count <= BATCH_MAX): those the batched
+ * RK4 takes solved together in `lanes` lanes, the others (and a variation
+ * alone on the lanes) by solve_figures; the rows are the same bits. */
+static void run_variations(const gd_case_spec *base, const double *base_fig,
+                           const double *base_floor, const gd_sensitivity_variation *v,
+                           size_t count, int lanes, gd_sensitivity_row *rows)
+{
+    figures_job job[BATCH_MAX];
+    gd_error e[BATCH_MAX];
+    gd_status st[BATCH_MAX];
+    gd_batch_case bc[BATCH_MAX];
+    size_t who[BATCH_MAX], nb = 0;
+    /* A row's time: its own when solved alone, the batch's shared out
+     * among the rows solved in it. */
+    double sec[BATCH_MAX];
+    for (size_t i = 0; i < count; i++) {
+        const double t0 = gd_clock_seconds();
+        gd_error_init(&e[i]);
+        job[i].resolved = false;
+        gd_case_spec spec;
+        st[i] = row_begin(base, &v[i], &rows[i], &spec, &e[i]);
+        sec[i] = gd_clock_seconds() - t0;
+        if (st[i] != GD_OK)
+            continue;
+        if (lanes != 1)
+            st[i] = figures_begin(&spec, &job[i], &e[i]);
+        if (lanes == 1 || (st[i] == GD_OK && !gd_rk4_batch_supports(&job[i].m))) {
+            /* as solve_figures: resolved again, solved alone */
+            (void)figures_end(&job[i], GD_ERR_INPUT, NULL, NULL, NULL);
+            st[i] = solve_figures(&spec, rows[i].figures, NULL, &e[i]);
+            sec[i] = gd_clock_seconds() - t0;
+            continue;
+        }
+        sec[i] = gd_clock_seconds() - t0;
+        if (st[i] != GD_OK) {
+            (void)figures_end(&job[i], st[i], NULL, NULL, NULL);
+            continue;
+        }
+        bc[nb] = (gd_batch_case){.model = &job[i].m, .sink = sink_row, .ctx = &job[i].k};
+        who[nb++] = i;
+    }
+    gd_error berr;
+    gd_error_init(&berr);
+    const int fit = nb <= 1 ? 1 : nb <= 2 ? 2 : nb <= 4 ? 4 : 8;
+    const int w = lanes == 0 ? GD_BATCH_LANES_DEFAULT : lanes;
+    const double tb = gd_clock_seconds();
+    const gd_status bst = nb > 0 ? gd_solve_batch(bc, nb, fit < w ? fit : w, &berr) : GD_OK;
+    for (size_t b = 0; b < nb; b++) {
+        const size_t i = who[b];
+        const gd_status s1 = bst != GD_OK ? bst : bc[b].status;
+        if (s1 != GD_OK)
+            e[i] = bst != GD_OK ? berr : bc[b].err;
+        st[i] = figures_end(&job[i], s1, &bc[b].stats, rows[i].figures, NULL);
+    }
+    const double each = nb > 0 ? (gd_clock_seconds() - tb) / (double)nb : 0.0;
+    for (size_t b = 0; b < nb; b++)
+        sec[who[b]] += each;
+    for (size_t i = 0; i < count; i++)
+        row_end(base_fig, base_floor, st[i], &e[i], &rows[i], sec[i]);
 }
 
 gd_status gd_sensitivity_run(const gd_case_spec *base, const gd_sensitivity_variation *v,
                              size_t n, gd_sensitivity_result *out, gd_error *err)
+{
+    return gd_sensitivity_run_lanes(base, v, n, 1, out, err);
+}
+
+gd_status gd_sensitivity_run_lanes(const gd_case_spec *base, const gd_sensitivity_variation *v,
+                                   size_t n, int lanes, gd_sensitivity_result *out,
+                                   gd_error *err)
 {
     assert(base != NULL && out != NULL && (v != NULL || n == 0));
     const double t0 = gd_clock_seconds();
@@ -179,14 +281,21 @@ gd_status gd_sensitivity_run(const gd_case_spec *base, const gd_sensitivity_vari
                                 "sensitivity: out of memory for %zu variations", n);
     }
     out->n_rows = n;
-    for (size_t i = 0; i < n; i++)
-        run_variation(base, out->base, out->base_floor, &v[i], &out->rows[i]);
+    for (size_t i = 0; i < n; i += BATCH_MAX)
+        run_variations(base, out->base, out->base_floor, v + i,
+                       n - i < BATCH_MAX ? n - i : BATCH_MAX, lanes, out->rows + i);
     out->seconds = gd_clock_seconds() - t0;
     return GD_OK;
 }
 
 gd_status gd_sensitivity_run_case(const gd_case_list *list, const char *case_id,
                                   gd_sensitivity_result *out, gd_error *err)
+{
+    return gd_sensitivity_run_case_lanes(list, case_id, 1, out, err);
+}
+
+gd_status gd_sensitivity_run_case_lanes(const gd_case_list *list, const char *case_id,
+                                        int lanes, gd_sensitivity_result *out, gd_error *err)
 {
     assert(list != NULL && case_id != NULL && out != NULL);
     memset(out, 0, sizeof *out);
@@ -205,7 +314,7 @@ gd_status gd_sensitivity_run_case(const gd_case_list *list, const char *case_id,
             if (gd_sensitivity_variation_applies(&list->sensitivity[i], spec))
                 v[n++] = list->sensitivity[i];
     }
-    gd_status st = gd_sensitivity_run(spec, v, n, out, err);
+    gd_status st = gd_sensitivity_run_lanes(spec, v, n, lanes, out, err);
     free(v);
     return st;
 }

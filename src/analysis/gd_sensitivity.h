@@ -113,6 +113,15 @@ gd_status gd_sensitivity_run(const gd_case_spec *base, const gd_sensitivity_vari
 gd_status gd_sensitivity_run_case(const gd_case_list *list, const char *case_id,
                                   gd_sensitivity_result *out, gd_error *err);
 
+/* The same two with the variations solved in `lanes` lanes of the batched
+ * RK4 (gd_solve_batch; 0 the default, 1 each alone, which the two above
+ * do): up to 8 variations at a time, the same rows to the bit. */
+gd_status gd_sensitivity_run_lanes(const gd_case_spec *base, const gd_sensitivity_variation *v,
+                                   size_t n, int lanes, gd_sensitivity_result *out,
+                                   gd_error *err);
+gd_status gd_sensitivity_run_case_lanes(const gd_case_list *list, const char *case_id,
+                                        int lanes, gd_sensitivity_result *out, gd_error *err);
+
 void gd_sensitivity_result_fini(gd_sensitivity_result *r);
 
 /* sensitivity.json as a cJSON tree (caller owns), NULL when out of memory;

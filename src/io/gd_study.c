@@ -32,7 +32,8 @@
  * the rows are the scalar path's bits, so the files are the same bytes
  * with batching on or off (jobs threads x 4 lanes). The audits go in the
  * same groups (gd_audit_cases_stream: the energy and half-step solves of
- * the group in the lanes).
+ * the group in the lanes), and a sensitivity case's variations go in the
+ * lanes eight at a time (gd_sensitivity_run_case_lanes).
  *
  * Not here: printing (the progress callback says what happens), figures,
  * the report and the animation (render/, driven by the CLI).
@@ -584,6 +585,7 @@ typedef struct {
     gd_sensitivity_result *res;
     gd_status *st;
     gd_error *err;
+    int lanes;               /* the variations' batched RK4 (1: the scalar path) */
 } sensitivity_loop;
 
 static void sensitivity_start(size_t j, void *ctx)
@@ -598,8 +600,8 @@ static void sensitivity_work(size_t j, int worker, void *ctx)
     (void)worker;
     sensitivity_loop *l = ctx;
     gd_error_init(&l->err[j]);
-    l->st[j] = gd_sensitivity_run_case(l->list, l->models[l->pick[j]].spec.id, &l->res[j],
-                                       &l->err[j]);
+    l->st[j] = gd_sensitivity_run_case_lanes(l->list, l->models[l->pick[j]].spec.id, l->lanes,
+                                             &l->res[j], &l->err[j]);
 }
 
 static void sensitivity_done(size_t j, void *ctx)
@@ -615,7 +617,8 @@ static void sensitivity_done(size_t j, void *ctx)
  * has no study), jobs cases at once. Nothing is written when the file has
  * no [sensitivity]. */
 static bool run_sensitivity(const reporter *rep, const char *dir, const char *casefile,
-                            const gd_model *models, size_t n, const bool *ok, int jobs)
+                            const gd_model *models, size_t n, const bool *ok, int jobs,
+                            int lanes)
 {
     gd_case_list list = {0};
     gd_error err;
@@ -630,7 +633,8 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
     }
     size_t *pick = calloc(n ? n : 1, sizeof *pick);
     sensitivity_loop l = {rep, &list, models, pick, calloc(n ? n : 1, sizeof *l.res),
-                          calloc(n ? n : 1, sizeof *l.st), calloc(n ? n : 1, sizeof *l.err)};
+                          calloc(n ? n : 1, sizeof *l.st), calloc(n ? n : 1, sizeof *l.err),
+                          lanes};
     bool all = pick != NULL && l.res != NULL && l.st != NULL && l.err != NULL;
     size_t picked = 0;
     for (size_t i = 0; i < n && all; i++) {
@@ -844,7 +848,7 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     double ta = gd_clock_seconds();
     bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs, lanes, group);
     double tb = gd_clock_seconds();
-    side = run_sensitivity(rep, dir, casefile, models, n, ok, jobs) && side;
+    side = run_sensitivity(rep, dir, casefile, models, n, ok, jobs, lanes) && side;
     double tc = gd_clock_seconds();
     o->audit_s = tb - ta;
     o->sensitivity_s = tc - tb;
