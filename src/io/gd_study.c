@@ -26,6 +26,15 @@
  * or written from them is in case order, so every file is the same bytes
  * as with one thread.
  *
+ * On each thread the cases go in groups of up to opt->batch_lanes (4)
+ * consecutive cases, solved together in the lanes of gd_solve_batch, each
+ * into its own pipeline sink (gd_pipeline_case_begin / _row / _finish):
+ * the rows are the scalar path's bits, so the files are the same bytes
+ * with batching on or off (jobs threads x 4 lanes). The audits go in the
+ * same groups (gd_audit_cases_stream: the energy and half-step solves of
+ * the group in the lanes), and a sensitivity case's variations go in the
+ * lanes eight at a time (gd_sensitivity_run_case_lanes).
+ *
  * Not here: printing (the progress callback says what happens), figures,
  * the report and the animation (render/, driven by the CLI).
  */
@@ -50,6 +59,7 @@
 #include "gd_analysis_output.h"
 #include "gd_parallel.h"
 #include "gd_pipeline.h"
+#include "geardyn/solve.h"
 #include "gd_sensitivity.h"
 #include "gd_sha256.h"
 #include "gd_rating_output.h"
@@ -77,6 +87,15 @@ void gd_study_options_default(gd_study_options *opt)
     opt->stride = 0;
     opt->window = GD_WINDOW_RECT;
     opt->jobs = 1;
+    /* GD_BATCH_LANES: anything but a lane width is refused by
+     * gd_study_run, naming the variable. */
+    const char *lanes = getenv("GD_BATCH_LANES");
+    opt->batch_lanes = 0;
+    if (lanes != NULL && *lanes != '\0') {
+        char *end;
+        const long v = strtol(lanes, &end, 10);
+        opt->batch_lanes = *end == '\0' && v >= 0 && v <= 8 ? (int)v : -1;
+    }
 }
 
 /* Every case of the file resolved (with the stride override). */
@@ -422,6 +441,8 @@ static cJSON *provenance_json(const char *input, const gd_model *models, size_t 
     return gd_json_finish(root, good);
 }
 
+#define GD_STUDY_LANES_MAX GD_PIPELINE_GROUP_MAX
+
 /* The audit loop's items and results (gd_parallel.h: audited on the
  * workers, told and gathered in case order). */
 typedef struct {
@@ -434,6 +455,8 @@ typedef struct {
     gd_audit_result *res;   /* n, by case */
     gd_status *st;
     gd_error *err;
+    int lanes;              /* of the batched RK4 (1: the scalar path) */
+    size_t group;           /* cases per item of the loop */
 } audit_loop;
 
 static void audit_start(size_t i, void *ctx)
@@ -464,17 +487,67 @@ static void audit_done(size_t i, void *ctx)
         tell(a->rep, GD_STUDY_AUDIT_FAILED, i, a->n, a->models[i].spec.id, a->err[i].message);
 }
 
+/* The audit loop's item g: cases g group .. (g + 1) group - 1, those to
+ * audit audited together (gd_audit_cases_stream: their RK4 solves in the
+ * batched lanes); start and done for each, in case order. Each case's
+ * audit_s is the group's time shared equally. */
+static void audit_group_start(size_t g, void *ctx)
+{
+    audit_loop *a = ctx;
+    for (size_t i = g * a->group; i < (g + 1) * a->group && i < a->n; i++)
+        audit_start(i, ctx);
+}
+
+static void audit_group_work(size_t g, int worker, void *ctx)
+{
+    (void)worker;
+    audit_loop *a = ctx;
+    const gd_model *m[GD_STUDY_LANES_MAX] = {NULL};
+    gd_audit_result res[GD_STUDY_LANES_MAX];
+    gd_status st[GD_STUDY_LANES_MAX];
+    gd_error err[GD_STUDY_LANES_MAX];
+    size_t idx[GD_STUDY_LANES_MAX], k = 0;
+    for (size_t i = g * a->group; i < (g + 1) * a->group && i < a->n; i++) {
+        a->audit_s[i] = 0.0;
+        if (!a->ok[i] || a->dup_of[i] >= 0)
+            continue;
+        gd_error_init(&err[k]);
+        m[k] = &a->models[i];
+        idx[k++] = i;
+    }
+    const double t0 = gd_clock_seconds();
+    (void)gd_audit_cases_stream(m, k, a->lanes, res, st, err);
+    const double each = k > 0 ? (gd_clock_seconds() - t0) / (double)k : 0.0;
+    for (size_t j = 0; j < k; j++) {
+        const size_t i = idx[j];
+        a->res[i] = res[j], a->st[i] = st[j], a->err[i] = err[j];
+        a->audit_s[i] = each;
+    }
+}
+
+static void audit_group_done(size_t g, void *ctx)
+{
+    audit_loop *a = ctx;
+    for (size_t i = g * a->group; i < (g + 1) * a->group && i < a->n; i++)
+        audit_done(i, ctx);
+}
+
 /* Audits every written case into DIR/audit.json, jobs at once. */
 static bool run_audit(const reporter *rep, const char *dir, const gd_model *models, size_t n,
-                      const bool *ok, const long *dup_of, double *audit_s, int jobs)
+                      const bool *ok, const long *dup_of, double *audit_s, int jobs, int lanes,
+                      size_t group)
 {
     audit_loop a = {rep, models, n, ok, dup_of, audit_s, calloc(n ? n : 1, sizeof *a.res),
-                    calloc(n ? n : 1, sizeof *a.st), calloc(n ? n : 1, sizeof *a.err)};
+                    calloc(n ? n : 1, sizeof *a.st), calloc(n ? n : 1, sizeof *a.err),
+                    lanes, group};
     gd_error err;
     gd_error_init(&err);
-    const gd_parallel_loop loop = {audit_start, audit_work, audit_done, &a};
+    const gd_parallel_loop loop = lanes == 1
+        ? (gd_parallel_loop){audit_start, audit_work, audit_done, &a}
+        : (gd_parallel_loop){audit_group_start, audit_group_work, audit_group_done, &a};
     bool all = a.res != NULL && a.st != NULL && a.err != NULL &&
-               gd_parallel_run(n, jobs, &loop, &err) == GD_OK;
+               gd_parallel_run(lanes == 1 ? n : (n + group - 1) / group, jobs, &loop,
+                               &err) == GD_OK;
     for (size_t i = 0; all && i < n; i++) {
         /* a twin: its first case's audit under its own id */
         if (!ok[i] || dup_of[i] < 0)
@@ -517,6 +590,7 @@ typedef struct {
     gd_sensitivity_result *res;
     gd_status *st;
     gd_error *err;
+    int lanes;               /* the variations' batched RK4 (1: the scalar path) */
 } sensitivity_loop;
 
 static void sensitivity_start(size_t j, void *ctx)
@@ -531,8 +605,8 @@ static void sensitivity_work(size_t j, int worker, void *ctx)
     (void)worker;
     sensitivity_loop *l = ctx;
     gd_error_init(&l->err[j]);
-    l->st[j] = gd_sensitivity_run_case(l->list, l->models[l->pick[j]].spec.id, &l->res[j],
-                                       &l->err[j]);
+    l->st[j] = gd_sensitivity_run_case_lanes(l->list, l->models[l->pick[j]].spec.id, l->lanes,
+                                             &l->res[j], &l->err[j]);
 }
 
 static void sensitivity_done(size_t j, void *ctx)
@@ -548,7 +622,8 @@ static void sensitivity_done(size_t j, void *ctx)
  * has no study), jobs cases at once. Nothing is written when the file has
  * no [sensitivity]. */
 static bool run_sensitivity(const reporter *rep, const char *dir, const char *casefile,
-                            const gd_model *models, size_t n, const bool *ok, int jobs)
+                            const gd_model *models, size_t n, const bool *ok, int jobs,
+                            int lanes)
 {
     gd_case_list list = {0};
     gd_error err;
@@ -563,7 +638,8 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
     }
     size_t *pick = calloc(n ? n : 1, sizeof *pick);
     sensitivity_loop l = {rep, &list, models, pick, calloc(n ? n : 1, sizeof *l.res),
-                          calloc(n ? n : 1, sizeof *l.st), calloc(n ? n : 1, sizeof *l.err)};
+                          calloc(n ? n : 1, sizeof *l.st), calloc(n ? n : 1, sizeof *l.err),
+                          lanes};
     bool all = pick != NULL && l.res != NULL && l.st != NULL && l.err != NULL;
     size_t picked = 0;
     for (size_t i = 0; i < n && all; i++) {
@@ -625,6 +701,8 @@ typedef struct {
     gd_error *case_err;
     gd_study_outcome *o;
     const long *dup_of;        /* solved once: see the file's comment */
+    int lanes;                 /* of the batched RK4 (1: the scalar path) */
+    size_t group;              /* cases per item of the loop (<= lanes) */
 } case_loop;
 
 static void case_work(size_t i, int worker, void *ctx)
@@ -637,6 +715,31 @@ static void case_work(size_t i, int worker, void *ctx)
      * a failed case gets a folder of derived.json alone. */
     c->ok[i] = gd_pipeline_run_case_ex(&c->models[i], c->dir, c->opt->window, &c->ws[worker],
                                        write_derived, NULL, &c->t[i], &c->case_err[i]) == GD_OK;
+}
+
+/* The loop's item g: cases g group .. (g + 1) group - 1 but the twins,
+ * solved together in the batched RK4's lanes (gd_pipeline_run_group); the
+ * files are case_work's bytes. */
+static void case_group_work(size_t g, int worker, void *ctx)
+{
+    case_loop *c = ctx;
+    const size_t lo = g * c->group, hi = lo + c->group < c->n ? lo + c->group : c->n;
+    const gd_model *m[GD_STUDY_LANES_MAX] = {NULL};
+    gd_pipeline_timing *t[GD_STUDY_LANES_MAX] = {NULL};
+    gd_status st[GD_STUDY_LANES_MAX];
+    gd_error *e[GD_STUDY_LANES_MAX] = {NULL};
+    size_t idx[GD_STUDY_LANES_MAX], k = 0;
+    for (size_t i = lo; i < hi; i++) {
+        gd_error_init(&c->case_err[i]);
+        if (c->dup_of[i] >= 0)
+            continue; /* copied from its twin after the loop */
+        m[k] = &c->models[i], t[k] = &c->t[i], e[k] = &c->case_err[i];
+        idx[k++] = i;
+    }
+    gd_pipeline_run_group(m, k, c->lanes, c->dir, c->opt->window, &c->ws[worker],
+                          write_derived, NULL, t, st, e);
+    for (size_t j = 0; j < k; j++)
+        c->ok[idx[j]] = st[j] == GD_OK;
 }
 
 static void case_done(size_t i, void *ctx)
@@ -659,6 +762,14 @@ static void case_done(size_t i, void *ctx)
         tell(c->rep, GD_STUDY_FILE_FAILED, i, c->n, c->models[i].spec.id, derr.message);
         o->side_ok = false;
     }
+}
+
+/* case_done for each case of item g. */
+static void case_group_done(size_t g, void *ctx)
+{
+    case_loop *c = ctx;
+    for (size_t i = g * c->group; i < (g + 1) * c->group && i < c->n; i++)
+        case_done(i, ctx);
 }
 
 /* case_done for a twin, after its copy. */
@@ -703,9 +814,14 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
         goto done;
     }
     find_duplicates(models, n, dup_of);
-    case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o, dup_of};
-    const gd_parallel_loop loop = {NULL, case_work, case_done, &c};
-    if (ws == NULL || gd_parallel_run(n, jobs, &loop, err) != GD_OK) {
+    const int lanes = opt->batch_lanes == 0 ? GD_BATCH_LANES_DEFAULT : opt->batch_lanes;
+    /* Groups of up to `lanes` cases, but no fewer groups than threads. */
+    const size_t per_job = (n + (size_t)jobs - 1) / (size_t)jobs;
+    const size_t group = per_job < (size_t)lanes ? (per_job ? per_job : 1) : (size_t)lanes;
+    case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o, dup_of, lanes, group};
+    const gd_parallel_loop loop = {NULL, lanes == 1 ? case_work : case_group_work,
+                                   lanes == 1 ? case_done : case_group_done, &c};
+    if (ws == NULL || gd_parallel_run((n + group - 1) / group, jobs, &loop, err) != GD_OK) {
         st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", dir);
         free(ws);
         free(dup_of);
@@ -735,9 +851,9 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     }
 
     double ta = gd_clock_seconds();
-    bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs);
+    bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs, lanes, group);
     double tb = gd_clock_seconds();
-    side = run_sensitivity(rep, dir, casefile, models, n, ok, jobs) && side;
+    side = run_sensitivity(rep, dir, casefile, models, n, ok, jobs, lanes) && side;
     double tc = gd_clock_seconds();
     o->audit_s = tb - ta;
     o->sensitivity_s = tc - tb;
@@ -779,6 +895,10 @@ gd_status gd_study_run(const char *casefile, const gd_study_options *opt,
     size_t n = 0;
     gd_report_settings settings;
     gd_report_settings_default(&settings);
+    const int lanes = opt->batch_lanes;
+    if (lanes != 0 && lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8)
+        return gd_error_set(err, GD_ERR_INPUT, "batch lanes %d (GD_BATCH_LANES or "
+                            "gd_study_options.batch_lanes: 0, 1, 2, 4 or 8)", lanes);
     gd_status st = load_models(casefile, opt, &models, &n, &settings, err);
     if (st != GD_OK)
         return st;
