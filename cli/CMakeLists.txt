@@ -10,6 +10,7 @@ add_executable(geardyn
   gd_cli_animate.c
   gd_cli_report.c gd_cli_report_anim.c
   gd_cli_gl.c
+  gd_cli_shard.c
 )
 target_compile_options(geardyn PRIVATE ${GD_WARNINGS})
 # No OpenGL: the 3D renderer is the module geardyn_gl, loaded by

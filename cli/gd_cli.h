@@ -36,6 +36,7 @@ typedef struct {
     const char *spectrum_scale; /* --spectrum-scale (report): linear, db, log; NULL: linear */
     bool fail_on_review;    /* --fail-on-review (report): a failed review verdict is exit 3 */
     bool pdf;               /* --pdf (report): also DIR/report.pdf by headless Chromium */
+    const char *shard;      /* --shard (run): "K/N" or "slurm", NULL: the whole file */
     const char *command;    /* "run", "report" ...: what the checks count */
 } gd_cli_options;
 
@@ -46,7 +47,7 @@ typedef gd_pipeline_timing gd_cli_case_timing;
 /* Parses argv[first..] into opt. Known options per subcommand are given as
  * a string of letters: o(ut) c(ase) s(tride) f(rom) F(rames) S(ize) q(uiet)
  * w(indow) m(ax-steps) r (--no-response) j(obs) V(iew) P (--spectrum-scale)
- * R (--fail-on-review) D (--pdf).
+ * R (--fail-on-review) D (--pdf) Z (--shard).
  * Prints a one-line error and returns false on a bad option. */
 bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
                   const char *command, gd_cli_options *opt);
@@ -104,6 +105,12 @@ const gdr_gl_module *gd_cli_gl(gd_error *err);
 void gd_cli_gl_release_caches(void);
 
 int gd_cli_run(int argc, char **argv);
+
+/* gd_cli_shard.c. `geardyn run CASEFILE --shard K/N|slurm` (opt parsed by
+ * gd_cli_run): the shard's items into opt->out_dir with shard.json. */
+int gd_cli_run_shard(const gd_cli_options *opt);
+/* `geardyn merge DIR... --out DIR`. */
+int gd_cli_merge(int argc, char **argv);
 
 /* gd_cli_sweeps.c. The case file read into *out and its sweeps checked
  * (every point's model resolved; none with --case): false after a one-line

@@ -91,6 +91,7 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
         else if (strcmp(a, "--spectrum-scale") == 0) letter = 'P';
         else if (strcmp(a, "--fail-on-review") == 0) letter = 'R';
         else if (strcmp(a, "--pdf") == 0) letter = 'D';
+        else if (strcmp(a, "--shard") == 0) letter = 'Z';
         else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "geardyn %s: unknown option '%s' (see geardyn --help)\n", command, a);
             return false;
@@ -124,6 +125,7 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
         case 'o': opt->out_dir = value; break;
         case 'c': opt->case_id = value; break;
         case 'f': opt->from_dir = value; break;
+        case 'Z': opt->shard = value; break; /* K/N checked by gd_cli_run_shard */
         case 'V':
             if (strcmp(value, "pair") != 0 && strcmp(value, "mesh") != 0) {
                 fprintf(stderr, "geardyn %s: --view %s: must be pair or mesh\n", command, value);

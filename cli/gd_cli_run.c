@@ -70,8 +70,10 @@ static void print_one(size_t i, void *ctx)
 int gd_cli_run(int argc, char **argv)
 {
     gd_cli_options opt;
-    if (!gd_cli_parse(argc, argv, 2, "ocsqwmrj", "run", &opt))
+    if (!gd_cli_parse(argc, argv, 2, "ocsqwmrjZ", "run", &opt))
         return GD_EXIT_USAGE;
+    if (opt.shard != NULL) /* the study's items of one shard (gd_cli_shard.c) */
+        return gd_cli_run_shard(&opt);
     /* The file's sweeps, read (and checked) before anything is solved; the
      * cases are read again with their models below. */
     gd_case_list sweeps;

@@ -22,6 +22,11 @@ static const char usage_text[] =
     "      solve every case of CASEFILE (or only ID) and write per case\n"
     "      DIR/<id>/params.json, response.csv, summary.json (the contract),\n"
     "      spectrum.csv and modes.json (DIR: out)\n"
+    "  run CASEFILE --shard K/N|slurm [--out DIR] [--jobs N] ...\n"
+    "      solve shard K (0-based) of N of the study: its cases, audits,\n"
+    "      sensitivity and sweeps, with DIR/shard.json\n"
+    "  merge DIR... --out DIR\n"
+    "      join the folders of all N shards into one results folder\n"
     "  animate CASEFILE [--case ID] [--frames N] [--size WxH] [--view V]\n"
     "      [--out DIR] [--max-steps N]\n"
     "      render the tooth contact of one case (the first without --case) over\n"
@@ -52,6 +57,8 @@ static const char usage_text[] =
     "  --max-steps N refuse a case of more than N integration steps (default\n"
     "                1e9, about 2 minutes of RK4; at most 1e11)\n"
     "  --no-response run: no response.csv (solver.write_response = false)\n"
+    "  --shard K/N   run: only shard K (0..N-1) of N; slurm: K and N from\n"
+    "                SLURM_ARRAY_TASK_ID, _MIN and _COUNT\n"
     "  --jobs N      run, report: solve N cases at once (default: the online\n"
     "                cores; at most 256); the files are the same bytes\n"
     "  --quiet       no per-case lines on stderr\n"
@@ -97,7 +104,33 @@ static const struct {
      "examples:\n"
      "  geardyn run examples/paper.ini\n"
      "  geardyn run examples/paper.ini --case helix-18 --out /tmp/h18\n"
-     "  geardyn run examples/paper.ini --window hann --jobs 2 --no-response\n"},
+     "  geardyn run examples/paper.ini --window hann --jobs 2 --no-response\n"
+     "  geardyn run examples/paper.ini --shard 0/3 --out /tmp/s0\n"
+     "\n"
+     "--shard K/N solves only shard K (0-based) of N of the study that\n"
+     "geardyn report would solve (cases with derived.json, their audit, the\n"
+     "sensitivity of each study's middle case, the sweeps) into DIR with\n"
+     "DIR/shard.json; --shard slurm takes K and N from a Slurm job array\n"
+     "(SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_COUNT).\n"
+     "geardyn merge joins the N folders. --case and --no-response do not\n"
+     "apply to --shard.\n"},
+    {"merge",
+     "usage: geardyn merge DIR... --out DIR [--quiet]\n"
+     "\n"
+     "Joins the folders of every shard of one study (geardyn run --shard K/N)\n"
+     "into one results folder, the same bytes as the study run in one process\n"
+     "(provenance.json apart), for geardyn report --from. Refuses (exit 2,\n"
+     "nothing written) shards of different case files or geardyn versions,\n"
+     "of different N, two folders of one shard, a missing shard, and a\n"
+     "folder without shard.json or without a folder its shard.json lists.\n"
+     "\n"
+     "options:\n"
+     "  --out DIR     the merged results folder (required; -o DIR too)\n"
+     "  --quiet       no closing line on stderr\n"
+     "\n"
+     "examples:\n"
+     "  geardyn merge /tmp/s0 /tmp/s1 /tmp/s2 --out /tmp/all\n"
+     "  geardyn merge shards/* --out results && geardyn report --from results\n"},
     {"report",
      "usage: geardyn report CASEFILE [--out DIR] [--stride N] [--window W] [--max-steps N]\n"
      "                      [--jobs N] [--quiet]\n"
@@ -214,6 +247,8 @@ int main(int argc, char **argv)
         return gd_cli_animate(argc, argv);
     if (strcmp(cmd, "modes") == 0)
         return gd_cli_modes(argc, argv);
+    if (strcmp(cmd, "merge") == 0)
+        return gd_cli_merge(argc, argv);
     if (strcmp(cmd, "report") == 0) {
         return gd_cli_report(argc, argv);
     }

@@ -53,6 +53,7 @@
 #include "gd_sensitivity.h"
 #include "gd_sha256.h"
 #include "gd_study_derived.h"
+#include "gd_study_parts.h"
 #include "geardyn/casefile.h"
 #include "geardyn/solve.h"
 #include "geardyn/version.h"
@@ -801,4 +802,49 @@ gd_status gd_study_run(const char *casefile, const gd_study_options *opt,
         gd_model_fini(&models[i]);
     free(models);
     return st;
+}
+
+/* ---- the parts a partial run calls (gd_study_parts.h) ------------------ */
+
+gd_status gd_study_load_models(const char *casefile, const gd_study_options *opt,
+                               gd_model **models, size_t *count, gd_report_settings *settings,
+                               gd_error *err)
+{
+    return load_models(casefile, opt, models, count, settings, err);
+}
+
+gd_status gd_study_copy_file(const char *from, const char *to, gd_error *err)
+{
+    return copy_file(from, to, err);
+}
+
+gd_status gd_study_write_report_settings(const char *dir, const gd_report_settings *s,
+                                         gd_error *err)
+{
+    return write_report_settings(dir, s, err);
+}
+
+void gd_study_find_duplicates(const gd_model *models, size_t n, long *dup_of)
+{
+    find_duplicates(models, n, dup_of);
+}
+
+gd_status gd_study_copy_case(const char *dir, const char *from, const gd_model *m,
+                             gd_error *err)
+{
+    return copy_case(dir, from, m, err);
+}
+
+gd_status gd_study_extra_derived(const char *folder, const gd_model *m, void *ctx,
+                                 gd_error *err)
+{
+    return write_derived(folder, m, ctx, err);
+}
+
+cJSON *gd_study_provenance_json(const char *input, const gd_model *models, size_t n,
+                                const long *dup_of, const gd_pipeline_timing *t, const bool *ok,
+                                const gd_error *case_err, const double *audit_s,
+                                const gd_study_outcome *o)
+{
+    return provenance_json(input, models, n, dup_of, t, ok, case_err, audit_s, o);
 }

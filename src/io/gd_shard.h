@@ -1,0 +1,71 @@
+/* gd_shard.h — the work items of a case file one at a time, for a driver
+ * that hands them out itself (cli/gd_cli_mpi.c: rank 0 gives items to the
+ * ranks as they ask) as well as for gd_shard_run (geardyn/shard.h, whose
+ * comment says what an item is). An item writes its folders into a results
+ * folder and gives back its fragment: a JSON tree of what the study-level
+ * files need from it (its cases' audit entries, sensitivity entries and
+ * provenance entries, its sweep's outcome). gd_shard_assemble writes
+ * audit.json, sensitivity.json and provenance.json from every item's
+ * fragment. Not here: who runs which item.
+ */
+#ifndef GD_SHARD_H
+#define GD_SHARD_H
+
+#include <limits.h>
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "gd_sha256.h"
+#include "geardyn/casefile.h"
+#include "geardyn/model.h"
+#include "geardyn/spectrum.h"
+#include "geardyn/study.h"
+
+struct cJSON;
+
+typedef struct {
+    bool sweep;           /* a [sweep NAME]; else a case and its twins */
+    size_t index;         /* the first case's index, or the sweep's */
+} gd_shard_item;
+
+typedef struct {
+    char casefile[PATH_MAX];
+    gd_study_options opt;
+    gd_model *models;
+    size_t n;
+    long *dup_of;          /* [n] gd_study_find_duplicates */
+    bool *middle;          /* [n] a study's middle case (its sensitivity) */
+    gd_case_list list;     /* the file as read: sweeps, [sensitivity] */
+    gd_report_settings settings;
+    gd_shard_item *items;
+    size_t n_items;
+    char sha256[GD_SHA256_HEX_SIZE];
+} gd_shard_plan;
+
+/* Reads and resolves casefile (bad input: GD_ERR_INPUT naming file, line
+ * or case) and enumerates its items. */
+gd_status gd_shard_plan_make(const char *casefile, const gd_study_options *opt,
+                             gd_shard_plan *p, gd_error *err);
+void gd_shard_plan_fini(gd_shard_plan *p);
+
+/* dir/case.ini, dir/cases.json, dir/report_settings.json. */
+gd_status gd_shard_write_common(const gd_shard_plan *p, const char *dir, gd_error *err);
+
+/* Runs item k into dir (jobs: threads inside the item, a sweep's
+ * directions; *ws: the caller's spectrum workspace) and returns its
+ * fragment; NULL only out of memory (err). *ok: every file written. */
+struct cJSON *gd_shard_item_run(const gd_shard_plan *p, size_t k, const char *dir, int jobs,
+                                gd_spectrum **ws, bool *ok, gd_error *err);
+
+/* dir/audit.json, dir/sensitivity.json (when has_sensitivity) and
+ * dir/provenance.json from the fragments of all n_items items (in any
+ * order; each once) of a file of n_cases cases; prov_head: a provenance
+ * tree whose geardyn_version, input_path and input_sha256 are used. */
+gd_status gd_shard_assemble(const char *dir, struct cJSON *const *fragments, size_t n_items,
+                            size_t n_cases, bool has_sensitivity, const struct cJSON *prov_head,
+                            gd_error *err);
+
+/* A provenance tree with no case (the head gd_shard_assemble takes). */
+struct cJSON *gd_shard_provenance_head(const gd_shard_plan *p);
+
+#endif
