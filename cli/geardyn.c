@@ -105,7 +105,6 @@ static const struct {
      "  geardyn run examples/paper.ini\n"
      "  geardyn run examples/paper.ini --case helix-18 --out /tmp/h18\n"
      "  geardyn run examples/paper.ini --window hann --jobs 2 --no-response\n"
-     "  geardyn run examples/paper.ini --shard 0/3 --out /tmp/s0\n"
      "\n"
      "--shard K/N solves only shard K (0-based) of N of the study that\n"
      "geardyn report would solve (cases with derived.json, their audit, the\n"
@@ -113,7 +112,7 @@ static const struct {
      "DIR/shard.json; --shard slurm takes K and N from a Slurm job array\n"
      "(SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_COUNT).\n"
      "geardyn merge joins the N folders. --case and --no-response do not\n"
-     "apply to --shard.\n"},
+     "apply to --shard. E.g. --shard 0/3 --out /tmp/s0.\n"},
     {"merge",
      "usage: geardyn merge DIR... --out DIR [--quiet]\n"
      "\n"

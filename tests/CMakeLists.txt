@@ -42,6 +42,7 @@ include(library.cmake)     # public headers, libgeardyn.so exports, install
 include(kill.cmake)        # geardyn run killed with SIGKILL: folders whole or absent
 include(jobs.cmake)       # --jobs: parallel cases, the same bytes as one thread
 include(sweep.cmake)      # speed sweeps with continuation
+include(shard.cmake)      # shards of a study and their merge; MPI when GD_MPI
 if(GD_FAULT_INJECTION)
   include(fault.cmake)     # geardyn under injected allocation and I/O failures
 endif()
