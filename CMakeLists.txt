@@ -32,6 +32,7 @@ if(GD_SANITIZE)
 endif()
 # The failure-injection tests (tests/fault.cmake): an instrumented
 # geardyn_faulty and the tests that fail its N-th allocation or I/O call.
+option(GD_MPI "Build geardyn with MPI (Open MPI, pkg-config ompi-c): mpirun -np N geardyn run" OFF)
 option(GD_FAULT_INJECTION "Build geardyn_faulty and the failure-injection tests" OFF)
 string(REPLACE ";" " " GD_SANITIZE_FLAGS_STRING "${GD_SANITIZE_FLAGS}")
 # libFuzzer targets (tests/fuzz): clang only. Every object gets the

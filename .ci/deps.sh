@@ -9,6 +9,7 @@ packages="build-essential cmake pkg-config
   libcairo2-dev libpango1.0-dev libpng-dev fonts-dejavu-core
   libosmesa6-dev libcglm-dev libwebp-dev
   chromium
+  libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev"
 missing=""
 for p in $packages; do

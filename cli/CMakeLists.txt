@@ -24,6 +24,14 @@ target_compile_definitions(geardyn PRIVATE
   GD_GL_MODULE_INSTALL_REL="${GD_GL_MODULE_INSTALL_REL}"
   GD_GL_MODULE_BUILD="$<TARGET_FILE:geardyn_gl>")
 add_dependencies(geardyn geardyn_gl)
+# -DGD_MPI=ON: `mpirun -np N geardyn run` spreads the study over the ranks
+# (gd_cli_mpi.c); the default build needs no MPI.
+if(GD_MPI)
+  pkg_check_modules(MPI REQUIRED IMPORTED_TARGET ompi-c)
+  target_sources(geardyn PRIVATE gd_cli_mpi.c)
+  target_compile_definitions(geardyn PRIVATE GD_MPI=1)
+  target_link_libraries(geardyn PRIVATE PkgConfig::MPI Threads::Threads)
+endif()
 # build/geardyn, where the README's Quick start runs it.
 set_target_properties(geardyn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS geardyn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

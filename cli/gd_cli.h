@@ -111,6 +111,13 @@ int gd_cli_run(int argc, char **argv);
 int gd_cli_run_shard(const gd_cli_options *opt);
 /* `geardyn merge DIR... --out DIR`. */
 int gd_cli_merge(int argc, char **argv);
+#ifdef GD_MPI
+/* gd_cli_mpi.c (-DGD_MPI=ON). Whether this process was started by mpirun
+ * (or another MPI launcher); then gd_cli_mpi_run runs the study's items
+ * over the ranks and returns this rank's exit status. */
+bool gd_cli_mpi_launched(void);
+int gd_cli_mpi_run(const gd_cli_options *opt);
+#endif
 
 /* gd_cli_sweeps.c. The case file read into *out and its sweeps checked
  * (every point's model resolved; none with --case): false after a one-line

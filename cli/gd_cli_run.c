@@ -72,6 +72,10 @@ int gd_cli_run(int argc, char **argv)
     gd_cli_options opt;
     if (!gd_cli_parse(argc, argv, 2, "ocsqwmrjZ", "run", &opt))
         return GD_EXIT_USAGE;
+#ifdef GD_MPI
+    if (gd_cli_mpi_launched()) /* under mpirun: the items over the ranks */
+        return gd_cli_mpi_run(&opt);
+#endif
     if (opt.shard != NULL) /* the study's items of one shard (gd_cli_shard.c) */
         return gd_cli_run_shard(&opt);
     /* The file's sweeps, read (and checked) before anything is solved; the

@@ -16,7 +16,11 @@
  *   slurm without SLURM_ARRAY_TASK_ID, slurm out of the array's range,
  *   --shard with --case; --shard slurm with SLURM_ARRAY_TASK_ID=3,
  *   SLURM_ARRAY_TASK_MIN=1, SLURM_ARRAY_TASK_COUNT=3 is shard 2 of 3;
- * - geardyn merge --help: its usage line and two examples.
+ * - geardyn merge --help: its usage line and two examples;
+ * - built with GD_MPI: `mpirun -np 2 --oversubscribe` (and
+ *   --allow-run-as-root when root) of the same file writes the folder of
+ *   the one-process study, byte for byte (diff -r, provenance.json apart),
+ *   with no rank's folder left in it; -np 3 too.
  * About 15 s (the merged report draws every figure): slow.
  */
 #define _GNU_SOURCE /* mkdtemp */
@@ -28,6 +32,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cjson/cJSON.h>
 
@@ -328,6 +333,32 @@ static void test_merge_help(void **state)
     free(out);
 }
 
+#ifdef GD_TEST_MPI
+static void test_mpirun_equals_one_process(void **state)
+{
+    (void)state;
+    /* the reference of the first test */
+    assert_true(exists("ref/audit.json"));
+    static const int np[] = {2, 3};
+    for (size_t i = 0; i < 2; i++) {
+        char cmd[2048];
+        snprintf(cmd, sizeof cmd,
+                 "cd '%s' && '%s' -np %d --oversubscribe %s '%s' run s.ini --out mpi%d --quiet "
+                 ">/dev/null 2>mpi.txt", work, GD_TEST_MPIRUN, np[i],
+                 geteuid() == 0 ? "--allow-run-as-root" : "", GD_GEARDYN_EXE, np[i]);
+        int st = system(cmd);
+        assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+        char sub[64];
+        snprintf(sub, sizeof sub, "mpi%d/.rank-0", np[i]);
+        assert_false(exists(sub));
+        snprintf(cmd, sizeof cmd, "diff -r -x provenance.json '%s/mpi%d' '%s/ref'", work, np[i],
+                 work);
+        st = system(cmd);
+        assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    }
+}
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -335,6 +366,9 @@ int main(void)
         cmocka_unit_test(test_merge_refusals),
         cmocka_unit_test(test_shard_option_errors),
         cmocka_unit_test(test_merge_help),
+#ifdef GD_TEST_MPI
+        cmocka_unit_test(test_mpirun_equals_one_process),
+#endif
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

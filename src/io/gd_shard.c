@@ -319,6 +319,34 @@ cJSON *gd_shard_item_run(const gd_shard_plan *p, size_t k, const char *dir, int 
     return frag;
 }
 
+/* Every number of node as a raw node of its shortest exact text. */
+static bool exact_numbers(cJSON *node)
+{
+    for (cJSON *c = node; c != NULL; c = c->next) {
+        if (cJSON_IsNumber(c)) {
+            char text[GD_JSON_NUMBER_MAX];
+            gd_json_format_number(text, c->valuedouble);
+            char *copy = malloc(strlen(text) + 1);
+            if (copy == NULL)
+                return false;
+            strcpy(copy, text);
+            c->type = cJSON_Raw;
+            c->valuestring = copy;
+        }
+        if (c->child != NULL && !exact_numbers(c->child))
+            return false;
+    }
+    return true;
+}
+
+char *gd_shard_fragment_text(const cJSON *frag)
+{
+    cJSON *copy = cJSON_Duplicate(frag, 1);
+    char *text = copy != NULL && exact_numbers(copy) ? cJSON_PrintUnformatted(copy) : NULL;
+    cJSON_Delete(copy);
+    return text;
+}
+
 /* ---- the study-level files ---------------------------------------------- */
 
 static double number_of(const cJSON *o, const char *key)

@@ -65,6 +65,16 @@ gd_status gd_shard_assemble(const char *dir, struct cJSON *const *fragments, siz
                             size_t n_cases, bool has_sensitivity, const struct cJSON *prov_head,
                             gd_error *err);
 
+/* Item frag's folders, written into from_dir, put into out_dir (each
+ * committed whole, gd_casedir.h; hard links where the filesystem allows)
+ * and then removed from from_dir. */
+gd_status gd_shard_take_item(const struct cJSON *frag, const char *from_dir,
+                             const char *out_dir, gd_error *err);
+
+/* frag as text whose numbers read back bitwise (gd_json.h's numbers;
+ * cJSON's own printer rounds), for sending; malloc'd, NULL out of memory. */
+char *gd_shard_fragment_text(const struct cJSON *frag);
+
 /* A provenance tree with no case (the head gd_shard_assemble takes). */
 struct cJSON *gd_shard_provenance_head(const gd_shard_plan *p);
 

@@ -235,6 +235,56 @@ static void copy_folder(const char *name, bool required, void *ctx)
         gd_casedir_abort(&cd);
 }
 
+/* Removes dir/name/ as copy_tree made it: its files and one level of
+ * folders. */
+static void remove_tree(const char *dir, const char *name)
+{
+    char path[GD_ATOMIC_PATH_MAX];
+    if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path)
+        return;
+    DIR *d = opendir(path);
+    if (d == NULL)
+        return;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        char sub[GD_ATOMIC_PATH_MAX];
+        struct stat sb;
+        if ((size_t)snprintf(sub, sizeof sub, "%s/%s", path, e->d_name) >= sizeof sub ||
+            lstat(sub, &sb) != 0)
+            continue;
+        if (S_ISDIR(sb.st_mode))
+            remove_tree(path, e->d_name);
+        else
+            unlink(sub);
+    }
+    closedir(d);
+    rmdir(path);
+}
+
+typedef struct {
+    const char *from;
+} remove_ctx;
+
+static void remove_folder(const char *name, bool required, void *ctx)
+{
+    (void)required;
+    remove_tree(((remove_ctx *)ctx)->from, name);
+}
+
+gd_status gd_shard_take_item(const cJSON *frag, const char *from_dir, const char *out_dir,
+                             gd_error *err)
+{
+    copy_ctx c = {from_dir, out_dir, GD_OK, err};
+    each_folder(frag, copy_folder, &c);
+    if (c.st == GD_OK) {
+        remove_ctx r = {from_dir};
+        each_folder(frag, remove_folder, &r);
+    }
+    return c.st;
+}
+
 gd_status gd_shard_merge(const char *const *dirs, size_t n, const char *out_dir, gd_error *err)
 {
     if (n == 0)
