@@ -10,3 +10,8 @@ if(GD_MPI)
   find_program(GD_MPIRUN NAMES mpirun mpiexec REQUIRED)
   target_compile_definitions(test_shard PRIVATE GD_TEST_MPI=1 GD_TEST_MPIRUN="${GD_MPIRUN}")
 endif()
+# examples/slurm/submit.sh with a stand-in sbatch: three shards, the merge
+# and the report (about 10 s): slow.
+add_test(NAME slurm_examples COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_slurm_examples.sh
+         $<TARGET_FILE:geardyn> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_examples PROPERTIES LABELS slow)
