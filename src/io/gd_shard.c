@@ -84,10 +84,10 @@ gd_status gd_shard_plan_make(const char *casefile, const gd_study_options *opt,
         }
         p->middle[i] = pos == count / 2;
         if (p->dup_of[i] < 0)
-            p->items[p->n_items++] = (gd_shard_item){false, i};
+            p->items[p->n_items++] = (gd_shard_item){GD_SHARD_CASES, i};
     }
     for (size_t s = 0; s < p->list.n_sweeps; s++)
-        p->items[p->n_items++] = (gd_shard_item){true, s};
+        p->items[p->n_items++] = (gd_shard_item){GD_SHARD_SWEEP, s};
     return GD_OK;
 }
 
@@ -312,8 +312,11 @@ cJSON *gd_shard_item_run(const gd_shard_plan *p, size_t k, const char *dir, int 
                          gd_spectrum **ws, bool *ok, gd_error *err)
 {
     *ok = true;
-    cJSON *frag = p->items[k].sweep ? sweep_item(p, k, dir, jobs, ok, err)
-                                    : cases_item(p, k, dir, ws, ok, err);
+    cJSON *frag = NULL;
+    switch (p->items[k].kind) {
+    case GD_SHARD_CASES: frag = cases_item(p, k, dir, ws, ok, err); break;
+    case GD_SHARD_SWEEP: frag = sweep_item(p, k, dir, jobs, ok, err); break;
+    }
     if (frag == NULL)
         *ok = false;
     return frag;
@@ -519,11 +522,12 @@ static void shard_done(size_t j, void *ctx)
     if (l->progress == NULL)
         return;
     const gd_shard_item *it = &l->p->items[l->owned[j]];
-    const char *name = it->sweep ? l->p->list.sweeps[it->index].name
+    const bool sweep = it->kind == GD_SHARD_SWEEP;
+    const char *name = sweep ? l->p->list.sweeps[it->index].name
                                  : l->p->models[it->index].spec.id;
     const char *why = l->ok[j] ? NULL : l->frag[j] == NULL ? l->err[j].message
                                                          : fragment_failure(l->frag[j]);
-    gd_shard_event ev = {l->owned[j], l->done, l->n_owned, name, it->sweep, l->ok[j],
+    gd_shard_event ev = {l->owned[j], l->done, l->n_owned, name, sweep, l->ok[j],
                          why, gd_clock_seconds() - l->t0};
     l->progress(&ev, l->user);
 }
@@ -560,7 +564,7 @@ gd_status gd_shard_run(const char *casefile, const gd_study_options *opt, int sh
     for (size_t k = 0; owned != NULL && k < p.n_items; k++)
         if (k % (size_t)shards == (size_t)shard) {
             owned[n_owned++] = k;
-            n_case_items += !p.items[k].sweep;
+            n_case_items += p.items[k].kind == GD_SHARD_CASES;
         }
     out->owned = n_owned;
     shard_loop l = {&p, dir, owned, n_owned, calloc(n_owned + 1, sizeof(cJSON *)),

@@ -23,8 +23,16 @@
 
 struct cJSON;
 
+/* What an item is. A kind is added here (and in gd_shard_item_run, its
+ * fragment read by gd_shard_assemble) for more work of a case file, e.g.
+ * a block of Monte Carlo samples whose rows the assembly would join. */
+typedef enum {
+    GD_SHARD_CASES,       /* a case and its twins */
+    GD_SHARD_SWEEP        /* a [sweep NAME], both directions */
+} gd_shard_item_kind;
+
 typedef struct {
-    bool sweep;           /* a [sweep NAME]; else a case and its twins */
+    gd_shard_item_kind kind;
     size_t index;         /* the first case's index, or the sweep's */
 } gd_shard_item;
 
