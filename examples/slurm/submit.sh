@@ -16,11 +16,13 @@ mkdir -p logs
 # --parsable: sbatch prints the job id alone.
 array_id=$(CASEFILE="$CASEFILE" GEARDYN_SCRATCH="${GEARDYN_SCRATCH:-}" sbatch --parsable --export=ALL --array="0-$((N - 1))" \
     "$here/array.sbatch")
+array_id=${array_id%%;*} # --parsable prints "id;cluster" on a federation
 scratch=${GEARDYN_SCRATCH:-/scratch/$USER/geardyn}
 SHARDS=$scratch/$array_id/shards
 RESULTS=${3:-$scratch/$array_id/results}
 # the array's tasks were given SHARDS from the same job id (array.sbatch)
 merge_id=$(SHARDS="$SHARDS" RESULTS="$RESULTS" sbatch --parsable --export=ALL \
     --dependency="afterok:$array_id" "$here/merge.sbatch")
+merge_id=${merge_id%%;*}
 echo "shards: job array $array_id (N = $N) into $SHARDS"
 echo "merge and report: job $merge_id into $RESULTS (after every shard succeeded)"
