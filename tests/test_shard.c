@@ -11,7 +11,8 @@
  * - merge refuses, exit 2, word for word and writing nothing: a shard of
  *   another case file, a missing shard, two folders of one shard, shards
  *   of different N, a folder without shard.json, a folder without a case
- *   folder its shard.json lists, no --out;
+ *   folder its shard.json lists, a folder whose case.ini is not the file
+ *   its shard.json names, no --out;
  * - --shard errors word for word (exit 2, nothing written): 3/3, 1/0, x,
  *   slurm without SLURM_ARRAY_TASK_ID, slurm out of the array's range,
  *   --shard with --case; --shard slurm with SLURM_ARRAY_TASK_ID=3,
@@ -268,6 +269,12 @@ static void test_merge_refusals(void **state)
     refused("merge s0 s1 s2y --out x",
             "geardyn merge: s2y: an incomplete shard: s2y/helix-25/ is missing (its shard.json "
             "lists it)\n");
+    assert_int_equal(sh("cp -r '%s/s2' '%s/s2z' && echo '# changed' >> '%s/s2z/case.ini'", work),
+                     0);
+    snprintf(want, sizeof want,
+             "geardyn merge: s2z: an incomplete shard: s2z/case.ini is not the case file its "
+             "shard.json names (sha256 %.12s...)\n", hs);
+    refused("merge s0 s1 s2z --out x", want);
     refused("merge s0 s1 s2",
             "geardyn merge: --out DIR is required (usage: geardyn merge DIR... --out DIR)\n");
 }

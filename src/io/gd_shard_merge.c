@@ -30,6 +30,7 @@
 
 #include "gd_atomic_file.h"
 #include "gd_casedir.h"
+#include "gd_sha256.h"
 #include "gd_shard.h"
 #include "gd_study_parts.h"
 
@@ -371,6 +372,15 @@ gd_status gd_shard_merge(const char *const *dirs, size_t n, const char *out_dir,
             if (access(path, R_OK) != 0)
                 st = gd_error_set(err, GD_ERR_INPUT, "%s: an incomplete shard: %s is missing",
                                   m[i].dir, path);
+            char hex[GD_SHA256_HEX_SIZE];
+            gd_error e;
+            gd_error_init(&e);
+            /* case.ini is the copy merged: it must be the file shard.json names */
+            if (st == GD_OK && q == 0 &&
+                (gd_sha256_file_hex(path, hex, &e) != GD_OK || strcmp(hex, m[i].sha) != 0))
+                st = gd_error_set(err, GD_ERR_INPUT, "%s: an incomplete shard: %s is not the "
+                                  "case file its shard.json names (sha256 %.12s...)", m[i].dir,
+                                  path, m[i].sha);
         }
     /* Checked: now the folder. */
     if (st == GD_OK)
