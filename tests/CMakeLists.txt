@@ -43,6 +43,7 @@ include(kill.cmake)        # geardyn run killed with SIGKILL: folders whole or a
 include(jobs.cmake)       # --jobs: parallel cases, the same bytes as one thread
 include(sweep.cmake)      # speed sweeps with continuation
 include(shard.cmake)      # shards of a study and their merge; MPI when GD_MPI
+include(montecarlo.cmake) # Monte Carlo tolerance studies
 if(GD_FAULT_INJECTION)
   include(fault.cmake)     # geardyn under injected allocation and I/O failures
 endif()

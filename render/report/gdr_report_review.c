@@ -1,6 +1,7 @@
 /* gdr_report_review.c — the report's chapters that any case file gets:
  * the design-review summary at the top (gdr_review.h: the numbers and
- * their badges), one chapter per study that is not one of the paper's
+ * their badges; when some case has a rating.json, a column and a finding
+ * of its smallest safety factors, gdr_report_rating.c having the rest), one chapter per study that is not one of the paper's
  * (its cases against the keys it varies, and every figure of the study),
  * and one chapter per case outside any study.
  *
@@ -47,12 +48,89 @@ static void review_cell(gdr_buf *b, const char *key, double value, double scale,
     gdr_buf_append(b, "</td>");
 }
 
-static void limits_text(const gdr_review_limits *l, gdr_buf *b)
+static double smaller(double a, double b)
+{
+    return isnan(b) ? a : isnan(a) ? b : fmin(a, b);
+}
+
+/* The smallest S_H and S_F of a rated case under either K_v, with the
+ * rating's badge and a link to its chapter; "—" for a case without one. */
+static void safety_cell(gdr_buf *b, const gdr_review_row *r)
+{
+    gdr_buf_append(b, "<td class=\"num\">");
+    if (r->rating == 0) {
+        gdr_buf_append(b, "—</td>");
+        return;
+    }
+    gdr_buf_append(b, "<a href=\"#rating-");
+    gdr_buf_escape(b, r->case_id);
+    gdr_buf_append(b, "\">");
+    if (r->rating < 0) {
+        gdr_buf_append(b, "unreadable");
+    } else {
+        gdr_buf_number(b, smaller(r->S_H_min_B, r->S_H_min_sim), 3);
+        gdr_buf_append(b, ", ");
+        gdr_buf_number(b, smaller(r->S_F_min_B, r->S_F_min_sim), 3);
+    }
+    gdr_buf_append(b, "</a>");
+    badge(b, r->safety_badge);
+    gdr_buf_append(b, "</td>");
+}
+
+/* "Load capacity: smallest S_H ... (case), smallest S_F ... (case)". */
+static void safety_finding(const gdr_report_ctx *ctx, gdr_buf *b)
+{
+    const gdr_review_row *h = NULL, *f = NULL;
+    double sh = NAN, sf = NAN;
+    size_t unreadable = 0;
+    for (size_t i = 0; i < ctx->res->count; i++) {
+        const gdr_review_row *r = &ctx->rows[i];
+        unreadable += r->rating < 0;
+        if (r->rating <= 0)
+            continue;
+        double vh = smaller(r->S_H_min_B, r->S_H_min_sim), vf = smaller(r->S_F_min_B, r->S_F_min_sim);
+        if (!isnan(vh) && (h == NULL || vh < sh)) {
+            h = r;
+            sh = vh;
+        }
+        if (!isnan(vf) && (f == NULL || vf < sf)) {
+            f = r;
+            sf = vf;
+        }
+    }
+    gdr_buf_append(b, "<li>Load capacity (<a href=\"#rating\">ISO 6336</a>, either dynamic factor):");
+    if (h != NULL) {
+        gdr_buf_append(b, " smallest <var>S</var><sub>H</sub> <strong>");
+        gdr_buf_number(b, sh, 3);
+        gdr_buf_append(b, "</strong> (<span class=\"caseid\">");
+        gdr_buf_escape(b, h->case_id);
+        gdr_buf_append(b, "</span>)");
+    }
+    if (f != NULL) {
+        gdr_buf_append(b, h != NULL ? "," : "");
+        gdr_buf_append(b, " smallest <var>S</var><sub>F</sub> <strong>");
+        gdr_buf_number(b, sf, 3);
+        gdr_buf_append(b, "</strong> (<span class=\"caseid\">");
+        gdr_buf_escape(b, f->case_id);
+        gdr_buf_append(b, "</span>)");
+    }
+    if (unreadable > 0)
+        gdr_buf_printf(b, "%s %zu rating%s could not be read", h != NULL || f != NULL ? ";" : "",
+                       unreadable, unreadable == 1 ? "" : "s");
+    gdr_buf_append(b, ".</li>\n");
+}
+
+static void limits_text(const gdr_review_limits *l, bool rated, gdr_buf *b)
 {
     if (!l->set) {
         gdr_buf_append(b, "<p class=\"limits\">The case file has no <code>[review]</code> section: the "
                           "numbers are shown without verdicts (README, “Design review”, says how to "
-                          "set limits).</p>\n");
+                          "set limits)");
+        if (rated)
+            gdr_buf_append(b, ", but for the safety factors of the rated cases, judged against "
+                              "the minimums commonly required (<a href=\"#rating\">load "
+                              "capacity</a>)");
+        gdr_buf_append(b, ".</p>\n");
         return;
     }
     gdr_buf_append(b, "<p class=\"limits\">Limits of the case file's <code>[review]</code>: ");
@@ -155,7 +233,12 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
         gdr_rep_failed_notes(res, b, NULL, "this report");
         gdr_buf_append(b, "</div>\n");
     }
-    limits_text(lim, b);
+    /* the load capacity's column and finding only when some case is rated
+     * (gdr_report_rating.c) */
+    bool rated = false;
+    for (size_t i = 0; i < res->count && ctx->rows; i++)
+        rated = rated || ctx->rows[i].rating != 0;
+    limits_text(lim, rated, b);
     /* cases solved once for another of the same operating point (provenance.json "same_as") */
     const cJSON *pc;
     bool twin = false;
@@ -211,6 +294,8 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
                               "<span class=\"badge fail\">%zu fail</span>.</li>\n",
                            count[GDR_BADGE_PASS], count[GDR_BADGE_WARN], count[GDR_BADGE_FAIL]);
     }
+    if (rated)
+        safety_finding(ctx, b);
     size_t at = 0, ap = audit_pass(res->audit, &at);
     if (at > 0)
         gdr_buf_printf(b, "<li>Numerics: %zu of %zu <a href=\"#audit\">audit</a> checks pass.</li>\n", ap, at);
@@ -239,8 +324,12 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
                       "<th class=\"num\">contact margin (μm)</th><th class=\"num\">of mean δ (%)</th>"
                       "<th class=\"num\">contact-loss time share (%)</th><th class=\"num\">back-side time share (%)</th>"
                       "<th>periodicity</th><th class=\"num\">nearest resonance (rpm)</th>"
-                      "<th class=\"num\">margin (%)</th><th>verdict</th></tr></thead><tbody>\n");
-    const int failed_span = 11;
+                      "<th class=\"num\">margin (%)</th>");
+    if (rated)
+        gdr_buf_append(b, "<th class=\"num\">smallest <var>S</var><sub>H</sub>, "
+                          "<var>S</var><sub>F</sub></th>");
+    gdr_buf_append(b, "<th>verdict</th></tr></thead><tbody>\n");
+    const int failed_span = rated ? 12 : 11;
     for (size_t i = 0; i < res->count && ctx->rows; i++) {
         const gdr_case_results *c = &res->cases[i];
         const gdr_review_row *r = &ctx->rows[i];
@@ -270,6 +359,8 @@ void gdr_report_sec_summary(gdr_report_ctx *ctx, gdr_buf *b)
         review_cell(b, "resonance_speed_rpm", r->resonance_speed_rpm, 1.0, 4, GDR_BADGE_NONE);
         review_cell(b, "resonance_margin_percent", r->resonance_margin_percent, 1.0, 3,
                     r->resonance_badge);
+        if (rated)
+            safety_cell(b, r);
         gdr_buf_append(b, "<td>");
         if (r->verdict == GDR_BADGE_NONE)
             gdr_buf_append(b, "—");
