@@ -12,8 +12,8 @@
  * MPI_Iprobe and sleeps 2 ms between polls instead of blocking in
  * MPI_Recv, which spins a core in Open MPI.
  *
- * Each rank writes its item folders into DIR/.rank-R/ and rank 0 moves
- * them into DIR at the end (gd_shard_take_item: hard links on a shared
+ * Each rank writes its item folders (and a Monte Carlo block's saved
+ * responses) into DIR/.rank-R/ and rank 0 moves them into DIR at the end (gd_shard_take_item: hard links on a shared
  * filesystem) before it writes audit.json, sensitivity.json and
  * provenance.json from the fragments: a folder is never written into DIR
  * by two processes, and gd_casedir's clean-up of a dead process's
@@ -209,6 +209,20 @@ static int coordinate(const gd_cli_options *opt, const gd_shard_plan *p, int siz
         st = gd_shard_assemble(opt->out_dir, c.frag, p->n_items, p->n,
                                p->list.n_sensitivity > 0, head, &err);
     cJSON_Delete(head);
+    /* the Monte Carlo folders from the blocks' rows (and staged responses) */
+    char (*src)[GD_ATOMIC_PATH_MAX] = calloc(p->n_items + 1, sizeof *src);
+    const char **srcp = calloc(p->n_items + 1, sizeof *srcp);
+    if (st == GD_OK && (src == NULL || srcp == NULL))
+        st = gd_error_set(&err, GD_ERR_NOMEM, "out of memory");
+    for (size_t k = 0; st == GD_OK && k < p->n_items; k++) {
+        snprintf(src[k], sizeof src[k], "%s/.rank-%d", opt->out_dir, c.owner[k]);
+        srcp[k] = src[k];
+    }
+    if (st == GD_OK)
+        st = gd_shard_assemble_montecarlo(&p->list, c.frag, srcp, p->n_items, opt->out_dir,
+                                          true, &err);
+    free(src);
+    free(srcp);
     for (int r = 0; st == GD_OK && r < size; r++) {
         char from[GD_ATOMIC_PATH_MAX];
         snprintf(from, sizeof from, "%s/.rank-%d", opt->out_dir, r);

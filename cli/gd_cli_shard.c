@@ -101,11 +101,10 @@ static void on_item(const gd_shard_event *ev, void *user)
     const shard_print *p = user;
     if (!ev->ok)
         fprintf(stderr, "geardyn: shard %d/%d: %s %s: not written: %s\n", p->k, p->n,
-                ev->sweep ? "sweep" : "case", ev->name, ev->message ? ev->message : "failed");
+                ev->kind, ev->name, ev->message ? ev->message : "failed");
     else if (!p->opt->quiet)
         fprintf(stderr, "geardyn: shard %d/%d: %s %s written (item %zu; %zu of %zu in %.2f s)\n",
-                p->k, p->n, ev->sweep ? "sweep" : "case", ev->name, ev->item, ev->done,
-                ev->owned, ev->elapsed_s);
+                p->k, p->n, ev->kind, ev->name, ev->item, ev->done, ev->owned, ev->elapsed_s);
 }
 
 int gd_cli_run_shard(const gd_cli_options *opt)

@@ -18,8 +18,11 @@
  *   --shard with --case; --shard slurm with SLURM_ARRAY_TASK_ID=3,
  *   SLURM_ARRAY_TASK_MIN=1, SLURM_ARRAY_TASK_COUNT=3 is shard 2 of 3;
  * - geardyn merge --help: its usage line and two examples;
+ * - the same file with a 16-sample [montecarlo] section (saved responses):
+ *   21 items, the samples one per block; 2 shards merged equal the
+ *   one-process study with gd_montecarlo_run's folder byte for byte;
  * - built with GD_MPI: `mpirun -np 2 --oversubscribe` (and
- *   --allow-run-as-root when root) of the same file writes the folder of
+ *   --allow-run-as-root when root) of that file writes the folder of
  *   the one-process study, byte for byte (diff -r, provenance.json apart),
  *   with no rank's folder left in it; -np 3 too.
  * About 15 s (the merged report draws every figure): slow.
@@ -39,6 +42,7 @@
 
 #include "gd_sha256.h"
 #include "geardyn/casefile.h"
+#include "geardyn/montecarlo.h"
 #include "geardyn/study.h"
 #include "geardyn/sweep.h"
 
@@ -131,6 +135,36 @@ static void strip_times(cJSON *o)
     }
 }
 
+/* A 16-sample Monte Carlo section with its saved responses (16 items of
+ * one sample each: gd_shard_mc_block). */
+static const char mc_section[] =
+    "\n[montecarlo tol]\nsamples = 16\nseed = 3\ndesign = latin_hypercube\n"
+    "pair.backlash_um = truncnormal 100 10 70 130\n"
+    "damping.mesh_ratio = truncnormal 0.05 0.01 0.02 0.10\nsave_responses = true\n";
+
+/* The one-process study of work/name into work/dir: the library calls
+ * `geardyn report` makes before it draws (study, sweeps, Monte Carlo). */
+static void reference(const char *name, const char *dir)
+{
+    char path[512], ref[512];
+    snprintf(path, sizeof path, "%s/%s", work, name);
+    snprintf(ref, sizeof ref, "%s/%s", work, dir);
+    gd_study_options so;
+    gd_study_options_default(&so);
+    gd_study_outcome o;
+    gd_error e;
+    gd_error_init(&e);
+    assert_int_equal(gd_study_run(path, &so, ref, NULL, NULL, &o, &e), GD_OK);
+    assert_int_equal(o.failed, 0);
+    gd_case_list list;
+    assert_int_equal(gd_casefile_load(path, &list, &e), GD_OK);
+    gd_sweep_outcome so2;
+    assert_int_equal(gd_sweep_run_all(&list, 1, ref, NULL, NULL, &so2, &e), GD_OK);
+    for (size_t m = 0; m < list.n_montecarlo; m++)
+        assert_int_equal(gd_montecarlo_run(path, &list, m, 2, ref, NULL, NULL, &e), GD_OK);
+    gd_case_list_fini(&list);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -139,6 +173,7 @@ static int setup(void **state)
         return -1;
     write_case("s.ini", "");
     write_case("other.ini", "# another file\n");
+    write_case("mc.ini", mc_section);
     char *err = NULL;
     static const char *const args[] = {"run s.ini --shard 0/3 --out s0 --jobs 1",
                                        "run s.ini --shard 1/3 --out s1 --jobs 2",
@@ -192,22 +227,7 @@ static void test_merge_equals_one_process(void **state)
     assert_string_equal(err, "geardyn merge: wrote merged from 3 shards\n");
     free(err);
 
-    /* the one-process study: the library's calls `geardyn report` makes */
-    char path[512], ref[512];
-    snprintf(path, sizeof path, "%s/s.ini", work);
-    snprintf(ref, sizeof ref, "%s/ref", work);
-    gd_study_options so;
-    gd_study_options_default(&so);
-    gd_study_outcome o;
-    gd_error e;
-    gd_error_init(&e);
-    assert_int_equal(gd_study_run(path, &so, ref, NULL, NULL, &o, &e), GD_OK);
-    assert_int_equal(o.failed, 0);
-    gd_case_list list;
-    assert_int_equal(gd_casefile_load(path, &list, &e), GD_OK);
-    gd_sweep_outcome so2;
-    assert_int_equal(gd_sweep_run_all(&list, 1, ref, NULL, NULL, &so2, &e), GD_OK);
-    gd_case_list_fini(&list);
+    reference("s.ini", "ref");
 
     assert_int_equal(sh("diff -r -x provenance.json '%s/merged' '%s/ref'", work), 0);
     assert_true(exists("merged/sensitivity.json") && exists("merged/audit.json"));
@@ -225,6 +245,35 @@ static void test_merge_equals_one_process(void **state)
     assert_int_equal(run("report --from merged --quiet", &err), 0);
     free(err);
     assert_true(exists("merged/index.html"));
+}
+
+/* Monte Carlo blocks: 2 shards of mc.ini (5 items, then 16 blocks of one
+ * sample) merged equal the one-process study with its section's folder
+ * (samples.csv, statistics.json, params.json, 16 sample-NNNNN/). */
+static void test_montecarlo_shards(void **state)
+{
+    (void)state;
+    char *err = NULL;
+    assert_int_equal(run("run mc.ini --shard 0/2 --out m0 --jobs 2 --quiet", &err), 0);
+    free(err);
+    assert_int_equal(run("run mc.ini --shard 1/2 --out m1 --jobs 1 --quiet", &err), 0);
+    free(err);
+    cJSON *o = read_json("m1/shard.json");
+    assert_int_equal(cJSON_GetObjectItemCaseSensitive(o, "items")->valueint, 21);
+    /* shard 1 owns items 1, 3, ..., 19: samples 0, 2, ..., 14 */
+    cJSON *owned = cJSON_GetObjectItemCaseSensitive(o, "owned");
+    assert_int_equal(cJSON_GetArraySize(owned), 10);
+    cJSON *last = cJSON_GetArrayItem(owned, 9);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(last, "kind")->valuestring, "montecarlo");
+    assert_int_equal(cJSON_GetObjectItemCaseSensitive(last, "first")->valueint, 14);
+    cJSON_Delete(o);
+    assert_true(exists("m1/.mc-tol/sample-00014/response.csv"));
+    assert_int_equal(run("merge m0 m1 --out mm --quiet", &err), 0);
+    assert_string_equal(err, "");
+    free(err);
+    reference("mc.ini", "ref-mc");
+    assert_true(exists("ref-mc/tol/sample-00015/response.csv"));
+    assert_int_equal(sh("diff -r -x provenance.json '%s/mm' '%s/ref-mc'", work), 0);
 }
 
 /* geardyn args exits 2 with exactly want on stderr, and no folder x. */
@@ -344,13 +393,13 @@ static void test_merge_help(void **state)
 static void test_mpirun_equals_one_process(void **state)
 {
     (void)state;
-    /* the reference of the first test */
-    assert_true(exists("ref/audit.json"));
+    /* the reference of test_montecarlo_shards: the study with 16 samples */
+    assert_true(exists("ref-mc/tol/samples.csv"));
     static const int np[] = {2, 3};
     for (size_t i = 0; i < 2; i++) {
         char cmd[2048];
         snprintf(cmd, sizeof cmd,
-                 "cd '%s' && '%s' -np %d --oversubscribe %s '%s' run s.ini --out mpi%d --quiet "
+                 "cd '%s' && '%s' -np %d --oversubscribe %s '%s' run mc.ini --out mpi%d --quiet "
                  ">/dev/null 2>mpi.txt", work, GD_TEST_MPIRUN, np[i],
                  geteuid() == 0 ? "--allow-run-as-root" : "", GD_GEARDYN_EXE, np[i]);
         int st = system(cmd);
@@ -358,7 +407,7 @@ static void test_mpirun_equals_one_process(void **state)
         char sub[64];
         snprintf(sub, sizeof sub, "mpi%d/.rank-0", np[i]);
         assert_false(exists(sub));
-        snprintf(cmd, sizeof cmd, "diff -r -x provenance.json '%s/mpi%d' '%s/ref'", work, np[i],
+        snprintf(cmd, sizeof cmd, "diff -r -x provenance.json '%s/mpi%d' '%s/ref-mc'", work, np[i],
                  work);
         st = system(cmd);
         assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
@@ -370,6 +419,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_merge_equals_one_process),
+        cmocka_unit_test(test_montecarlo_shards),
         cmocka_unit_test(test_merge_refusals),
         cmocka_unit_test(test_shard_option_errors),
         cmocka_unit_test(test_merge_help),

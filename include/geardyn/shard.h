@@ -11,8 +11,9 @@
  * case (gd_study.c: a twin solves as an earlier case and is copied from
  * it), holding that case and its twins, each with its audit and, for a
  * study's middle case, the [sensitivity] variations; then one per [sweep
- * NAME], both its directions (its files compare them: jumps.json). Item k
- * belongs to shard k mod N.
+ * NAME], both its directions (its files compare them: jumps.json); then
+ * per [montecarlo NAME] its samples in blocks (gd_shard_mc_block samples
+ * each), whose rows the merge joins. Item k belongs to shard k mod N.
  *
  * Not here: Slurm's environment and the command line (cli/), MPI (the
  * optional cli/gd_cli_mpi.c drives the same items, gd_shard.h).
@@ -34,8 +35,8 @@
 typedef struct {
     size_t item;            /* the item's number in the whole file (0-based) */
     size_t done, owned;     /* items of this shard done so far, and in all */
-    const char *name;       /* the item's case id or sweep name */
-    bool sweep;             /* a [sweep NAME] item */
+    const char *name;       /* the item's case id, sweep or Monte Carlo section */
+    const char *kind;       /* "case", "sweep" or "montecarlo" (a block of samples) */
     bool ok;                /* every file of the item written */
     const char *message;    /* why not, else NULL */
     double elapsed_s;       /* wall time since the shard started */

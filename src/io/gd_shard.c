@@ -39,10 +39,17 @@
 #include "gd_shard.h"
 #include "gd_study_derived.h"
 #include "gd_study_parts.h"
+#include "geardyn/montecarlo.h"
 #include "geardyn/sweep.h"
 #include "geardyn/version.h"
 
 /* ---- the plan ----------------------------------------------------------- */
+
+size_t gd_shard_mc_block(size_t samples)
+{
+    size_t b = (samples + 255) / 256;
+    return b < 1 ? 1 : b > 1024 ? 1024 : b;
+}
 
 gd_status gd_shard_plan_make(const char *casefile, const gd_study_options *opt,
                              gd_shard_plan *p, gd_error *err)
@@ -64,8 +71,17 @@ gd_status gd_shard_plan_make(const char *casefile, const gd_study_options *opt,
     const size_t n = p->n;
     p->dup_of = calloc(n ? n : 1, sizeof *p->dup_of);
     p->middle = calloc(n ? n : 1, sizeof *p->middle);
-    p->items = calloc(n + p->list.n_sweeps + 1, sizeof *p->items);
-    if (st == GD_OK && (p->dup_of == NULL || p->middle == NULL || p->items == NULL))
+    size_t n_blocks = 0;
+    for (size_t m = 0; st == GD_OK && m < p->list.n_montecarlo; m++) {
+        const size_t N = p->list.montecarlo[m].samples, b = gd_shard_mc_block(N);
+        n_blocks += (N + b - 1) / b;
+    }
+    p->items = calloc(n + p->list.n_sweeps + n_blocks + 1, sizeof *p->items);
+    p->mc = calloc(p->list.n_montecarlo + 1, sizeof *p->mc);
+    for (size_t m = 0; st == GD_OK && p->mc != NULL && m < p->list.n_montecarlo; m++)
+        st = gd_mc_plan_make(&p->list, m, &p->mc[m], err);
+    if (st == GD_OK && (p->dup_of == NULL || p->middle == NULL || p->items == NULL ||
+                        p->mc == NULL))
         st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", casefile);
     if (st != GD_OK) {
         gd_shard_plan_fini(p);
@@ -84,10 +100,16 @@ gd_status gd_shard_plan_make(const char *casefile, const gd_study_options *opt,
         }
         p->middle[i] = pos == count / 2;
         if (p->dup_of[i] < 0)
-            p->items[p->n_items++] = (gd_shard_item){GD_SHARD_CASES, i};
+            p->items[p->n_items++] = (gd_shard_item){GD_SHARD_CASES, i, 0, 0};
     }
     for (size_t s = 0; s < p->list.n_sweeps; s++)
-        p->items[p->n_items++] = (gd_shard_item){GD_SHARD_SWEEP, s};
+        p->items[p->n_items++] = (gd_shard_item){GD_SHARD_SWEEP, s, 0, 0};
+    for (size_t m = 0; m < p->list.n_montecarlo; m++) {
+        const size_t N = p->list.montecarlo[m].samples, b = gd_shard_mc_block(N);
+        for (size_t first = 0; first < N; first += b)
+            p->items[p->n_items++] =
+                (gd_shard_item){GD_SHARD_MC, m, first, first + b <= N ? b : N - first};
+    }
     return GD_OK;
 }
 
@@ -99,6 +121,9 @@ void gd_shard_plan_fini(gd_shard_plan *p)
     free(p->dup_of);
     free(p->middle);
     free(p->items);
+    for (size_t m = 0; p->mc != NULL && m < p->list.n_montecarlo; m++)
+        gd_mc_plan_free(p->mc[m]);
+    free(p->mc);
     gd_case_list_fini(&p->list);
     memset(p, 0, sizeof *p);
 }
@@ -308,6 +333,62 @@ static cJSON *sweep_item(const gd_shard_plan *p, size_t k, const char *dir, int 
     return gd_json_finish(frag, good);
 }
 
+/* A block of samples: their rows, every number exact (gd_json.h), a
+ * failed sample's outputs null; with save_responses their response.csv
+ * staged in dir/.mc-<NAME>/ (gd_shard_assemble_montecarlo moves them). */
+static cJSON *mc_item(const gd_shard_plan *p, size_t k, const char *dir, bool *all_ok,
+                      gd_error *err)
+{
+    const gd_shard_item *it = &p->items[k];
+    const gd_mc_spec *s = &p->list.montecarlo[it->index];
+    const gd_mc_plan *plan = p->mc[it->index];
+    const size_t n_in = gd_mc_plan_inputs(plan);
+    char stage[GD_ATOMIC_PATH_MAX];
+    gd_status st = GD_OK;
+    gd_error e;
+    gd_error_init(&e);
+    if ((size_t)snprintf(stage, sizeof stage, "%s/.mc-%s", dir, s->name) >= sizeof stage)
+        st = gd_error_set(&e, GD_ERR_IO, "'%s': path too long", dir);
+    if (st == GD_OK && s->save_responses)
+        st = gd_atomic_file_mkdirs(stage, &e);
+    cJSON *frag = cJSON_CreateObject();
+    cJSON *rows = cJSON_CreateArray();
+    bool good = gd_json_add_number(frag, "item", (double)k) &&
+                gd_json_add(frag, "kind", cJSON_CreateString("montecarlo")) &&
+                gd_json_add(frag, "name", cJSON_CreateString(s->name)) &&
+                gd_json_add_number(frag, "section", (double)it->index) &&
+                gd_json_add_number(frag, "first", (double)it->first) &&
+                gd_json_add_number(frag, "count", (double)it->count) &&
+                gd_json_add(frag, "rows", rows);
+    size_t failed = 0;
+    for (size_t i = it->first; good && st == GD_OK && i < it->first + it->count; i++) {
+        gd_mc_row row;
+        gd_error_init(&e);
+        st = gd_mc_solve_sample(plan, i, s->save_responses ? stage : NULL, &row, &e);
+        if (st != GD_OK)
+            break;
+        failed += !row.ok;
+        cJSON *r = cJSON_CreateArray();
+        good = gd_json_append(rows, r) && gd_json_append(r, cJSON_CreateNumber((double)i)) &&
+               gd_json_append(r, cJSON_CreateBool(row.ok)) &&
+               gd_json_append(r, cJSON_CreateString(row.periodicity)) &&
+               gd_json_append(r, gd_json_number_array(row.input, n_in));
+        cJSON *out = good ? cJSON_CreateArray() : NULL;
+        good = good && gd_json_append(r, out);
+        for (int q = 0; good && q < GD_MC_OUTPUTS; q++)
+            good = gd_json_append(out, gd_json_number_or_null(row.output[q]));
+    }
+    good = good && gd_json_add_number(frag, "failed_samples", (double)failed) &&
+           gd_json_add(frag, "written", cJSON_CreateBool(st == GD_OK));
+    if (st != GD_OK) {
+        *all_ok = false;
+        good = good && gd_json_add(frag, "error", cJSON_CreateString(e.message));
+    }
+    if (!good)
+        gd_error_set(err, GD_ERR_NOMEM, "%s: montecarlo '%s': out of memory", dir, s->name);
+    return gd_json_finish(frag, good);
+}
+
 cJSON *gd_shard_item_run(const gd_shard_plan *p, size_t k, const char *dir, int jobs,
                          gd_spectrum **ws, bool *ok, gd_error *err)
 {
@@ -316,6 +397,7 @@ cJSON *gd_shard_item_run(const gd_shard_plan *p, size_t k, const char *dir, int 
     switch (p->items[k].kind) {
     case GD_SHARD_CASES: frag = cases_item(p, k, dir, ws, ok, err); break;
     case GD_SHARD_SWEEP: frag = sweep_item(p, k, dir, jobs, ok, err); break;
+    case GD_SHARD_MC: frag = mc_item(p, k, dir, ok, err); break;
     }
     if (frag == NULL)
         *ok = false;
@@ -480,11 +562,13 @@ typedef struct {
     size_t done;
     double t0;
     gd_shard_outcome *out;
+    size_t base;              /* the loop's item j is owned[base + j] */
 } shard_loop;
 
-static void shard_work(size_t j, int worker, void *ctx)
+static void shard_work(size_t jj, int worker, void *ctx)
 {
     shard_loop *l = ctx;
+    const size_t j = l->base + jj;
     gd_error_init(&l->err[j]);
     l->frag[j] = gd_shard_item_run(l->p, l->owned[j], l->dir, 1, &l->ws[worker], &l->ok[j],
                                    &l->err[j]);
@@ -513,21 +597,25 @@ static const char *fragment_failure(const cJSON *frag)
     return NULL;
 }
 
-static void shard_done(size_t j, void *ctx)
+static void shard_done(size_t jj, void *ctx)
 {
     shard_loop *l = ctx;
+    const size_t j = l->base + jj;
     l->done++;
     if (!l->ok[j])
         l->out->failed++;
     if (l->progress == NULL)
         return;
     const gd_shard_item *it = &l->p->items[l->owned[j]];
-    const bool sweep = it->kind == GD_SHARD_SWEEP;
-    const char *name = sweep ? l->p->list.sweeps[it->index].name
-                                 : l->p->models[it->index].spec.id;
+    const char *kind = it->kind == GD_SHARD_SWEEP ? "sweep"
+                       : it->kind == GD_SHARD_MC  ? "montecarlo"
+                                                  : "case";
+    const char *name = it->kind == GD_SHARD_SWEEP ? l->p->list.sweeps[it->index].name
+                       : it->kind == GD_SHARD_MC  ? l->p->list.montecarlo[it->index].name
+                                                  : l->p->models[it->index].spec.id;
     const char *why = l->ok[j] ? NULL : l->frag[j] == NULL ? l->err[j].message
                                                          : fragment_failure(l->frag[j]);
-    gd_shard_event ev = {l->owned[j], l->done, l->n_owned, name, sweep, l->ok[j],
+    gd_shard_event ev = {l->owned[j], l->done, l->n_owned, name, kind, l->ok[j],
                          why, gd_clock_seconds() - l->t0};
     l->progress(&ev, l->user);
 }
@@ -560,28 +648,35 @@ gd_status gd_shard_run(const char *casefile, const gd_study_options *opt, int sh
     }
     const int jobs = p.opt.jobs > 1 ? p.opt.jobs : 1;
     size_t *owned = calloc(p.n_items + 1, sizeof *owned);
-    size_t n_owned = 0, n_case_items = 0;
+    size_t n_owned = 0, n_case_items = 0, n_sweep_items = 0;
     for (size_t k = 0; owned != NULL && k < p.n_items; k++)
         if (k % (size_t)shards == (size_t)shard) {
             owned[n_owned++] = k;
             n_case_items += p.items[k].kind == GD_SHARD_CASES;
+            n_sweep_items += p.items[k].kind == GD_SHARD_SWEEP;
         }
     out->owned = n_owned;
     shard_loop l = {&p, dir, owned, n_owned, calloc(n_owned + 1, sizeof(cJSON *)),
                     calloc(n_owned + 1, sizeof(bool)), calloc(n_owned + 1, sizeof(gd_error)),
-                    calloc((size_t)jobs, sizeof(gd_spectrum *)), progress, user, 0, t0, out};
+                    calloc((size_t)jobs, sizeof(gd_spectrum *)), progress, user, 0, t0, out,
+                    0};
     if (owned == NULL || l.frag == NULL || l.ok == NULL || l.err == NULL || l.ws == NULL) {
         st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory: nothing solved", dir);
     } else {
         /* the case items (they come first) on the threads; then each
-         * sweep with its directions on the threads */
+         * sweep with its directions on the threads; then the Monte Carlo
+         * blocks on the threads */
         const gd_parallel_loop loop = {NULL, shard_work, shard_done, &l};
         st = gd_parallel_run(n_case_items, jobs, &loop, err);
-        for (size_t j = n_case_items; st == GD_OK && j < n_owned; j++) {
+        const size_t sweeps_end = n_case_items + n_sweep_items;
+        for (size_t j = n_case_items; st == GD_OK && j < sweeps_end; j++) {
             gd_error_init(&l.err[j]);
             l.frag[j] = gd_shard_item_run(&p, owned[j], dir, jobs, &l.ws[0], &l.ok[j], &l.err[j]);
             shard_done(j, &l);
         }
+        l.base = sweeps_end;
+        if (st == GD_OK)
+            st = gd_parallel_run(n_owned - sweeps_end, jobs, &loop, err);
     }
     for (int w = 0; l.ws != NULL && w < jobs; w++)
         gd_spectrum_free(l.ws[w]);
@@ -594,6 +689,7 @@ gd_status gd_shard_run(const char *casefile, const gd_study_options *opt, int sh
                     gd_json_add_number(root, "shards", shards) &&
                     gd_json_add_number(root, "items", (double)p.n_items) &&
                     gd_json_add_number(root, "cases", (double)p.n) &&
+                    gd_json_add_number(root, "montecarlo", (double)p.list.n_montecarlo) &&
                     gd_json_add(root, "has_sensitivity",
                                 cJSON_CreateBool(p.list.n_sensitivity > 0)) &&
                     gd_json_add(root, "provenance_head", gd_shard_provenance_head(&p)) &&

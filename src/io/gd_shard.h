@@ -22,19 +22,27 @@
 #include "geardyn/study.h"
 
 struct cJSON;
+struct gd_mc_plan;
 
 /* What an item is. A kind is added here (and in gd_shard_item_run, its
  * fragment read by gd_shard_assemble) for more work of a case file, e.g.
  * a block of Monte Carlo samples whose rows the assembly would join. */
 typedef enum {
     GD_SHARD_CASES,       /* a case and its twins */
-    GD_SHARD_SWEEP        /* a [sweep NAME], both directions */
+    GD_SHARD_SWEEP,       /* a [sweep NAME], both directions */
+    GD_SHARD_MC           /* a block of a [montecarlo NAME]'s samples */
 } gd_shard_item_kind;
 
 typedef struct {
     gd_shard_item_kind kind;
-    size_t index;         /* the first case's index, or the sweep's */
+    size_t index;         /* the first case's index, the sweep's or the section's */
+    size_t first, count;  /* GD_SHARD_MC: samples first .. first + count - 1 */
 } gd_shard_item;
+
+/* The samples of a Monte Carlo block: N / 256 rounded up (at least 1, at
+ * most 1024), so that a section is at most 256 items (for 977 and more
+ * blocks: at most 1024 samples each). */
+size_t gd_shard_mc_block(size_t samples);
 
 typedef struct {
     char casefile[PATH_MAX];
@@ -45,6 +53,7 @@ typedef struct {
     bool *middle;          /* [n] a study's middle case (its sensitivity) */
     gd_case_list list;     /* the file as read: sweeps, [sensitivity] */
     gd_report_settings settings;
+    struct gd_mc_plan **mc;  /* [list.n_montecarlo] each section's plan */
     gd_shard_item *items;
     size_t n_items;
     char sha256[GD_SHA256_HEX_SIZE];
@@ -82,6 +91,16 @@ gd_status gd_shard_take_item(const struct cJSON *frag, const char *from_dir,
 /* frag as text whose numbers read back bitwise (gd_json.h's numbers;
  * cJSON's own printer rounds), for sending; malloc'd, NULL out of memory. */
 char *gd_shard_fragment_text(const struct cJSON *frag);
+
+/* Every [montecarlo NAME] folder of list into out_dir from the fragments of
+ * its blocks (frags[0..n_items), NULL or other kinds skipped): the rows
+ * joined, samples.csv, statistics.json and params.json written as
+ * gd_montecarlo_run writes them, and the sample-NNNNN/ folders of
+ * save_responses taken from src_dirs[k]/.mc-<NAME>/ of the block's source
+ * folder (removed from there when remove_staged). */
+gd_status gd_shard_assemble_montecarlo(const gd_case_list *list, struct cJSON *const *frags,
+                                       const char *const *src_dirs, size_t n_items,
+                                       const char *out_dir, bool remove_staged, gd_error *err);
 
 /* A provenance tree with no case (the head gd_shard_assemble takes). */
 struct cJSON *gd_shard_provenance_head(const gd_shard_plan *p);

@@ -20,6 +20,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,13 +34,15 @@
 #include "gd_sha256.h"
 #include "gd_shard.h"
 #include "gd_study_parts.h"
+#include "geardyn/casefile.h"
+#include "geardyn/montecarlo.h"
 
 typedef struct {
     const char *dir;
     cJSON *root;
     const char *sha, *version;
     int shard, shards;
-    size_t items, cases;
+    size_t items, cases, montecarlo;
     bool has_sensitivity;
 } manifest;
 
@@ -124,6 +127,8 @@ static gd_status read_manifest(const char *dir, manifest *m, gd_error *err)
     m->shards = (int)n;
     m->items = (size_t)items;
     m->cases = (size_t)cases;
+    double mc = 0;
+    m->montecarlo = whole_number(r, "montecarlo", 0, 1e9, &mc) ? (size_t)mc : 0;
     m->has_sensitivity = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(r, "has_sensitivity"));
     return GD_OK;
 }
@@ -274,6 +279,140 @@ static void remove_folder(const char *name, bool required, void *ctx)
     remove_tree(((remove_ctx *)ctx)->from, name);
 }
 
+/* A row of a block's fragment back into *row (numbers read back bitwise;
+ * null: NaN). */
+static bool row_of(const cJSON *r, size_t n_in, gd_mc_row *row)
+{
+    memset(row, 0, sizeof *row);
+    const cJSON *sample = cJSON_GetArrayItem(r, 0), *ok = cJSON_GetArrayItem(r, 1);
+    const cJSON *per = cJSON_GetArrayItem(r, 2), *in = cJSON_GetArrayItem(r, 3);
+    const cJSON *out = cJSON_GetArrayItem(r, 4);
+    if (!cJSON_IsNumber(sample) || !cJSON_IsBool(ok) || !cJSON_IsString(per) ||
+        !cJSON_IsArray(in) || !cJSON_IsArray(out) || cJSON_GetArraySize(in) != (int)n_in ||
+        cJSON_GetArraySize(out) != GD_MC_OUTPUTS || sample->valuedouble < 0)
+        return false;
+    row->sample = (size_t)sample->valuedouble;
+    row->ok = cJSON_IsTrue(ok);
+    snprintf(row->periodicity, sizeof row->periodicity, "%s", per->valuestring);
+    for (size_t j = 0; j < n_in; j++) {
+        const cJSON *x = cJSON_GetArrayItem(in, (int)j);
+        row->input[j] = cJSON_IsNumber(x) ? x->valuedouble : NAN;
+    }
+    for (int q = 0; q < GD_MC_OUTPUTS; q++) {
+        const cJSON *x = cJSON_GetArrayItem(out, q);
+        row->output[q] = cJSON_IsNumber(x) ? x->valuedouble : NAN;
+    }
+    return true;
+}
+
+static bool is_block_of(const cJSON *f, size_t section)
+{
+    const cJSON *kind = cJSON_GetObjectItemCaseSensitive(f, "kind");
+    const cJSON *sec = cJSON_GetObjectItemCaseSensitive(f, "section");
+    return cJSON_IsString(kind) && strcmp(kind->valuestring, "montecarlo") == 0 &&
+           cJSON_IsNumber(sec) && sec->valuedouble == (double)section;
+}
+
+/* One section's folder: see gd_shard.h. */
+static gd_status assemble_section(const gd_case_list *list, size_t m, cJSON *const *frags,
+                                  const char *const *src_dirs, size_t n_items,
+                                  const char *out_dir, bool remove_staged, gd_error *err)
+{
+    const gd_mc_spec *s = &list->montecarlo[m];
+    gd_mc_plan *plan = NULL;
+    gd_status st = gd_mc_plan_make(list, m, &plan, err);
+    if (st != GD_OK)
+        return st;
+    const size_t N = s->samples, n_in = gd_mc_plan_inputs(plan);
+    gd_mc_row *rows = calloc(N ? N : 1, sizeof *rows);
+    size_t n = 0;
+    if (rows == NULL)
+        st = gd_error_set(err, GD_ERR_NOMEM, "montecarlo '%s': out of memory", s->name);
+    for (size_t k = 0; st == GD_OK && k < n_items; k++) {
+        if (frags[k] == NULL || !is_block_of(frags[k], m))
+            continue;
+        const cJSON *e = cJSON_GetObjectItemCaseSensitive(frags[k], "error");
+        if (cJSON_IsString(e)) {
+            st = gd_error_set(err, GD_ERR_IO, "montecarlo '%s': a block was not solved (%s): "
+                              "%s", s->name, src_dirs[k], e->valuestring);
+            break;
+        }
+        const cJSON *r;
+        cJSON_ArrayForEach(r, cJSON_GetObjectItemCaseSensitive(frags[k], "rows")) {
+            if (st == GD_OK && (n >= N || !row_of(r, n_in, &rows[n++])))
+                st = gd_error_set(err, GD_ERR_INPUT, "%s: montecarlo '%s': a row that is not "
+                                  "one of its %zu samples", src_dirs[k], s->name, N);
+        }
+    }
+    if (st == GD_OK && n != N)
+        st = gd_error_set(err, GD_ERR_INPUT, "montecarlo '%s': %zu of its %zu samples in the "
+                          "shards", s->name, n, N);
+    gd_casedir cd;
+    bool begun = false;
+    if (st == GD_OK) {
+        st = gd_casedir_begin(&cd, out_dir, s->name, err);
+        begun = st == GD_OK;
+    }
+    char path[GD_ATOMIC_PATH_MAX];
+    if (st == GD_OK &&
+        (size_t)snprintf(path, sizeof path, "%s/samples.csv", cd.tmp_path) >= sizeof path)
+        st = gd_error_set(err, GD_ERR_IO, "'%s': path too long", cd.tmp_path);
+    if (st == GD_OK)
+        st = gd_mc_write_samples(plan, rows, N, path, err);
+    if (st == GD_OK)
+        st = gd_mc_write_statistics(plan, rows, N, cd.tmp_path, err);
+    if (st == GD_OK)
+        st = gd_mc_write_params(plan, cd.tmp_path, err);
+    /* the saved responses, staged by each block in its folder */
+    for (size_t k = 0; st == GD_OK && s->save_responses && k < n_items; k++) {
+        if (frags[k] == NULL || !is_block_of(frags[k], m))
+            continue;
+        char stage[GD_ATOMIC_PATH_MAX];
+        snprintf(stage, sizeof stage, "%s/.mc-%s", src_dirs[k], s->name);
+        const cJSON *r;
+        cJSON_ArrayForEach(r, cJSON_GetObjectItemCaseSensitive(frags[k], "rows")) {
+            const cJSON *i = cJSON_GetArrayItem(r, 0);
+            char name[64], from[GD_ATOMIC_PATH_MAX], to[GD_ATOMIC_PATH_MAX];
+            snprintf(name, sizeof name, "sample-%05zu", (size_t)i->valuedouble);
+            if (st != GD_OK || !is_dir(stage, name))
+                continue; /* a failed sample saves nothing */
+            if ((size_t)snprintf(from, sizeof from, "%s/%s", stage, name) >= sizeof from ||
+                (size_t)snprintf(to, sizeof to, "%s/%s", cd.tmp_path, name) >= sizeof to) {
+                st = gd_error_set(err, GD_ERR_IO, "%s/%s: path too long", stage, name);
+                break;
+            }
+            if (mkdir(to, 0777) != 0)
+                st = gd_error_set(err, GD_ERR_IO, "%s: cannot create: %s", to, strerror(errno));
+            else
+                st = copy_tree(from, to, 1, err);
+        }
+    }
+    if (st == GD_OK)
+        st = gd_casedir_commit(&cd, err);
+    else if (begun)
+        gd_casedir_abort(&cd);
+    for (size_t k = 0; st == GD_OK && remove_staged && k < n_items; k++) {
+        if (frags[k] == NULL || !is_block_of(frags[k], m))
+            continue;
+        char stage[GD_ATOMIC_PATH_MAX];
+        snprintf(stage, sizeof stage, ".mc-%s", s->name);
+        remove_tree(src_dirs[k], stage);
+    }
+    free(rows);
+    gd_mc_plan_free(plan);
+    return st;
+}
+
+gd_status gd_shard_assemble_montecarlo(const gd_case_list *list, cJSON *const *frags,
+                                       const char *const *src_dirs, size_t n_items,
+                                       const char *out_dir, bool remove_staged, gd_error *err)
+{
+    gd_status st = GD_OK;
+    for (size_t m = 0; st == GD_OK && m < list->n_montecarlo; m++)
+        st = assemble_section(list, m, frags, src_dirs, n_items, out_dir, remove_staged, err);
+    return st;
+}
+
 gd_status gd_shard_take_item(const cJSON *frag, const char *from_dir, const char *out_dir,
                              gd_error *err)
 {
@@ -284,6 +423,37 @@ gd_status gd_shard_take_item(const cJSON *frag, const char *from_dir, const char
         each_folder(frag, remove_folder, &r);
     }
     return c.st;
+}
+
+/* The Monte Carlo folders need the sections' plans, so the case file: the
+ * one the shards were run from (provenance's input_path) when it is still
+ * there with the same sha256, else shard 0's case.ini (which finds a
+ * table_file only when it is an absolute path). */
+static gd_status merge_montecarlo(const manifest *a, const manifest *first, cJSON *const *frag,
+                                  const char *const *src, size_t n_items, const char *out_dir,
+                                  gd_error *err)
+{
+    const cJSON *in = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(first->root, "provenance_head"), "input_path");
+    char path[GD_ATOMIC_PATH_MAX], hex[GD_SHA256_HEX_SIZE];
+    gd_error e;
+    gd_error_init(&e);
+    if (!cJSON_IsString(in) || gd_sha256_file_hex(in->valuestring, hex, &e) != GD_OK ||
+        strcmp(hex, a->sha) != 0)
+        snprintf(path, sizeof path, "%s/case.ini", first->dir);
+    else
+        snprintf(path, sizeof path, "%s", in->valuestring);
+    gd_case_list list;
+    gd_status st = gd_casefile_load(path, &list, err);
+    if (st != GD_OK)
+        return st;
+    if (list.n_montecarlo != a->montecarlo)
+        st = gd_error_set(err, GD_ERR_INPUT, "%s: %zu [montecarlo] sections, the shards have %zu",
+                          path, list.n_montecarlo, a->montecarlo);
+    if (st == GD_OK)
+        st = gd_shard_assemble_montecarlo(&list, frag, src, n_items, out_dir, false, err);
+    gd_case_list_fini(&list);
+    return st;
 }
 
 gd_status gd_shard_merge(const char *const *dirs, size_t n, const char *out_dir, gd_error *err)
@@ -400,6 +570,8 @@ gd_status gd_shard_merge(const char *const *dirs, size_t n, const char *out_dir,
         st = gd_shard_assemble(out_dir, frag, n_items, a->cases, a->has_sensitivity,
                                cJSON_GetObjectItemCaseSensitive(by_k[0]->root, "provenance_head"),
                                err);
+    if (st == GD_OK && a->montecarlo > 0)
+        st = merge_montecarlo(a, by_k[0], frag, src, n_items, out_dir, err);
     free(frag);
     free(src);
     free(by_k);
