@@ -61,6 +61,7 @@ typedef struct {
     cJSON **frag;              /* [n_items] */
     int *owner;                /* [n_items]: the rank that solved it */
     size_t failed;
+    size_t samples_done, samples;  /* Monte Carlo samples solved, and in all */
     bool local_done;
 } coordinator;
 
@@ -76,7 +77,10 @@ static long long take(coordinator *c)
 static void store(coordinator *c, cJSON *frag, int rank, bool ok)
 {
     const cJSON *item = cJSON_GetObjectItemCaseSensitive(frag, "item");
+    const cJSON *count = cJSON_GetObjectItemCaseSensitive(frag, "count");
     pthread_mutex_lock(&c->lock);
+    if (cJSON_IsNumber(count) && cJSON_GetObjectItemCaseSensitive(frag, "rows") != NULL)
+        c->samples_done += (size_t)count->valuedouble;
     if (cJSON_IsNumber(item) && item->valuedouble >= 0 &&
         item->valuedouble < (double)c->p->n_items && c->frag[(size_t)item->valuedouble] == NULL) {
         c->frag[(size_t)item->valuedouble] = frag;
@@ -134,12 +138,16 @@ static void show(const gd_cli_options *opt, coordinator *c, double t0, double *l
         return;
     *last = now;
     pthread_mutex_lock(&c->lock);
-    const size_t done = c->done, n = c->p->n_items;
+    const size_t done = c->done, n = c->p->n_items, sd = c->samples_done;
     pthread_mutex_unlock(&c->lock);
     const double el = now - t0, rate = el > 0.0 ? (double)done / el : 0.0;
     const double left = rate > 0.0 ? (double)(n - done) / rate : 0.0;
-    fprintf(stderr, "%sgeardyn run: %zu of %zu items, %.3g items/s, %.0f s left%s",
-            tty ? "\r" : "", done, n, rate, left, tty && !final ? "   " : "\n");
+    char samples[96] = "";
+    if (c->samples > 0)
+        snprintf(samples, sizeof samples, " (%zu of %zu samples, %.3g samples/s)", sd,
+                 c->samples, el > 0.0 ? (double)sd / el : 0.0);
+    fprintf(stderr, "%sgeardyn run: %zu of %zu items%s, %.3g items/s, %.0f s left%s",
+            tty ? "\r" : "", done, n, samples, rate, left, tty && !final ? "   " : "\n");
     fflush(stderr);
 }
 
@@ -147,6 +155,8 @@ static int coordinate(const gd_cli_options *opt, const gd_shard_plan *p, int siz
 {
     const double t0 = gd_clock_seconds();
     coordinator c = {.p = p, .out_dir = opt->out_dir};
+    for (size_t m = 0; m < p->list.n_montecarlo; m++)
+        c.samples += p->list.montecarlo[m].samples;
     pthread_mutex_init(&c.lock, NULL);
     snprintf(c.rank_dir, sizeof c.rank_dir, "%s/.rank-0", opt->out_dir);
     c.frag = calloc(p->n_items + 1, sizeof *c.frag);

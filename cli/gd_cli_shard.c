@@ -9,7 +9,8 @@
  * ENVIRONMENT VARIABLES"); an array with a step (--array=0-9:2) counts
  * tasks that are not consecutive and is refused. A shard runs what
  * `geardyn report CASEFILE` solves (the cases with derived.json, their
- * audit, the sensitivity of each study's middle case, the sweeps) for the
+ * audit, the sensitivity of each study's middle case, the sweeps, the Monte
+ * Carlo samples in blocks) for the
  * items it owns, so that the merged folder is what `report --from` draws.
  *
  * Not here: what an item is and the merge's checks (src/io/gd_shard*.c).
