@@ -24,6 +24,8 @@
 
 #include <cjson/cJSON.h>
 
+#include "gdr_json_read.h"
+
 const int gdr_mc_quantile_percent[GDR_MC_QUANTILES] = {1, 5, 50, 95, 99};
 
 static const struct {
@@ -77,68 +79,6 @@ const char *gdr_mc_key_unit(const char *key, size_t *stem)
 }
 
 /* ---- statistics.json ------------------------------------------------- */
-
-static gd_status read_json(const char *path, cJSON **out, gd_error *err)
-{
-    *out = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL)
-        return gd_error_set(err, GD_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    char *buf = NULL;
-    size_t len = 0, cap = 0;
-    gd_status st = GD_OK;
-    for (;;) {
-        if (len + 4096 + 1 > cap) {
-            size_t nc = cap ? 2 * cap : 8192;
-            char *q = realloc(buf, nc);
-            if (q == NULL) {
-                st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", path);
-                break;
-            }
-            buf = q;
-            cap = nc;
-        }
-        size_t got = fread(buf + len, 1, 4096, fp);
-        len += got;
-        if (got < 4096) {
-            if (ferror(fp))
-                st = gd_error_set(err, GD_ERR_IO, "%s: read failed", path);
-            break;
-        }
-    }
-    fclose(fp);
-    if (st == GD_OK) {
-        buf[len] = '\0';
-        *out = cJSON_Parse(buf);
-        if (*out == NULL) {
-            const char *at = cJSON_GetErrorPtr();
-            long line = 1;
-            for (const char *c = buf; at != NULL && c < at && *c; ++c)
-                line += *c == '\n';
-            st = gd_error_set(err, GD_ERR_INPUT, "%s:%ld: not valid JSON", path, line);
-        }
-    }
-    free(buf);
-    return st;
-}
-
-/* A number at key of o (where: the dotted path to o, for the message);
- * null allowed when null_ok (gives NaN). */
-static gd_status json_num(const char *path, const cJSON *o, const char *key, const char *where,
-                          bool null_ok, double *v, gd_error *err)
-{
-    const cJSON *j = cJSON_GetObjectItemCaseSensitive(o, key);
-    if (null_ok && cJSON_IsNull(j)) {
-        *v = NAN;
-        return GD_OK;
-    }
-    if (!cJSON_IsNumber(j) || !isfinite(j->valuedouble))
-        return gd_error_set(err, GD_ERR_INPUT, "%s: key \"%s%s\": %s", path, where, key,
-                            j == NULL ? "missing"
-                                      : (null_ok ? "not a number or null" : "not a number"));
-    *v = j->valuedouble;
-    return GD_OK;
-}
 
 static gd_status json_str(const char *path, const cJSON *o, const char *key, const char *where,
                           char *out, size_t n, gd_error *err)
@@ -237,16 +177,16 @@ static gd_status read_outputs(const char *path, const cJSON *j, gdr_mc *m, gd_er
         snprintf(where, sizeof where, "outputs.%s.", outputs[o].key);
         s->count = NAN;
         if (cJSON_GetObjectItemCaseSensitive(e, "count") != NULL)
-            st = json_num(path, e, "count", where, false, &s->count, err);
+            st = gdr_json_number(path, e, "count", where, false, &s->count, err);
         /* null: no sample gave a value (every one failed) */
         if (st == GD_OK)
-            st = json_num(path, e, "mean", where, true, &s->mean, err);
+            st = gdr_json_number(path, e, "mean", where, true, &s->mean, err);
         if (st == GD_OK)
-            st = json_num(path, e, "sd", where, true, &s->sd, err);
+            st = gdr_json_number(path, e, "sd", where, true, &s->sd, err);
         if (st == GD_OK)
-            st = json_num(path, e, "min", where, true, &s->min, err);
+            st = gdr_json_number(path, e, "min", where, true, &s->min, err);
         if (st == GD_OK)
-            st = json_num(path, e, "max", where, true, &s->max, err);
+            st = gdr_json_number(path, e, "max", where, true, &s->max, err);
         const cJSON *qs = cJSON_GetObjectItemCaseSensitive(e, "quantiles");
         if (st == GD_OK && !cJSON_IsObject(qs))
             st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"%squantiles\": missing or not an "
@@ -263,7 +203,7 @@ static gd_status read_outputs(const char *path, const cJSON *j, gdr_mc *m, gd_er
                                   path, where, pk);
                 break;
             }
-            st = json_num(path, q, "value", qw, true, &s->q[k].value, err);
+            st = gdr_json_number(path, q, "value", qw, true, &s->q[k].value, err);
             if (st == GD_OK)
                 st = json_ci(path, q, qw, &s->q[k].ci_lo, &s->q[k].ci_hi, err);
         }
@@ -298,15 +238,15 @@ static gd_status read_probabilities(const char *path, const cJSON *j, gdr_mc *m,
         snprintf(p->key, sizeof p->key, "%s", e->string);
         char where[GDR_MC_KEY_MAX + 32];
         snprintf(where, sizeof where, "probabilities.%s.", p->key);
-        st = json_num(path, e, "count", where, false, &p->count, err);
+        st = gdr_json_number(path, e, "count", where, false, &p->count, err);
         if (st == GD_OK)
-            st = json_num(path, e, "p", where, true, &p->p, err);
+            st = gdr_json_number(path, e, "p", where, true, &p->p, err);
         p->samples = p->limit = NAN;
         if (st == GD_OK && cJSON_GetObjectItemCaseSensitive(e, "samples") != NULL)
-            st = json_num(path, e, "samples", where, false, &p->samples, err);
+            st = gdr_json_number(path, e, "samples", where, false, &p->samples, err);
         if (st == GD_OK && cJSON_GetObjectItemCaseSensitive(e, "limit") != NULL &&
             !cJSON_IsBool(cJSON_GetObjectItemCaseSensitive(e, "limit")))
-            st = json_num(path, e, "limit", where, true, &p->limit, err);
+            st = gdr_json_number(path, e, "limit", where, true, &p->limit, err);
         if (st == GD_OK && !isnan(p->p) && !(p->p >= 0.0 && p->p <= 1.0))
             st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"%sp\": %.17g is not in [0, 1]", path,
                               where, p->p);
@@ -344,7 +284,7 @@ static gd_status read_correlations(const char *path, const cJSON *j, gdr_mc *m, 
         for (int o = 0; o < GDR_MC_OUTPUTS && st == GD_OK; ++o) {
             if (cJSON_GetObjectItemCaseSensitive(e, outputs[o].key) == NULL)
                 continue;
-            st = json_num(path, e, outputs[o].key, where, true, &m->rho[i][o], err);
+            st = gdr_json_number(path, e, outputs[o].key, where, true, &m->rho[i][o], err);
             if (st == GD_OK && fabs(m->rho[i][o]) > 1.0)
                 st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"%s%s\": %.17g is not in [-1, 1]",
                                   path, where, outputs[o].key, m->rho[i][o]);
@@ -358,29 +298,29 @@ static gd_status read_statistics(gdr_mc *m, gd_error *err)
     char path[4200];
     snprintf(path, sizeof path, "%s/statistics.json", m->dir);
     cJSON *j = NULL;
-    gd_status st = read_json(path, &j, err);
+    gd_status st = gdr_json_read_file(path, &j, err);
     if (st == GD_OK && !cJSON_IsObject(j))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: not a JSON object", path);
     double v = 0.0;
     if (st == GD_OK)
-        st = json_num(path, j, "samples", "", false, &v, err);
+        st = gdr_json_number(path, j, "samples", "", false, &v, err);
     if (st == GD_OK && !(v >= 1.0 && v == floor(v) && v <= 1e15))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"samples\": %.17g is not a whole number "
                                              ">= 1",
                           path, v);
     m->samples = (size_t)v;
     if (st == GD_OK)
-        st = json_num(path, j, "seed", "", false, &m->seed, err);
+        st = gdr_json_number(path, j, "seed", "", false, &m->seed, err);
     if (st == GD_OK && !(m->seed >= 0.0 && m->seed == floor(m->seed)))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"seed\": %.17g is not a whole number >= 0",
                           path, m->seed);
     m->failed = NAN;
     if (st == GD_OK && cJSON_GetObjectItemCaseSensitive(j, "failed") != NULL)
-        st = json_num(path, j, "failed", "", false, &m->failed, err);
+        st = gdr_json_number(path, j, "failed", "", false, &m->failed, err);
     if (st == GD_OK)
         st = json_str(path, j, "design", "", m->design, sizeof m->design, err);
     if (st == GD_OK)
-        st = json_num(path, j, "confidence", "", false, &m->confidence, err);
+        st = gdr_json_number(path, j, "confidence", "", false, &m->confidence, err);
     if (st == GD_OK && !(m->confidence > 0.0 && m->confidence < 1.0))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"confidence\": %.17g is not in (0, 1)", path,
                           m->confidence);

@@ -29,6 +29,8 @@
 
 #include <cjson/cJSON.h>
 
+#include "gdr_json_read.h"
+
 #define SWEEP_HEADER                                                                        \
     "direction,index,pinion_speed_rpm,mesh_frequency_Hz,delta_rms_m,delta_p2p_m,"           \
     "delta_min_m,F_n_max_N,F_n_min_N,dynamic_factor,contact_loss_time_fraction,"            \
@@ -420,72 +422,11 @@ static gd_status read_poincare_csv(gdr_sweep *s, gd_error *err)
 
 /* ---- JSON ------------------------------------------------------------- */
 
-static gd_status read_json(const char *path, cJSON **out, gd_error *err)
-{
-    *out = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL)
-        return gd_error_set(err, GD_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    char *buf = NULL;
-    size_t len = 0, cap = 0;
-    gd_status st = GD_OK;
-    for (;;) {
-        if (len + 4096 + 1 > cap) {
-            size_t nc = cap ? 2 * cap : 8192;
-            char *q = realloc(buf, nc);
-            if (q == NULL) {
-                st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", path);
-                break;
-            }
-            buf = q;
-            cap = nc;
-        }
-        size_t got = fread(buf + len, 1, 4096, fp);
-        len += got;
-        if (got < 4096) {
-            if (ferror(fp))
-                st = gd_error_set(err, GD_ERR_IO, "%s: read failed", path);
-            break;
-        }
-    }
-    fclose(fp);
-    if (st == GD_OK) {
-        buf[len] = '\0';
-        *out = cJSON_Parse(buf);
-        if (*out == NULL) {
-            const char *at = cJSON_GetErrorPtr();
-            long line = 1;
-            for (const char *c = buf; at != NULL && c < at && *c; ++c)
-                line += *c == '\n';
-            st = gd_error_set(err, GD_ERR_INPUT, "%s:%ld: not valid JSON", path, line);
-        }
-    }
-    free(buf);
-    return st;
-}
-
-/* A number at key of o; null allowed when null_ok (gives NaN). */
-static gd_status json_num(const char *path, const cJSON *o, const char *key, const char *where,
-                          bool null_ok, double *v, gd_error *err)
-{
-    const cJSON *j = cJSON_GetObjectItemCaseSensitive(o, key);
-    if (null_ok && cJSON_IsNull(j)) {
-        *v = NAN;
-        return GD_OK;
-    }
-    if (!cJSON_IsNumber(j) || !isfinite(j->valuedouble))
-        return gd_error_set(err, GD_ERR_INPUT, "%s: key \"%s%s\": %s", path, where, key,
-                            j == NULL ? "missing" : (null_ok ? "not a number or null"
-                                                             : "not a number"));
-    *v = j->valuedouble;
-    return GD_OK;
-}
-
 static gd_status json_int(const char *path, const cJSON *o, const char *key, const char *where,
                           long lo, long *v, gd_error *err)
 {
     double d = 0.0;
-    gd_status st = json_num(path, o, key, where, false, &d, err);
+    gd_status st = gdr_json_number(path, o, key, where, false, &d, err);
     if (st != GD_OK)
         return st;
     if (d != floor(d) || d < (double)lo || d > 1e9)
@@ -515,7 +456,7 @@ static gd_status read_summary(gdr_sweep *s, gd_error *err)
     char path[4200];
     snprintf(path, sizeof path, "%s/summary.json", s->dir);
     cJSON *j = NULL;
-    gd_status st = read_json(path, &j, err);
+    gd_status st = gdr_json_read_file(path, &j, err);
     long v = 0;
     if (st == GD_OK && !cJSON_IsObject(j))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: not a JSON object", path);
@@ -538,11 +479,11 @@ static gd_status read_summary(gdr_sweep *s, gd_error *err)
                           path);
     const char *w = "dynamic_factor_max.";
     if (st == GD_OK)
-        st = json_num(path, dm, "value", w, false, &s->df_max, err);
+        st = gdr_json_number(path, dm, "value", w, false, &s->df_max, err);
     if (st == GD_OK)
-        st = json_num(path, dm, "pinion_speed_rpm", w, false, &s->df_max_speed_rpm, err);
+        st = gdr_json_number(path, dm, "pinion_speed_rpm", w, false, &s->df_max_speed_rpm, err);
     if (st == GD_OK)
-        st = json_num(path, dm, "swept_value", w, false, &s->df_max_swept_value, err);
+        st = gdr_json_number(path, dm, "swept_value", w, false, &s->df_max_swept_value, err);
     if (st == GD_OK) {
         const char *d = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(dm, "direction"));
         if (d != NULL && strcmp(d, "up") == 0)
@@ -564,7 +505,7 @@ static gd_status read_summary(gdr_sweep *s, gd_error *err)
         /* a one-direction sweep may leave the other direction out */
         const char *dn = gdr_sweep_dir_name((gdr_sweep_dir)d);
         if (cJSON_GetObjectItemCaseSensitive(fc, dn) != NULL || s->branch[d].present)
-            st = json_num(path, fc, dn, "first_contact_loss.", true, &s->first_contact_loss[d],
+            st = gdr_json_number(path, fc, dn, "first_contact_loss.", true, &s->first_contact_loss[d],
                           err);
     }
     const cJSON *dirs = cJSON_GetObjectItemCaseSensitive(j, "directions");
@@ -609,11 +550,11 @@ static gd_status read_jumps(gdr_sweep *s, gd_error *err)
     char path[4200];
     snprintf(path, sizeof path, "%s/jumps.json", s->dir);
     cJSON *j = NULL;
-    gd_status st = read_json(path, &j, err);
+    gd_status st = gdr_json_read_file(path, &j, err);
     if (st == GD_OK && !cJSON_IsObject(j))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: not a JSON object", path);
     if (st == GD_OK)
-        st = json_num(path, j, "threshold_relative", "", false, &s->threshold_relative, err);
+        st = gdr_json_number(path, j, "threshold_relative", "", false, &s->threshold_relative, err);
     const cJSON *jumps = cJSON_GetObjectItemCaseSensitive(j, "jumps");
     const cJSON *res = cJSON_GetObjectItemCaseSensitive(j, "resonances");
     if (st == GD_OK && (!cJSON_IsArray(jumps) || !cJSON_IsArray(res)))
@@ -630,15 +571,15 @@ static gd_status read_jumps(gdr_sweep *s, gd_error *err)
             const cJSON *e = cJSON_GetArrayItem(jumps, (int)i);
             gdr_sweep_jump *q = &s->jumps[i];
             snprintf(where, sizeof where, "jumps[%zu].", i);
-            st = json_num(path, e, "from", where, false, &q->from, err);
+            st = gdr_json_number(path, e, "from", where, false, &q->from, err);
             if (st == GD_OK)
-                st = json_num(path, e, "to", where, false, &q->to, err);
+                st = gdr_json_number(path, e, "to", where, false, &q->to, err);
             if (st == GD_OK)
-                st = json_num(path, e, "jump_up", where, true, &q->jump_up, err);
+                st = gdr_json_number(path, e, "jump_up", where, true, &q->jump_up, err);
             if (st == GD_OK)
-                st = json_num(path, e, "jump_down", where, true, &q->jump_down, err);
+                st = gdr_json_number(path, e, "jump_down", where, true, &q->jump_down, err);
             if (st == GD_OK)
-                st = json_num(path, e, "max_relative_difference", where, false,
+                st = gdr_json_number(path, e, "max_relative_difference", where, false,
                               &q->max_relative_difference, err);
             if (st == GD_OK && !(q->from < q->to))
                 st = gd_error_set(err, GD_ERR_INPUT, "%s: key \"%sfrom\": %.17g is not below "
@@ -655,10 +596,10 @@ static gd_status read_jumps(gdr_sweep *s, gd_error *err)
             st = json_int(path, e, "mode", where, 1, &v, err);
             q->mode = (int)v;
             if (st == GD_OK)
-                st = json_num(path, e, "natural_frequency_Hz", where, false,
+                st = gdr_json_number(path, e, "natural_frequency_Hz", where, false,
                               &q->natural_frequency_Hz, err);
             if (st == GD_OK)
-                st = json_num(path, e, "pinion_speed_rpm", where, false, &q->pinion_speed_rpm,
+                st = gdr_json_number(path, e, "pinion_speed_rpm", where, false, &q->pinion_speed_rpm,
                               err);
             const char *kind = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(e, "kind"));
             if (st == GD_OK) {
