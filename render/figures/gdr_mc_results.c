@@ -24,6 +24,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "gd_json.h"
 #include "gdr_json_read.h"
 
 const int gdr_mc_quantile_percent[GDR_MC_QUANTILES] = {1, 5, 50, 95, 99};
@@ -298,7 +299,7 @@ static gd_status read_statistics(gdr_mc *m, gd_error *err)
     char path[4200];
     snprintf(path, sizeof path, "%s/statistics.json", m->dir);
     cJSON *j = NULL;
-    gd_status st = gdr_json_read_file(path, &j, err);
+    gd_status st = gd_json_read_file(path, &j, err);
     if (st == GD_OK && !cJSON_IsObject(j))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: not a JSON object", path);
     double v = 0.0;

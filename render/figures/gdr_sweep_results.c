@@ -29,6 +29,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "gd_json.h"
 #include "gdr_json_read.h"
 
 #define SWEEP_HEADER                                                                        \
@@ -456,7 +457,7 @@ static gd_status read_summary(gdr_sweep *s, gd_error *err)
     char path[4200];
     snprintf(path, sizeof path, "%s/summary.json", s->dir);
     cJSON *j = NULL;
-    gd_status st = gdr_json_read_file(path, &j, err);
+    gd_status st = gd_json_read_file(path, &j, err);
     long v = 0;
     if (st == GD_OK && !cJSON_IsObject(j))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: not a JSON object", path);
@@ -550,7 +551,7 @@ static gd_status read_jumps(gdr_sweep *s, gd_error *err)
     char path[4200];
     snprintf(path, sizeof path, "%s/jumps.json", s->dir);
     cJSON *j = NULL;
-    gd_status st = gdr_json_read_file(path, &j, err);
+    gd_status st = gd_json_read_file(path, &j, err);
     if (st == GD_OK && !cJSON_IsObject(j))
         st = gd_error_set(err, GD_ERR_INPUT, "%s: not a JSON object", path);
     if (st == GD_OK)

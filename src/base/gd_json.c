@@ -17,6 +17,7 @@
 #include "gd_json.h"
 
 #include <assert.h>
+#include <errno.h>
 #include <cjson/cJSON.h>
 #include <locale.h>
 #include <math.h>
@@ -185,5 +186,50 @@ gd_status gd_json_write_file(const char *path, cJSON *root, gd_error *err)
     if (st == GD_OK)
         st = gd_atomic_file_commit(&f, err);
     gd_atomic_file_abort(&f);
+    return st;
+}
+
+gd_status gd_json_read_file(const char *path, struct cJSON **out, gd_error *err)
+{
+    *out = NULL;
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL)
+        return gd_error_set(err, GD_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    char *buf = NULL;
+    size_t len = 0, cap = 0;
+    gd_status st = GD_OK;
+    for (;;) {
+        if (len + 4096 + 1 > cap) {
+            size_t nc = cap ? 2 * cap : 8192;
+            char *q = realloc(buf, nc);
+            if (q == NULL) {
+                st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", path);
+                break;
+            }
+            buf = q;
+            cap = nc;
+        }
+        size_t got = fread(buf + len, 1, 4096, fp);
+        len += got;
+        if (got < 4096) {
+            if (ferror(fp))
+                st = gd_error_set(err, GD_ERR_IO, "%s: read failed", path);
+            break;
+        }
+    }
+    fclose(fp);
+    if (st == GD_OK) {
+        buf[len] = '\0';
+        *out = cJSON_Parse(buf);
+        if (*out == NULL) {
+            /* The line cJSON stopped at, for the message. */
+            const char *at = cJSON_GetErrorPtr();
+            long line = 1;
+            for (const char *c = buf; at != NULL && c < at && *c; ++c)
+                line += *c == '\n';
+            st = gd_error_set(err, GD_ERR_INPUT, "%s:%ld: not valid JSON", path, line);
+        }
+    }
+    free(buf);
     return st;
 }

@@ -72,4 +72,10 @@ gd_status gd_json_stage_file(gd_atomic_file *f, const char *path, struct cJSON *
 /* gd_json_stage_file, then the rename onto path. */
 gd_status gd_json_write_file(const char *path, struct cJSON *root, gd_error *err);
 
+/* Reads the file at path whole and parses it into *out (the caller frees
+ * it with cJSON_Delete). GD_ERR_IO "PATH: cannot open: why" / "PATH: read
+ * failed", GD_ERR_INPUT "PATH:LINE: not valid JSON" (the line cJSON
+ * stopped at), GD_ERR_NOMEM; *out is NULL then. */
+gd_status gd_json_read_file(const char *path, struct cJSON **out, gd_error *err);
+
 #endif

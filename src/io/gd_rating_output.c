@@ -163,33 +163,10 @@ gd_status gd_rating_output_write_from_summary(const char *dir, const gd_model *m
     char path[GD_PATH_MAX + 16];
     if ((size_t)snprintf(path, sizeof path, "%s/summary.json", dir) >= sizeof path)
         return gd_error_set(err, GD_ERR_IO, "'%s/summary.json': path too long", dir);
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL)
-        return gd_error_set(err, GD_ERR_IO, "%s: cannot open", path);
-    size_t cap = 1 << 16, len = 0;
-    char *text = malloc(cap);
-    while (text != NULL) {
-        if (len + 1 >= cap) {
-            char *p = realloc(text, cap * 2);
-            if (p == NULL) {
-                free(text);
-                text = NULL;
-                break;
-            }
-            text = p;
-            cap *= 2;
-        }
-        size_t k = fread(text + len, 1, cap - 1 - len, fp);
-        len += k;
-        if (k == 0)
-            break;
-    }
-    fclose(fp);
-    if (text == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory reading it", path);
-    text[len] = '\0';
-    cJSON *root = cJSON_Parse(text);
-    free(text);
+    cJSON *root = NULL;
+    gd_status st = gd_json_read_file(path, &root, err);
+    if (st != GD_OK && st != GD_ERR_INPUT)   /* unparsable: no dynamic_factor, below */
+        return st;
     const cJSON *k = cJSON_GetObjectItemCaseSensitive(root, "dynamic_factor");
     if (!cJSON_IsNumber(k)) {
         cJSON_Delete(root);

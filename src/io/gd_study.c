@@ -312,35 +312,12 @@ static gd_status copy_case_files(const char *dir, const char *from, const char *
         return st;
     snprintf(src, sizeof src, "%s/%s/summary.json", dir, from);
     snprintf(dst, sizeof dst, "%s/summary.json", tmp);
-    FILE *in = fopen(src, "rb");
-    if (in == NULL)
-        return gd_error_set(err, GD_ERR_IO, "%s: cannot open", src);
-    size_t cap = 1 << 16, len = 0;
-    char *text = malloc(cap);
-    while (text != NULL) {
-        if (len + 1 >= cap) {
-            char *p = realloc(text, cap * 2);
-            if (p == NULL) {
-                free(text);
-                text = NULL;
-                break;
-            }
-            text = p;
-            cap *= 2;
-        }
-        size_t k = fread(text + len, 1, cap - 1 - len, in);
-        len += k;
-        if (k == 0)
-            break;
-    }
-    fclose(in);
-    if (text == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory reading it", src);
-    text[len] = '\0';
     /* The writer prints every number as the shortest text that reads back
      * bitwise: parsed and printed again, each number is the same text. */
-    cJSON *root = cJSON_Parse(text);
-    free(text);
+    cJSON *root = NULL;
+    st = gd_json_read_file(src, &root, err);
+    if (st != GD_OK && st != GD_ERR_INPUT)
+        return st;
     if (root == NULL || !cJSON_IsString(cJSON_GetObjectItemCaseSensitive(root, "case"))) {
         cJSON_Delete(root);
         return gd_error_set(err, GD_ERR_IO, "%s: not the summary it wrote", src);
