@@ -30,6 +30,7 @@
 #include <cjson/cJSON.h>
 
 #include "gd_json.h"
+#include "gdr_folder_find.h"
 #include "gdr_json_read.h"
 
 #define SWEEP_HEADER                                                                        \
@@ -686,48 +687,12 @@ gd_status gdr_sweep_load(const char *dir, gdr_sweep *out, gd_error *err)
 
 /* ---- finding the sweeps ------------------------------------------------- */
 
-static int cmp_name(const void *a, const void *b)
-{
-    return strcmp((const char *)a, (const char *)b);
-}
+_Static_assert(GDR_SWEEP_NAME_MAX == GDR_FOLDER_NAME_MAX, "the names are gdr_folders_with_file's");
 
 gd_status gdr_sweeps_find(const char *results_dir, gdr_sweep_names *out, gd_error *err)
 {
     memset(out, 0, sizeof *out);
-    DIR *d = opendir(results_dir);
-    if (d == NULL)
-        return gd_error_set(err, GD_ERR_IO, "%s: cannot list: %s", results_dir, strerror(errno));
-    gd_status st = GD_OK;
-    size_t cap = 0;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.' || strlen(e->d_name) >= GDR_SWEEP_NAME_MAX)
-            continue;
-        char path[4200];
-        snprintf(path, sizeof path, "%s/%s/sweep.csv", results_dir, e->d_name);
-        struct stat sb;
-        if (stat(path, &sb) != 0 || !S_ISREG(sb.st_mode))
-            continue;
-        if (out->count == cap) {
-            size_t nc = cap ? 2 * cap : 8;
-            char(*q)[GDR_SWEEP_NAME_MAX] = realloc(out->names, nc * sizeof *q);
-            if (q == NULL) {
-                st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", results_dir);
-                break;
-            }
-            out->names = q;
-            cap = nc;
-        }
-        memcpy(out->names[out->count++], e->d_name, strlen(e->d_name) + 1); /* < NAME_MAX */
-    }
-    closedir(d);
-    if (st != GD_OK) {
-        gdr_sweep_names_fini(out);
-        return st;
-    }
-    if (out->count > 1)
-        qsort(out->names, out->count, sizeof *out->names, cmp_name);
-    return GD_OK;
+    return gdr_folders_with_file(results_dir, "sweep.csv", &out->names, &out->count, err);
 }
 
 void gdr_sweep_names_fini(gdr_sweep_names *n)
