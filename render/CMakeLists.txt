@@ -38,7 +38,7 @@ gd_add_layer(figures
           figures/gdr_fig_tornado.c figures/gdr_fig_case.c figures/gdr_fig_te.c
           figures/gdr_figures.c figures/gdr_sweep_results.c figures/gdr_fig_sweep.c
           figures/gdr_rating_results.c figures/gdr_fig_rating.c
-          figures/gdr_mc_results.c figures/gdr_fig_montecarlo.c
+          figures/gdr_mc_results.c figures/gdr_fig_montecarlo.c figures/gdr_number.c
   LINKS geardyn_plot geardyn_core)
 
 # The report's template and style sheet are compiled in (an installed

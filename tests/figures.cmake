@@ -14,3 +14,10 @@ target_compile_definitions(test_sweep_figures PRIVATE
 # read on two threads: the first bad case's error.
 gd_add_test(test_figure_threads SLOW LIBS geardyn_figures PkgConfig::CAIRO)
 add_dependencies(test_figure_threads geardyn)
+# The fast exact number reader (gdr_number.c) against strtod: the same
+# bits and end pointer. test_number checks 10^6 random texts (about a
+# second); test_number_10M, labelled slow, ten million.
+gd_add_test(test_number LIBS geardyn_figures)
+add_test(NAME test_number_10M COMMAND test_number 10000000)
+set_tests_properties(test_number_10M PROPERTIES LABELS slow
+                     ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT")

@@ -2,8 +2,9 @@
  * list from cases.json, each case's info from derived.json and params.json,
  * then each case folder's response.csv (row by row, keeping only what the
  * figures draw: gdr_results.h), summary.json, spectrum.csv and
- * modes.json. The CSV files are parsed with strtod, which reads back the
- * %.17g numbers the writers print exactly (and the JSON numbers are printed
+ * modes.json. The CSV files are parsed with gdr_strtod (gdr_number.h: the
+ * bits and end strtod gives, faster), which reads back the %.17g numbers
+ * the writers print exactly (and the JSON numbers are printed
  * to read back to the same bits, gd_json.h), so a number shown here equals
  * the one the study computed bit for bit.
  *
@@ -35,6 +36,7 @@
 #include <cjson/cJSON.h>
 
 #include "gd_parallel.h"
+#include "gdr_number.h"
 
 #define RESPONSE_HEADER \
     "t_s,y_p_m,z_p_m,theta_p_rad,y_g_m,z_g_m,theta_g_rad,delta_m,k_N_per_m,F_n_N,F_y_N,F_z_N"
@@ -140,7 +142,7 @@ static gd_status csv_row(const char *path, size_t line, const char **pp, size_t 
     const char *p = *pp;
     for (size_t c = 0; c < ncol; ++c) {
         char *end = NULL;
-        double v = strtod(p, &end);
+        double v = gdr_strtod(p, &end);
         if (end == p || !isfinite(v))
             return gd_error_set(err, GD_ERR_INPUT, "%s:%zu: column %zu is not a finite number",
                                 path, line, c + 1);

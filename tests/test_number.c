@@ -1,0 +1,178 @@
+/* test_number.c — gdr_strtod (render/figures/gdr_number.c) against glibc's
+ * strtod, which is correctly rounded: the same bits and the same end
+ * pointer for
+ *   - hand-picked texts: zeros of both signs, forms strtod reads past
+ *     ("1e", "1.5e+", "5.", ".5", "0x10", " 1", "inf", "nan"), 19 and 20
+ *     significant digits, exponents past the short paths, the extremes;
+ *   - exact double midpoints (2^54 + 2, 2^53 + 1 and neighbours) and
+ *     17-digit texts around them;
+ *   - random doubles printed %.17g (and %.16g, %.15g, %.6g): raw bit
+ *     patterns over all exponents and log-uniform values in the ranges the
+ *     solver writes (1e-9..1e-3 m, 1e-8..1e-4 rad, 1e2..1e9 N/m,
+ *     1e-3..1e4), both signs.
+ * It also asserts that at least 99 % of the solver-range %.17g texts take
+ * a short path (not strtod): without it the reader would be correct but
+ * no faster.
+ *
+ *     test_number [random_count]   (default 1000000; CTest also runs 10^7)
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "gd_test.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gdr_number.h"
+
+static long random_count = 1000000;
+
+static uint64_t rng_state = UINT64_C(0x9E3779B97F4A7C15);
+
+/* xorshift64*: enough for test inputs, and the same on every run. */
+static uint64_t rng_next(void)
+{
+    rng_state ^= rng_state >> 12;
+    rng_state ^= rng_state << 25;
+    rng_state ^= rng_state >> 27;
+    return rng_state * UINT64_C(0x2545F4914F6CDD1D);
+}
+
+static double rng_unit(void)
+{
+    return (double)(rng_next() >> 11) * 0x1p-53;
+}
+
+static uint64_t bits_of(double x)
+{
+    uint64_t u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+
+/* Asserts gdr_strtod(s) == strtod(s) in bits and end; returns the path. */
+static int check(const char *s)
+{
+    char *e_ref = NULL, *e_got = NULL;
+    double ref = strtod(s, &e_ref);
+    int path = -1;
+    double got = gdr_strtod_path(s, &e_got, &path);
+    if (bits_of(ref) != bits_of(got) || e_ref != e_got) {
+        print_error("\"%s\": strtod %.17g (end +%td), gdr_strtod %.17g (end +%td, path %d)\n", s,
+                    ref, e_ref - s, got, e_got - s, path);
+        fail();
+    }
+    return path;
+}
+
+static void test_known_texts(void **state)
+{
+    (void)state;
+    static const char *const texts[] = {
+        "0", "-0", "+0", "0.0", "-0.000", "0e5", "-0e-400", "00012", "1", "-1", "0.5", "-0.25",
+        "1000", "1e", "1e+", "1.5e-", "1.5e+", "5.", "-5.", ".5", "-.5", ".", "-", "+", "", "e5",
+        "0x10", "0X1p3", " 1", "\t2", "inf", "-inf", "nan", "infinity", "1,2", "3\n", "3\r\n",
+        "1234567890123456789", "12345678901234567890", "1234567890123456789e-5",
+        "0.00000000000000000000000000012345678901234567", "9007199254740992",
+        "9007199254740993", "9007199254740993.0", "18014398509481985", "18014398509481986",
+        "18014398509481987", "18014398509481990", "1e22", "1e23", "1e-22", "1e-23", "1e27",
+        "1e28", "1.2345678901234567e-27", "1.2345678901234567e-28", "1e308", "1.7976931348623157e+308",
+        "1.7976931348623159e+308", "1e309", "1e-400", "2.2250738585072014e-308",
+        "4.9406564584124654e-324", "1e999999999999", "1e-999999999999", "0.1", "0.2", "0.3",
+        "-1.0000000000000001e-05", "2.9999999999999996", "123.456e2", "1E3", "1e+03",
+        "0.000123", "7.0000000000000007e-06",
+    };
+    int short_paths = 0;
+    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++)
+        short_paths += check(texts[i]) != 0;
+    /* "0.5", "1000", "1e22", 17-digit texts...: the short paths do read some. */
+    assert_true(short_paths >= 30);
+    /* NULL end is allowed. */
+    assert_true(gdr_strtod("2.5", NULL) == 2.5);
+}
+
+/* Exact midpoints between neighbouring doubles, written with 17-19 digits,
+ * and the texts one unit in the last digit away. */
+static void test_midpoints(void **state)
+{
+    (void)state;
+    char s[64];
+    int fallbacks = 0;
+    for (int k = 0; k < 2000; k++) {
+        /* 2^54 + 2 + 4k: doubles near 2^54 are 4 apart, so these are ties. */
+        uint64_t tie = (UINT64_C(1) << 54) + 2 + 4 * (uint64_t)k;
+        for (int d = -1; d <= 1; d++) {
+            snprintf(s, sizeof s, "%llu", (unsigned long long)(tie + (uint64_t)(int64_t)d));
+            fallbacks += check(s) == 0;
+            snprintf(s, sizeof s, "%llu.5e-3", (unsigned long long)(tie + (uint64_t)(int64_t)d) / 10);
+            check(s);
+        }
+        /* n/10^k halfway cases scaled down: m * 10^-e with m a tie above. */
+        snprintf(s, sizeof s, "0.%llu", (unsigned long long)tie);
+        check(s);
+    }
+    /* Every exact tie 2^54 + 2 + 4k is a long double midpoint: strtod reads it. */
+    assert_true(fallbacks >= 2000);
+}
+
+typedef struct {
+    unsigned long checked, short_path;
+} tally;
+
+static void check_value(double x, const char *fmt, tally *t)
+{
+    char s[64];
+    snprintf(s, sizeof s, fmt, x);
+    t->short_path += check(s) != 0;
+    t->checked++;
+}
+
+static void test_random(void **state)
+{
+    (void)state;
+    tally bits = {0}, ranges = {0}, shorter = {0};
+    const long n_bits = random_count / 4;
+    for (long i = 0; i < n_bits; i++) {
+        double x;
+        uint64_t u = rng_next();
+        memcpy(&x, &u, sizeof x);
+        if (isfinite(x))
+            check_value(x, "%.17g", &bits);
+    }
+    static const double range[][2] = {{1e-9, 1e-3}, {1e-8, 1e-4}, {1e2, 1e9}, {1e-3, 1e4}};
+    static const char *const fmts[] = {"%.16g", "%.15g", "%.6g"};
+    const long n_ranges = random_count - n_bits;
+    for (long i = 0; i < n_ranges; i++) {
+        const double *r = range[i % 4];
+        double x = r[0] * pow(r[1] / r[0], rng_unit());
+        if (i % 8 >= 4)
+            x = -x;
+        if (i % 4 == 3)
+            check_value(x, fmts[(i / 4) % 3], &shorter);
+        else
+            check_value(x, "%.17g", &ranges);
+    }
+    const double share = (double)ranges.short_path / (double)ranges.checked;
+    print_message("random: %lu bit patterns (%lu short), %lu %%.17g in the solver's ranges (%.5f "
+                  "short), %lu shorter texts (%lu short)\n",
+                  bits.checked, bits.short_path, ranges.checked, share, shorter.checked,
+                  shorter.short_path);
+    assert_true(bits.checked + ranges.checked + shorter.checked >=
+                (unsigned long)random_count * 9 / 10);
+    assert_true(share >= 0.99);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc > 1)
+        random_count = atol(argv[1]);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_known_texts),
+        cmocka_unit_test(test_midpoints),
+        cmocka_unit_test(test_random),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
