@@ -17,6 +17,7 @@
 #include <assert.h>
 #include <math.h>
 #include <pango/pangocairo.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -27,9 +28,26 @@ static const double k_pi = 3.14159265358979323846;
 
 enum { F_TICK = 0, F_LABEL, F_TITLE, F_FIG_TITLE, F_NOTE, F_COUNT };
 
+/* Text extents measured so far, by font and markup: the layout pass
+ * measures the same tick labels many times over (every candidate tick
+ * count of every axis, then the margins), and a pango layout of a label
+ * costs far more than a lookup. An entry is valid while the layout's
+ * context is unchanged (pango_context_get_serial: drawing rotated text
+ * changes its matrix), so a hit gives the very numbers pango would. */
+#define MEASURE_SLOTS 512 /* a power of two */
+#define MEASURE_KEY_MAX 96
+typedef struct {
+    bool used;
+    int font;
+    double w, h;
+    char markup[MEASURE_KEY_MAX];
+} measure_slot;
+
 typedef struct {
     cairo_t *cr;
     PangoLayout *lay;
+    measure_slot *cache; /* MEASURE_SLOTS, or NULL: no cache */
+    guint cache_serial;  /* the context's serial the entries belong to */
     PangoFontDescription *fd[F_COUNT];
     double k;  /* pixels per point */
     double em; /* pixels of the base font size */
@@ -53,13 +71,51 @@ static void set_text(dc *d, int font, const char *markup)
     pango_layout_set_markup(d->lay, markup, -1);
 }
 
+/* The cache slot of (font, markup): its entry, or where to put it; NULL
+ * when the markup is too long to keep. Clears the cache when the
+ * context changed since the entries were measured. */
+static measure_slot *measure_slot_of(dc *d, int font, const char *markup, size_t len)
+{
+    if (d->cache == NULL || len >= MEASURE_KEY_MAX)
+        return NULL;
+    guint serial = pango_context_get_serial(pango_layout_get_context(d->lay));
+    if (serial != d->cache_serial) {
+        memset(d->cache, 0, MEASURE_SLOTS * sizeof *d->cache);
+        d->cache_serial = serial;
+    }
+    uint32_t hash = 2166136261u ^ (uint32_t)font; /* FNV-1a */
+    for (size_t i = 0; i < len; ++i)
+        hash = (hash ^ (unsigned char)markup[i]) * 16777619u;
+    measure_slot *home = &d->cache[hash & (MEASURE_SLOTS - 1)];
+    for (uint32_t probe = 0; probe < 8; ++probe) {
+        measure_slot *s = &d->cache[(hash + probe) & (MEASURE_SLOTS - 1)];
+        if (!s->used || (s->font == font && strcmp(s->markup, markup) == 0))
+            return s;
+    }
+    home->used = false; /* full around here: reuse the home slot */
+    return home;
+}
+
 static void measure(dc *d, int font, const char *markup, double *w, double *h)
 {
+    measure_slot *s = measure_slot_of(d, font, markup, strlen(markup));
+    if (s != NULL && s->used) {
+        *w = s->w;
+        *h = s->h;
+        return;
+    }
     set_text(d, font, markup);
     PangoRectangle ink, log;
     pango_layout_get_extents(d->lay, &ink, &log);
     *w = (double)log.width / PANGO_SCALE;
     *h = (double)log.height / PANGO_SCALE;
+    if (s != NULL) {
+        s->used = true;
+        s->font = font;
+        s->w = *w;
+        s->h = *h;
+        memcpy(s->markup, markup, strlen(markup) + 1);
+    }
 }
 
 /* Draws markup with its logical box's point (ax, ay) (fractions: 0 left /
@@ -1284,6 +1340,8 @@ void gdr_plot_draw(gdr_figure *f, cairo_t *cr)
             pango_font_description_set_weight(d.fd[i], PANGO_WEIGHT_BOLD);
     }
 
+    d.cache = g_new0(measure_slot, MEASURE_SLOTS);
+    d.cache_serial = pango_context_get_serial(ctx);
     int n = f->rows * f->cols;
     axes_meas *meas = g_new0(axes_meas, (gsize)n);
     cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
@@ -1297,6 +1355,7 @@ void gdr_plot_draw(gdr_figure *f, cairo_t *cr)
         draw_axes(&d, &f->axes[i], &meas[i]);
 
     g_free(meas);
+    g_free(d.cache);
     for (int i = 0; i < F_COUNT; ++i)
         pango_font_description_free(d.fd[i]);
     g_object_unref(d.lay);
