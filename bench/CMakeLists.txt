@@ -23,7 +23,7 @@ target_compile_options(gdr_bench_report PRIVATE ${GD_WARNINGS})
 target_compile_definitions(gdr_bench_report PRIVATE
   GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GD_GEARDYN_EXE="$<TARGET_FILE:geardyn>")
 add_dependencies(gdr_bench_report geardyn)
-target_link_libraries(gdr_bench_report PRIVATE geardyn_core)
+target_link_libraries(gdr_bench_report PRIVATE geardyn_report)
 
 # Peak resident memory of `geardyn run` on the paper's base case for
 # t_end = 1, 10, 100, 1000 s (each in a child process; ru_maxrss).

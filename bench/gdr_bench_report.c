@@ -7,7 +7,11 @@
  * time says what the wall time cannot) and the split as geardyn's final
  * line gives it (solve, analysis, audit, sensitivity, reading, drawing,
  * writing), then the best wall times against the targets: the report
- * under 2.0 s, `--from` under 0.8 s.
+ * under 2.0 s, `--from` under 0.8 s. Then, in this process on the folder
+ * the report wrote, the CPU split of what `--from` does
+ * (gdr_report_build: reading, drawing, writing the page; CPU of every
+ * thread) R times, and the figures that cost most CPU, each with its PNG,
+ * SVG, PDF and CSV (gdr_figure_info.cpu_s), with the totals per format.
  *
  * It times the program itself rather than calling the libraries, so the
  * figure is what a user waits for (process start and all file I/O included).
@@ -22,6 +26,10 @@
 #include <string.h>
 
 #include "gd_clock.h"
+#include "geardyn/status.h"
+#include "gdr_figures.h"
+#include "gdr_report.h"
+#include "gdr_results.h"
 
 /* The CPU time (user + system) of the children waited for so far. */
 static double children_cpu(void)
@@ -95,6 +103,64 @@ int main(int argc, char **argv)
         if (t < best_from)
             best_from = t;
         printf("--from %d: wall %.3f s, CPU %.3f s | %s", i + 1, t, cpu, last);
+    }
+    /* The CPU split of --from's stages, in this process. */
+    char out[4200];
+    snprintf(out, sizeof out, "%s/out", dir);
+    for (int i = 0; i < runs; i++) {
+        gdr_build_outcome o;
+        gd_error err;
+        gd_error_init(&err);
+        if (gdr_report_build(out, NULL, &o, &err) != GD_OK) {
+            fprintf(stderr, "gdr_report_build: %s\n", err.message);
+            return 1;
+        }
+        printf("in process %d: CPU reading %.3f s, drawing %.3f s, page %.3f s = %.3f s "
+               "(wall %.3f s; --from target %.1f s)\n", i + 1, o.load_cpu_s, o.draw_cpu_s,
+               o.report_cpu_s, o.load_cpu_s + o.draw_cpu_s + o.report_cpu_s,
+               o.load_s + o.draw_s + o.report_s, TARGET_FROM_S);
+    }
+    /* The figures by CPU. */
+    {
+        gdr_results res = {0};
+        gdr_figure_list figs = {0};
+        gd_error err;
+        gd_error_init(&err);
+        char figdir[4300];
+        snprintf(figdir, sizeof figdir, "%s/figures", out);
+        gdr_figure_options fo = {0};
+        if (gdr_results_load(out, &res, &err) != GD_OK ||
+            gdr_figures_draw_all_opts(&res, figdir, &fo, &figs, &err) != GD_OK) {
+            fprintf(stderr, "figures: %s\n", err.message);
+            return 1;
+        }
+        double fmt[4] = {0.0, 0.0, 0.0, 0.0};
+        for (size_t i = 0; i < figs.count; i++)
+            for (int k = 0; k < 4; k++)
+                fmt[k] += figs.items[i].cpu_s[k];
+        printf("%zu figures' files: CPU PNG %.3f s, SVG %.3f s, PDF %.3f s, CSV %.3f s "
+               "(choosing the data: wall %.3f s)\n", figs.count, fmt[0], fmt[1], fmt[2], fmt[3],
+               figs.draw_seconds);
+        /* the ten dearest, dearest first (selection: the list is short) */
+        for (int rank = 0; rank < 10 && (size_t)rank < figs.count; rank++) {
+            size_t best_i = 0;
+            double best_c = -1.0;
+            for (size_t i = 0; i < figs.count; i++) {
+                const double *c = figs.items[i].cpu_s;
+                double sum = c[0] + c[1] + c[2] + c[3];
+                if (sum > best_c) {
+                    best_c = sum;
+                    best_i = i;
+                }
+            }
+            gdr_figure_info *f = &figs.items[best_i];
+            printf("  %-28s CPU %.3f s (PNG %.3f, SVG %.3f, PDF %.3f, CSV %.3f)\n", f->name,
+                   best_c, f->cpu_s[0], f->cpu_s[1], f->cpu_s[2], f->cpu_s[3]);
+            for (int k = 0; k < 4; k++)
+                f->cpu_s[k] = -1.0; /* ranked */
+        }
+        gdr_figure_list_fini(&figs);
+        gdr_results_fini(&res);
     }
     bool met = best < TARGET_REPORT_S && best_from < TARGET_FROM_S;
     printf("best wall time of the whole report: %.3f s (target < %.1f s: %s)\n", best,

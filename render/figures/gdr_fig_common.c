@@ -4,12 +4,15 @@
  * and the results' lookups. It calls no family, and gdr_figures.c (which
  * calls the families) calls it, so the figure files depend one way.
  */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
+
 #include <assert.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <cjson/cJSON.h>
 
@@ -51,15 +54,27 @@ static gd_status append_info(gdr_fig_ctx *ctx, const gdr_figure_info *info, gd_e
     return GD_OK;
 }
 
-/* The four files of fig as figdir/<name>.*; touches nothing shared, so
- * that gdr_fig_flush can call it from several threads. */
+/* This thread's CPU seconds: the files of one figure are written on one
+ * thread, so the difference is that figure's cost whatever else runs. */
+static double thread_cpu_seconds(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0)
+        return 0.0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The four files of fig as figdir/<name>.*, each one's CPU seconds in
+ * cpu_s[4]; touches nothing shared, so that gdr_fig_flush can call it
+ * from several threads. */
 static gd_status write_files(const char *figdir, gdr_figure *fig, const char *name,
-                             gd_error *err)
+                             double cpu_s[4], gd_error *err)
 {
     gd_status st = GD_OK;
     char path[GD_PATH_MAX + GDR_FIGURE_NAME_MAX + 16];
     static const char *const ext[4] = {"png", "svg", "pdf", "csv"};
     for (int i = 0; i < 4 && st == GD_OK; ++i) {
+        double c0 = thread_cpu_seconds();
         snprintf(path, sizeof path, "%s/%s.%s", figdir, name, ext[i]);
         switch (i) {
         case 0: st = gdr_figure_write_png(fig, path, err); break;
@@ -67,6 +82,7 @@ static gd_status write_files(const char *figdir, gdr_figure *fig, const char *na
         case 2: st = gdr_figure_write_pdf(fig, path, err); break;
         default: st = gdr_figure_write_csv(fig, path, err); break;
         }
+        cpu_s[i] = thread_cpu_seconds() - c0;
     }
     return st;
 }
@@ -85,6 +101,7 @@ static gd_status queue_job(gdr_fig_ctx *ctx, gdr_figure *fig, const char *name, 
     }
     gdr_fig_job *j = &ctx->jobs[ctx->n_jobs++];
     j->fig = fig;
+    j->info = ctx->list->count; /* appended next, by gdr_fig_emit */
     snprintf(j->name, sizeof j->name, "%s", name);
     gd_error_init(&j->err);
     return GD_OK;
@@ -97,10 +114,10 @@ gd_status gdr_fig_emit(gdr_fig_ctx *ctx, gdr_figure *fig, const char *name,
     double t_write = gd_clock_seconds();
     ctx->list->draw_seconds += t_write - ctx->t_mark;
     gd_status st = err != NULL ? err->status : GD_OK; /* an add_* failure earlier */
-    if (st == GD_OK && !ctx->defer)
-        st = write_files(ctx->figdir, fig, name, err);
     gdr_figure_info info;
     memset(&info, 0, sizeof info);
+    if (st == GD_OK && !ctx->defer)
+        st = write_files(ctx->figdir, fig, name, info.cpu_s, err);
     snprintf(info.name, sizeof info.name, "%s", name);
     snprintf(info.title, sizeof info.title, "%s", title);
     snprintf(info.caption, sizeof info.caption, "%s", caption);
@@ -122,7 +139,11 @@ static void flush_work(size_t i, int worker, void *user)
     (void)worker;
     gdr_fig_ctx *ctx = user;
     gdr_fig_job *j = &ctx->jobs[i];
-    write_files(ctx->figdir, j->fig, j->name, &j->err);
+    double cpu_s[4] = {0.0, 0.0, 0.0, 0.0};
+    write_files(ctx->figdir, j->fig, j->name, cpu_s, &j->err);
+    /* Each job its own entry: no two threads write the same one. */
+    if (j->info < ctx->list->count)
+        memcpy(ctx->list->items[j->info].cpu_s, cpu_s, sizeof cpu_s);
     gdr_figure_free(j->fig);
     j->fig = NULL;
 }

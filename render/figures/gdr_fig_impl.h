@@ -23,6 +23,7 @@ typedef struct {
     gdr_figure *fig;           /* owned until written */
     char name[GDR_FIGURE_NAME_MAX];
     gd_error err;              /* the writing's own: threads write side by side */
+    size_t info;               /* its entry in the list (for the CPU split) */
 } gdr_fig_job;
 
 typedef struct {

@@ -33,6 +33,9 @@ typedef struct {
     char case_id[64];                    /* "" for figures over several cases */
     gdr_section section;
     int width_px, height_px;
+    /* CPU seconds of the thread that wrote the PNG, SVG, PDF and CSV (the
+     * benchmark's per-figure split; 0 for a file not written). */
+    double cpu_s[4];
 } gdr_figure_info;
 
 typedef struct {

@@ -91,9 +91,11 @@ typedef struct {
     gdr_figure_options figures;
 } gdr_build_options;
 
-/* What gdr_report_build did (wall seconds). */
+/* What gdr_report_build did (wall seconds; the *_cpu_s: CPU seconds of
+ * the whole process, every thread, over the same stages). */
 typedef struct {
     double load_s, draw_s, wait_s, report_s;
+    double load_cpu_s, draw_cpu_s, report_cpu_s;
     size_t failed_cases;   /* cases the folder records as failed (0 if not read) */
     size_t review_failed;  /* cases whose design-review verdict is fail */
 } gdr_build_outcome;

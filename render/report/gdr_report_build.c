@@ -11,6 +11,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "gd_clock.h"
@@ -18,6 +19,16 @@
 #include "gdr_plot.h"
 #include "gdr_results.h"
 #include "gdr_review.h"
+
+/* The process's CPU seconds (all threads): the stages' CPU split, which a
+ * loaded machine's wall times cannot give. */
+static double cpu_seconds(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0)
+        return 0.0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static void stage(const gdr_build_options *opt, gdr_build_stage s, const char *dir)
 {
@@ -32,10 +43,11 @@ gd_status gdr_report_build(const char *dir, const gdr_build_options *opt,
     gdr_results res = {0};
     gdr_figure_list figs = {0};
     stage(opt, GDR_BUILD_READING, dir);
-    double t0 = gd_clock_seconds();
+    double t0 = gd_clock_seconds(), c0 = cpu_seconds();
     gd_status st = gdr_results_load(dir, &res, err);
-    double t1 = gd_clock_seconds();
+    double t1 = gd_clock_seconds(), c1 = cpu_seconds();
     o.load_s = t1 - t0;
+    o.load_cpu_s = c1 - c0;
     o.failed_cases = st == GD_OK ? res.failed_count : 0;
     char figdir[GD_PATH_MAX + 16];
     snprintf(figdir, sizeof figdir, "%s/figures", dir);
@@ -58,6 +70,7 @@ gd_status gdr_report_build(const char *dir, const gdr_build_options *opt,
         st = gdr_figures_draw_all_opts(&res, figdir, &fo, &figs, err);
     }
     double t2 = gd_clock_seconds();
+    o.draw_cpu_s = cpu_seconds() - c1;
     /* Drawing = the whole figure stage: building, rendering and writing
      * each figure as PNG, SVG, PDF and CSV. */
     o.draw_s = t2 - t1;
@@ -72,7 +85,7 @@ gd_status gdr_report_build(const char *dir, const gdr_build_options *opt,
         snprintf(fj, sizeof fj, "%s/%s/frames.json", dir, rel);
         have_anim = access(fj, R_OK) == 0;
     }
-    double t3 = gd_clock_seconds();
+    double t3 = gd_clock_seconds(), c3 = cpu_seconds();
     o.wait_s = t3 - t2;
     if (st == GD_OK) {
         stage(opt, GDR_BUILD_WRITING, dir);
@@ -84,6 +97,7 @@ gd_status gdr_report_build(const char *dir, const gdr_build_options *opt,
         st = gdr_report_write(&res, &figs, &ro, err);
     }
     o.report_s = gd_clock_seconds() - t3;
+    o.report_cpu_s = cpu_seconds() - c3;
     gdr_figure_list_fini(&figs);
     gdr_results_fini(&res);
     /* the font caches, once, so that a leak checker sees a clean heap */
