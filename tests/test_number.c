@@ -5,14 +5,19 @@
  *     ("1e", "1.5e+", "5.", ".5", "0x10", " 1", "inf", "nan"), 19 and 20
  *     significant digits, exponents past the short paths, the extremes;
  *   - exact double midpoints (2^54 + 2, 2^53 + 1 and neighbours) and
- *     17-digit texts around them;
+ *     17-digit texts around them; 19-digit texts next to midpoints of
+ *     doubles of 1e-45..1e-30 and 1e30..1e45;
  *   - random doubles printed %.17g (and %.16g, %.15g, %.6g): raw bit
  *     patterns over all exponents and log-uniform values in the ranges the
  *     solver writes (1e-9..1e-3 m, 1e-8..1e-4 rad, 1e2..1e9 N/m,
- *     1e-3..1e4), both signs.
+ *     1e-3..1e4, and the spectra's amplitudes 1e-25..1e-11), both signs;
+ *   - random digit strings not printed from a double (1 to 19 digits, a
+ *     point anywhere, exponents -70..70), which land near midpoints as
+ *     often as anywhere and so try the short paths' doubt windows.
  * It also asserts that at least 99 % of the solver-range %.17g texts take
- * a short path (not strtod): without it the reader would be correct but
- * no faster.
+ * a short path (not strtod), and that the two-operation path (powers of
+ * ten past 10^27) reads some: without them the reader would be correct
+ * but no faster.
  *
  *     test_number [random_count]   (default 1000000; CTest also runs 10^7)
  */
@@ -116,6 +121,18 @@ static void test_midpoints(void **state)
     }
     /* Every exact tie 2^54 + 2 + 4k is a long double midpoint: strtod reads it. */
     assert_true(fallbacks >= 2000);
+    /* Texts of 19 digits next to a midpoint, at powers of ten past 10^27
+     * (the two-operation path): the midpoint of x and its upper neighbour,
+     * exact in long double, printed to 19 digits, lies within an extended
+     * ulp or so of it, inside the path's doubt window or next to it. */
+    int near = 0;
+    for (int k = 0; k < 4000; k++) {
+        double x = (k % 2 ? 1e-45 : 1e30) * pow(1e15, rng_unit());
+        long double mid = 0.5L * ((long double)x + (long double)nextafter(x, INFINITY));
+        snprintf(s, sizeof s, "%.18Le", mid);
+        near += check(s) == 0;
+    }
+    assert_true(near >= 1000);
 }
 
 typedef struct {
@@ -142,11 +159,12 @@ static void test_random(void **state)
         if (isfinite(x))
             check_value(x, "%.17g", &bits);
     }
-    static const double range[][2] = {{1e-9, 1e-3}, {1e-8, 1e-4}, {1e2, 1e9}, {1e-3, 1e4}};
+    static const double range[][2] = {{1e-9, 1e-3}, {1e-8, 1e-4}, {1e2, 1e9}, {1e-3, 1e4},
+                                      {1e-25, 1e-11}};
     static const char *const fmts[] = {"%.16g", "%.15g", "%.6g"};
     const long n_ranges = random_count - n_bits;
     for (long i = 0; i < n_ranges; i++) {
-        const double *r = range[i % 4];
+        const double *r = range[(i / 8) % 5];
         double x = r[0] * pow(r[1] / r[0], rng_unit());
         if (i % 8 >= 4)
             x = -x;
@@ -165,6 +183,31 @@ static void test_random(void **state)
     assert_true(share >= 0.99);
 }
 
+static void test_digit_strings(void **state)
+{
+    (void)state;
+    unsigned long path_count[4] = {0, 0, 0, 0};
+    char s[80];
+    for (long i = 0; i < random_count / 4; i++) {
+        int digits = 1 + (int)(rng_next() % 19);
+        char d[24];
+        for (int k = 0; k < digits; k++)
+            d[k] = (char)('0' + rng_next() % 10);
+        if (d[0] == '0')
+            d[0] = '1';
+        d[digits] = '\0';
+        int point = (int)(rng_next() % (uint64_t)(digits + 1)); /* digits before '.' */
+        int e = (int)(rng_next() % 141) - 70;
+        snprintf(s, sizeof s, "%s%.*s.%se%d", rng_next() % 2 ? "-" : "", point, d, d + point, e);
+        int path = check(s);
+        path_count[path]++;
+    }
+    print_message("digit strings: strtod %lu, paths 1-3 %lu %lu %lu\n", path_count[0],
+                  path_count[1], path_count[2], path_count[3]);
+    assert_true(path_count[3] >= (unsigned long)random_count / 40);
+    assert_true(path_count[2] >= (unsigned long)random_count / 40);
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1)
@@ -173,6 +216,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_known_texts),
         cmocka_unit_test(test_midpoints),
         cmocka_unit_test(test_random),
+        cmocka_unit_test(test_digit_strings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

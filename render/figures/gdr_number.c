@@ -19,9 +19,17 @@
  *      to either side of one is a whole extended ulp away, so the only
  *      uncertain case is x itself a midpoint (low bits 0x400). That case
  *      (about one input in 2048) goes to strtod.
- *   3. Anything else goes to strtod.
- * Results of paths 1 and 2 are at least 1e-27 in magnitude and below
- * 2^64 * 10^27, far from overflow and subnormals, so strtod would not
+ *   3. 27 < |e| <= 54 (the spectra's small amplitudes): two extended
+ *      operations, by 10^27 and by 10^(|e| - 27), leave x within 2.01
+ *      extended ulps of v; the rounding is right unless a midpoint is
+ *      within 3 ulps of x (low bits 0x3FD..0x403), which goes to strtod
+ *      (7 in 2048 of arbitrary digit strings; a text printed from a double
+ *      lies next to that double, far from a midpoint). An exact midpoint
+ *      needs 5^|e| to divide the digits, impossible for 19 digits and
+ *      |e| >= 28, so no tie reaches this path undetected either.
+ *   4. Anything else goes to strtod.
+ * Results of paths 1 to 3 are at least 1e-54 in magnitude and below
+ * 2^64 * 10^54, far from overflow and subnormals, so strtod would not
  * set errno on them either.
  *
  * Not here: any locale's decimal point but '.', and hexadecimal floats,
@@ -133,6 +141,22 @@ double gdr_strtod_path(const char *s, char **end, int *path)
             return strtod(s, end);
         r = (double)x;
         *path = 2;
+    } else if (e10 >= -54 && e10 <= 54) {
+        /* Two extended operations (10^27, then the rest, both exact):
+         * each rounds by at most half an extended ulp, so x is within
+         * 2.01 extended ulps of the exact value, and its rounding to
+         * double is right unless a double midpoint (low bits 0x400) is
+         * within 3 extended ulps of x. */
+        long double x = (long double)m;
+        x = e10 < 0 ? x / pow10_ld[27] / pow10_ld[-e10 - 27]
+                    : x * pow10_ld[27] * pow10_ld[e10 - 27];
+        uint64_t significand;
+        memcpy(&significand, &x, sizeof significand);
+        const uint64_t low = significand & 0x7FF;
+        if (low >= 0x400 - 3 && low <= 0x400 + 3)
+            return strtod(s, end);
+        r = (double)x;
+        *path = 3;
     }
 #endif
     else

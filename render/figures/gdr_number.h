@@ -14,7 +14,7 @@
 /* As strtod(s, end) in the C locale; end may be NULL. */
 double gdr_strtod(const char *s, char **end);
 
-/* The same, and which path read it: 1 and 2 the short paths of
+/* The same, and which path read it: 1 to 3 the short paths of
  * gdr_number.c, 0 strtod (for the tests' count of the short paths). */
 double gdr_strtod_path(const char *s, char **end, int *path);
 
