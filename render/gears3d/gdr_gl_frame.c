@@ -8,6 +8,13 @@
  *
  * Lights move with the camera so that any view is lit the same way. Faces
  * are drawn two-sided (a normal facing away from the eye is flipped).
+ *
+ * Two programs from one fragment source: the plain one (uncut gears, the
+ * seen parts of the contact lines) is compiled without the dash and
+ * hatched-section branches, the full one (cut instances, the hidden
+ * dashes) with them. llvmpipe runs the code of a branch on a uniform for
+ * every fragment it shades; without them a 48-frame animation costs about
+ * 12 % less rasterising CPU (bench/gdr_bench_frames), the same bytes.
  */
 #define _XOPEN_SOURCE 700 /* M_PI */
 #include "gdr_gl_frame.h"
@@ -19,18 +26,27 @@
 #include <cglm/cglm.h>
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* A linked program and its uniforms (-1: the compiler removed it). */
+typedef struct {
+    GLuint id;
+    GLint u_mvp, u_model, u_nmat, u_color, u_vcolor, u_eye, u_l1, u_l2, u_alpha, u_emit;
+    GLint u_clip, u_clip2, u_section, u_dash;
+} program;
+
+enum { PROG_PLAIN, PROG_FULL };
 
 struct gdr_gl {
     OSMesaContext ctx;
     int width, height, ss, bw, bh;
     float background[3];
     uint8_t *buffer;                       /* bw x bh RGBA, top row first */
-    GLuint program, vao;
-    GLint u_mvp, u_model, u_nmat, u_color, u_vcolor, u_eye, u_l1, u_l2, u_alpha, u_emit;
-    GLint u_clip, u_clip2, u_section, u_dash;
+    program prog[2];                       /* PROG_PLAIN, PROG_FULL */
+    GLuint vao;
     GLuint vbo_pos[GDR_GL_MAX_MESHES], vbo_nrm[GDR_GL_MAX_MESHES], ibo[GDR_GL_MAX_MESHES];
     GLsizei n_index[GDR_GL_MAX_MESHES];
     GLuint ov_pos, ov_nrm, ov_rgb;
@@ -63,20 +79,24 @@ static const char *vs_src =
 /* Blinn-Phong in linear light (gamma 2 in and out: squares and a square
  * root, cheaper than pow on llvmpipe; specular exponents 64 and 32 by
  * repeated squaring). */
+static const char *fs_version = "#version 330 core\n";
+static const char *fs_plain = "#define GDR_PLAIN 1\n";
+static const char *fs_full = "";
 static const char *fs_src =
-    "#version 330 core\n"
     "in vec3 v_pos, v_nrm, v_col;\n"
     "uniform vec3 u_eye, u_l1, u_l2;\n"
     "uniform float u_alpha, u_emit;\n"
     "uniform int u_section, u_dash;\n"
     "out vec4 o_col;\n"
     "void main() {\n"
+    "#ifndef GDR_PLAIN\n"
     "  if (u_dash != 0 && mod(floor(gl_FragCoord.x / float(u_dash)) + floor(gl_FragCoord.y / float(u_dash)), 2.0) > 0.5) discard;\n"
     "  if (u_section != 0 && !gl_FrontFacing) {\n"
     "    float h = mod(gl_FragCoord.x + gl_FragCoord.y, 11.0 * float(u_section));\n"
     "    o_col = vec4(h < 1.2 * float(u_section) ? vec3(0.62, 0.56, 0.50) : vec3(0.84, 0.80, 0.74), 1.0);\n"
     "    return;\n"
     "  }\n"
+    "#endif\n"
     "  vec3 n = normalize(v_nrm);\n"
     "  vec3 v = normalize(u_eye - v_pos);\n"
     "  if (dot(n, v) < 0.0) n = -n;\n"
@@ -92,10 +112,10 @@ static const char *fs_src =
     "  o_col = vec4(sqrt(clamp(c, 0.0, 1.0)), u_alpha);\n"
     "}\n";
 
-static gd_status compile(GLenum kind, const char *src, GLuint *out, gd_error *err)
+static gd_status compile(GLenum kind, const char *const *src, int n_src, GLuint *out, gd_error *err)
 {
     GLuint s = glCreateShader(kind);
-    glShaderSource(s, 1, &src, NULL);
+    glShaderSource(s, n_src, src, NULL);
     glCompileShader(s);
     GLint ok = 0;
     glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -107,6 +127,43 @@ static gd_status compile(GLenum kind, const char *src, GLuint *out, gd_error *er
                             kind == GL_VERTEX_SHADER ? "vertex" : "fragment", log);
     }
     *out = s;
+    return GD_OK;
+}
+
+static gd_status link_program(program *p, bool plain, gd_error *err)
+{
+    GLuint vs = 0, fs = 0;
+    const char *fs_parts[3] = {fs_version, plain ? fs_plain : fs_full, fs_src};
+    gd_status st = compile(GL_VERTEX_SHADER, &vs_src, 1, &vs, err);
+    if (st != GD_OK) return st;
+    if ((st = compile(GL_FRAGMENT_SHADER, fs_parts, 3, &fs, err)) != GD_OK) { glDeleteShader(vs); return st; }
+    p->id = glCreateProgram();
+    glAttachShader(p->id, vs);
+    glAttachShader(p->id, fs);
+    glLinkProgram(p->id);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(p->id, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[400] = "";
+        glGetProgramInfoLog(p->id, (GLsizei)sizeof log, NULL, log);
+        return gd_error_set(err, GD_ERR_NUMERIC, "GLSL link: %s", log);
+    }
+    p->u_mvp = glGetUniformLocation(p->id, "u_mvp");
+    p->u_model = glGetUniformLocation(p->id, "u_model");
+    p->u_nmat = glGetUniformLocation(p->id, "u_nmat");
+    p->u_color = glGetUniformLocation(p->id, "u_color");
+    p->u_vcolor = glGetUniformLocation(p->id, "u_vcolor");
+    p->u_eye = glGetUniformLocation(p->id, "u_eye");
+    p->u_l1 = glGetUniformLocation(p->id, "u_l1");
+    p->u_l2 = glGetUniformLocation(p->id, "u_l2");
+    p->u_alpha = glGetUniformLocation(p->id, "u_alpha");
+    p->u_emit = glGetUniformLocation(p->id, "u_emit");
+    p->u_clip = glGetUniformLocation(p->id, "u_clip");
+    p->u_clip2 = glGetUniformLocation(p->id, "u_clip2");
+    p->u_section = glGetUniformLocation(p->id, "u_section");
+    p->u_dash = glGetUniformLocation(p->id, "u_dash");
     return GD_OK;
 }
 
@@ -150,37 +207,8 @@ gd_status gdr_gl_alloc(const gdr_gl_config *cfg, gdr_gl **out, gd_error *err)
     const char *rend = (const char *)glGetString(GL_RENDERER), *ver = (const char *)glGetString(GL_VERSION);
     snprintf(gl->renderer, sizeof gl->renderer, "%s, OpenGL %s", rend ? rend : "?", ver ? ver : "?");
 
-    GLuint vs = 0, fs = 0;
-    if ((st = compile(GL_VERTEX_SHADER, vs_src, &vs, err)) != GD_OK) goto fail;
-    if ((st = compile(GL_FRAGMENT_SHADER, fs_src, &fs, err)) != GD_OK) { glDeleteShader(vs); goto fail; }
-    gl->program = glCreateProgram();
-    glAttachShader(gl->program, vs);
-    glAttachShader(gl->program, fs);
-    glLinkProgram(gl->program);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(gl->program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[400] = "";
-        glGetProgramInfoLog(gl->program, (GLsizei)sizeof log, NULL, log);
-        st = gd_error_set(err, GD_ERR_NUMERIC, "GLSL link: %s", log);
-        goto fail;
-    }
-    gl->u_mvp = glGetUniformLocation(gl->program, "u_mvp");
-    gl->u_model = glGetUniformLocation(gl->program, "u_model");
-    gl->u_nmat = glGetUniformLocation(gl->program, "u_nmat");
-    gl->u_color = glGetUniformLocation(gl->program, "u_color");
-    gl->u_vcolor = glGetUniformLocation(gl->program, "u_vcolor");
-    gl->u_eye = glGetUniformLocation(gl->program, "u_eye");
-    gl->u_l1 = glGetUniformLocation(gl->program, "u_l1");
-    gl->u_l2 = glGetUniformLocation(gl->program, "u_l2");
-    gl->u_alpha = glGetUniformLocation(gl->program, "u_alpha");
-    gl->u_emit = glGetUniformLocation(gl->program, "u_emit");
-    gl->u_clip = glGetUniformLocation(gl->program, "u_clip");
-    gl->u_clip2 = glGetUniformLocation(gl->program, "u_clip2");
-    gl->u_section = glGetUniformLocation(gl->program, "u_section");
-    gl->u_dash = glGetUniformLocation(gl->program, "u_dash");
+    for (int k = 0; k < 2; k++)
+        if ((st = link_program(&gl->prog[k], k == PROG_PLAIN, err)) != GD_OK) goto fail;
     /* Multisampling: s^2 samples a pixel (capped by GL_MAX_SAMPLES) into a
      * multisample framebuffer resolved by a blit into the OSMesa buffer:
      * llvmpipe shades once a pixel and tests coverage per sample, so this
@@ -250,7 +278,8 @@ void gdr_gl_free(gdr_gl *gl)
             if (gl->fbo) glDeleteFramebuffers(1, &gl->fbo);
             if (gl->rb_color) glDeleteRenderbuffers(1, &gl->rb_color);
             if (gl->rb_depth) glDeleteRenderbuffers(1, &gl->rb_depth);
-            if (gl->program) glDeleteProgram(gl->program);
+            for (int k = 0; k < 2; k++)
+                if (gl->prog[k].id) glDeleteProgram(gl->prog[k].id);
         }
         OSMesaDestroyContext(gl->ctx);
     }
@@ -400,15 +429,22 @@ gd_status gdr_gl_render(gdr_gl *gl, const gdr_camera *cam, const gdr_gl_instance
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
     glDisable(GL_BLEND);
-    glUseProgram(gl->program);
     glBindVertexArray(gl->vao);
-    glUniform3fv(gl->u_eye, 1, eye);
-    glUniform3fv(gl->u_l1, 1, l1);
-    glUniform3fv(gl->u_l2, 1, l2);
-    glUniform1f(gl->u_alpha, 1.0f);
-    glUniform1f(gl->u_emit, 0.0f);
-    glUniform1i(gl->u_vcolor, 0);
-    glUniform1i(gl->u_dash, 0);
+    for (int q = 0; q < 2; q++) {   /* the frame's uniforms, in both programs */
+        const program *P = &gl->prog[q];
+        const float none[4] = {0, 0, 0, 0};
+        glUseProgram(P->id);
+        glUniform3fv(P->u_eye, 1, eye);
+        glUniform3fv(P->u_l1, 1, l1);
+        glUniform3fv(P->u_l2, 1, l2);
+        glUniform1f(P->u_alpha, 1.0f);
+        glUniform1f(P->u_emit, 0.0f);
+        glUniform1i(P->u_vcolor, 0);
+        glUniform1i(P->u_dash, 0);
+        glUniform1i(P->u_section, 0);
+        glUniform4fv(P->u_clip, 1, none);
+        glUniform4fv(P->u_clip2, 1, none);
+    }
     glDisableVertexAttribArray(2);
     glVertexAttrib3f(2, 0, 0, 0);
     for (int k = 0; k < n_inst; k++) {
@@ -419,41 +455,51 @@ gd_status gdr_gl_render(gdr_gl *gl, const gdr_camera *cam, const gdr_gl_instance
         glm_mat4_mul(vp, model, mvp);
         mat3 nmat;
         glm_mat4_pick3(model, nmat);   /* rigid motion: the rotation is its own normal matrix */
-        glUniformMatrix4fv(gl->u_mvp, 1, GL_FALSE, (const float *)mvp);
-        glUniformMatrix4fv(gl->u_model, 1, GL_FALSE, (const float *)model);
-        glUniformMatrix3fv(gl->u_nmat, 1, GL_FALSE, (const float *)nmat);
-        glUniform3fv(gl->u_color, 1, inst[k].rgb);
         /* A cut-away instance: clipped by its plane, culling off so that
-         * the inside shows through the cut, drawn as a hatched section. */
+         * the inside shows through the cut, drawn as a hatched section
+         * (the full program); an uncut one by the plain program. */
         int cut0 = inst[k].clip[0][0] != 0 || inst[k].clip[0][1] != 0 || inst[k].clip[0][2] != 0;
         int cut1 = inst[k].clip[1][0] != 0 || inst[k].clip[1][1] != 0 || inst[k].clip[1][2] != 0;
         int cut = cut0 || cut1;
+        const program *P = &gl->prog[cut ? PROG_FULL : PROG_PLAIN];
+        glUseProgram(P->id);
+        glUniformMatrix4fv(P->u_mvp, 1, GL_FALSE, (const float *)mvp);
+        glUniformMatrix4fv(P->u_model, 1, GL_FALSE, (const float *)model);
+        glUniformMatrix3fv(P->u_nmat, 1, GL_FALSE, (const float *)nmat);
+        glUniform3fv(P->u_color, 1, inst[k].rgb);
         if (cut0) glEnable(GL_CLIP_DISTANCE0);
         if (cut1) glEnable(GL_CLIP_DISTANCE1);
         if (cut) glDisable(GL_CULL_FACE);
-        glUniform4fv(gl->u_clip, 1, inst[k].clip[0]);
-        glUniform4fv(gl->u_clip2, 1, inst[k].clip[1]);
-        glUniform1i(gl->u_section, cut ? gl->ss_section : 0);
+        glUniform4fv(P->u_clip, 1, inst[k].clip[0]);
+        glUniform4fv(P->u_clip2, 1, inst[k].clip[1]);
+        glUniform1i(P->u_section, cut ? gl->ss_section : 0);
         set_attrib(0, gl->vbo_pos[s]);
         set_attrib(1, gl->vbo_nrm[s]);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gl->ibo[s]);
         glDrawElements(GL_TRIANGLES, gl->n_index[s], GL_UNSIGNED_INT, NULL);
         if (cut) { glDisable(GL_CLIP_DISTANCE0); glDisable(GL_CLIP_DISTANCE1); glEnable(GL_CULL_FACE); }
     }
-    glUniform1i(gl->u_section, 0);
-    {
+    {   /* back to no cut in the full program (the hidden dashes use it) */
+        const program *F = &gl->prog[PROG_FULL];
         const float none[4] = {0, 0, 0, 0};
-        glUniform4fv(gl->u_clip, 1, none);
-        glUniform4fv(gl->u_clip2, 1, none);
+        glUseProgram(F->id);
+        glUniform1i(F->u_section, 0);
+        glUniform4fv(F->u_clip, 1, none);
+        glUniform4fv(F->u_clip2, 1, none);
     }
     if (overlay && overlay->n_vertices > 0) {
         mat4 id = GLM_MAT4_IDENTITY_INIT;
         mat3 id3 = GLM_MAT3_IDENTITY_INIT;
-        glUniformMatrix4fv(gl->u_mvp, 1, GL_FALSE, (const float *)vp);
-        glUniformMatrix4fv(gl->u_model, 1, GL_FALSE, (const float *)id);
-        glUniformMatrix3fv(gl->u_nmat, 1, GL_FALSE, (const float *)id3);
-        glUniform1i(gl->u_vcolor, 1);
-        glUniform1f(gl->u_emit, 0.35f);
+        for (int q = 0; q < 2; q++) {
+            const program *P = &gl->prog[q];
+            glUseProgram(P->id);
+            glUniformMatrix4fv(P->u_mvp, 1, GL_FALSE, (const float *)vp);
+            glUniformMatrix4fv(P->u_model, 1, GL_FALSE, (const float *)id);
+            glUniformMatrix3fv(P->u_nmat, 1, GL_FALSE, (const float *)id3);
+            glUniform1i(P->u_vcolor, 1);
+            glUniform1f(P->u_emit, 0.35f);
+        }
+        glUseProgram(gl->prog[PROG_PLAIN].id);   /* the seen parts: no dashes */
         glDisable(GL_CULL_FACE);
         GLsizeiptr bytes = (GLsizeiptr)(3 * overlay->n_vertices * sizeof(float));
         glBindBuffer(GL_ARRAY_BUFFER, gl->ov_pos);
@@ -473,8 +519,10 @@ gd_status gdr_gl_render(gdr_gl *gl, const gdr_camera *cam, const gdr_gl_instance
         if (overlay->show_hidden) {
             glDepthMask(GL_FALSE);
             glDepthFunc(GL_GREATER);
-            glUniform1f(gl->u_emit, 0.85f);
-            glUniform1i(gl->u_dash, 4 * gl->ss_section);
+            const program *F = &gl->prog[PROG_FULL];
+            glUseProgram(F->id);
+            glUniform1f(F->u_emit, 0.85f);
+            glUniform1i(F->u_dash, 4 * gl->ss_section);
             /* The margin as a polygon offset towards the eye: window depth
              * w(z) = f (z - n) / (z (f - n)), dw/dz = n f / ((f - n) z^2) at
              * the target distance, in units of 2^-24 (the 24-bit buffer). */
@@ -486,7 +534,7 @@ gd_status gdr_gl_render(gdr_gl *gl, const gdr_camera *cam, const gdr_gl_instance
             }
             glDrawArrays(GL_TRIANGLES, 0, (GLsizei)overlay->n_vertices);
             glDisable(GL_POLYGON_OFFSET_FILL);
-            glUniform1i(gl->u_dash, 0);
+            glUniform1i(F->u_dash, 0);
             glDepthFunc(GL_LEQUAL);
             glDepthMask(GL_TRUE);
         }
