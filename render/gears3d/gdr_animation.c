@@ -109,6 +109,7 @@ void gdr_animate_options_default(gdr_animate_options *opt)
     opt->periods = 1;
     opt->view = GDR_VIEW_OVERVIEW;
     gdr_mesh_density_default(&opt->density);
+    gdr_mesh_density_overview(&opt->overview_density);
     opt->display_bore_ratio = 0.45;
     opt->fps = 16;
     opt->webp_quality = 80;
@@ -348,7 +349,8 @@ gd_status gdr_scene_alloc(const gd_model *m, const gdr_animate_options *opt,
         st = gdr_gear_form_init(&m->spec.teeth, &m->geometry, (gdr_gear_which)w,
                                 2 * m->backlash_half_m, bore, &s->form[w], err);
         if (st != GD_OK) goto fail;
-        st = gdr_gear_mesh_build(&s->form[w], &opt->density, &s->mesh[w], err);
+        st = gdr_gear_mesh_build(&s->form[w], opt->view == GDR_VIEW_OVERVIEW ? &opt->overview_density : &opt->density,
+                                 &s->mesh[w], err);
         if (st != GD_OK) goto fail;
     }
     pose_offsets(s);

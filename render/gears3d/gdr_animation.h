@@ -44,7 +44,11 @@ typedef struct {
     gdr_view view;
     double view_dir[3];          /* from the target towards the eye; all 0: the view's default */
     double view_zoom;            /* > 1 closer; 0: 1 */
-    gdr_mesh_density density;
+    gdr_mesh_density density;    /* the close view's (GDR_VIEW_MESH) gears, default gdr_mesh_density_default */
+    /* the overview's (GDR_VIEW_OVERVIEW) gears, default gdr_mesh_density_overview:
+     * whole gears a few hundred pixels across need fewer points than the
+     * close view's teeth (README, Speed, gives the measured difference) */
+    gdr_mesh_density overview_density;
     double display_bore_ratio;   /* bore drawn as this fraction of r_f when the case has none; default 0.45 */
     int fps;                     /* animated file frame rate, default 16 */
     float webp_quality;          /* 0..100, default 80 */

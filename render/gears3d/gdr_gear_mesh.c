@@ -33,6 +33,13 @@ void gdr_mesh_density_default(gdr_mesh_density *d)
     d->bore_points = 96;
 }
 
+void gdr_mesh_density_overview(gdr_mesh_density *d)
+{
+    gdr_mesh_density_default(d);
+    d->flank_points = 6;
+    d->face_sections = 4;
+}
+
 static double involute(double a) { return tan(a) - a; }
 
 gd_status gdr_gear_form_init(const gd_pair_teeth *t, const gd_pair_geometry *g,

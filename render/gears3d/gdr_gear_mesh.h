@@ -74,6 +74,16 @@ typedef struct {
 
 void gdr_mesh_density_default(gdr_mesh_density *d);
 
+/* The density of the animation's overview (both gears whole at 800x600):
+ * 6 points a flank and 4 face sections instead of 9 and 8, the rest as
+ * the default. Measured on the paper's pair (48 frames, 4x multisampling):
+ * 23 904 triangles instead of 51 344, about a quarter less rasterising
+ * CPU, frames differing by a mean of 0.009 and at most 84 of 255 per
+ * channel, 0.017 % of the bytes by more than 16 (silhouette pixels of the
+ * tooth tips). The close view keeps the default: its sections' outlines
+ * would show the coarser flanks. */
+void gdr_mesh_density_overview(gdr_mesh_density *d);
+
 /* Fills *out for one gear of the pair. backlash_normal_m is j_bn (the
  * case's backlash_m, total); bore_radius_m overrides the tooth data's bore
  * when > 0 (the renderer's display bore for solid blanks). Fails
