@@ -4,15 +4,18 @@
  * animation of the paper's case (3D frames, plane-of-action frames, PNGs,
  * animated WebP, frames.json), split by stage, with its CPU time (every
  * thread of the process: llvmpipe's and the encoder's) and against the
- * target of 2.5 s wall.
+ * target of 2.5 s wall, and the load average before and after (on a shared
+ * machine the wall time is the machine's; the CPU time is the program's).
  *
  *     gdr_bench_frames [OUT_DIR]      (default /tmp/gdr_bench_frames)
  */
+#define _DEFAULT_SOURCE 1 /* getloadavg */
 #define _POSIX_C_SOURCE 200809L
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "gd_clock.h"
 #include "paper_case.h"
@@ -26,6 +29,13 @@ int main(int argc, char **argv);
 
 /* The 48-frame 800x600 animation under 2.5 s wall (README, Speed). */
 #define TARGET_ANIMATION_S 2.5
+
+/* The 1-minute load average, or -1 when it cannot be read. */
+static double load1(void)
+{
+    double l[1];
+    return getloadavg(l, 1) == 1 ? l[0] : -1;
+}
 
 /* The pose of response row `row`. */
 static gdr_frame_state row_state(const gd_response *r, size_t row)
@@ -102,6 +112,7 @@ int main(int argc, char **argv)
 
     gdr_animate_stats stats;
     struct timespec c0, c1;
+    double load_before = load1();
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
     gd_status ast = gdr_animate_case_stats(&m, &r, &opt, out, &stats, &err);
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
@@ -113,9 +124,11 @@ int main(int argc, char **argv)
            "PNG %.2f, WebP %.2f)\n", out, stats.total_s, stats.setup_s, stats.render_s,
            stats.poa_s, stats.png_s, stats.webp_s);
     double cpu = (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
-    printf("48-frame animation: %.2f s wall, %.2f s CPU (target < %.1f s wall: %s)\n",
-           stats.total_s, cpu, TARGET_ANIMATION_S,
-           stats.total_s < TARGET_ANIMATION_S ? "met" : "MISSED");
+    printf("48-frame animation: %zu triangles, %.2f s wall, %.2f s CPU (target < %.1f s wall: %s; "
+           "load average %.2f before, %.2f after, on %ld cores)\n",
+           stats.triangles, stats.total_s, cpu, TARGET_ANIMATION_S,
+           stats.total_s < TARGET_ANIMATION_S ? "met" : "MISSED", load_before, load1(),
+           sysconf(_SC_NPROCESSORS_ONLN));
     gd_response_fini(&r);
     gd_model_fini(&m);
     gdr_plot_release_caches(); /* fontconfig's caches: clean exit under LeakSanitizer */

@@ -555,6 +555,12 @@ gd_status gdr_gl_render(gdr_gl *gl, const gdr_camera *cam, const gdr_gl_instance
     /* Box filter s x s -> 1 (integer arithmetic: deterministic); with
      * multisampling the buffer is already the frame (s = 1). */
     int ss = gl->samples ? 1 : gl->ss, n = ss * ss;
+    if (ss == 1) {   /* the frame as it is, opaque: a copy (the same bytes as the filter) */
+        size_t npx = (size_t)gl->width * (size_t)gl->height;
+        memcpy(rgba, gl->buffer, npx * 4);
+        for (size_t i = 0; i < npx; i++) rgba[4 * i + 3] = 255;
+        return GD_OK;
+    }
     for (int y = 0; y < gl->height; y++) {
         uint8_t *dst = rgba + (size_t)y * (size_t)gl->width * 4;
         for (int x = 0; x < gl->width; x++) {
