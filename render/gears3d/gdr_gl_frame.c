@@ -14,7 +14,8 @@
  * hatched-section branches, the full one (cut instances, the hidden
  * dashes) with them. llvmpipe runs the code of a branch on a uniform for
  * every fragment it shades; without them a 48-frame animation costs about
- * 12 % less rasterising CPU (bench/gdr_bench_frames), the same bytes.
+ * 12 % less rasterising CPU (48 overview frames at 4x multisampling, CPU
+ * time of the process, interleaved runs), the same bytes.
  */
 #define _XOPEN_SOURCE 700 /* M_PI */
 #include "gdr_gl_frame.h"
