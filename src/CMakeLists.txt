@@ -82,8 +82,9 @@ endforeach()
 # runs, README "Speed"). Neither flag changes a floating-point result
 # (they move instructions, not operations; test_solve, test_batch,
 # test_stream and test_reference check the bits).
+# GCC's flags: clang (the fuzz build) has neither pass and refuses them.
 set_source_files_properties(solve/gd_rk4.c PROPERTIES
-  COMPILE_OPTIONS "$<$<CONFIG:Release>:-fno-schedule-insns2;-falign-loops=32>")
+  COMPILE_OPTIONS "$<$<AND:$<CONFIG:Release>,$<C_COMPILER_ID:GNU>>:-fno-schedule-insns2;-falign-loops=32>")
 
 # Every solver layer at once, for the programs that use the whole library
 # (the command line, tests, benchmarks).
