@@ -4,8 +4,11 @@
  *   after another) on three sets of 8 cases of the paper's pair at 18 deg
  *   (torques 40 .. 180 N m, a row per mesh period, so the rows cost
  *   little): no excitation; a two-order TE and a torque fluctuation of
- *   order 28 (the torque table); the same with order 1.3 (T_p evaluated
- *   at every stage). Thread CPU time, so the figures hold on a loaded
+ *   order 28 (the torque table); the same with order 27.3 (its period is
+ *   no whole number of steps, so T_p is evaluated at every stage; a low
+ *   order such as 1.3 swings the pair's free rotation by radians within
+ *   seconds — the load torque is constant — and the divergence guard
+ *   stops it). Thread CPU time, so the figures hold on a loaded
  *   machine; the scalar run and the four widths interleaved, best of 3;
  * - the wall time (and process CPU time) of a 20-case study (the case
  *   file's base case, a torque study of 20 values) through gd_study_run,
@@ -72,7 +75,7 @@ static int make_set(int set, double t_end, gd_model *m, unsigned long *steps)
             s.te_amplitude_m[0] = 2e-6;
             s.te_amplitude_m[1] = 0.5e-6;
             s.torque_fluctuation_N_m = 20.0;
-            s.torque_order = set == 1 ? 28.0 : 1.3;
+            s.torque_order = set == 1 ? 28.0 : 27.3;
         }
         gd_error err = {0};
         if (gd_model_resolve(&s, &m[i], &err) != GD_OK) {

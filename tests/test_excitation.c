@@ -228,6 +228,60 @@ static void test_static_start_exact(void **state)
     gd_model_fini(&m);
 }
 
+
+/* A fluctuating torque A sin(W t) against the constant load swings the
+ * pair's free rotation; the static start gives it the periodic velocity
+ * -A / (I_rb W) at the pinion (R_p th_p' = R_g th_g', so delta' = 0), so
+ * over whole torque periods the pinion's mean angular velocity is 0 and
+ * the swing stays within A / (I_rb W^2) about its start. From rest the
+ * mean would be A / (I_rb W): order 28 at the paper's speed drifted by
+ * more than a radian in 4 s and tripped the divergence guard. */
+static void test_torque_fluctuation_no_drift(void **state)
+{
+    (void)state;
+    gd_case_spec s;
+    paper_case(&s, 18.0);
+    s.torque_fluctuation_N_m = 20.0;
+    s.torque_order = 28.0;
+    gd_model m;
+    resolve(&s, &m);
+    const double w = 2.0 * PI / m.torque_period_s;
+    const double ratio = m.pinion.mesh_radius_m / m.gear.mesh_radius_m;
+    const double i_rb = m.pinion.inertia_kg_m2 + m.gear.inertia_kg_m2 * ratio * ratio;
+    const double w0 = -s.torque_fluctuation_N_m / (i_rb * w);
+    gd_assert_rel(m.initial_state[GD_DOF + GD_Q_THP], w0, 1e-15);
+    gd_assert_rel(m.initial_state[GD_DOF + GD_Q_THG], w0 * ratio, 1e-15);
+    gd_assert_abs(gd_model_delta(&m, m.initial_state + GD_DOF), 0.0, 1e-15 * fabs(w0));
+    /* 40 torque periods, a row per step: the mean of th_p over whole
+     * periods is its start value plus at most a few percent of the swing
+     * (the mesh's own vibration rides on it); from rest it would have
+     * moved by A / (I_rb W) * t_end, some 40 * 2 pi swings. */
+    const double swing = s.torque_fluctuation_N_m / (i_rb * w * w);
+    gd_model_fini(&m);
+    s.t_end_s = 40.0 * 60.0 / (s.torque_order * s.pinion_speed_rpm);
+    s.t_steady_s = 0.0;
+    s.output_stride = 1;
+    resolve(&s, &m);
+    gd_response r;
+    solve(&m, &r);
+    double lo = INFINITY, hi = -INFINITY, mean = 0.0;
+    for (size_t i = 0; i < r.rows; i++) {
+        const double th = r.signal[GD_SIG_TH_P][i];
+        lo = fmin(lo, th);
+        hi = fmax(hi, th);
+        mean += th;
+    }
+    mean /= (double)r.rows;
+    const double th0 = m.initial_state[GD_Q_THP];
+    print_message("free rotation: swing A/(I_rb W^2) = %.4e rad, range %.4e rad, mean - start "
+                  "%.4e rad\n", swing, hi - lo, mean - th0);
+    assert_true(hi - lo < 2.2 * swing);
+    assert_true(hi - lo > 1.8 * swing);
+    assert_true(fabs(mean - th0) < 0.1 * swing);
+    gd_response_fini(&r);
+    gd_model_fini(&m);
+}
+
 /* ---- time shares ---- */
 
 static void test_time_share_analytic(void **state)
@@ -784,6 +838,7 @@ int main(void)
         cmocka_unit_test(test_sdof_closed_form),
         cmocka_unit_test(test_static_te_excitation),
         cmocka_unit_test(test_static_start_exact),
+        cmocka_unit_test(test_torque_fluctuation_no_drift),
         cmocka_unit_test(test_time_share_analytic),
         cmocka_unit_test(test_shares_independent_of_stride),
         cmocka_unit_test(test_impact_classes),

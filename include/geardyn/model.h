@@ -114,10 +114,14 @@ GD_API double gd_model_pinion_torque(const gd_model *m, double t);
  * with k from gd_stiffness_eval at t / T_m. Returns 0. */
 GD_API int gd_model_rhs(double t, const double *y, double *dydt, void *params);
 
-/* Static equilibrium at the initial mesh phase into state[12], velocities
- * 0: delta - e(0) = D + F_n static / k(0) (-D + F/k(0) for a negative
+/* Static equilibrium at the initial mesh phase into state[12]:
+ * delta - e(0) = D + F_n static / k(0) (-D + F/k(0) for a negative
  * torque, 0 for none: the middle of the gap), the supports deflected by
- * F_y and F_z, th_g = 0. */
+ * F_y and F_z, th_g = 0, velocities 0 but for a fluctuating torque
+ * A sin(W t): then the pair turns as a rigid body at -A / (I_rb W) at the
+ * pinion (R_p th_p' = R_g th_g', delta' = 0), the velocity of its periodic
+ * swing, so that it swings about the nominal speed instead of drifting
+ * off it (README, The model, Load states). */
 GD_API void gd_model_static_state(const gd_model *m, double state[GD_STATE_DIM]);
 
 /* Diagonal mass and the linearised stiffness K = K_supports + k_mean v v^T

@@ -140,6 +140,21 @@ void gd_model_static_state(const gd_model *m, double state[GD_STATE_DIM])
     state[GD_Q_THP] = ((delta_s - s * (state[GD_Q_ZP] - state[GD_Q_ZG])) / c -
                        (state[GD_Q_YP] - state[GD_Q_YG])) / p->mesh_radius_m;
     state[GD_Q_THG] = 0.0;
+    /* A fluctuating torque A sin(W t) against a constant load drives the
+     * pair's free rotation, I_rb th_p'' = A sin(W t) with I_rb = I_p +
+     * I_g (R_p / R_g)^2: from rest its velocity is A / (I_rb W) (1 - cos W t),
+     * a mean of A / (I_rb W) on top of the nominal speed, and the angle
+     * drifts without bound (a drive without speed control). Started at
+     * -A / (I_rb W), it swings about the nominal speed by A / (I_rb W^2),
+     * as a drive that holds its mean speed does; delta' stays 0. */
+    if (m->torque_fluctuation_N_m > 0.0 && m->torque_period_s > 0.0) {
+        const double w = 2.0 * 3.14159265358979323846 / m->torque_period_s;
+        const double ratio = p->mesh_radius_m / g->mesh_radius_m;
+        const double i_rb = p->inertia_kg_m2 + g->inertia_kg_m2 * ratio * ratio;
+        const double w_p = -m->torque_fluctuation_N_m / (i_rb * w);
+        state[GD_DOF + GD_Q_THP] = w_p;
+        state[GD_DOF + GD_Q_THG] = w_p * ratio;
+    }
 }
 
 void gd_model_mass_diagonal(const gd_model *m, double mass[GD_DOF])
