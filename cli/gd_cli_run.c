@@ -7,7 +7,8 @@
  * against the free space) is checked with the case file
  * (gd_cli_load_models).
  *
- * Each worker takes groups of up to 4 consecutive cases, solved together
+ * Each worker takes a group of consecutive cases (its share of them, up
+ * to GD_PIPELINE_GROUP_MAX: gd_pipeline_group_size), solved together
  * in the lanes of the batched RK4 (gd_pipeline_run_group; the same bytes:
  * GD_BATCH_LANES=1 solves each alone, README "Speed").
  *
@@ -129,9 +130,7 @@ int gd_cli_run(int argc, char **argv)
         gd_case_list_fini(&sweeps);
         return GD_EXIT_USAGE;
     }
-    /* Groups of up to `lanes` cases, but no fewer groups than threads. */
-    const size_t per_job = (n + (size_t)jobs - 1) / (size_t)jobs;
-    const size_t group = per_job < (size_t)lanes ? (per_job ? per_job : 1) : (size_t)lanes;
+    const size_t group = gd_pipeline_group_size(n, jobs, lanes);
     run_state s = {&opt, models, calloc((size_t)jobs, sizeof(gd_spectrum *)),
                    calloc(n ? n : 1, sizeof(case_result)), 0, n, group, lanes};
     gd_error err;

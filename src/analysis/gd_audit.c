@@ -703,8 +703,9 @@ static gd_status half_done(const gd_model *m, half_job *h, gd_status st,
     return GD_OK;
 }
 
-/* gd_audit_cases_stream's limit on a group. */
-#define GROUP_MAX 8
+/* gd_audit_cases_stream's limit on a group (the pipeline's,
+ * GD_PIPELINE_GROUP_MAX: the study audits its cases in the same groups). */
+#define GROUP_MAX 16
 
 gd_status gd_audit_cases_stream(const gd_model *const *models, size_t count, int lanes,
                                 gd_audit_result *out, gd_status *st, gd_error *err)

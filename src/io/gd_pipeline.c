@@ -284,6 +284,15 @@ gd_status gd_pipeline_run_case_ex(const gd_model *m, const char *out_dir, gd_win
     return gd_pipeline_case_finish(pc, st, &stats, ws, err);
 }
 
+size_t gd_pipeline_group_size(size_t n, int jobs, int lanes)
+{
+    if (lanes == 1 || n == 0)
+        return 1;
+    const size_t j = jobs > 1 ? (size_t)jobs : 1;
+    const size_t share = (n + j - 1) / j;
+    return share < GD_PIPELINE_GROUP_MAX ? share : GD_PIPELINE_GROUP_MAX;
+}
+
 void gd_pipeline_run_group(const gd_model *const *models, size_t count, int lanes,
                            const char *out_dir, gd_window window, gd_spectrum **ws,
                            gd_pipeline_extra_fn extra, void *extra_ctx,

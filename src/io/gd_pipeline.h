@@ -78,7 +78,18 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
  * (and a case that would be alone on the lanes) by run_case_ex. Case i's
  * status, timing and error in st[i], *timing[i], *err[i]; every file the
  * bytes run_case_ex writes for it. */
-#define GD_PIPELINE_GROUP_MAX 8
+#define GD_PIPELINE_GROUP_MAX 16
+
+/* Cases per group for n cases on `jobs` threads with `lanes` lanes (1: the
+ * scalar path, a case at a time): each thread's even share in one group
+ * when it fits GD_PIPELINE_GROUP_MAX, since a group of more cases than
+ * lanes refills a lane as its case finishes and costs about its cases
+ * over the lanes. Groups of at most `lanes` cases would not split evenly:
+ * 20 cases in groups of 4 are 5 groups, 3 on one thread against 2 on the
+ * other (a wall-time speed-up of 1.67 at best on 2 threads, where even
+ * shares give 2). The cap bounds the cases in flight on a thread (each
+ * holds its open response.csv and its sink's rows). */
+size_t gd_pipeline_group_size(size_t n, int jobs, int lanes);
 void gd_pipeline_run_group(const gd_model *const *models, size_t count, int lanes,
                            const char *out_dir, gd_window window, gd_spectrum **ws,
                            gd_pipeline_extra_fn extra, void *extra_ctx,

@@ -26,8 +26,9 @@
  * or written from them is in case order, so every file is the same bytes
  * as with one thread.
  *
- * On each thread the cases go in groups of up to opt->batch_lanes (4)
- * consecutive cases, solved together in the lanes of gd_solve_batch, each
+ * On each thread the cases go in groups of consecutive cases (each
+ * thread's share, up to GD_PIPELINE_GROUP_MAX: gd_pipeline_group_size),
+ * solved together in the opt->batch_lanes (4) lanes of gd_solve_batch, each
  * into its own pipeline sink (gd_pipeline_case_begin / _row / _finish):
  * the rows are the scalar path's bits, so the files are the same bytes
  * with batching on or off (jobs threads x 4 lanes). The audits go in the
@@ -793,9 +794,7 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     }
     find_duplicates(models, n, dup_of);
     const int lanes = opt->batch_lanes == 0 ? GD_BATCH_LANES_DEFAULT : opt->batch_lanes;
-    /* Groups of up to `lanes` cases, but no fewer groups than threads. */
-    const size_t per_job = (n + (size_t)jobs - 1) / (size_t)jobs;
-    const size_t group = per_job < (size_t)lanes ? (per_job ? per_job : 1) : (size_t)lanes;
+    const size_t group = gd_pipeline_group_size(n, jobs, lanes);
     case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o, dup_of, lanes, group};
     const gd_parallel_loop loop = {NULL, lanes == 1 ? case_work : case_group_work,
                                    lanes == 1 ? case_done : case_group_done, &c};
