@@ -61,14 +61,9 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
 bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *count);
 void gd_cli_models_free(gd_model *models, size_t count);
 
-/* One case in two halves, so that a worker thread solves and the lines are
- * printed later in case order (--jobs): gd_pipeline_run_case into
- * opt->out_dir with opt->window, printing nothing (the error in *err);
- * then the outcome's lines: the one-line error naming the case, or the
- * note about a replaced folder that was kept. */
-gd_status gd_cli_solve_case_quietly(const gd_cli_options *opt, const gd_model *m,
-                                    gd_spectrum **ws, gd_cli_case_timing *timing,
-                                    gd_error *err);
+/* A solved case's lines, printed after its group in case order (--jobs):
+ * the one-line error naming the case, or the note about a replaced folder
+ * that was kept. */
 void gd_cli_print_case_outcome(const gd_model *m, gd_status st,
                                const gd_cli_case_timing *timing, const gd_error *err);
 

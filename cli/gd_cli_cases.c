@@ -220,14 +220,6 @@ void gd_cli_models_free(gd_model *models, size_t count)
     free(models);
 }
 
-gd_status gd_cli_solve_case_quietly(const gd_cli_options *opt, const gd_model *m,
-                                    gd_spectrum **ws, gd_cli_case_timing *timing,
-                                    gd_error *err)
-{
-    gd_error_init(err);
-    return gd_pipeline_run_case(m, opt->out_dir, opt->window, ws, timing, err);
-}
-
 void gd_cli_print_case_outcome(const gd_model *m, gd_status st,
                                const gd_cli_case_timing *timing, const gd_error *err)
 {
