@@ -1,5 +1,5 @@
 /* gdr_folder_find.c — the sub-folders of a results folder holding a file
- * (gdr_folder_find.h): readdir, stat, qsort. */
+ * (gdr_folder_find.h): readdir, stat, qsort; and a folder's name. */
 #include "gdr_folder_find.h"
 
 #include <dirent.h>
@@ -55,5 +55,24 @@ gd_status gdr_folders_with_file(const char *results_dir, const char *file,
     }
     if (*count > 1)
         qsort(*names, *count, sizeof **names, cmp_name);
+    return GD_OK;
+}
+
+gd_status gdr_folder_path_and_name(const char *dir, char *path, size_t path_size, char *name,
+                                   size_t name_size, const char *what, gd_error *err)
+{
+    size_t len = strlen(dir);
+    while (len > 1 && dir[len - 1] == '/')
+        len--;
+    if (len >= path_size)
+        return gd_error_set(err, GD_ERR_INPUT, "%s: path too long", dir);
+    memcpy(path, dir, len);
+    path[len] = '\0';
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    if (strlen(base) >= name_size)
+        return gd_error_set(err, GD_ERR_INPUT, "%s: %s name longer than %zu bytes", dir, what,
+                            name_size - 1);
+    memcpy(name, base, strlen(base) + 1); /* fits: checked above */
     return GD_OK;
 }

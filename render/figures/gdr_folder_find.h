@@ -20,4 +20,11 @@ gd_status gdr_folders_with_file(const char *results_dir, const char *file,
                                 char (**names)[GDR_FOLDER_NAME_MAX], size_t *count,
                                 gd_error *err);
 
+/* dir without its trailing slashes into path[path_size], and its last
+ * component into name[name_size]: a sweep's or a study's folder and the
+ * name the report calls it by. GD_ERR_INPUT "DIR: path too long" or
+ * "DIR: WHAT name longer than N bytes" (what: "sweep", "study"). */
+gd_status gdr_folder_path_and_name(const char *dir, char *path, size_t path_size, char *name,
+                                   size_t name_size, const char *what, gd_error *err);
+
 #endif

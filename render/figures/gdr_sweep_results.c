@@ -653,20 +653,11 @@ gd_status gdr_sweep_load(const char *dir, gdr_sweep *out, gd_error *err)
 {
     assert(dir != NULL && out != NULL);
     memset(out, 0, sizeof *out);
-    size_t len = strlen(dir);
-    while (len > 1 && dir[len - 1] == '/')
-        len--;
-    if (len >= sizeof out->dir)
-        return gd_error_set(err, GD_ERR_INPUT, "%s: path too long", dir);
-    memcpy(out->dir, dir, len);
-    out->dir[len] = '\0';
-    const char *base = strrchr(out->dir, '/');
-    base = base ? base + 1 : out->dir;
-    if (strlen(base) >= sizeof out->name)
-        return gd_error_set(err, GD_ERR_INPUT, "%s: sweep name longer than %zu bytes", dir,
-                            sizeof out->name - 1);
-    memcpy(out->name, base, strlen(base) + 1); /* fits: checked above */
-    gd_status st = read_sweep_csv(out, err);
+    gd_status st = gdr_folder_path_and_name(dir, out->dir, sizeof out->dir, out->name,
+                                            sizeof out->name, "sweep", err);
+    if (st != GD_OK)
+        return st;
+    st = read_sweep_csv(out, err);
     if (st == GD_OK)
         st = read_orders_csv(out, err);
     if (st == GD_OK)
