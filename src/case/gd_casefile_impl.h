@@ -116,6 +116,11 @@ char *gd_casefile_trim(char *s);
 /* The key of "section.key", or -1. */
 long gd_casefile_find_dotted(const char *name);
 
+/* gd_casefile_value.c: a decimal number taking the whole text, finite;
+ * no nan, inf or hex (as the case keys, gd_casekeys.c). For the values of
+ * the [sweep] and [montecarlo] sections. */
+bool gd_casefile_parse_number(const char *s, double *out);
+
 /* gd_casefile_study.c */
 void gd_casefile_open_study(gd_casefile_reader *r, const char *name);
 void gd_casefile_study_key(gd_casefile_reader *r, const char *name, const char *value);

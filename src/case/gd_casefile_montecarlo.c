@@ -90,21 +90,6 @@ void gd_casefile_open_montecarlo(gd_casefile_reader *r, const char *name)
     r->cur_mc = (long)r->n_mc++;
 }
 
-/* A decimal number taking the whole text: no nan, inf or hex (as the case
- * keys, gd_casekeys.c). */
-static bool parse_number(const char *s, double *out)
-{
-    if (*s == '\0' || strpbrk(s, "xXnNiI") != NULL)
-        return false;
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (*end != '\0' || errno == ERANGE || !isfinite(v))
-        return false;
-    *out = v;
-    return true;
-}
-
 /* Decimal digits only, in [lo, hi]. */
 static bool parse_unsigned(const char *s, unsigned long long lo, unsigned long long hi,
                            unsigned long long *out)
@@ -208,7 +193,7 @@ static void mc_input(gd_casefile_reader *r, gd_mc_spec *s, const char *name, con
         return;
     }
     for (size_t i = 0; i < want; i++)
-        if (!parse_number(words[i + 1], &in.parameter[i])) {
+        if (!gd_casefile_parse_number(words[i + 1], &in.parameter[i])) {
             gd_casefile_fail(r, GD_ERR_INPUT,
                              "%s:%d: montecarlo '%s': %s = %s: '%s' is not a number", r->path,
                              r->line, s->name, name, value, words[i + 1]);

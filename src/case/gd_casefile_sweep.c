@@ -85,21 +85,6 @@ void gd_casefile_open_sweep(gd_casefile_reader *r, const char *name)
     r->cur_sweep = (long)r->n_sweeps++;
 }
 
-/* A decimal number taking the whole text: no nan, inf or hex (as the case
- * keys, gd_casekeys.c). */
-static bool parse_number(const char *s, double *out)
-{
-    if (*s == '\0' || strpbrk(s, "xXnNiI") != NULL)
-        return false;
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (*end != '\0' || errno == ERANGE || !isfinite(v))
-        return false;
-    *out = v;
-    return true;
-}
-
 /* A whole number in [lo, hi]. */
 static bool parse_count(const char *s, long lo, long hi, long *out)
 {
@@ -180,7 +165,7 @@ static void sweep_save_points(gd_casefile_reader *r, gd_sweep_spec *s, const cha
             *comma = '\0';
         const char *item = gd_casefile_trim(p);
         double v;
-        if (!parse_number(item, &v)) {
+        if (!gd_casefile_parse_number(item, &v)) {
             gd_casefile_fail(r, GD_ERR_INPUT,
                              "%s:%d: sweep '%s': save_points = %s: value %zu '%s' is not a "
                              "number",
@@ -227,7 +212,7 @@ void gd_casefile_sweep_key(gd_casefile_reader *r, const char *name, const char *
         break;
     case SK_FROM:
     case SK_TO:
-        if (!parse_number(value, which == SK_FROM ? &s->from : &s->to))
+        if (!gd_casefile_parse_number(value, which == SK_FROM ? &s->from : &s->to))
             gd_casefile_fail(r, GD_ERR_INPUT, "%s:%d: sweep '%s': %s = %s: not a number",
                              r->path, r->line, s->name, name, value);
         break;

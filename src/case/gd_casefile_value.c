@@ -9,8 +9,11 @@
 #include "geardyn/casefile.h"
 
 #include <assert.h>
+#include <errno.h>
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "gd_casefile_impl.h"
@@ -174,4 +177,17 @@ gd_status gd_casefile_format_value(const gd_case_spec *spec, const char *section
             break;
     }
     return GD_OK;
+}
+
+bool gd_casefile_parse_number(const char *s, double *out)
+{
+    if (*s == '\0' || strpbrk(s, "xXnNiI") != NULL)
+        return false;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (*end != '\0' || errno == ERANGE || !isfinite(v))
+        return false;
+    *out = v;
+    return true;
 }
