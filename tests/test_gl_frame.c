@@ -8,7 +8,7 @@
  * is seen (pixel counts per line); hidden parts are drawn dashed; a frame
  * renders within a time bound.
  */
-#define _XOPEN_SOURCE 700 /* mkdtemp, clock_gettime */
+#define _XOPEN_SOURCE 700 /* mkdtemp */
 #include "gd_test.h"
 
 #include <cjson/cJSON.h>
@@ -253,11 +253,9 @@ static void test_mesh_view_lines_visible(void **state)
 
 /* In the overview the whole wheel stands in front of the mesh: the lines'
  * hidden parts are drawn (dashed) where they are hidden, so drawing them
- * changes many more pixels than the solid parts alone; and a frame at the
- * default size renders within a bound (measured 45-70 ms at 800x600 with
- * 4x multisampling on llvmpipe, 2 cores; 1 s leaves room for a loaded
- * machine and the sanitizer build). */
-static void test_hidden_dashes_and_time(void **state)
+ * changes many more pixels than the solid parts alone. (How long a frame
+ * takes is the benchmark's to say, gdr_bench_frames, not a test's.) */
+static void test_hidden_dashes(void **state)
 {
     fixture *f = *state;
     gdr_animate_options opt;
@@ -274,15 +272,10 @@ static void test_hidden_dashes_and_time(void **state)
     gdr_scene_probe(s, -1, true, false);
     assert_int_equal(gdr_scene_render(s, &st, solid, NULL, &err), GD_OK);
     gdr_scene_probe(s, -1, true, true);
-    struct timespec a, b;
-    clock_gettime(CLOCK_MONOTONIC, &a);
-    for (int i = 0; i < 4; i++) assert_int_equal(gdr_scene_render(s, &st, dashed, NULL, &err), GD_OK);
-    clock_gettime(CLOCK_MONOTONIC, &b);
-    double per_frame = ((double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec)) / 4;
+    assert_int_equal(gdr_scene_render(s, &st, dashed, NULL, &err), GD_OK);
     size_t n_solid = changed(solid, ref, npx, NULL, 0, NULL);
     size_t n_dashed = changed(dashed, ref, npx, NULL, 0, NULL);
     assert_true(n_dashed > n_solid + 200);
-    assert_true(per_frame < 1.0);
     free(ref);
     free(solid);
     free(dashed);
@@ -542,7 +535,7 @@ int main(void)
         cmocka_unit_test(test_overview_frame),
         cmocka_unit_test(test_frame),
         cmocka_unit_test(test_mesh_view_lines_visible),
-        cmocka_unit_test(test_hidden_dashes_and_time),
+        cmocka_unit_test(test_hidden_dashes),
         cmocka_unit_test(test_overview_framing),
         cmocka_unit_test(test_load_range),
         cmocka_unit_test(test_stiffness_note),
