@@ -128,3 +128,27 @@ int gd_test_write_short_case(FILE *out, const char *src, const char *t_end_s,
     fclose(in);
     return bad ? -1 : 0;
 }
+
+void gd_test_write_edited_case(const char *base, const char *dir, const char *name,
+                               const char *edit_old, const char *edit_new, const char *extra,
+                               char *path, size_t cap)
+{
+    char *text = gd_test_read_file(base, NULL);
+    assert_non_null(text);
+    snprintf(path, cap, "%s/%s.ini", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    const char *at = edit_old != NULL ? strstr(text, edit_old) : NULL;
+    if (edit_old != NULL)
+        assert_non_null(at);
+    if (at != NULL) {
+        fwrite(text, 1, (size_t)(at - text), f);
+        fputs(edit_new, f);
+        fputs(at + strlen(edit_old), f);
+    } else {
+        fputs(text, f);
+    }
+    fputs(extra, f);
+    fclose(f);
+    free(text);
+}

@@ -62,4 +62,12 @@ void gd_test_assert_same_file(const char *a, const char *b);
 int gd_test_write_short_case(FILE *out, const char *src, const char *t_end_s,
                              const char *t_steady_s);
 
+/* dir/name.ini = the case file base with the first `edit_old` replaced by
+ * `edit_new` (edit_old NULL: no edit; when given it must occur) and
+ * `extra` appended; its path into path[cap]. Fails the test (cmocka) when
+ * a file cannot be read or written. */
+void gd_test_write_edited_case(const char *base, const char *dir, const char *name,
+                               const char *edit_old, const char *edit_new, const char *extra,
+                               char *path, size_t cap);
+
 #endif

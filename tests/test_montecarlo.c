@@ -57,24 +57,8 @@ static int teardown(void **state)
 static void write_case(const char *name, const char *edit_old, const char *edit_new,
                        const char *extra, char *path, size_t cap)
 {
-    char *base = gd_test_read_file(GD_SOURCE_DIR "/tests/data/bad_inputs/base.ini", NULL);
-    assert_non_null(base);
-    snprintf(path, cap, "%s/%s.ini", work, name);
-    FILE *f = fopen(path, "w");
-    assert_non_null(f);
-    const char *at = edit_old != NULL ? strstr(base, edit_old) : NULL;
-    if (edit_old != NULL)
-        assert_non_null(at);
-    if (at != NULL) {
-        fwrite(base, 1, (size_t)(at - base), f);
-        fputs(edit_new, f);
-        fputs(at + strlen(edit_old), f);
-    } else {
-        fputs(base, f);
-    }
-    fputs(extra, f);
-    fclose(f);
-    free(base);
+    gd_test_write_edited_case(GD_SOURCE_DIR "/tests/data/bad_inputs/base.ini", work, name,
+                              edit_old, edit_new, extra, path, cap);
 }
 
 static void load(const char *path, gd_case_list *list)
