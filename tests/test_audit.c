@@ -364,7 +364,9 @@ static void test_energy_wrong_balance(void **state)
     assert_int_equal(gd_audit_energy_balance(&m, &plain, true, &good, &e2), GD_ERR_INPUT);
     assert_non_null(strstr(e2.message, "velocities"));
 
-    /* A base with velocities is used as it is: the same balance, exactly. */
+    /* A base with velocities at a stride of 8 steps is not the energy
+     * solve's rows (every step, gd_audit.h check 3): both audits solve
+     * every step, so the same balance, exactly. */
     gd_audit_result a1, a2;
     assert_int_equal(gd_audit_case(&m, &r, &a1, &err), GD_OK);
     assert_int_equal(gd_audit_case(&m, &plain, &a2, &err), GD_OK);
@@ -593,7 +595,11 @@ static void test_audit_stream_equals_memory(void **state)
     assert_true(a[0].pass == a[1].pass && a[1].pass);
 
     /* audit.json of helix-18 (the static start exact at k(0), README,
-     * The model: the last digits moved from the k_mean start's). */
+     * The model: the last digits moved from the k_mean start's). The
+     * energy balance integrates every step since (gd_audit.h, check 3):
+     * its rows, D and W_param moved (D by 2.5e-11 relative; rel_residual
+     * from 1.3312e-8 to 1.3322e-8: on this smooth periodic case it is
+     * RK4's own error, not the quadrature's), the rest kept its bits. */
     const gd_audit_result *s = &a[1];
     assert_true(s->half_step.max_rel_change == 8.226307356433241e-07);
     assert_int_equal(s->half_step.worst, GD_SIG_F_Y);   /* F_Z before: 1e-13 apart */
@@ -603,16 +609,16 @@ static void test_audit_stream_equals_memory(void **state)
     assert_true(s->adaptive.max_rel_change == 8.818757907849237e-07);
     assert_true(s->adaptive.other_p2p[GD_SIG_DELTA] == 1.9104443756447074e-06);
     assert_int_equal(s->adaptive.steps, 33183);
-    assert_int_equal(y->rows, 8961);
+    assert_int_equal(y->rows, 71681);   /* every step: 8960 rows of 8 steps, and the first */
     assert_true(y->w_in_J == -3.607169215221243e-18);
-    assert_true(y->w_param_J == 0.0006448039774657831);
-    assert_true(y->dissipated_J == 0.0006448039860496086);
+    assert_true(y->w_param_J == 0.0006448039774756386);
+    assert_true(y->dissipated_J == 0.0006448039860656626);
     assert_true(y->delta_e_J == -2.0816681711721685e-17);
     assert_true(y->e_begin_J == 0.006514114251900497);
     assert_true(y->e_end_J == 0.006514114251900476);
-    assert_true(y->residual_J == -8.58380825186772e-12);
-    assert_true(y->scale_J == 0.0006448039860496294);
-    assert_true(y->rel_residual == 1.3312275416372874e-08);
+    assert_true(y->residual_J == -8.590006744108036e-12);
+    assert_true(y->scale_J == 0.0006448039860656834);
+    assert_true(y->rel_residual == 1.3321888402893666e-08);
     assert_string_equal(q->class_name, "period-1");
     assert_true(q->spread == 5.377809308981796e-12);
     free(a);

@@ -327,12 +327,11 @@ gd_status gd_audit_energy_balance(const gd_model *m, const gd_response *r,
 
 /* ---- the streamed solves ----------------------------------------------- */
 
-/* What a sink keeps of one solve: the steady range; optionally the energy
- * balance and the rows the periodicity plan reads. */
+/* What a sink keeps of one solve at the case's stride: the steady range;
+ * optionally the rows the periodicity plan reads. */
 typedef struct {
     size_t steady_begin;
     gd_audit_range range;
-    energy_acc *energy;                          /* NULL: not wanted */
     size_t keep_begin, keep_rows;                /* periodicity rows [keep_begin, rows) */
     double *kept[GD_PERIODICITY_SIGNALS];        /* keep_rows each, or NULL */
     size_t first_row;
@@ -343,11 +342,8 @@ static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
 {
     (void)err;
     audit_sink *k = ctx;
-    if (row->index >= k->steady_begin) {
+    if (row->index >= k->steady_begin)
         gd_audit_range_add(&k->range, row->signal);
-        if (k->energy != NULL)
-            energy_add(k->energy, row->t_s, row->signal, row->velocity);
-    }
     if (k->kept[0] != NULL && row->index >= k->keep_begin) {
         const size_t i = row->index - k->keep_begin;
         assert(i < k->keep_rows);
@@ -357,6 +353,60 @@ static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
         if (row->index == k->first_row)
             k->t_first_s = row->t_s;
     }
+    return GD_OK;
+}
+
+/* The energy balance's solve takes every step of the case's grid (header,
+ * check 3): a row at every step, of which those at the case's stride are
+ * also handed on, renumbered, to the case-stride sink. */
+typedef struct {
+    audit_sink *base;        /* the case-stride rows go here; NULL: none */
+    size_t stride;           /* the case's output_stride */
+    size_t energy_begin;     /* first step of the window: the case's steady_begin * stride */
+    energy_acc *energy;
+} step_sink;
+
+static gd_status step_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    step_sink *s = ctx;
+    if (row->index >= s->energy_begin)
+        energy_add(s->energy, row->t_s, row->signal, row->velocity);
+    if (s->base != NULL && row->index % s->stride == 0) {
+        gd_row r = *row;
+        r.index = row->index / s->stride;
+        return sink_row(&r, s->base, err);
+    }
+    return GD_OK;
+}
+
+/* *v = m with a row at every step. A shallow copy: it shares m's owned
+ * tables (stiffness, excitation), so it must never be finalised. The fixed
+ * step's rows at m's stride are then the bits of a solve of m (the same
+ * steps, gd_rk4.c and gd_rk4_batch.c count time in steps, not rows). */
+static void every_step_model(const gd_model *m, gd_model *v)
+{
+    *v = *m;
+    v->output_stride = 1;
+    v->spec.output_stride = 1;
+    v->rows_per_mesh_period = m->steps_per_mesh_period;
+}
+
+/* The every-step solve's sink for m, with k (may be NULL) to receive the
+ * case-stride rows and e, set up, to receive the window's steps. */
+static gd_status step_sink_init(const gd_model *m, audit_sink *k, energy_acc *e,
+                                step_sink *s, gd_error *err)
+{
+    gd_solve_layout layout;
+    gd_status st = gd_solve_layout_of(m, &layout, err);
+    if (st != GD_OK)
+        return st;
+    if (layout.steady_begin >= layout.rows)
+        return gd_error_set(err, GD_ERR_INPUT, "energy balance: the steady window is empty");
+    energy_init(m, e);
+    s->base = k;
+    s->stride = (size_t)m->output_stride;
+    s->energy_begin = layout.steady_begin * s->stride;
+    s->energy = e;
     return GD_OK;
 }
 
@@ -452,29 +502,23 @@ static gd_status adaptive(const gd_model *m, const gd_audit_range *base, gd_audi
     return GD_OK;
 }
 
-/* The base solved again with its own method and grid, streamed into the
- * energy balance (and into k's range and kept rows when the caller set
- * them up). */
-static gd_status energy_solve(const gd_model *m, audit_sink *k, gd_audit_energy *out,
-                              gd_error *err)
+/* The base solved again with its own method at every step of its grid,
+ * streamed into the energy balance (nothing kept). */
+static gd_status energy_solve(const gd_model *m, gd_audit_energy *out, gd_error *err)
 {
     const double t0 = gd_clock_seconds();
-    gd_solve_layout layout;
-    gd_status st = gd_solve_layout_of(m, &layout, err);
-    if (st != GD_OK)
-        return st;
-    if (layout.steady_begin >= layout.rows)
-        return gd_error_set(err, GD_ERR_INPUT, "energy balance: the steady window is empty");
     energy_acc e;
-    energy_init(m, &e);
-    k->steady_begin = layout.steady_begin;
-    k->energy = &e;
-    gd_solve_stats stats = {0};
-    st = solve_into(m, k, &stats, err);
-    k->energy = NULL;
+    step_sink s;
+    gd_status st = step_sink_init(m, NULL, &e, &s, err);
     if (st != GD_OK)
         return st;
-    energy_finish(&e, layout.dt_row_s, true, out);
+    gd_model v;
+    every_step_model(m, &v);
+    gd_solve_stats stats = {0};
+    st = gd_solve_stream(&v, NULL, step_row, &s, &stats, err);
+    if (st != GD_OK)
+        return st;
+    energy_finish(&e, m->dt_s, true, out);
     out->seconds = gd_clock_seconds() - t0;
     return GD_OK;
 }
@@ -512,14 +556,12 @@ gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_res
     if (st == GD_OK)
         st = adaptive(m, &range, &out->adaptive, err);
     if (st == GD_OK) {
-        if (base->velocity[0] != NULL) {
+        /* A base with velocities at every step is the energy solve's
+         * rows; else the case is solved again at every step, streamed. */
+        if (base->velocity[0] != NULL && m->output_stride == 1)
             st = gd_audit_energy_balance(m, base, true, &out->energy, err);
-        } else {
-            /* The base's own method and grid, with velocities, streamed. */
-            audit_sink k = {0};
-            gd_audit_range_init(&k.range);
-            st = energy_solve(m, &k, &out->energy, err);
-        }
+        else
+            st = energy_solve(m, &out->energy, err);
     }
     if (st == GD_OK) {
         const size_t ns = gd_periodicity_scratch_size(base, m->mesh_period_s);
@@ -548,6 +590,8 @@ typedef struct {
     double *block;
     size_t kept;
     energy_acc e;
+    gd_model every;          /* m at every step (every_step_model: never finalised) */
+    step_sink steps;         /* the energy solve's sink: e, and k at m's stride */
     double t_energy0;
 } stream_job;
 
@@ -593,23 +637,38 @@ static gd_status stream_begin(const gd_model *m, gd_audit_result *out, stream_jo
         k->kept[q] = j->block + (size_t)q * k->keep_rows;
     out->held_rows = k->keep_rows;
     out->held_bytes = (j->kept + ns + 1) * sizeof *j->block;
-    /* The energy solve's set-up, as energy_solve. */
+    /* The energy solve's set-up, as energy_solve. Its steps at m's stride
+     * are the rows of a solve of m (every_step_model), so the same solve
+     * gives k the base's range and kept rows; not so for the adaptive
+     * method, whose steps depend on where rows are (solve.h: reached
+     * exactly), so its base rows are a solve of m of their own
+     * (stream_base_solve). */
     j->t_energy0 = gd_clock_seconds();
-    if (layout->steady_begin >= layout->rows)
-        return gd_error_set(err, GD_ERR_INPUT, "energy balance: the steady window is empty");
-    energy_init(m, &j->e);
     k->steady_begin = layout->steady_begin;
-    k->energy = &j->e;
+    st = step_sink_init(m, m->method == GD_METHOD_ADAPTIVE ? NULL : k, &j->e, &j->steps, err);
+    if (st != GD_OK)
+        return st;
+    every_step_model(m, &j->every);
     return GD_OK;
+}
+
+/* The base rows of an adaptive case (stream_begin): m solved into k. */
+static gd_status stream_base_solve(stream_job *j, gd_error *err)
+{
+    if (j->steps.base != NULL)
+        return GD_OK;
+    gd_solve_stats stats = {0};
+    const gd_status st = solve_into(j->m, &j->k, &stats, err);
+    j->t_energy0 = gd_clock_seconds();
+    return st;
 }
 
 /* After the energy solve (status st): the balance, as energy_solve. */
 static gd_status stream_energy_done(stream_job *j, gd_status st)
 {
-    j->k.energy = NULL;
     if (st != GD_OK)
         return st;
-    energy_finish(&j->e, j->layout.dt_row_s, true, &j->out->energy);
+    energy_finish(&j->e, j->m->dt_s, true, &j->out->energy);
     j->out->energy.seconds = gd_clock_seconds() - j->t_energy0;
     return GD_OK;
 }
@@ -652,7 +711,10 @@ gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error
         return st;
     }
     gd_solve_stats stats = {0};
-    st = stream_energy_done(&j, solve_into(m, &j.k, &stats, err));
+    st = stream_base_solve(&j, err);
+    if (st == GD_OK)
+        st = gd_solve_stream(&j.every, NULL, step_row, &j.steps, &stats, err);
+    st = stream_energy_done(&j, st);
     return stream_finish(&j, st, false, err);
 }
 
@@ -741,7 +803,9 @@ gd_status gd_audit_cases_stream(const gd_model *const *models, size_t count, int
             continue;
         }
         batched[i] = true;
-        bc[nb] = (gd_batch_case){.model = models[i], .sink = sink_row, .ctx = &j[i].k};
+        /* The energy solve at every step; its rows at the case's stride
+         * feed the base's range and kept rows (stream_begin). */
+        bc[nb] = (gd_batch_case){.model = &j[i].every, .sink = step_row, .ctx = &j[i].steps};
         who[nb++] = i;
         /* A variant that does not resolve (or that the lanes refuse) is
          * left to stream_finish, whose half_step resolves and solves it
