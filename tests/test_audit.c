@@ -661,6 +661,190 @@ static void test_audit_stream_memory_flat(void **state)
     assert_true(bytes[0] < 8 * 5 * (rows[0] + 101) + 64);
 }
 
+/* ---- an impacting case ------------------------------------------------- */
+
+/* examples/rattle.ini: the paper's pair at 2 N m with a fluctuating torque
+ * of 20 N m once a mesh period, rattling on both flanks, the mesh damper
+ * only in contact (a jump of c_m x' at every impact). */
+static void rattle_spec(gd_case_spec *out)
+{
+    gd_case_list list = {0};
+    gd_error e = {0};
+    if (gd_casefile_load(GD_SOURCE_DIR "/examples/rattle.ini", &list, &e) != GD_OK)
+        fail_msg("%s", e.message);
+    assert_int_equal(list.count, 1);
+    *out = list.cases[0];
+    gd_case_list_fini(&list);
+}
+
+/* The RMS over the steady window's mesh periods of each period's own
+ * balance residual (gd_audit_energy_balance over a view of r whose window
+ * is that period), over the mean D of a period; r at every step. */
+static double period_residual_rms(const gd_model *m, const gd_response *r)
+{
+    const size_t n = (size_t)m->steps_per_mesh_period;
+    double sum2 = 0.0, d = 0.0;
+    size_t k = 0;
+    for (size_t a = r->steady_begin; a + n < r->rows; a += n, k++) {
+        gd_response v = *r;      /* a view: the same arrays, never finalised */
+        v.steady_begin = a;
+        v.rows = a + n + 1;
+        gd_audit_energy e;
+        gd_error err = {0};
+        assert_int_equal(gd_audit_energy_balance(m, &v, true, &e, &err), GD_OK);
+        sum2 += e.residual_J * e.residual_J;
+        d += e.dissipated_J;
+    }
+    assert_true(k >= 50);
+    return sqrt(sum2 / (double)k) / (d / (double)k);
+}
+
+/* The rattle's balance from a solve with velocities at (N steps per mesh
+ * period, stride): the row quadrature of gd_audit_energy_balance; and at
+ * stride 1 the per-period RMS residual into *rms. */
+static void rattle_balance(int steps_per_period, int stride, gd_audit_energy *e,
+                           gd_contact_time *contact, double *rms)
+{
+    gd_case_spec s;
+    rattle_spec(&s);
+    s.steps_per_mesh_period = steps_per_period;
+    s.output_stride = stride;
+    gd_model m;
+    resolve_or_fail(&s, &m);
+    gd_response r;
+    solve_or_fail(&m, true, &r);
+    gd_error err = {0};
+    assert_int_equal(gd_audit_energy_balance(&m, &r, true, e, &err), GD_OK);
+    if (contact != NULL)
+        *contact = r.contact;
+    if (rms != NULL)
+        *rms = period_residual_rms(&m, &r);
+    gd_response_fini(&r);
+    gd_model_fini(&m);
+}
+
+/* The balance of an impacting case. At every impact the mesh damper's
+ * c_m x' switches on or off (damping only in contact), a jump inside one
+ * step: the trapezoid over it and RK4's stages across it each leave an
+ * error of order h c_m x'^2 with a sign set by where in the step the
+ * impact falls. Order 1 per impact, random in sign: over the rows (9 steps
+ * apart) the balance misses by about 10 times the mark, over every step
+ * (what the audit integrates, gd_audit.h check 3) it closes below it. The
+ * total, a sum of ~370 such errors, is a random walk that need not shrink
+ * with h from one step to another (measured 3.4e-4, 3.2e-6, 2.4e-4 at N,
+ * 2N, 4N); its spread does: the RMS over the mesh periods of each period's
+ * own residual falls as h^1 (measured orders 0.94 from N to 2N, 0.98 from
+ * 2N to 4N; RK4's order 4 or a kink's 2 lie outside the band). */
+static void test_energy_impacts(void **state)
+{
+    (void)state;
+    gd_case_spec s;
+    rattle_spec(&s);
+    gd_model m;
+    resolve_or_fail(&s, &m);
+    const int N = m.steps_per_mesh_period, S = m.output_stride;
+    gd_model_fini(&m);
+    gd_audit_energy rows, steps, fine;
+    gd_contact_time c;
+    double q[2];
+    rattle_balance(N, S, &rows, &c, NULL);
+    rattle_balance(N, 1, &steps, NULL, &q[0]);
+    rattle_balance(2 * N, 1, &fine, NULL, &q[1]);
+    const double order = log2(q[0] / q[1]);
+    print_message("rattle, N = %d, stride %d: %lu drive and %lu back impacts; rel residual over "
+                  "the rows %.3g (%zu rows), over every step %.3g (%zu), at 2N %.3g; per-period "
+                  "RMS %.3g, %.3g of D: order %.3f\n",
+                  N, S, c.drive_impacts, c.back_impacts, rows.rel_residual, rows.rows,
+                  steps.rel_residual, steps.rows, fine.rel_residual, q[0], q[1], order);
+    /* Impacts on both flanks, in the window the balance integrates. */
+    assert_true(c.drive_impacts > 100 && c.back_impacts > 100);
+    assert_int_equal(S, 9);
+    assert_int_equal(steps.rows, (size_t)S * (rows.rows - 1) + 1);
+    assert_true(steps.t_begin_s == rows.t_begin_s && steps.t_end_s == rows.t_end_s);
+    /* The row quadrature fails by an order of magnitude (1.3e-2); every
+     * step passes (3.4e-4). */
+    assert_true(rows.rel_residual > 5.0 * GD_AUDIT_ENERGY_MARK);
+    assert_true(rows.rel_residual < 1e2 * GD_AUDIT_ENERGY_MARK);
+    assert_false(rows.pass);
+    assert_true(steps.rel_residual < GD_AUDIT_ENERGY_MARK);
+    assert_true(steps.pass);
+    assert_true(fine.rel_residual < GD_AUDIT_ENERGY_MARK);
+    /* The jump's order 1: a band of +-0.4 for the RMS of 70 periods
+     * (each RMS is good to ~9 %, the order to ~0.17). */
+    assert_true(order > 0.6 && order < 1.4);
+}
+
+/* The audit of an impacting case integrates its balance over every step,
+ * in memory (gd_audit_case, a base without velocities) as streamed
+ * through the batched lanes (gd_audit_cases_stream, the rattle and the
+ * paper's case together): both are the balance of a solve with a row at
+ * every step, bit for bit, and the base's ranges are those of the case's
+ * own rows (the half step's p2p, equal to a solve at the case's stride). */
+static void test_audit_impacts_every_step(void **state)
+{
+    (void)state;
+    gd_case_spec s[2];
+    rattle_spec(&s[0]);
+    s[0].t_end_s = 0.7;       /* 28 steady mesh periods, 0.2 s, enough to rattle */
+    paper_case(&s[1], 18.0);
+    s[1].t_end_s = 0.7;
+    gd_model m[2];
+    for (int i = 0; i < 2; i++)
+        resolve_or_fail(&s[i], &m[i]);
+    gd_response r;
+    solve_or_fail(&m[0], false, &r);
+    gd_audit_result *a = calloc(3, sizeof *a);
+    assert_non_null(a);
+    gd_error e = {0};
+    assert_int_equal(gd_audit_case(&m[0], &r, &a[0], &e), GD_OK);
+    const gd_model *mp[2] = {&m[0], &m[1]};
+    gd_status st[2];
+    gd_error errs[2] = {{0}};
+    assert_int_equal(gd_audit_cases_stream(mp, 2, 2, &a[1], st, errs), GD_OK);
+    assert_int_equal(st[0], GD_OK);
+    assert_int_equal(st[1], GD_OK);
+    /* The balance over a response at every step, with velocities. */
+    gd_case_spec one = s[0];
+    one.steps_per_mesh_period = m[0].steps_per_mesh_period;
+    one.output_stride = 1;
+    gd_model m1;
+    resolve_or_fail(&one, &m1);
+    gd_response r1;
+    solve_or_fail(&m1, true, &r1);
+    gd_audit_energy ref;
+    assert_int_equal(gd_audit_energy_balance(&m1, &r1, true, &ref, &e), GD_OK);
+    print_message("rattle to 0.7 s: energy over every step %.3g (%zu rows), half step %.3g, "
+                  "%s\n",
+                  ref.rel_residual, ref.rows, a[0].half_step.max_rel_change,
+                  a[0].periodicity.class_name);
+    for (int k = 0; k < 2; k++) {
+        const gd_audit_energy *x = &a[k].energy;
+        assert_int_equal(x->rows, ref.rows);
+        assert_true(x->rows == (size_t)m[0].output_stride * (r.rows - 1 - r.steady_begin) + 1);
+        assert_true(x->t_begin_s == ref.t_begin_s && x->t_end_s == ref.t_end_s);
+        assert_true(x->dissipated_J == ref.dissipated_J && x->w_param_J == ref.w_param_J);
+        assert_true(x->w_in_J == ref.w_in_J && x->delta_e_J == ref.delta_e_J);
+        assert_true(x->rel_residual == ref.rel_residual);
+    }
+    assert_compare_equal(&a[0].half_step, &a[1].half_step);
+    /* The base's p2p from the case's rows (stride 9), not every step's. */
+    for (int sg = 0; sg < GD_SIGNAL_COUNT; sg++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = r.steady_begin; i < r.rows; i++) {
+            lo = fmin(lo, r.signal[sg][i]);
+            hi = fmax(hi, r.signal[sg][i]);
+        }
+        assert_true(a[1].half_step.base_p2p[sg] == hi - lo);
+    }
+    assert_true(a[1].periodicity.spread == a[0].periodicity.spread);
+    gd_response_fini(&r1);
+    gd_model_fini(&m1);
+    gd_response_fini(&r);
+    for (int i = 0; i < 2; i++)
+        gd_model_fini(&m[i]);
+    free(a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -672,6 +856,8 @@ int main(void)
         cmocka_unit_test(test_audit_adaptive_case),
         cmocka_unit_test(test_audit_stream_equals_memory),
         cmocka_unit_test(test_audit_stream_memory_flat),
+        cmocka_unit_test(test_energy_impacts),
+        cmocka_unit_test(test_audit_impacts_every_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
