@@ -21,6 +21,13 @@
  * - The recorded timings are finite, non-negative, within the test's wall
  *   time, and the checks' parts sum to no more than the whole.
  * - Stored velocities integrate to the stored displacements.
+ * - An impacting case (examples/rattle.ini, both flanks): the balance over
+ *   its rows fails the mark by an order of magnitude, over every step it
+ *   passes, and the per-period residual's RMS falls at the order of the
+ *   damper's jump at an impact, 1 (band [0.6, 1.4]); the audit's balance
+ *   (in memory, and batched) is a stride-1 solve's to the bit, its base
+ *   range the case's rows'; not periodic, it fails the half step, whose
+ *   window's own halves differ by more than the mark.
  * - The streamed audit (gd_audit_case_stream) gives every number of the
  *   in-memory one on the paper's helix-18, and the numbers the in-memory
  *   implementation wrote before the audit streamed; what it holds (rows,
@@ -837,6 +844,29 @@ static void test_audit_impacts_every_step(void **state)
         assert_true(a[1].half_step.base_p2p[sg] == hi - lo);
     }
     assert_true(a[1].periodicity.spread == a[0].periodicity.spread);
+    /* Not periodic, and failed (gd_audit.h, "Responses that are not
+     * periodic"): the halves of the base's own steady window differ in
+     * p2p by more than the half step's mark, so no step can make the p2p
+     * good to it. */
+    double spread = 0.0;
+    const size_t mid = r.steady_begin + (r.rows - r.steady_begin) / 2;
+    for (int sg = 0; sg < GD_SIGNAL_COUNT; sg++) {
+        double p2p[2];
+        for (int h = 0; h < 2; h++) {
+            double lo = INFINITY, hi = -INFINITY;
+            for (size_t i = h == 0 ? r.steady_begin : mid; i < (h == 0 ? mid : r.rows); i++) {
+                lo = fmin(lo, r.signal[sg][i]);
+                hi = fmax(hi, r.signal[sg][i]);
+            }
+            p2p[h] = hi - lo;
+        }
+        spread = fmax(spread, gd_audit_rel_change(p2p[0], p2p[1], 0.0));
+    }
+    print_message("  the window's halves differ in p2p by up to %.3g\n", spread);
+    assert_true(a[0].periodicity.cls != GD_PERIODIC);
+    assert_true(spread > 10.0 * GD_AUDIT_HALF_STEP_MARK);
+    assert_false(a[0].half_step.pass);
+    assert_false(a[0].pass);
     gd_response_fini(&r1);
     gd_model_fini(&m1);
     gd_response_fini(&r);

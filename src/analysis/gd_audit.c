@@ -1,7 +1,7 @@
 /* gd_audit.c — the numerics audit of one case (definitions, formulas and
  * pass marks at the top of gd_audit.h): half step, RK4 against the adaptive
- * method, the energy balance over the steady window, periodicity; and
- * audit.json.
+ * method, the energy balance over every step of the steady window,
+ * periodicity; and audit.json.
  *
  * Deliberately not here: any file but audit.json, the report's wording, the
  * sensitivity study (gd_sensitivity.c). The extra solves write nothing.
@@ -953,7 +953,8 @@ static cJSON *marks_json(void)
                                         "RK4 to 1e-3 in every steady p2p"));
     ok = ok &&
          gd_json_add(o, "energy_basis",
-                     cJSON_CreateString("W_in + W_param - D - Delta E within 1e-3 of the energy "
+                     cJSON_CreateString("W_in + W_param - D - Delta E, integrated over every "
+                                        "step of the steady window, within 1e-3 of the energy "
                                         "flow max(|W_in| + |W_param|, D + |Delta E|)"));
     ok = ok &&
          gd_json_add(o, "periodicity_basis",

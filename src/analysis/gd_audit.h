@@ -26,8 +26,19 @@
  *    the larger of the two rotations' levels: both carry the rigid-body
  *    position, which is arbitrary (th_g = 0 at the static start), so th_g
  *    at rest has no level of its own and its round-off was its yardstick.
- * 3. Energy balance over the steady window [t_a, t_b] (rows steady_begin ..
- *    rows - 1). With the potential V = 1/2 sum k_i q_i^2 + k(t) Phi(delta),
+ * 3. Energy balance over the steady window [t_a, t_b] (the case's rows
+ *    steady_begin .. rows - 1), from every integration step in it: the case
+ *    solved once more with a row at every step of its grid (output_stride
+ *    1, streamed; nothing kept), so that audit.json's "rows" is the steps
+ *    integrated + 1. The rows at the case's stride are integrated too
+ *    coarsely when the response has impacts: the integrands jump or kink
+ *    between rows (below), and on examples/rattle.ini, 9 steps a row, the
+ *    quadrature's own error read 1.3e-2 where every step reads 3.4e-4.
+ *    For RK4 the same solve's rows at the case's stride are the bits of a
+ *    solve of the case (the same steps), and give checks 1, 2 and 4 their
+ *    base; for the adaptive method, whose steps depend on where the rows
+ *    are (every step of dt is reached exactly, which caps its step at dt),
+ *    those come from a solve of the case of their own. With the potential V = 1/2 sum k_i q_i^2 + k(t) Phi(delta),
  *    T = 1/2 sum m_i q_i'^2 (vibratory coordinates; the nominal rotation's
  *    power T_p Omega_p - T_g Omega_g is 0 by the torque balance), the
  *    equations of README, The model, give, multiplied by q' and summed,
@@ -45,8 +56,8 @@
  *      Delta E = E(t_b) - E(t_a), exact from the two rows;
  *      D, W_param: composite trapezoid with Gregory's end corrections
  *                (weights h (3/8, 7/6, 23/24, 1, ..., 1, 23/24, 7/6, 3/8);
- *                two intervals give Simpson, three Simpson's 3/8): order 4
- *                in the row spacing for smooth integrands, and with weights
+ *                two intervals give Simpson, three Simpson's 3/8) over the
+ *                steps, h = dt: order 4 for smooth integrands, and with weights
  *                1 in the interior it keeps the trapezoid's spectral
  *                accuracy on a periodic steady state. k' is analytic for
  *                the harmonic model, 0 for iso6336, else a central
@@ -69,9 +80,17 @@
  *        rel_residual = |W_in + W_param - D - Delta E| / S.
  *    Mark GD_AUDIT_ENERGY_MARK = 1e-3: 0.1 % of the energy flow
  *    unaccounted for. What remains in a correct solve is RK4's own energy
- *    error (order 4 in dt) and the quadrature's (order 4 in the row
- *    spacing; O(h) at a jump of c_m when damping acts only in contact);
- *    leaving out a term (W_param on a harmonic stiffness) gives ~1.
+ *    error (order 4 in dt) and the quadrature's (order 4 in dt). At an
+ *    impact with damping only in contact, c_m x' jumps inside a step: the
+ *    trapezoid over that step and RK4's stages across it each miss by
+ *    O(dt c_m x'^2), with a sign set by where in the step the impact falls.
+ *    Summed over the impacts that is a random walk, whose spread falls as
+ *    dt^1 (tests/test_audit.c, test_energy_impacts: the RMS of the
+ *    per-period residuals, order 0.94) while one total need not fall from
+ *    one step to the next (rattle: 3.4e-4, 3.2e-6, 2.4e-4 at N, 2N, 4N).
+ *    The rattle's expected total, 6.4e-3 of a period's D per period over
+ *    its 70 periods, is 6.4e-3 / sqrt(70) = 7.6e-4: below the mark, not
+ *    by much. Leaving out a term (W_param on a harmonic stiffness) gives ~1.
  *    D and W_param are summed in row order with the trapezoid's and
  *    Gregory's end terms added after the interior, so that a stream of rows
  *    gives the bits the array form gives.
@@ -82,11 +101,37 @@
  *    them, as summary.json's periodicity; all samples when the steady
  *    window is shorter, which is then gd_periodicity_classify bit for bit).
  *
+ * Responses that are not periodic. Checks 1 and 2 compare steady p2p, the
+ * figures the report prints to three significant figures, and the marks
+ * say those figures are good to 1e-3. A chaotic response (rattle's double
+ * impacts: check 4 says "not periodic"; gear pairs with backlash go chaotic
+ * under such excitation, Kahraman and Singh, J. Sound Vib. 142(1), 1990,
+ * 49-75) has no such figure: two solves at h and h/2 leave each other's
+ * trajectory after a few Lyapunov times, and a numerical orbit is at best
+ * shadowed by some true orbit, not the one from the same start (Hammel,
+ * Yorke and Grebogi, J. Complexity 3, 1987, 136-145). What converges with
+ * the step is the statistics of the attractor, and the p2p of a finite
+ * window is a sample extreme of them with its own sampling spread: on
+ * examples/rattle.ini the two halves of one solve's steady window differ
+ * by up to 6.5 % in p2p (y_g; five sub-windows by up to 27 %), as much as
+ * h against h/2 (6.1 %) or RK4 against rk8pd. Comparing statistics against
+ * their spread over sub-windows (batch means) would pass such a case, but
+ * it would certify the attractor's statistics, which the report does not
+ * print, and not the p2p it does; and its mark (a few standard errors of
+ * sub-window batches of a chaotic series) shrinks only as 1/sqrt(window),
+ * so a too-coarse step hides in a short window. The audit therefore keeps
+ * checks 1 and 2 as they are for every case, and a "not periodic" case
+ * fails them, as it fails check 4: the verdict that its p2p figures are
+ * not good to 1e-3 at any step is the true one. The energy balance
+ * (check 3) must close along whichever trajectory the solve took, and is
+ * judged as for any case.
+ *
  * Memory. gd_audit_case_stream solves every variant through
  * gd_solve_stream with a sink that keeps running figures only: the steady
  * min and max of every signal (gd_audit_range), the energy balance's sums
- * and its values at the window's ends, and the periodicity's trailing rows
- * (5 signals, bounded by spectrum_periods, not by t_end).
+ * and its values at the window's ends (from every step), and the
+ * periodicity's trailing rows (5 signals at the case's stride, bounded by
+ * spectrum_periods, not by t_end).
  *
  * audit.json (timings are not written here, so the file is the same on
  * every run; the report's provenance.json carries them):
@@ -100,7 +145,7 @@
  *               "adaptive": {the same keys, and "method": "rk8pd" (the other
  *                            method: "rk4" when the case itself is adaptive), "rtol": 1e-8,
  *                            "atol": 1e-12},
- *               "energy": {"t_begin_s": 0.5, "t_end_s": 1.0, "rows": 8961,
+ *               "energy": {"t_begin_s": 0.5, "t_end_s": 1.0, "rows": 71681,   (steps + 1)
  *                          "quadrature": "gregory-4",
  *                          "W_in_J": .., "W_param_J": .., "D_J": .., "Delta_E_J": ..,
  *                          "E_begin_J": .., "E_end_J": .., "residual_J": ..,
@@ -256,13 +301,15 @@ gd_status gd_audit_energy_balance(const gd_model *m, const gd_response *r,
                                   bool include_parametric, gd_audit_energy *out, gd_error *err);
 
 /* The four checks for the case of m. base is its normal solve (gd_solve);
- * if it holds velocities they are used, else the energy balance solves the
- * case once more with them. Two or three extra solves (streamed), no files. */
+ * if it holds velocities at every step (output_stride 1) the energy
+ * balance uses them, else it solves the case once more at every step.
+ * Two or three extra solves (streamed), no files. */
 gd_status gd_audit_case(const gd_model *m, const gd_response *base, gd_audit_result *out,
                         gd_error *err);
 
-/* The four checks without a response: the case solved with velocities
- * (the energy balance, the base's ranges and the periodicity's rows),
+/* The four checks without a response: the case solved at every step (the
+ * energy balance; its rows at the case's stride the base's ranges and the
+ * periodicity's rows, for RK4; the adaptive method solves those apart),
  * half step and the other method, all streamed, in memory that does not
  * depend on t_end (out->held_rows, held_bytes say what it kept). The same
  * figures as gd_audit_case on a solve of m, except the periodicity of a
