@@ -805,6 +805,7 @@ gd_status gd_audit_cases_stream(const gd_model *const *models, size_t count, int
         batched[i] = true;
         /* The energy solve at every step; its rows at the case's stride
          * feed the base's range and kept rows (stream_begin). */
+        assert(gd_rk4_batch_supports(&j[i].every));   /* as models[i]: stride 1 divides */
         bc[nb] = (gd_batch_case){.model = &j[i].every, .sink = step_row, .ctx = &j[i].steps};
         who[nb++] = i;
         /* A variant that does not resolve (or that the lanes refuse) is
