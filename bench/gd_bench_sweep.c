@@ -3,7 +3,11 @@
  * and 100 N m, 200..12000 rpm), one direction on one core through
  * gd_sweep_solve_branch (resolve, settle, record, reduce; no files), and
  * the whole gd_sweep_run_all of both directions with jobs 1 and 2 (the
- * files written to a temporary folder). Best of `runs`.
+ * files written to a temporary folder). Best of `runs`. Also both
+ * directions on one thread without files, scalar (one after the other on
+ * gd_solve_stream) against batched (the two in two lanes of the batched
+ * RK4, gd_sweep_solve_pool), in thread CPU time so that other work on the
+ * machine counts less, the two interleaved run by run.
  *
  *     gd_bench_sweep [points] [runs]     (default 30 points, 2 runs)
  */
@@ -12,10 +16,41 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "gd_clock.h"
+#include "gd_sweep_impl.h"
 #include "geardyn/casefile.h"
 #include "geardyn/sweep.h"
+
+static double thread_cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Both directions of s on this thread, holding `hold` at once (1: the
+ * scalar path); thread CPU seconds, or a negative value on failure. */
+static double both_directions(const gd_sweep_spec *s, gd_sweep_point *up, gd_sweep_point *dn,
+                              int hold)
+{
+    gd_sweep_branch_job jobs[2] = {
+        {s, GD_SWEEP_UP, up, NULL, NULL, NULL, NULL, GD_OK, {0}},
+        {s, GD_SWEEP_DOWN, dn, NULL, NULL, NULL, NULL, GD_OK, {0}},
+    };
+    gd_sweep_pool pool = {jobs, 2, 0, PTHREAD_MUTEX_INITIALIZER};
+    const double t0 = thread_cpu_s();
+    gd_sweep_solve_pool(&pool, hold, hold);
+    const double dt = thread_cpu_s() - t0;
+    pthread_mutex_destroy(&pool.lock);
+    for (int d = 0; d < 2; d++)
+        if (jobs[d].status != GD_OK) {
+            fprintf(stderr, "gd_bench_sweep: %s\n", jobs[d].err.message);
+            return -1.0;
+        }
+    return dt;
+}
 
 int main(int argc, char **argv)
 {
@@ -58,6 +93,22 @@ int main(int argc, char **argv)
            s->name, points, s->from, s->to, s->record_periods, settle);
     printf("  one direction, one core: %.3f s, %.1f points/s, %.0f mesh periods/s\n", best,
            points / best, (double)settle / best);
+    gd_sweep_point *dn = calloc((size_t)points, sizeof *dn);
+    if (dn == NULL)
+        return 1;
+    double cpu[2] = {0.0, 0.0};     /* best scalar, batched */
+    for (int r = 0; r < runs; r++)
+        for (int v = 0; v < 2; v++) {
+            const double t = both_directions(s, pts, dn, v == 0 ? 1 : 2);
+            if (t < 0.0)
+                return 1;
+            if (cpu[v] == 0.0 || t < cpu[v])
+                cpu[v] = t;
+        }
+    printf("  both directions, one thread, no files (CPU time): scalar %.3f s, %.1f points/s; "
+           "batched in 2 lanes %.3f s, %.1f points/s (%.2f x)\n",
+           cpu[0], 2 * points / cpu[0], cpu[1], 2 * points / cpu[1], cpu[0] / cpu[1]);
+    free(dn);
     char dir[] = "/tmp/gd_bench_sweep_XXXXXX";
     if (mkdtemp(dir) == NULL)
         return 1;

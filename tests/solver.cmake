@@ -7,3 +7,6 @@ gd_add_test(test_solve)
 gd_add_test(test_excitation)
 # The batched RK4 against the scalar hot path, bit for bit (about a second).
 gd_add_test(test_batch)
+# The fed batched RK4: chains of cases, each started from the last one's
+# end state, against the same chains on the scalar path, bit for bit.
+gd_add_test(test_batch_fed)

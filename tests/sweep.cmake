@@ -5,3 +5,7 @@
 # A few seconds of solving: slow.
 gd_add_test(test_sweep SLOW)
 add_dependencies(test_sweep geardyn)
+# Sweep directions in the lanes of the batched RK4: the pool's points and
+# every sweep file the same bits as the scalar path, at several lane
+# widths and jobs. Several seconds of solving: slow.
+gd_add_test(test_sweep_batch SLOW)

@@ -152,6 +152,34 @@ typedef struct {
  * GD_ERR_NOMEM. */
 GD_API gd_status gd_solve_batch(gd_batch_case *cases, size_t count, int lanes, gd_error *err);
 
+/* Where gd_solve_batch_fed takes its cases from. next(ctx) is asked
+ * whenever a lane is free: the next case (model and sink filled; the
+ * engine fills status, err and stats as gd_solve_batch does), or NULL when
+ * the feed has none now (a chain waiting for its running case); it is
+ * asked again at the next stored row of any lane, and after every done.
+ * done(c, ctx) (may be NULL) is called as soon as case c is finished (its
+ * status, err and stats final, its lane already free), so that the feed
+ * can build c's successor, say from the end state its sink saw. The case
+ * handed over must stay valid (and is not touched by the feed's owner)
+ * until its done; it may then be reused for the next case. The callbacks
+ * run on the calling thread, between steps. */
+typedef struct {
+    gd_batch_case *(*next)(void *ctx);
+    void (*done)(gd_batch_case *c, void *ctx);
+    void *ctx;
+} gd_batch_feed;
+
+/* gd_solve_batch with the cases taken from *feed as lanes free up: up to
+ * `lanes` (0: the default) at once, each the bits of gd_solve_stream as
+ * in gd_solve_batch. Returns once every lane is empty and next gives
+ * NULL; a case gd_rk4_batch_supports refuses fails alone (GD_ERR_INPUT,
+ * its err naming it, done called). Returns GD_OK (then see each case's
+ * status), GD_ERR_INPUT for a bad lane width or GD_ERR_NOMEM for the
+ * lanes' block (nothing asked of the feed either way). Nothing is
+ * allocated per step; a case's stage table is allocated when it takes a
+ * lane and freed when it leaves it. */
+GD_API gd_status gd_solve_batch_fed(const gd_batch_feed *feed, int lanes, gd_error *err);
+
 /* The integrator's name for params.json: "rk4" or the adaptive stepper,
  * "rk8pd". A static string. */
 GD_API const char *gd_solve_method_name(gd_method method);

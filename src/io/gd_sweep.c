@@ -19,15 +19,25 @@
  * modulus (the rigid rotation) and undamped ones (-Re lambda <= 1e-9
  * |lambda|) are left out.
  *
- * Memory: per point, the periodicity's rows of the recorded window and the
- * model's stiffness table (freed after the point); the sink itself does
- * not allocate. Not here: the sweep's files (gd_sweep_output.c).
+ * A direction is a state machine (begin point k, solve it, end it, begin
+ * k + 1), so that the directions a thread holds can step together in the
+ * lanes of the batched RK4 (gd_solve_batch_fed): each lane solves a point
+ * of its own direction, and a direction's next point takes a lane as soon
+ * as its last one is done (gd_sweep_solve_pool). The batched RK4 gives the
+ * rows of gd_solve_stream bit for bit, so the points and files do not
+ * depend on it.
+ *
+ * Memory: per point in flight, the periodicity's rows of the recorded
+ * window and the model's stiffness table (freed after the point); the sink
+ * itself does not allocate. Not here: the threads and the sweep's files
+ * (gd_sweep_output.c).
  */
 #include "geardyn/sweep.h"
 
 #include <assert.h>
 #include <complex.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,6 +48,7 @@
 #include "gd_periodicity.h"
 #include "gd_rating_output.h"
 #include "gd_step.h"
+#include "gd_sweep_impl.h"
 #include "geardyn/solve.h"
 #include "geardyn/summary.h"
 
@@ -226,125 +237,6 @@ static gd_status grow(double **p, size_t *cap, size_t n, gd_error *err)
     return GD_OK;
 }
 
-static gd_status solve_point(const gd_sweep_spec *s, const gd_model *m, size_t index,
-                             bool first, const double *state, gd_sweep_point *pt,
-                             double *poincare, const char *csv_path, branch_buffers *b,
-                             gd_error *err)
-{
-    gd_model mm = *m;   /* shares m's stiffness; only the start changes */
-    if (first)
-        gd_model_static_state(&mm, mm.initial_state);
-    else
-        memcpy(mm.initial_state, state, sizeof mm.initial_state);
-
-    gd_solve_layout layout;
-    gd_status st = gd_solve_layout_of(&mm, &layout, err);
-    if (st != GD_OK)
-        return st;
-    const size_t R = (size_t)mm.rows_per_mesh_period, P = (size_t)s->record_periods;
-    const size_t S = (size_t)pt->settle_periods;
-    if (R == 0 || layout.rows != (S + P) * R + 1 || layout.steady_begin != S * R)
-        return gd_error_set(err, GD_ERR_NUMERIC,
-                            "sweep '%s': point %zu: the grid (%zu rows, steady from %zu, %d "
-                            "rows per mesh period) is not %zu + %zu whole mesh periods",
-                            s->name, index, layout.rows, layout.steady_begin,
-                            mm.rows_per_mesh_period, S, P);
-    gd_periodicity_plan plan;
-    st = gd_periodicity_plan_make(layout.rows, layout.steady_begin, layout.dt_row_s,
-                                  mm.mesh_period_s, 0, &plan, err);
-    if (st != GD_OK)
-        return st;
-    const size_t keep_rows = layout.rows - plan.keep_begin;
-    if (st == GD_OK)
-        st = grow(&b->keep, &b->keep_cap, GD_PERIODICITY_SIGNALS * keep_rows, err);
-    if (st == GD_OK)
-        st = grow(&b->scratch, &b->scratch_cap, GD_PERIODICITY_SIGNALS * (plan.samples + 1),
-                  err);
-    if (st == GD_OK)
-        st = grow(&b->table, &b->table_cap, 4 * R, err);
-    if (st != GD_OK)
-        return st;
-    for (size_t q = 0; q < 2 * R; q++) {
-        b->table[q] = cos(two_pi * (double)q / (double)(2 * R));
-        b->table[2 * R + q] = sin(two_pi * (double)q / (double)(2 * R));
-    }
-
-    point_sink k;
-    memset(&k, 0, sizeof k);
-    k.steady_begin = layout.steady_begin;
-    k.rows = layout.rows;
-    k.R = R;
-    k.P = P;
-    k.half = P / 2;
-    gd_summary_acc_init(&k.acc, &mm);
-    gd_model_mesh_direction(&mm, k.v);
-    k.cos2R = b->table;
-    k.sin2R = b->table + 2 * R;
-    k.keep_begin = plan.keep_begin;
-    k.psig = gd_periodicity_signals();
-    for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
-        k.keep[q] = b->keep + (size_t)q * keep_rows;
-    k.poincare = poincare;
-    k.pt = pt;
-
-    gd_output_csv csv;
-    if (csv_path != NULL) {
-        st = gd_output_csv_open(&csv, csv_path, err);
-        if (st != GD_OK)
-            return st;
-        k.csv = &csv;
-    }
-    gd_solve_stats stats;
-    st = gd_solve_stream(&mm, NULL, sink_row, &k, &stats, err);
-    if (csv_path != NULL) {
-        if (st == GD_OK)
-            st = gd_output_csv_finish(&csv, err);
-        else
-            gd_output_csv_abort(&csv);
-        if (st == GD_OK)
-            st = gd_atomic_file_commit(&csv.file, err);
-    }
-    if (st != GD_OK)
-        return st;
-
-    gd_summary sm;
-    gd_summary_acc_finish(&k.acc, &mm, &sm);
-    pt->pinion_speed_rpm = mm.spec.pinion_speed_rpm;
-    pt->mesh_frequency_Hz = sm.mesh_frequency_Hz;
-    pt->delta_rms_m = sm.steady[GD_SIG_DELTA].rms;
-    pt->delta_p2p_m = sm.steady[GD_SIG_DELTA].p2p;
-    pt->delta_min_m = sm.steady[GD_SIG_DELTA].min;
-    pt->F_n_max_N = sm.steady[GD_SIG_F_N].max;
-    pt->F_n_min_N = sm.steady[GD_SIG_F_N].min;
-    pt->dynamic_factor = sm.dynamic_factor;
-    pt->contact_loss_time_fraction = sm.loss_fraction;
-    pt->backside_time_fraction = sm.backside_fraction;
-    pt->rows_per_mesh_period = (int)R;
-    const double n = (double)k.n_orders;
-    for (int m2 = 0; m2 < GD_SWEEP_ORDERS; m2++)
-        pt->order_m[m2] = 2.0 * hypot(k.re[m2], k.im[m2]) / n;
-    /* Settled: the halves agree in mean and p2p (GD_SWEEP_SETTLED_TOL of
-     * the larger p2p, floored at 1e-6 of the level as the periodicity's
-     * scale is, gd_periodicity.h). */
-    const double p2p0 = k.hi[0] - k.lo[0], p2p1 = k.hi[1] - k.lo[1];
-    const double mean0 = k.sum[0] / (double)k.cnt[0], mean1 = k.sum[1] / (double)k.cnt[1];
-    const double scale = fmax(fmax(p2p0, p2p1), 1e-6 * fmax(fabs(mean0), fabs(mean1)));
-    pt->settled = fabs(p2p0 - p2p1) <= GD_SWEEP_SETTLED_TOL * scale &&
-                  fabs(mean0 - mean1) <= GD_SWEEP_SETTLED_TOL * scale;
-
-    const double *x[GD_PERIODICITY_SIGNALS];
-    for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
-        x[q] = k.keep[q];
-    const size_t first_row = plan.first_row;
-    const double t_first = (double)(first_row * (size_t)mm.output_stride) * mm.dt_s;
-    gd_periodicity per;
-    st = gd_periodicity_classify_rows(&plan, x, plan.keep_begin, t_first, b->scratch, &per, err);
-    if (st != GD_OK)
-        return st;
-    snprintf(pt->periodicity, sizeof pt->periodicity, "%s", per.class_name);
-    return GD_OK;
-}
-
 gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
 {
     assert(s != NULL);
@@ -372,78 +264,416 @@ gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
     return st;
 }
 
+/* ---- a direction as a state machine ------------------------------------
+ *
+ * A direction is a chain: begin point k (its model, its sink, the file of
+ * a save point), solve it (alone on gd_solve_stream, or in a lane of the
+ * batched RK4 beside other chains' points), end point k (the file
+ * committed, the figures of the point, the state carried over), begin
+ * point k + 1. Everything a point needs in flight lives in its chain, so
+ * several chains of one thread can be in flight at once. */
+
+typedef struct {
+    gd_sweep_branch_job *job;
+    size_t n, k;               /* points; the point in flight or next */
+    double *values;            /* [n] ascending */
+    branch_buffers b;
+    double state[GD_STATE_DIM];
+    double current;            /* the value of point k (for the message) */
+    bool live;                 /* opened and not closed */
+    bool running;              /* point k is in a lane */
+    /* point k in flight */
+    gd_model m;                /* resolved at the point's value (owns its tables) */
+    gd_model mm;               /* m with the point's start state */
+    gd_periodicity_plan plan;
+    point_sink sink;
+    gd_output_csv csv;
+    bool has_m, has_csv;
+    gd_batch_case bc;
+} sweep_chain;
+
+static gd_status chain_fail(sweep_chain *ch, gd_status st)
+{
+    ch->job->status = st;
+    return st;
+}
+
+/* Opens ch on job (its values; nothing solved). */
+static gd_status chain_open(sweep_chain *ch, gd_sweep_branch_job *job)
+{
+    memset(ch, 0, sizeof *ch);
+    ch->job = job;
+    job->status = GD_OK;
+    gd_error_init(&job->err);
+    const gd_sweep_spec *s = job->s;
+    assert(s != NULL && job->points != NULL &&
+           (job->dir == GD_SWEEP_UP || job->dir == GD_SWEEP_DOWN));
+    ch->n = (size_t)s->points;
+    ch->live = true;
+    ch->values = malloc(ch->n * sizeof *ch->values);
+    if (ch->values == NULL)
+        return chain_fail(ch, gd_error_set(&job->err, GD_ERR_NOMEM, "sweep '%s': out of memory",
+                                           s->name));
+    gd_sweep_values(s, ch->values);
+    ch->current = ch->values[job->dir == GD_SWEEP_UP ? 0 : ch->n - 1];
+    return GD_OK;
+}
+
+/* Point ch->k made ready to solve: its model (resolved at its value, with
+ * the start state), the sink and, at a save point, its response.csv
+ * opened. On failure nothing of the point is left open. */
+static gd_status chain_begin(sweep_chain *ch)
+{
+    gd_sweep_branch_job *job = ch->job;
+    const gd_sweep_spec *s = job->s;
+    gd_error *err = &job->err;
+    const size_t n = ch->n, k = ch->k;
+    const bool up = job->dir == GD_SWEEP_UP;
+    const size_t iu = up ? k : n - 1 - k;   /* ascending index */
+    gd_sweep_point *pt = &job->points[k];
+    memset(pt, 0, sizeof *pt);
+    pt->swept_value = ch->values[iu];
+    ch->current = ch->values[iu];
+    int settle = 0;
+    gd_status st = point_model(s, ch->values[iu], &ch->m, &settle, err);
+    if (st != GD_OK)
+        return chain_fail(ch, st);
+    ch->has_m = true;
+    pt->settle_periods = settle;
+    char path[GD_ATOMIC_PATH_MAX];
+    const char *csv_path = NULL;
+    /* A save point: the nearest point to a save value (the lower on a tie). */
+    for (size_t j = 0; job->save_dir != NULL && j < s->n_save; j++) {
+        size_t best = 0;
+        for (size_t i = 1; i < n; i++)
+            if (fabs(ch->values[i] - s->save[j]) < fabs(ch->values[best] - s->save[j]))
+                best = i;
+        if (best == iu)
+            csv_path = path;
+    }
+    if (csv_path != NULL) {
+        char dirpath[GD_ATOMIC_PATH_MAX];
+        if ((size_t)snprintf(dirpath, sizeof dirpath, "%s/%s-%zu", job->save_dir,
+                             up ? "up" : "down", k) >= sizeof dirpath - 16)
+            st = gd_error_set(err, GD_ERR_IO, "'%s': path too long", job->save_dir);
+        if (st == GD_OK)
+            st = gd_atomic_file_mkdirs(dirpath, err);
+        if (st == GD_OK && (size_t)snprintf(path, sizeof path, "%s/response.csv", dirpath)
+                               >= sizeof path)
+            st = gd_error_set(err, GD_ERR_IO, "'%s': path too long", dirpath);
+    }
+
+    gd_model *mm = &ch->mm;
+    *mm = ch->m;   /* shares m's stiffness; only the start changes */
+    if (k == 0)
+        gd_model_static_state(mm, mm->initial_state);
+    else
+        memcpy(mm->initial_state, ch->state, sizeof mm->initial_state);
+    gd_solve_layout layout;
+    if (st == GD_OK)
+        st = gd_solve_layout_of(mm, &layout, err);
+    const size_t R = (size_t)mm->rows_per_mesh_period, P = (size_t)s->record_periods;
+    const size_t S = (size_t)pt->settle_periods;
+    if (st == GD_OK && (R == 0 || layout.rows != (S + P) * R + 1 ||
+                        layout.steady_begin != S * R))
+        st = gd_error_set(err, GD_ERR_NUMERIC,
+                          "sweep '%s': point %zu: the grid (%zu rows, steady from %zu, %d "
+                          "rows per mesh period) is not %zu + %zu whole mesh periods",
+                          s->name, k, layout.rows, layout.steady_begin,
+                          mm->rows_per_mesh_period, S, P);
+    gd_periodicity_plan *plan = &ch->plan;
+    if (st == GD_OK)
+        st = gd_periodicity_plan_make(layout.rows, layout.steady_begin, layout.dt_row_s,
+                                      mm->mesh_period_s, 0, plan, err);
+    const size_t keep_rows = st == GD_OK ? layout.rows - plan->keep_begin : 0;
+    branch_buffers *b = &ch->b;
+    if (st == GD_OK)
+        st = grow(&b->keep, &b->keep_cap, GD_PERIODICITY_SIGNALS * keep_rows, err);
+    if (st == GD_OK)
+        st = grow(&b->scratch, &b->scratch_cap, GD_PERIODICITY_SIGNALS * (plan->samples + 1),
+                  err);
+    if (st == GD_OK)
+        st = grow(&b->table, &b->table_cap, 4 * R, err);
+    if (st != GD_OK) {
+        gd_model_fini(&ch->m);
+        ch->has_m = false;
+        return chain_fail(ch, st);
+    }
+    for (size_t q = 0; q < 2 * R; q++) {
+        b->table[q] = cos(two_pi * (double)q / (double)(2 * R));
+        b->table[2 * R + q] = sin(two_pi * (double)q / (double)(2 * R));
+    }
+
+    point_sink *sk = &ch->sink;
+    memset(sk, 0, sizeof *sk);
+    sk->steady_begin = layout.steady_begin;
+    sk->rows = layout.rows;
+    sk->R = R;
+    sk->P = P;
+    sk->half = P / 2;
+    gd_summary_acc_init(&sk->acc, mm);
+    gd_model_mesh_direction(mm, sk->v);
+    sk->cos2R = b->table;
+    sk->sin2R = b->table + 2 * R;
+    sk->keep_begin = plan->keep_begin;
+    sk->psig = gd_periodicity_signals();
+    for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+        sk->keep[q] = b->keep + (size_t)q * keep_rows;
+    sk->poincare = job->poincare != NULL ? job->poincare + 2 * k * P : NULL;
+    sk->pt = pt;
+    if (csv_path != NULL) {
+        st = gd_output_csv_open(&ch->csv, csv_path, err);
+        if (st != GD_OK) {
+            gd_model_fini(&ch->m);
+            ch->has_m = false;
+            return chain_fail(ch, st);
+        }
+        ch->has_csv = true;
+        sk->csv = &ch->csv;
+    }
+    return GD_OK;
+}
+
+/* Point ch->k solved with status st (its message in job->err): the file
+ * finished, the point's figures, its end state carried to the next; the
+ * model freed either way. */
+static gd_status chain_end(sweep_chain *ch, gd_status st)
+{
+    gd_sweep_branch_job *job = ch->job;
+    gd_error *err = &job->err;
+    const gd_model *mm = &ch->mm;
+    point_sink *sk = &ch->sink;
+    gd_sweep_point *pt = sk->pt;
+    if (ch->has_csv) {
+        if (st == GD_OK)
+            st = gd_output_csv_finish(&ch->csv, err);
+        else
+            gd_output_csv_abort(&ch->csv);
+        if (st == GD_OK)
+            st = gd_atomic_file_commit(&ch->csv.file, err);
+        ch->has_csv = false;
+    }
+    if (st == GD_OK) {
+        gd_summary sm;
+        gd_summary_acc_finish(&sk->acc, mm, &sm);
+        pt->pinion_speed_rpm = mm->spec.pinion_speed_rpm;
+        pt->mesh_frequency_Hz = sm.mesh_frequency_Hz;
+        pt->delta_rms_m = sm.steady[GD_SIG_DELTA].rms;
+        pt->delta_p2p_m = sm.steady[GD_SIG_DELTA].p2p;
+        pt->delta_min_m = sm.steady[GD_SIG_DELTA].min;
+        pt->F_n_max_N = sm.steady[GD_SIG_F_N].max;
+        pt->F_n_min_N = sm.steady[GD_SIG_F_N].min;
+        pt->dynamic_factor = sm.dynamic_factor;
+        pt->contact_loss_time_fraction = sm.loss_fraction;
+        pt->backside_time_fraction = sm.backside_fraction;
+        pt->rows_per_mesh_period = (int)sk->R;
+        const double n = (double)sk->n_orders;
+        for (int m2 = 0; m2 < GD_SWEEP_ORDERS; m2++)
+            pt->order_m[m2] = 2.0 * hypot(sk->re[m2], sk->im[m2]) / n;
+        /* Settled: the halves agree in mean and p2p (GD_SWEEP_SETTLED_TOL of
+         * the larger p2p, floored at 1e-6 of the level as the periodicity's
+         * scale is, gd_periodicity.h). */
+        const double p2p0 = sk->hi[0] - sk->lo[0], p2p1 = sk->hi[1] - sk->lo[1];
+        const double mean0 = sk->sum[0] / (double)sk->cnt[0];
+        const double mean1 = sk->sum[1] / (double)sk->cnt[1];
+        const double scale = fmax(fmax(p2p0, p2p1), 1e-6 * fmax(fabs(mean0), fabs(mean1)));
+        pt->settled = fabs(p2p0 - p2p1) <= GD_SWEEP_SETTLED_TOL * scale &&
+                      fabs(mean0 - mean1) <= GD_SWEEP_SETTLED_TOL * scale;
+
+        const double *x[GD_PERIODICITY_SIGNALS];
+        for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+            x[q] = sk->keep[q];
+        const gd_periodicity_plan *plan = &ch->plan;
+        const double t_first =
+            (double)(plan->first_row * (size_t)mm->output_stride) * mm->dt_s;
+        gd_periodicity per;
+        st = gd_periodicity_classify_rows(plan, x, plan->keep_begin, t_first, ch->b.scratch,
+                                          &per, err);
+        if (st == GD_OK)
+            snprintf(pt->periodicity, sizeof pt->periodicity, "%s", per.class_name);
+    }
+    gd_model_fini(&ch->m);
+    ch->has_m = false;
+    if (st != GD_OK)
+        return chain_fail(ch, st);
+    memcpy(ch->state, pt->end_state, sizeof ch->state);
+    if (job->progress != NULL)
+        job->progress(ch->k, job->user);
+    ch->k++;
+    return GD_OK;
+}
+
+/* The chain has more to solve. */
+static bool chain_open_ahead(const sweep_chain *ch)
+{
+    return ch->live && ch->job->status == GD_OK && ch->k < ch->n;
+}
+
+/* Closes ch: a failure's message names the sweep, the direction and the
+ * value; everything freed. */
+static void chain_close(sweep_chain *ch)
+{
+    gd_sweep_branch_job *job = ch->job;
+    if (job->status != GD_OK && ch->values != NULL) {   /* not a failed open */
+        char msg[GD_ERROR_MESSAGE_MAX];
+        snprintf(msg, sizeof msg, "%s", job->err.message);
+        gd_error_init(&job->err);
+        gd_error_set(&job->err, job->status, "sweep '%s' %s, %s = %.17g: %s", job->s->name,
+                     job->dir == GD_SWEEP_UP ? "up" : "down", job->s->key, ch->current, msg);
+    }
+    free(ch->values);
+    free(ch->b.keep);
+    free(ch->b.scratch);
+    free(ch->b.table);
+    ch->values = NULL;
+    ch->b = (branch_buffers){0};
+    ch->live = false;
+}
+
+/* Point ch->k (begun) on the scalar path, and ended. */
+static gd_status chain_solve_scalar(sweep_chain *ch)
+{
+    gd_solve_stats stats;
+    const gd_status st = gd_solve_stream(&ch->mm, NULL, sink_row, &ch->sink, &stats,
+                                         &ch->job->err);
+    return chain_end(ch, st);
+}
+
+/* The rest of ch on the scalar path, then closed. */
+static void chain_run_scalar(sweep_chain *ch)
+{
+    while (chain_open_ahead(ch))
+        if (chain_begin(ch) == GD_OK)
+            (void)chain_solve_scalar(ch);
+    chain_close(ch);
+}
+
 gd_status gd_sweep_solve_branch(const gd_sweep_spec *s, gd_sweep_direction dir,
                                 gd_sweep_point *points, double *poincare,
                                 const char *save_dir, void (*progress)(size_t k, void *user),
                                 void *user, gd_error *err)
 {
     assert(s != NULL && points != NULL && (dir == GD_SWEEP_UP || dir == GD_SWEEP_DOWN));
-    const size_t n = (size_t)s->points;
-    const char *dname = dir == GD_SWEEP_UP ? "up" : "down";
-    double *values = malloc(n * sizeof *values);
-    if (values == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "sweep '%s': out of memory", s->name);
-    gd_sweep_values(s, values);
-    branch_buffers b = {0};
-    gd_status st = GD_OK;
-    double state[GD_STATE_DIM] = {0};
-    double current = values[dir == GD_SWEEP_UP ? 0 : n - 1];
-    for (size_t k = 0; k < n && st == GD_OK; k++) {
-        const size_t iu = dir == GD_SWEEP_UP ? k : n - 1 - k;   /* ascending index */
-        gd_sweep_point *pt = &points[k];
-        memset(pt, 0, sizeof *pt);
-        pt->swept_value = values[iu];
-        current = values[iu];
-        gd_model m;
-        int settle = 0;
-        st = point_model(s, values[iu], &m, &settle, err);
-        if (st != GD_OK)
-            break;
-        pt->settle_periods = settle;
-        char path[GD_ATOMIC_PATH_MAX];
-        const char *csv_path = NULL;
-        /* A save point: the nearest point to a save value (the lower on a tie). */
-        for (size_t j = 0; save_dir != NULL && j < s->n_save; j++) {
-            size_t best = 0;
-            for (size_t i = 1; i < n; i++)
-                if (fabs(values[i] - s->save[j]) < fabs(values[best] - s->save[j]))
-                    best = i;
-            if (best == iu)
-                csv_path = path;
+    gd_sweep_branch_job job = {s, dir, points, poincare, save_dir, progress, user, GD_OK, {0}};
+    sweep_chain ch;
+    if (chain_open(&ch, &job) == GD_OK)
+        chain_run_scalar(&ch);
+    else
+        chain_close(&ch);
+    if (job.status != GD_OK && err != NULL)
+        *err = job.err;
+    return job.status;
+}
+
+/* ---- several chains in the lanes --------------------------------------- */
+
+typedef struct {
+    gd_sweep_pool *pool;
+    sweep_chain ch[GD_SWEEP_MAX_LANES];
+    int cap;                   /* chains in hand at most (at most the lane width) */
+} chain_feed;
+
+/* The next direction of the pool into a free slot, or false. */
+static bool take_job(chain_feed *f, sweep_chain *ch)
+{
+    gd_sweep_pool *p = f->pool;
+    pthread_mutex_lock(&p->lock);
+    gd_sweep_branch_job *job = p->next < p->count ? &p->jobs[p->next++] : NULL;
+    pthread_mutex_unlock(&p->lock);
+    if (job == NULL)
+        return false;
+    if (chain_open(ch, job) != GD_OK)
+        chain_close(ch);
+    return true;
+}
+
+/* A lane is free: the next point of a chain whose last one is done, taking
+ * directions from the pool while slots are free. NULL when fewer than two
+ * chains have points left: the lanes then drain and the one left goes on
+ * the scalar path (gd_sweep_solve_pool). */
+static gd_batch_case *feed_next(void *ctx)
+{
+    chain_feed *f = ctx;
+    for (;;) {
+        int live = 0;
+        for (int i = 0; i < f->cap; i++) {
+            sweep_chain *ch = &f->ch[i];
+            while (!ch->live && take_job(f, ch))
+                ;
+            live += ch->live;
         }
-        if (csv_path != NULL) {
-            char dirpath[GD_ATOMIC_PATH_MAX];
-            if ((size_t)snprintf(dirpath, sizeof dirpath, "%s/%s-%zu", save_dir, dname, k)
-                    >= sizeof dirpath - 16)
-                st = gd_error_set(err, GD_ERR_IO, "'%s': path too long", save_dir);
-            if (st == GD_OK)
-                st = gd_atomic_file_mkdirs(dirpath, err);
-            if (st == GD_OK && (size_t)snprintf(path, sizeof path, "%s/response.csv", dirpath)
-                                   >= sizeof path)
-                st = gd_error_set(err, GD_ERR_IO, "'%s': path too long", dirpath);
+        if (live < 2)
+            return NULL;
+        sweep_chain *idle = NULL;
+        for (int i = 0; i < f->cap && idle == NULL; i++)
+            if (f->ch[i].live && !f->ch[i].running)
+                idle = &f->ch[i];
+        if (idle == NULL)
+            return NULL;                  /* every chain's point is in a lane */
+        if (chain_begin(idle) != GD_OK) {
+            chain_close(idle);
+            continue;
         }
-        if (st == GD_OK)
-            st = solve_point(s, &m, k, k == 0, state, pt,
-                             poincare != NULL ? poincare + 2 * k * (size_t)s->record_periods
-                                              : NULL,
-                             csv_path, &b, err);
-        gd_model_fini(&m);
-        if (st != GD_OK)
+        if (!gd_rk4_batch_supports(&idle->mm)) {
+            /* not for the lanes (the adaptive method): solved here, alone */
+            (void)chain_solve_scalar(idle);
+            if (!chain_open_ahead(idle))
+                chain_close(idle);
+            continue;
+        }
+        idle->bc = (gd_batch_case){.model = &idle->mm, .sink = sink_row, .ctx = &idle->sink};
+        idle->running = true;
+        return &idle->bc;
+    }
+}
+
+static void feed_done(gd_batch_case *c, void *ctx)
+{
+    chain_feed *f = ctx;
+    sweep_chain *ch = NULL;
+    for (int i = 0; i < f->cap && ch == NULL; i++)
+        if (&f->ch[i].bc == c)
+            ch = &f->ch[i];
+    assert(ch != NULL && ch->running);
+    ch->running = false;
+    if (c->status != GD_OK)
+        ch->job->err = c->err;
+    (void)chain_end(ch, c->status);
+    if (!chain_open_ahead(ch))
+        chain_close(ch);
+}
+
+void gd_sweep_solve_pool(gd_sweep_pool *pool, int hold, int lanes)
+{
+    assert(pool != NULL && hold <= lanes && lanes <= GD_SWEEP_MAX_LANES);
+    chain_feed *f = NULL;
+    if (hold >= 2)
+        f = calloc(1, sizeof *f);
+    if (f != NULL) {
+        f->pool = pool;
+        f->cap = hold;
+        const gd_batch_feed feed = {feed_next, feed_done, f};
+        gd_error e;
+        gd_error_init(&e);
+        /* A failure here (no memory for the lanes) asked the feed nothing:
+         * everything goes on the scalar path below. */
+        (void)gd_solve_batch_fed(&feed, lanes, &e);
+        for (int i = 0; i < f->cap; i++)
+            if (f->ch[i].live)
+                chain_run_scalar(&f->ch[i]);
+        free(f);
+    }
+    /* The scalar path: one direction after the other. */
+    for (;;) {
+        pthread_mutex_lock(&pool->lock);
+        gd_sweep_branch_job *job = pool->next < pool->count ? &pool->jobs[pool->next++] : NULL;
+        pthread_mutex_unlock(&pool->lock);
+        if (job == NULL)
             break;
-        memcpy(state, pt->end_state, sizeof state);
-        if (progress != NULL)
-            progress(k, user);
+        sweep_chain ch;
+        if (chain_open(&ch, job) == GD_OK)
+            chain_run_scalar(&ch);
+        else
+            chain_close(&ch);
     }
-    if (st != GD_OK && err != NULL) {
-        char msg[GD_ERROR_MESSAGE_MAX];
-        snprintf(msg, sizeof msg, "%s", err->message);
-        gd_error_init(err);
-        gd_error_set(err, st, "sweep '%s' %s, %s = %.17g: %s", s->name, dname, s->key,
-                     current, msg);
-    }
-    free(values);
-    free(b.keep);
-    free(b.scratch);
-    free(b.table);
-    return st;
 }

@@ -1,6 +1,9 @@
 /* gd_sweep_output.c — every [sweep NAME] of a case list run into its folder
  * OUT/<NAME>/ (geardyn/sweep.h; README.md, "Output files", Sweep folders):
- * the directions of all sweeps solved `jobs` at once (gd_parallel.h), then
+ * the directions of all sweeps solved by `jobs` threads (gd_parallel.h),
+ * each holding its share of the directions in the lanes of the batched RK4
+ * at once (gd_sweep_solve_pool, GD_BATCH_LANES as for a study; one
+ * direction a thread, or lanes 1, is the scalar path), then
  * each sweep's files written into its temporary folder and committed whole
  * (gd_casedir.h), in file order.
  *
@@ -40,7 +43,10 @@
 #include "gd_parallel.h"
 #include "gd_rating_output.h"
 #include "gd_resonance.h"
+#include "gd_sweep_impl.h"
 #include "geardyn/modes.h"
+#include "geardyn/solve.h"
+#include "geardyn/study.h"
 
 #define SPEED_KEY "operation.pinion_speed_rpm"
 
@@ -462,20 +468,26 @@ typedef struct {
     size_t d;
 } branch_item;
 
-typedef struct {
-    sweep_run *runs;
-    branch_item *items;
-    gd_sweep_progress_fn progress;
-    void *user;
-    pthread_mutex_t lock;
-    size_t done, total;
-    double t0;
-} run_ctx;
+typedef struct run_ctx run_ctx;
 
 typedef struct {
     run_ctx *c;
     const branch_item *it;
 } point_ctx;
+
+struct run_ctx {
+    sweep_run *runs;
+    branch_item *items;
+    gd_sweep_branch_job *jobs;     /* [items], the directions for the threads */
+    point_ctx *pctx;               /* [items], their progress callbacks' context */
+    gd_sweep_pool pool;
+    int hold, lanes;               /* directions each thread holds; the lane width */
+    gd_sweep_progress_fn progress;
+    void *user;
+    pthread_mutex_t lock;
+    size_t done, total;
+    double t0;
+};
 
 static void on_point(size_t k, void *user)
 {
@@ -494,18 +506,17 @@ static void on_point(size_t k, void *user)
     pthread_mutex_unlock(&c->lock);
 }
 
+/* One thread's work: directions from the pool until it is empty. */
 static void work(size_t i, int worker, void *ctx)
 {
+    (void)i;
     (void)worker;
     run_ctx *c = ctx;
-    const branch_item *it = &c->items[i];
-    sweep_run *w = it->run;
-    point_ctx p = {c, it};
-    gd_error_init(&w->err[it->d]);
-    w->st[it->d] = gd_sweep_solve_branch(w->s, w->dirs[it->d], w->points[it->d],
-                                         w->poincare[it->d], w->cd.tmp_path, on_point, &p,
-                                         &w->err[it->d]);
+    gd_sweep_solve_pool(&c->pool, c->hold, c->lanes);
 }
+
+/* The lane width for hold directions: the narrowest that holds them. */
+static int lanes_for(int hold) { return hold <= 1 ? 1 : hold <= 2 ? 2 : hold <= 4 ? 4 : 8; }
 
 static void tell(run_ctx *c, gd_sweep_event_kind kind, const gd_sweep_spec *s, const char *msg)
 {
@@ -526,6 +537,15 @@ gd_status gd_sweep_run_all(const gd_case_list *list, int jobs, const char *out_d
     out->sweeps = ns;
     if (ns == 0)
         return GD_OK;
+    /* GD_BATCH_LANES as the study reads it (gd_study_options_default). */
+    gd_study_options so;
+    gd_study_options_default(&so);
+    const int lanes = so.batch_lanes == 0 ? GD_BATCH_LANES_DEFAULT : so.batch_lanes;
+    if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8) {
+        out->failed = ns;
+        return gd_error_set(err, GD_ERR_INPUT, "GD_BATCH_LANES=%s: not 0, 1, 2, 4 or 8: "
+                            "nothing solved", getenv("GD_BATCH_LANES"));
+    }
     run_ctx c = {0};
     c.progress = progress;
     c.user = user;
@@ -533,13 +553,17 @@ gd_status gd_sweep_run_all(const gd_case_list *list, int jobs, const char *out_d
     pthread_mutex_init(&c.lock, NULL);
     c.runs = calloc(ns, sizeof *c.runs);
     c.items = calloc(2 * ns, sizeof *c.items);
+    c.jobs = calloc(2 * ns, sizeof *c.jobs);
+    c.pctx = calloc(2 * ns, sizeof *c.pctx);
     gd_status first = GD_OK;
     gd_error first_err;
     gd_error_init(&first_err);
     size_t n_items = 0;
-    if (c.runs == NULL || c.items == NULL) {
+    if (c.runs == NULL || c.items == NULL || c.jobs == NULL || c.pctx == NULL) {
         free(c.runs);
         free(c.items);
+        free(c.jobs);
+        free(c.pctx);
         pthread_mutex_destroy(&c.lock);
         out->failed = ns;
         return gd_error_set(err, GD_ERR_NOMEM, "sweeps: out of memory: nothing solved");
@@ -574,14 +598,39 @@ gd_status gd_sweep_run_all(const gd_case_list *list, int jobs, const char *out_d
             c.total += n;
         }
     }
+    /* The directions of all sweeps shared by the threads, each holding its
+     * share of them (at most the lane width) in the lanes at once. */
+    for (size_t i = 0; i < n_items; i++) {
+        const branch_item *it = &c.items[i];
+        sweep_run *w = it->run;
+        c.pctx[i] = (point_ctx){&c, it};
+        c.jobs[i] = (gd_sweep_branch_job){w->s, w->dirs[it->d], w->points[it->d],
+                                          w->poincare[it->d], w->cd.tmp_path, on_point,
+                                          &c.pctx[i], GD_OK, {0}};
+    }
+    const size_t threads = jobs > 1 ? ((size_t)jobs < n_items ? (size_t)jobs : n_items) : 1;
+    const size_t share = n_items > 0 ? (n_items + threads - 1) / threads : 0;
+    c.hold = lanes == 1 ? 1 : share < (size_t)lanes ? (int)share : lanes;
+    c.lanes = lanes_for(c.hold);
+    c.pool.jobs = c.jobs;
+    c.pool.count = n_items;
+    c.pool.next = 0;
+    pthread_mutex_init(&c.pool.lock, NULL);
     const gd_parallel_loop loop = {NULL, work, NULL, &c};
     gd_error perr;
     gd_error_init(&perr);
-    if (gd_parallel_run(n_items, jobs, &loop, &perr) != GD_OK)
+    if (n_items > 0 && gd_parallel_run(threads, jobs, &loop, &perr) != GD_OK)
         for (size_t i = 0; i < ns; i++) {
             c.runs[i].st[0] = perr.status;
             c.runs[i].err[0] = perr;
         }
+    else
+        for (size_t i = 0; i < n_items; i++) {
+            sweep_run *w = c.items[i].run;
+            w->st[c.items[i].d] = c.jobs[i].status;
+            w->err[c.items[i].d] = c.jobs[i].err;
+        }
+    pthread_mutex_destroy(&c.pool.lock);
     for (size_t i = 0; i < ns; i++) {
         sweep_run *w = &c.runs[i];
         gd_status st = GD_OK;
@@ -617,6 +666,8 @@ gd_status gd_sweep_run_all(const gd_case_list *list, int jobs, const char *out_d
     out->wall_s = gd_clock_seconds() - c.t0;
     free(c.runs);
     free(c.items);
+    free(c.jobs);
+    free(c.pctx);
     pthread_mutex_destroy(&c.lock);
     if (first != GD_OK && err != NULL)
         *err = first_err;

@@ -13,7 +13,12 @@
  * past its next stored row (the smallest "steps to the next row" over the
  * lanes); the lanes then at a row hand it to their case's sink, after the
  * divergence check of the hot path (gd_rk4_state_ok), and a lane whose
- * case is done (or failed) is refilled with the next case. An empty lane
+ * case is done (or failed) is refilled with the next case. The cases come
+ * from a feed (gd_solve_batch_fed), asked whenever a lane is free and told
+ * when a case is done, so a chain of cases (a sweep direction, each point
+ * started from the last one's end state) can hand over its next case only
+ * once the previous one finished; gd_solve_batch is the feed of an array.
+ * An empty lane
  * runs a case of zeros (no NaN, nothing read). So memory is a stiffness
  * table per lane, whatever the cases' lengths, and rows stream as in
  * gd_solve_stream.
@@ -295,8 +300,10 @@ static void lane_row(const batch_lanes *b, int l, const lane_case *lc, double *v
 }
 
 /* Ends lane l's case with status st (its err already set) and empties it;
- * the contact is the lane's so far, valid on success (as gd_rk4.c). */
-static void finish_lane(batch_lanes *b, int l, lane_case *lc, gd_status st)
+ * the contact is the lane's so far, valid on success (as gd_rk4.c). Then
+ * tells the feed (done->done, when there is one), the lane already free. */
+static void finish_lane(batch_lanes *b, int l, lane_case *lc, gd_status st,
+                        const gd_batch_feed *done)
 {
     gd_batch_case *c = lc->c;
     c->status = st;
@@ -318,11 +325,13 @@ static void finish_lane(batch_lanes *b, int l, lane_case *lc, gd_status st)
     free(lc->table);
     *lc = (lane_case){0};
     clear_lane(b, l);
+    if (done != NULL && done->done != NULL)   /* the lane is free: the feed may refill it */
+        done->done(c, done->ctx);
 }
 
 /* The row lane l is at: checked, handed to the sink; the lane emptied when
  * the case is done or fails. */
-static void lane_at_row(batch_lanes *b, int l, lane_case *lc)
+static void lane_at_row(batch_lanes *b, int l, lane_case *lc, const gd_batch_feed *feed)
 {
     gd_batch_case *c = lc->c;
     double y[GD_STATE_DIM];
@@ -330,7 +339,7 @@ static void lane_at_row(batch_lanes *b, int l, lane_case *lc)
         y[i] = b->y[i][l];
     const double t = (double)(lc->row * lc->stride) * c->model->dt_s;
     if (!gd_rk4_state_ok(c->model, lc->bound, y)) {
-        finish_lane(b, l, lc, gd_rk4_diverged(c->model, t, y, lc->bound, &c->err));
+        finish_lane(b, l, lc, gd_rk4_diverged(c->model, t, y, lc->bound, &c->err), feed);
         return;
     }
     gd_row row;
@@ -338,11 +347,11 @@ static void lane_at_row(batch_lanes *b, int l, lane_case *lc)
     lane_row(b, l, lc, vel, &row);
     const gd_status st = c->sink(&row, c->ctx, &c->err);
     if (st != GD_OK) {
-        finish_lane(b, l, lc, st);
+        finish_lane(b, l, lc, st, feed);
         return;
     }
     if (++lc->row == lc->rows) {
-        finish_lane(b, l, lc, GD_OK);
+        finish_lane(b, l, lc, GD_OK, feed);
         return;
     }
     lc->left = lc->stride;
@@ -351,20 +360,31 @@ static void lane_at_row(batch_lanes *b, int l, lane_case *lc)
 /* Puts case c into the empty lane l and hands over its first row; short
  * of memory for its table, c fails with GD_ERR_NOMEM and the lane stays
  * empty. */
-static void start_lane(batch_lanes *b, int l, lane_case *lc, gd_batch_case *c)
+static void start_lane(batch_lanes *b, int l, lane_case *lc, gd_batch_case *c,
+                       const gd_batch_feed *feed)
 {
+    assert(c->model != NULL && c->sink != NULL);
     const gd_model *m = c->model;
     *lc = (lane_case){0};
     lc->c = c;
     lc->t0_wall = gd_clock_seconds();
     c->status = GD_OK;
+    gd_error_init(&c->err);
+    memset(&c->stats, 0, sizeof c->stats);
+    if (!gd_rk4_batch_supports(m)) {
+        gd_error_set(&c->err, GD_ERR_INPUT, "batched RK4: case '%s' needs the scalar path",
+                     m->spec.id);
+        finish_lane(b, l, lc, GD_ERR_INPUT, feed);
+        return;
+    }
+    (void)gd_solve_layout_of(m, &c->stats.layout, NULL);   /* supported: OK */
     double *tq = NULL;
     size_t tperiod = 1;
     lc->table = make_table(m, &tq, &tperiod, &lc->mode);
     if (lc->table == NULL) {
         gd_error_set(&c->err, GD_ERR_NOMEM, "RK4: out of memory for the stage table "
                      "of %d steps a mesh period", m->steps_per_mesh_period);
-        finish_lane(b, l, lc, GD_ERR_NOMEM);
+        finish_lane(b, l, lc, GD_ERR_NOMEM, feed);
         return;
     }
     set_constants(b, l, m);
@@ -391,14 +411,14 @@ static void start_lane(batch_lanes *b, int l, lane_case *lc, gd_batch_case *c)
     lc->bound = gd_rk4_divergence_bound(m);
     lc->cb = cos(m->helix_angle_rad);
     lc->sb = sin(m->helix_angle_rad);
-    lane_at_row(b, l, lc);
+    lane_at_row(b, l, lc, feed);
 }
 
 typedef void (*steps_fn)(batch_lanes *b, size_t n);
 
-gd_status gd_solve_batch(gd_batch_case *cases, size_t count, int lanes, gd_error *err)
+gd_status gd_solve_batch_fed(const gd_batch_feed *feed, int lanes, gd_error *err)
 {
-    assert(cases != NULL || count == 0);
+    assert(feed != NULL && feed->next != NULL);
     const int w = lanes == 0 ? GD_BATCH_LANES_DEFAULT : lanes;
     static const steps_fn kernels[4][3] = {
         {batch_steps_0_1, batch_steps_1_1, batch_steps_2_1},
@@ -409,19 +429,6 @@ gd_status gd_solve_batch(gd_batch_case *cases, size_t count, int lanes, gd_error
     const int wi = w == 1 ? 0 : w == 2 ? 1 : w == 4 ? 2 : w == 8 ? 3 : -1;
     if (wi < 0)
         return gd_error_set(err, GD_ERR_INPUT, "batched RK4: %d lanes (1, 2, 4 or 8)", lanes);
-    for (size_t i = 0; i < count; i++) {
-        assert(cases[i].model != NULL && cases[i].sink != NULL);
-        if (!gd_rk4_batch_supports(cases[i].model))
-            return gd_error_set(err, GD_ERR_INPUT, "batched RK4: case %zu ('%s') needs the "
-                                "scalar path", i, cases[i].model->spec.id);
-    }
-    for (size_t i = 0; i < count; i++) {
-        gd_batch_case *c = &cases[i];
-        c->status = GD_OK;
-        gd_error_init(&c->err);
-        memset(&c->stats, 0, sizeof c->stats);
-        (void)gd_solve_layout_of(c->model, &c->stats.layout, NULL);   /* supported: OK */
-    }
     batch_lanes *b = aligned_alloc(64, sizeof *b);
     if (b == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "batched RK4: out of memory for the lanes");
@@ -430,12 +437,16 @@ gd_status gd_solve_batch(gd_batch_case *cases, size_t count, int lanes, gd_error
         lc[l] = (lane_case){0};
         clear_lane(b, l);
     }
-    size_t next = 0;
     for (;;) {
-        /* Fill the empty lanes (a case may end at its first row). */
+        /* Fill the empty lanes while the feed has cases (a case may end at
+         * its first row, and its successor may then be ready at once). */
         for (int l = 0; l < w; l++)
-            while (lc[l].c == NULL && next < count)
-                start_lane(b, l, &lc[l], &cases[next++]);
+            while (lc[l].c == NULL) {
+                gd_batch_case *c = feed->next(feed->ctx);
+                if (c == NULL)
+                    break;
+                start_lane(b, l, &lc[l], c, feed);
+            }
         size_t n = SIZE_MAX;
         int mode = 0;                   /* the highest any lane needs */
         for (int l = 0; l < w; l++)
@@ -444,16 +455,47 @@ gd_status gd_solve_batch(gd_batch_case *cases, size_t count, int lanes, gd_error
                 mode = lc[l].mode > mode ? lc[l].mode : mode;
             }
         if (n == SIZE_MAX)
-            break;                      /* every lane empty, no case left */
+            break;                      /* every lane empty and the feed has none */
         kernels[wi][mode](b, n);
         for (int l = 0; l < w; l++) {
             if (lc[l].c == NULL)
                 continue;
             lc[l].left -= n;
             if (lc[l].left == 0)
-                lane_at_row(b, l, &lc[l]);
+                lane_at_row(b, l, &lc[l], feed);
         }
     }
     free(b);
     return GD_OK;
+}
+
+/* The array as a feed: its cases in index order. */
+typedef struct {
+    gd_batch_case *cases;
+    size_t count, next;
+} array_feed;
+
+static gd_batch_case *array_next(void *ctx)
+{
+    array_feed *a = ctx;
+    return a->next < a->count ? &a->cases[a->next++] : NULL;
+}
+
+gd_status gd_solve_batch(gd_batch_case *cases, size_t count, int lanes, gd_error *err)
+{
+    assert(cases != NULL || count == 0);
+    const int w = lanes == 0 ? GD_BATCH_LANES_DEFAULT : lanes;
+    if (w != 1 && w != 2 && w != 4 && w != 8)
+        return gd_error_set(err, GD_ERR_INPUT, "batched RK4: %d lanes (1, 2, 4 or 8)", lanes);
+    /* Every case checked before any runs (the fed engine would fail an
+     * unsupported one alone). */
+    for (size_t i = 0; i < count; i++) {
+        assert(cases[i].model != NULL && cases[i].sink != NULL);
+        if (!gd_rk4_batch_supports(cases[i].model))
+            return gd_error_set(err, GD_ERR_INPUT, "batched RK4: case %zu ('%s') needs the "
+                                "scalar path", i, cases[i].model->spec.id);
+    }
+    array_feed a = {cases, count, 0};
+    const gd_batch_feed feed = {array_next, NULL, &a};
+    return gd_solve_batch_fed(&feed, lanes, err);
 }
