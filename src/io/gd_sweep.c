@@ -78,6 +78,7 @@ typedef struct {
     /* orders: sums of delta e^{-i 2 pi (m / 2) j / R}, m = 1..16 */
     const double *cos2R, *sin2R;           /* [2R]: angle 2 pi q / (2R) */
     double re[GD_SWEEP_ORDERS], im[GD_SWEEP_ORDERS];
+    size_t q[GD_SWEEP_ORDERS];             /* the next row's table index of each order */
     size_t n_orders;                       /* samples summed: P R */
     /* halves: delta min, max, sum */
     double lo[2], hi[2], sum[2];
@@ -125,11 +126,17 @@ static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
     if (j >= k->P * k->R)
         return GD_OK;                        /* the closing row: not in a whole period */
     const double d = row->signal[GD_SIG_DELTA];
-    const size_t two_r = 2 * k->R, jm = j % two_r;
+    /* q[m] = ((m + 1) j) mod 2R, carried from row to row (j rises by one
+     * a row): the table index without a division per order. */
+    const size_t two_r = 2 * k->R;
     for (size_t m = 0; m < GD_SWEEP_ORDERS; m++) {
-        const size_t q = ((m + 1) * jm) % two_r;
+        const size_t q = k->q[m];
         k->re[m] += d * k->cos2R[q];
         k->im[m] -= d * k->sin2R[q];
+        size_t next = q + m + 1;
+        while (next >= two_r)
+            next -= two_r;
+        k->q[m] = next;
     }
     k->n_orders++;
     const int h = j < k->half * k->R ? 0 : 1;
