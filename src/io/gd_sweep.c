@@ -578,17 +578,22 @@ typedef struct {
     gd_sweep_pool *pool;
     sweep_chain ch[GD_SWEEP_MAX_LANES];
     int cap;                   /* chains in hand at most (at most the lane width) */
+    bool pool_empty;           /* the pool had none left (it only shrinks) */
 } chain_feed;
 
 /* The next direction of the pool into a free slot, or false. */
 static bool take_job(chain_feed *f, sweep_chain *ch)
 {
     gd_sweep_pool *p = f->pool;
+    if (f->pool_empty)
+        return false;           /* asked at every row: no lock once it is empty */
     pthread_mutex_lock(&p->lock);
     gd_sweep_branch_job *job = p->next < p->count ? &p->jobs[p->next++] : NULL;
     pthread_mutex_unlock(&p->lock);
-    if (job == NULL)
+    if (job == NULL) {
+        f->pool_empty = true;
         return false;
+    }
     if (chain_open(ch, job) != GD_OK)
         chain_close(ch);
     return true;
