@@ -8,6 +8,9 @@
  *     direction left alone goes on the scalar path) gives every point
  *     (every field, the start, record and end states bit for bit) and
  *     every Poincare sample of gd_sweep_solve_branch, the scalar path.
+ *   - a direction that fails in the lanes (a save point's folder that
+ *     cannot be made) fails alone, with the scalar path's status and
+ *     message, and the other direction still gives the scalar bits;
  *   - gd_sweep_run_all with GD_BATCH_LANES=1 at jobs 1 against the default
  *     lanes at jobs 1 and 2, and 2 and 8 lanes at jobs 1: every file of
  *     every sweep folder (sweep.csv, orders.csv, poincare.csv, jumps.json,
@@ -145,6 +148,46 @@ static void test_pool_same_points(void **state)
     gd_case_list_fini(&list);
 }
 
+/* A direction that fails (its save point's folder cannot be made, at its
+ * fourth point) fails alone in the lanes with the scalar path's status
+ * and message; the other direction, then alone, finishes on the scalar
+ * path with the scalar bits. */
+static void test_pool_failure_alone(void **state)
+{
+    (void)state;
+    gd_case_list list = load();
+    const gd_sweep_spec *s = &list.sweeps[0];
+    const char *bad = "/dev/null/no";
+    gd_sweep_point ref_up[7], ref_dn[7], up[7], dn[7];
+    gd_error ref_err;
+    gd_error_init(&ref_err);
+    assert_int_equal(gd_sweep_solve_branch(s, GD_SWEEP_UP, ref_up, NULL, NULL, NULL, NULL,
+                                           &ref_err), GD_OK);
+    const gd_status ref_st = gd_sweep_solve_branch(s, GD_SWEEP_DOWN, ref_dn, NULL, bad, NULL,
+                                                   NULL, &ref_err);
+    assert_int_not_equal(ref_st, GD_OK);
+    assert_non_null(strstr(ref_err.message, "sweep 'jump' down, operation.pinion_speed_rpm = "));
+    gd_sweep_branch_job jobs[2] = {
+        {s, GD_SWEEP_UP, up, NULL, NULL, NULL, NULL, GD_ERR_IO, {0}},
+        {s, GD_SWEEP_DOWN, dn, NULL, bad, NULL, NULL, GD_OK, {0}},
+    };
+    gd_sweep_pool pool = {jobs, 2, 0, PTHREAD_MUTEX_INITIALIZER};
+    gd_sweep_solve_pool(&pool, 2, 2);
+    pthread_mutex_destroy(&pool.lock);
+    assert_int_equal(jobs[1].status, ref_st);
+    assert_string_equal(jobs[1].err.message, ref_err.message);
+    assert_int_equal(jobs[0].status, GD_OK);
+    for (int k = 0; k < 7; k++) {
+        assert_memory_equal(&up[k].swept_value, &ref_up[k].swept_value,
+                            offsetof(gd_sweep_point, periodicity));
+        assert_memory_equal(up[k].end_state, ref_up[k].end_state, sizeof up[k].end_state);
+    }
+    /* the down branch's first three points were solved, and the same */
+    for (int k = 0; k < 3; k++)
+        assert_memory_equal(dn[k].end_state, ref_dn[k].end_state, sizeof dn[k].end_state);
+    gd_case_list_fini(&list);
+}
+
 static void run_into(const char *lanes, int jobs, const char *out)
 {
     if (lanes != NULL)
@@ -249,6 +292,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pool_same_points),
+        cmocka_unit_test(test_pool_failure_alone),
         cmocka_unit_test(test_files_same_bytes),
         cmocka_unit_test(test_bad_lanes),
     };
