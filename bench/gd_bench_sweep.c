@@ -6,8 +6,10 @@
  * files written to a temporary folder). Best of `runs`. Also both
  * directions on one thread without files, scalar (one after the other on
  * gd_solve_stream) against batched (the two in two lanes of the batched
- * RK4, gd_sweep_solve_pool), in thread CPU time so that other work on the
- * machine counts less, the two interleaved run by run.
+ * RK4, gd_sweep_solve_pool), and the same for four directions (the sweep
+ * and a copy 1 % higher, in four lanes), in thread CPU time so that other
+ * work on the machine counts less, scalar and batched interleaved run by
+ * run.
  *
  *     gd_bench_sweep [points] [runs]     (default 30 points, 2 runs)
  */
@@ -30,21 +32,24 @@ static double thread_cpu_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Both directions of s on this thread, holding `hold` at once (1: the
- * scalar path); thread CPU seconds, or a negative value on failure. */
-static double both_directions(const gd_sweep_spec *s, gd_sweep_point *up, gd_sweep_point *dn,
-                              int hold)
+/* Both directions of s (and, with four, of s2 too) on this thread,
+ * holding `hold` at once (1: the scalar path); thread CPU seconds, or a
+ * negative value on failure. */
+static double directions(const gd_sweep_spec *s, const gd_sweep_spec *s2, int count,
+                         gd_sweep_point *const *pts, int hold)
 {
-    gd_sweep_branch_job jobs[2] = {
-        {s, GD_SWEEP_UP, up, NULL, NULL, NULL, NULL, GD_OK, {0}},
-        {s, GD_SWEEP_DOWN, dn, NULL, NULL, NULL, NULL, GD_OK, {0}},
+    gd_sweep_branch_job jobs[4] = {
+        {s, GD_SWEEP_UP, pts[0], NULL, NULL, NULL, NULL, GD_OK, {0}},
+        {s, GD_SWEEP_DOWN, pts[1], NULL, NULL, NULL, NULL, GD_OK, {0}},
+        {s2, GD_SWEEP_UP, pts[2], NULL, NULL, NULL, NULL, GD_OK, {0}},
+        {s2, GD_SWEEP_DOWN, pts[3], NULL, NULL, NULL, NULL, GD_OK, {0}},
     };
-    gd_sweep_pool pool = {jobs, 2, 0, PTHREAD_MUTEX_INITIALIZER};
+    gd_sweep_pool pool = {jobs, (size_t)count, 0, PTHREAD_MUTEX_INITIALIZER};
     const double t0 = thread_cpu_s();
     gd_sweep_solve_pool(&pool, hold, hold);
     const double dt = thread_cpu_s() - t0;
     pthread_mutex_destroy(&pool.lock);
-    for (int d = 0; d < 2; d++)
+    for (int d = 0; d < count; d++)
         if (jobs[d].status != GD_OK) {
             fprintf(stderr, "gd_bench_sweep: %s\n", jobs[d].err.message);
             return -1.0;
@@ -93,22 +98,32 @@ int main(int argc, char **argv)
            s->name, points, s->from, s->to, s->record_periods, settle);
     printf("  one direction, one core: %.3f s, %.1f points/s, %.0f mesh periods/s\n", best,
            points / best, (double)settle / best);
-    gd_sweep_point *dn = calloc((size_t)points, sizeof *dn);
-    if (dn == NULL)
-        return 1;
-    double cpu[2] = {0.0, 0.0};     /* best scalar, batched */
-    for (int r = 0; r < runs; r++)
-        for (int v = 0; v < 2; v++) {
-            const double t = both_directions(s, pts, dn, v == 0 ? 1 : 2);
-            if (t < 0.0)
-                return 1;
-            if (cpu[v] == 0.0 || t < cpu[v])
-                cpu[v] = t;
-        }
-    printf("  both directions, one thread, no files (CPU time): scalar %.3f s, %.1f points/s; "
-           "batched in 2 lanes %.3f s, %.1f points/s (%.2f x)\n",
-           cpu[0], 2 * points / cpu[0], cpu[1], 2 * points / cpu[1], cpu[0] / cpu[1]);
-    free(dn);
+    /* A second sweep for four directions: the same range from 1 % higher. */
+    gd_sweep_spec s2 = *s;
+    s2.from *= 1.01;
+    s2.to *= 1.01;
+    gd_sweep_point *pp[4] = {pts, NULL, NULL, NULL};
+    for (int d = 1; d < 4; d++)
+        if ((pp[d] = calloc((size_t)points, sizeof *pp[d])) == NULL)
+            return 1;
+    for (int count = 2; count <= 4; count += 2) {
+        double cpu[2] = {0.0, 0.0};     /* best scalar, batched */
+        for (int r = 0; r < runs; r++)
+            for (int v = 0; v < 2; v++) {
+                const double t = directions(s, &s2, count, pp, v == 0 ? 1 : count);
+                if (t < 0.0)
+                    return 1;
+                if (cpu[v] == 0.0 || t < cpu[v])
+                    cpu[v] = t;
+            }
+        printf("  %s, one thread, no files (CPU time): scalar %.3f s, %.1f points/s; "
+               "batched in %d lanes %.3f s, %.1f points/s (%.2f x)\n",
+               count == 2 ? "both directions" : "two sweeps both ways", cpu[0],
+               count * points / cpu[0], count, cpu[1], count * points / cpu[1],
+               cpu[0] / cpu[1]);
+    }
+    for (int d = 1; d < 4; d++)
+        free(pp[d]);
     char dir[] = "/tmp/gd_bench_sweep_XXXXXX";
     if (mkdtemp(dir) == NULL)
         return 1;
