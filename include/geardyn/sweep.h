@@ -105,12 +105,17 @@ typedef struct {
     double wall_s;
 } gd_sweep_outcome;
 
-/* Runs every sweep of list into out_dir/<name>/, the directions and the
- * sweeps `jobs` at once (<= 1: on the calling thread); the files are the
- * same bytes whatever jobs is. A sweep that fails is told through
- * progress (FAILED) and counted; its folder is left as it was. Returns
- * GD_OK when every sweep was written, else the first failure's status
- * (err its message). *out is filled on every return. */
+/* Runs every sweep of list into out_dir/<name>/, the directions of all
+ * sweeps shared by `jobs` threads (<= 1: the calling thread), each thread
+ * stepping the directions it holds together in the lanes of the batched
+ * RK4 (at most GD_BATCH_LANES of them, read as gd_study_options_default
+ * reads it; 1, or one direction a thread: the scalar loop); the files are
+ * the same bytes whatever jobs and the lanes are. A GD_BATCH_LANES other
+ * than unset, empty, 0, 1, 2, 4 or 8 fails with GD_ERR_INPUT before
+ * anything is solved. A sweep that fails is told through progress
+ * (FAILED) and counted; its folder is left as it was. Returns GD_OK when
+ * every sweep was written, else the first failure's status (err its
+ * message). *out is filled on every return. */
 GD_API gd_status gd_sweep_run_all(const gd_case_list *list, int jobs, const char *out_dir,
                                   gd_sweep_progress_fn progress, void *user,
                                   gd_sweep_outcome *out, gd_error *err);
