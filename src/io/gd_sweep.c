@@ -1,7 +1,8 @@
 /* gd_sweep.c — one direction of a [sweep NAME] solved point by point with
  * continuation (geardyn/sweep.h): each point's model resolved at its value,
  * started from the previous point's last state, its rows reduced as they
- * are computed (gd_solve_stream) to the figures of sweep.csv, the mesh
+ * are computed (gd_solve_stream, or a lane of the batched RK4) to the
+ * figures of sweep.csv, the mesh
  * orders of orders.csv, the Poincare samples and the settled check.
  *
  * Why the state carries over as it is: the coordinates are vibratory
