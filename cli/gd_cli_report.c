@@ -1,8 +1,10 @@
 /* gd_cli_report.c — `geardyn report CASEFILE --out DIR` and `--from DIR`:
  * options, progress lines and the animation process around gd_study_run
  * (geardyn/study.h: the results folder) and gdr_report_build (render/report:
- * figures and index.html from the folder's files alone; `--from` is that
- * call only). The animation of the helix study's middle case (else the
+ * figures and index.html from the folder's files; `--from` is that call
+ * only). Without --from the cases' response.csv rows and spectrum.csv
+ * columns reach the report in memory, told by the study as it writes
+ * them (gdr_results_memory), and the other files are read. The animation of the helix study's middle case (else the
  * first) is rendered into DIR/animation/ by a child process forked once the
  * models are resolved (gd_cli_report_anim.c) and joined just before the
  * page is written: it runs beside the study and the figures on the second
@@ -98,14 +100,17 @@ static void on_stage_track(gdr_build_stage s, const char *dir, void *user)
     "summary.json, spectrum.csv, modes.json"
 
 /* Reads dir back, draws, writes the page; job NULL: --from, where a folder
- * that cannot be read back is bad input (*bad_input). */
+ * that cannot be read back is bad input (*bad_input). mem: what the study
+ * of this process handed over (the cases' rows and spectra), or NULL (all
+ * from the files). */
 /* The figures' choices of the command line (--spectrum-scale). */
 static gdr_figure_options figure_opt;
 
-static bool build(const char *dir, gd_cli_anim *job, gdr_build_outcome *bo, bool *bad_input)
+static bool build(const char *dir, gd_cli_anim *job, gdr_results_memory *mem,
+                  gdr_build_outcome *bo, bool *bad_input)
 {
     gdr_build_options bopt = {GD_CLI_ANIM_REL_DIR, job ? gd_cli_anim_join : NULL,
-                              on_stage_track, job, figure_opt};
+                              on_stage_track, job, figure_opt, mem};
     gd_error err;
     gd_error_init(&err);
     reached = GDR_BUILD_READING;
@@ -224,7 +229,7 @@ static int report_from(const gd_cli_options *opt, const char *chromium, double t
         return GD_EXIT_USAGE;
     }
     bool bad_input = false;
-    bool ok = build(opt->from_dir, NULL, &bo, &bad_input);
+    bool ok = build(opt->from_dir, NULL, NULL, &bo, &bad_input);
     if (bad_input)
         return GD_EXIT_USAGE;
     size_t f = bo.failed_cases;
@@ -301,6 +306,16 @@ int gd_cli_report(int argc, char **argv)
         pick = gd_cli_anim_pick(models, n, NULL);
     gd_cli_anim_start(&anim, dir, models, (size_t)pick);
     gd_study_options so = {.stride = opt.stride, .window = opt.window, .jobs = opt.jobs};
+    /* The report draws each case's rows and spectrum from what the study
+     * hands over as it writes them, not from parsing response.csv and
+     * spectrum.csv again (README, Commands: report); without the store
+     * (out of memory) every file is read. */
+    gdr_results_memory *mem = gdr_results_memory_new();
+    gd_study_observer observer;
+    if (mem != NULL) {
+        gdr_results_memory_observer(mem, &observer);
+        so.observer = &observer;
+    }
     gd_study_outcome o;
     gd_error err;
     gd_error_init(&err);
@@ -317,7 +332,8 @@ int gd_cli_report(int argc, char **argv)
     if (st != GD_OK)
         fprintf(stderr, st == GD_ERR_INPUT ? "%s\n" : "geardyn report: %s\n", err.message);
     bool unused = false;
-    bool report_ok = st == GD_OK && build(dir, &anim, &bo, &unused);
+    bool report_ok = st == GD_OK && build(dir, &anim, mem, &bo, &unused);
+    gdr_results_memory_free(mem);
     if (st == GD_OK && o.failed == n)
         fprintf(stderr, "geardyn report: every case (%zu) failed; the report names them\n", n);
     else if (st == GD_OK && o.failed > 0)

@@ -40,6 +40,7 @@ gd_add_layer(figures
           figures/gdr_rating_results.c figures/gdr_fig_rating.c
           figures/gdr_mc_results.c figures/gdr_fig_montecarlo.c figures/gdr_json_read.c
           figures/gdr_folder_find.c figures/gdr_number.c
+          figures/gdr_response_acc.c figures/gdr_results_memory.c
   LINKS geardyn_plot geardyn_core)
 
 # The report's template and style sheet are compiled in (an installed

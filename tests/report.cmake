@@ -30,3 +30,8 @@ gd_add_test(test_report_montecarlo LIBS geardyn_report)
 # `geardyn report --from` (two reports: slow).
 gd_add_test(test_report_montecarlo_cli SLOW)
 add_dependencies(test_report_montecarlo_cli geardyn)
+# The report drawn from what the study handed its observer in this process
+# (gdr_results_memory) against the files' build: the same bytes, with the
+# CSV files moved away; gaps in what was told fall back to the files (three
+# short studies: slow).
+gd_add_test(test_report_memory SLOW LIBS geardyn_report)

@@ -21,8 +21,58 @@
 #include <stddef.h>
 
 #include "geardyn/export.h"
+#include "geardyn/model.h"
+#include "geardyn/solve.h"
 #include "geardyn/spectrum.h"
 #include "geardyn/status.h"
+
+/* An observer of what the study writes (optional): for each case it
+ * solves, the rows of response.csv and the arrays of spectrum.csv as the
+ * doubles the files hold (every number there is printed %.17g, which reads
+ * back to the same bits, -0 included), so that a caller in the same
+ * process (the report of `geardyn report CASEFILE`) need not parse the
+ * files back. Nothing of a whole response is kept by the study for it: the
+ * rows come one by one, as they are written.
+ *
+ * Calls, per case:
+ *   ctx = begin(user, index, m, rows)   once the case's response.csv is
+ *                                       open: m the case as resolved (it
+ *                                       lives until end), rows the rows it
+ *                                       will hold. NULL: nothing more of
+ *                                       this case is told.
+ *   row(ctx, row)                       each row, in row order, after it is
+ *                                       in the file's buffer (--stride
+ *                                       already applied: row->index counts
+ *                                       the file's rows); the te_m column is
+ *                                       row->te_m, written only with an
+ *                                       excitation
+ *   spectrum(ctx, bins, f, order, amp)  once spectrum.csv is written: its
+ *                                       columns, amp[s] the signal s's
+ *   end(ctx, written)                   always, last: written is whether the
+ *                                       case folder was committed (false:
+ *                                       the case failed, what was told is
+ *                                       not on disk)
+ * and twin(user, index, m, of) for a case (m as resolved) written as a
+ * byte copy of case of's response.csv and spectrum.csv (an identical
+ * operating point, solved once: gd_study_run), after its copy, only when
+ * case of was written.
+ *
+ * A case with solver.write_response = false gets no call. The cases are
+ * solved on several threads with jobs > 1: begin, row, spectrum and end of
+ * different cases may come at once from different threads (those of one
+ * case from one thread, in that order); twin comes from the caller's
+ * thread after every case's end. The callbacks must not fail the study:
+ * an observer that cannot keep up (out of memory) notes it and reads the
+ * files instead. */
+typedef struct {
+    void *user;
+    void *(*begin)(void *user, size_t index, const gd_model *m, size_t rows);
+    void (*row)(void *ctx, const gd_row *row);
+    void (*spectrum)(void *ctx, size_t bins, const double *frequency_Hz, const double *order,
+                     const double *const *amplitude);
+    void (*end)(void *ctx, bool written);
+    void (*twin)(void *user, size_t index, const gd_model *m, size_t of);
+} gd_study_observer;
 
 /* What the caller may change. */
 typedef struct {
@@ -36,10 +86,12 @@ typedef struct {
                          * default (GD_BATCH_LANES_DEFAULT, 4); 1 every case
                          * alone on the scalar path. The same bytes whatever
                          * it is (timings apart) */
+    const gd_study_observer *observer;  /* NULL: none (gd_study_observer);
+                                         * the files are the same bytes */
 } gd_study_options;
 
 /* Fills opt with the defaults (no stride override, rectangular window,
- * jobs 1: a library user opts in to threads; batch_lanes 0, or the value
+ * no observer, jobs 1: a library user opts in to threads; batch_lanes 0, or the value
  * of the environment variable GD_BATCH_LANES when it is set and not empty:
  * GD_BATCH_LANES=1 forces the scalar path without a new option). */
 GD_API void gd_study_options_default(gd_study_options *opt);

@@ -11,6 +11,13 @@
  * A case that provenance.json marks "written": false is loaded as failed
  * (its info and the message): the study went on without it.
  *
+ * gdr_results_load_memory takes a written case's response.csv rows and
+ * spectrum.csv columns from what the study in this process handed its
+ * observer (gdr_results_memory.c) when they are whole and the case's,
+ * instead of parsing the two files: the rows go through the same
+ * accumulator (gdr_response_acc.c) either way, so the result is the same
+ * bits. Every other file is read from the folder in both cases.
+ *
  * The cases are read on two threads (each case's files and slot are its
  * own): what is read is the same as one case after the other, and a
  * folder with a bad case gets the error of its first bad case in file
@@ -37,6 +44,8 @@
 
 #include "gd_parallel.h"
 #include "gdr_number.h"
+#include "gdr_response_acc.h"
+#include "gdr_results_memory.h"
 
 #define RESPONSE_HEADER \
     "t_s,y_p_m,z_p_m,theta_p_rad,y_g_m,z_g_m,theta_g_rad,delta_m,k_N_per_m,F_n_N,F_y_N,F_z_N"
@@ -161,103 +170,9 @@ static gd_status csv_row(const char *path, size_t line, const char **pp, size_t 
     return GD_OK;
 }
 
-/* ---- response.csv, read row by row ----
- * Only what the figures draw is kept (gdr_results.h): the last
- * GDR_RESULTS_TAIL_PERIODS mesh periods (ring buffer while reading), the
- * first GDR_RESULTS_HEAD_PERIODS of the steady window, and delta's range
- * in each mesh period of the whole run, computed as the rows pass with the
- * period boundaries and operations the whole-run figure used. */
-
-typedef struct {
-    size_t cap, n;        /* rows the ring holds; rows seen */
-    double *t, *x[GD_SIGNAL_COUNT];
-} row_ring;
-
-/* Ring slot of file row i (i among the last cap rows). */
-static size_t ring_slot(const row_ring *g, size_t i)
-{
-    return i % g->cap;
-}
-
-/* The envelope under construction: periods [0, done) finished. */
-typedef struct {
-    double rpp;
-    size_t done, cap;
-    double *v;            /* [3 cap]: mid-time, min, max */
-} env_acc;
-
-static size_t env_i0(const env_acc *e, size_t p)
-{
-    return (size_t)ceil((double)p * e->rpp - 1e-9);
-}
-
-static size_t env_i1(const env_acc *e, size_t p)
-{
-    return (size_t)floor((double)(p + 1) * e->rpp + 1e-9);
-}
-
-/* Period p from rows i0 .. i1 of the ring (all of them in it). */
-static gd_status env_finish(env_acc *e, const row_ring *g, size_t p, size_t i1, gd_error *err)
-{
-    if (p >= e->cap) {
-        size_t cap = e->cap ? 2 * e->cap : 256;
-        double *v = realloc(e->v, 3 * cap * sizeof *v);
-        if (v == NULL)
-            return gd_error_set(err, GD_ERR_NOMEM, "delta envelope: out of memory");
-        e->v = v, e->cap = cap;
-    }
-    const size_t i0 = env_i0(e, p);
-    const double *d = g->x[GD_SIG_DELTA];
-    double lo = d[ring_slot(g, i0)], hi = lo;
-    for (size_t i = i0 + 1; i <= i1; ++i) {
-        lo = fmin(lo, d[ring_slot(g, i)]);
-        hi = fmax(hi, d[ring_slot(g, i)]);
-    }
-    e->v[3 * p] = 0.5 * (g->t[ring_slot(g, i0)] + g->t[ring_slot(g, i1)]);
-    e->v[3 * p + 1] = lo;
-    e->v[3 * p + 2] = hi;
-    e->done = p + 1;
-    return GD_OK;
-}
-
-/* After file row i entered the ring: every period whose last row is i. */
-static gd_status env_row(env_acc *e, const row_ring *g, size_t i, gd_error *err)
-{
-    gd_status st = GD_OK;
-    for (size_t p = e->done; st == GD_OK; p++) {
-        const size_t i0 = env_i0(e, p), i1 = env_i1(e, p);
-        const size_t end = i1 > i0 ? i1 : i0;
-        if (end > i)
-            break;
-        st = env_finish(e, g, p, i1, err);
-    }
-    return st;
-}
-
-/* Copies file rows [first, first + n) from the ring into r (allocated). */
-static gd_status ring_copy(const row_ring *g, size_t first, size_t n, gd_response *r,
-                           gd_error *err)
-{
-    gd_status st = gd_response_init(r, n, err);
-    for (size_t j = 0; st == GD_OK && j < n; j++) {
-        const size_t s = ring_slot(g, first + j);
-        r->t_s[j] = g->t[s];
-        for (int c = 0; c < GD_SIGNAL_COUNT; c++)
-            r->signal[c][j] = g->x[c][s];
-    }
-    return st;
-}
-
-static gd_status ring_alloc(row_ring *g, size_t cap, gd_error *err)
-{
-    g->cap = cap;
-    g->t = malloc((size_t)CSV_COLUMNS * cap * sizeof *g->t);
-    if (g->t == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "response: out of memory for %zu rows", cap);
-    for (int c = 0; c < GD_SIGNAL_COUNT; c++)
-        g->x[c] = g->t + (size_t)(c + 1) * cap;
-    return GD_OK;
-}
+/* ---- response.csv, read row by row into the accumulator that keeps what
+ * the figures draw (gdr_response_acc.h: the same code as the study's
+ * observer feeds, gdr_results_memory.c). */
 
 static gd_status load_response(const char *path, gdr_case_results *c, gd_error *err)
 {
@@ -278,127 +193,25 @@ static gd_status load_response(const char *path, gdr_case_results *c, gd_error *
         (line[after] != '\n' && line[after] != '\r'))
         st = gd_error_set(err, GD_ERR_INPUT, "%s:1: the header is not \"%s\" (then ,te_m "
                           "with an excitation)", path, RESPONSE_HEADER);
-    /* Rows 0 and 1 first: their spacing sizes the windows. */
-    double first2[2][CSV_COLUMNS];
-    row_ring tail = {0}, head = {0};
-    env_acc env = {0};
-    size_t rows = 0, steady_begin = 0, head_first = 0, head_rows = 0, head_next = 0;
-    double dt_row = 0.0, t_begin = 0.0;
-    bool steady_found = false;
+    gdr_response_acc acc;
+    gdr_response_acc_init(&acc, path, m->dt_s, m->t_steady_s, m->mesh_period_s);
     double row[CSV_COLUMNS + 1];   /* + te_m, not kept */
     double *cols[CSV_COLUMNS + 1];
     for (int k = 0; k < CSV_COLUMNS + 1; k++)
         cols[k] = &row[k];
     while (st == GD_OK && (len = getline(&line, &line_cap, fp)) > 0) {
         const char *p = line;
-        st = csv_row(path, rows + 2, &p, CSV_COLUMNS + (te ? 1 : 0), cols, 0, err);
-        if (st != GD_OK)
-            break;
-        if (rows < 2)
-            memcpy(first2[rows], row, sizeof first2[rows]);
-        size_t from_row = rows;   /* the rows [from_row, rows] enter the windows now */
-        if (rows == 0) {
-            rows++;
-            continue;
-        }
-        if (rows == 1) {
-            /* The row spacing is a whole number of solver steps (a --stride
-             * may thin the rows); rounding the ratio recovers it exactly,
-             * as gd_solve computes it. */
-            double ratio = (first2[1][0] - first2[0][0]) / m->dt_s;
-            double stride = floor(ratio + 0.5);
-            if (!(stride >= 1.0) || fabs(ratio - stride) > 1e-6 * stride) {
-                st = gd_error_set(err, GD_ERR_INPUT,
-                                  "%s: rows are %.6g s apart, not a whole number of steps of "
-                                  "dt = %.6g s: the folder does not belong to its params.json",
-                                  path, first2[1][0] - first2[0][0], m->dt_s);
-                break;
-            }
-            dt_row = stride * m->dt_s;
-            /* As gd_solve: a millionth of a row of slack on t_steady. */
-            t_begin = m->t_steady_s - 1e-6 * dt_row;
-            const double rpp = m->mesh_period_s / dt_row;
-            env.rpp = rpp;
-            st = ring_alloc(&tail, (size_t)ceil(GDR_RESULTS_TAIL_PERIODS * rpp) + 4, err);
-            if (st == GD_OK)
-                st = ring_alloc(&head, (size_t)ceil(GDR_RESULTS_HEAD_PERIODS * rpp) + 4, err);
-            if (st != GD_OK)
-                break;
-            from_row = 0;
-        }
-        for (size_t i = from_row; st == GD_OK && i <= rows; i++) {
-            const double *v = i < 2 ? first2[i] : row;
-            const size_t s = ring_slot(&tail, i);
-            tail.t[s] = v[0];
-            for (int k = 0; k < GD_SIGNAL_COUNT; k++)
-                tail.x[k][s] = v[k + 1];
-            tail.n = i + 1;
-            if (!steady_found && v[0] >= t_begin)
-                steady_found = true, steady_begin = i;
-            /* The head: from the row before the first steady row (still
-             * in the ring when the steady row comes). */
-            if (steady_found) {
-                const size_t from = steady_begin > 0 ? steady_begin - 1 : 0;
-                head_first = from;
-                for (size_t j = head_next > from ? head_next : from; j <= i; j++)
-                    if (j - from < head.cap) {
-                        head.t[j - from] = tail.t[ring_slot(&tail, j)];
-                        for (int k = 0; k < GD_SIGNAL_COUNT; k++)
-                            head.x[k][j - from] = tail.x[k][ring_slot(&tail, j)];
-                        head_rows = j - from + 1;
-                    }
-                head_next = i + 1;
-            }
-            st = env_row(&env, &tail, i, err);
-        }
-        rows++;
+        st = csv_row(path, acc.rows + 2, &p, CSV_COLUMNS + (te ? 1 : 0), cols, 0, err);
+        if (st == GD_OK)
+            st = gdr_response_acc_row(&acc, row[0], row + 1, err);
     }
-    if (!steady_found)
-        steady_begin = rows;
     if (st == GD_OK && ferror(fp))
         st = gd_error_set(err, GD_ERR_IO, "%s: read failed", path);
     free(line);
     fclose(fp);
-    if (st == GD_OK && rows < 2)
-        st = gd_error_set(err, GD_ERR_INPUT, "%s: %zu data rows: need at least 2", path, rows);
-    if (st == GD_OK) {
-        /* The whole-run figure's periods; the last may end at the last row. */
-        const size_t periods = (size_t)floor((double)(rows - 1) / env.rpp);
-        for (size_t p = env.done; st == GD_OK && p < periods; p++) {
-            size_t i1 = env_i1(&env, p);
-            st = env_finish(&env, &tail, p, i1 >= rows ? rows - 1 : i1, err);
-        }
-        c->delta_periods = periods < env.done ? periods : env.done;
-        c->delta_envelope = env.v;
-        env.v = NULL;
-    }
-    if (st == GD_OK) {
-        const size_t n = rows < tail.cap ? rows : tail.cap;
-        c->response_rows = rows;
-        c->response_steady_begin = steady_begin;
-        c->response_first = rows - n;
-        st = ring_copy(&tail, rows - n, n, &c->response, err);
-        c->response.dt_row_s = dt_row;
-        c->response.steady_begin =
-            steady_begin > c->response_first ? steady_begin - c->response_first : 0;
-    }
-    if (st == GD_OK) {
-        c->head_first = head_first;
-        st = gd_response_init(&c->response_head, head_rows > 0 ? head_rows : 1, err);
-        if (st == GD_OK) {
-            c->response_head.rows = head_rows;
-            for (size_t j = 0; j < head_rows; j++) {
-                c->response_head.t_s[j] = head.t[j];
-                for (int k = 0; k < GD_SIGNAL_COUNT; k++)
-                    c->response_head.signal[k][j] = head.x[k][j];
-            }
-            c->response_head.dt_row_s = dt_row;
-            c->response_head.steady_begin = steady_begin - head_first;
-        }
-    }
-    free(env.v);
-    free(tail.t);
-    free(head.t);
+    if (st == GD_OK)
+        st = gdr_response_acc_finish(&acc, c, err);
+    gdr_response_acc_fini(&acc);
     return st;
 }
 
@@ -749,7 +562,8 @@ static gd_status read_info(const char *path, gdr_case_info *m, const char *sub,
 }
 
 static gd_status load_case(const char *dir, const cJSON *entry, const cJSON *prov,
-                           gdr_case_results *c, gd_error *err)
+                           gdr_results_memory *mem, size_t index, gdr_case_results *c,
+                           gd_error *err)
 {
     char path[GD_PATH_MAX + 96];
     gdr_case_info *m = &c->info;
@@ -783,8 +597,11 @@ static gd_status load_case(const char *dir, const cJSON *entry, const cJSON *pro
     if (st != GD_OK)
         return st;
 
+    /* What the study handed over in this process, where it is whole and
+     * is this case's (gdr_results_memory.h); else the files. */
+    gdr_results_memory_take(mem, index, c);
     snprintf(path, sizeof path, "%s/%s/response.csv", dir, id);
-    st = load_response(path, c, err);
+    st = c->response_from_memory ? GD_OK : load_response(path, c, err);
     if (st != GD_OK)
         return st;
     snprintf(path, sizeof path, "%s/%s/summary.json", dir, id);
@@ -795,7 +612,7 @@ static gd_status load_case(const char *dir, const cJSON *entry, const cJSON *pro
     if (st != GD_OK)
         return st;
     snprintf(path, sizeof path, "%s/%s/spectrum.csv", dir, id);
-    st = load_spectrum(path, c, err);
+    st = c->spectrum_from_memory ? GD_OK : load_spectrum(path, c, err);
     if (st != GD_OK)
         return st;
     snprintf(path, sizeof path, "%s/%s/modes.json", dir, id);
@@ -815,6 +632,7 @@ typedef struct {
     const char *dir;
     const cJSON **entries;
     const cJSON *prov;
+    gdr_results_memory *mem;
     gdr_case_results *cases;
     gd_error *errs;
 } case_loop;
@@ -823,14 +641,14 @@ static void load_case_work(size_t i, int worker, void *user)
 {
     (void)worker;
     case_loop *l = user;
-    load_case(l->dir, l->entries[i], l->prov, &l->cases[i], &l->errs[i]);
+    load_case(l->dir, l->entries[i], l->prov, l->mem, i, &l->cases[i], &l->errs[i]);
 }
 
 /* Every case into out->cases[0..count) (out->count = count, so that fini
  * frees them all). On failure err holds the first failed case's error in
  * file order, the one a case-by-case reading would have stopped at. */
 static gd_status load_cases(const char *dir, const cJSON *cases, size_t count,
-                            gdr_results *out, gd_error *err)
+                            gdr_results_memory *mem, gdr_results *out, gd_error *err)
 {
     const cJSON **entries = malloc((count ? count : 1) * sizeof *entries);
     gd_error *errs = malloc((count ? count : 1) * sizeof *errs);
@@ -848,7 +666,7 @@ static gd_status load_cases(const char *dir, const cJSON *cases, size_t count,
         i++;
     }
     out->count = count;
-    case_loop l = {dir, entries, out->provenance, out->cases, errs};
+    case_loop l = {dir, entries, out->provenance, mem, out->cases, errs};
     gd_parallel_loop loop = {.work = load_case_work, .ctx = &l};
     gd_status st = gd_parallel_run(count, CASE_THREADS, &loop, err);
     for (i = 0; i < count && st == GD_OK; ++i) {
@@ -880,6 +698,12 @@ static void case_fini(gdr_case_results *c)
 
 gd_status gdr_results_load(const char *dir, gdr_results *out, gd_error *err)
 {
+    return gdr_results_load_memory(dir, NULL, out, err);
+}
+
+gd_status gdr_results_load_memory(const char *dir, gdr_results_memory *mem, gdr_results *out,
+                                  gd_error *err)
+{
     assert(dir != NULL && out != NULL);
     memset(out, 0, sizeof *out);
     cJSON *list = NULL;
@@ -909,7 +733,7 @@ gd_status gdr_results_load(const char *dir, gdr_results *out, gd_error *err)
     st = read_json(path, true, &out->provenance, err);
     if (st != GD_OK)
         goto fail;
-    st = load_cases(dir, cases, count, out, err);
+    st = load_cases(dir, cases, count, mem, out, err);
     if (st != GD_OK)
         goto fail;
     snprintf(path, sizeof path, "%s/audit.json", dir);

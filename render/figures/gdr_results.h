@@ -25,6 +25,13 @@
  * shows is one of these files'. Ownership: gdr_results_load fills caller
  * storage that owns its memory; gdr_results_fini frees it (safe on a
  * zeroed struct).
+ *
+ * In one process with the study (`geardyn report CASEFILE`), the rows of
+ * each response.csv and the columns of each spectrum.csv can be taken from
+ * what the study handed its observer instead of parsing the files
+ * (gdr_results_memory: the same doubles, fed to the same accumulator,
+ * gdr_response_acc.h), so the figures and the page are the same bytes as
+ * `report --from` gives on the folder. Every other file is read as always.
  */
 #ifndef GDR_RESULTS_H
 #define GDR_RESULTS_H
@@ -36,6 +43,7 @@
 #include "geardyn/response.h"
 #include "geardyn/status.h"
 #include "geardyn/stiffness.h"
+#include "geardyn/study.h"
 #include "geardyn/summary.h"
 
 struct cJSON;
@@ -153,6 +161,9 @@ typedef struct {
     double *spectrum_frequency_Hz;  /* [bins] */
     double *spectrum_order;         /* [bins] */
     double *spectrum[GD_SIGNAL_COUNT]; /* [bins] each: amplitude in the signal's unit */
+    /* Where response.csv's and spectrum.csv's numbers came from: the
+     * study's observer (gdr_results_memory) or the files. */
+    bool response_from_memory, spectrum_from_memory;
 } gdr_case_results;
 
 typedef struct {
@@ -173,6 +184,37 @@ typedef struct {
  * failed, see gdr_case_results: derived.json alone is read). */
 gd_status gdr_results_load(const char *dir, gdr_results *out, gd_error *err);
 void gdr_results_fini(gdr_results *res);
+
+/* ---- What a study in this process handed over (gd_study_observer) ----
+ * Per case of the study: the accumulated windows of its response.csv rows
+ * (the same accumulator as the file's parser) and its spectrum.csv
+ * columns, held until gdr_results_load_memory takes them. Memory is the
+ * windows', not the responses'. Safe to be told from the study's threads at
+ * once (one case on one thread). A case is taken from memory only when it
+ * was written whole (end with written true, every row told) and its
+ * params.json gives the same solver.dt_s, solver.t_steady_s and
+ * mesh.period_s bits as the model the observer saw, with the same case id
+ * at the same position of cases.json; else its files are read. */
+typedef struct gdr_results_memory gdr_results_memory;
+
+/* A new, empty store; NULL when out of memory. */
+gdr_results_memory *gdr_results_memory_new(void);
+void gdr_results_memory_free(gdr_results_memory *mem);   /* NULL: nothing */
+
+/* The observer that fills mem, for gd_study_options.observer (mem must
+ * outlive the study). */
+void gdr_results_memory_observer(gdr_results_memory *mem, gd_study_observer *obs);
+
+/* Cases of mem that hold a whole response and a spectrum (the twins'
+ * copies included). */
+size_t gdr_results_memory_cases(const gdr_results_memory *mem);
+
+/* gdr_results_load, with each written case's response.csv and
+ * spectrum.csv taken from mem where it holds them (moved out of mem: a
+ * second load reads the files); mem NULL: gdr_results_load. The result is
+ * the same either way. */
+gd_status gdr_results_load_memory(const char *dir, gdr_results_memory *mem, gdr_results *out,
+                                  gd_error *err);
 
 /* The first case that did not fail, or NULL when every case failed. */
 const gdr_case_results *gdr_results_first_solved(const gdr_results *res);

@@ -89,6 +89,11 @@ typedef struct {
     void *user;
     /* The figures' choices (the spectra's scale; zeroed: the defaults). */
     gdr_figure_options figures;
+    /* What the study that wrote dir in this process handed its observer
+     * (gdr_results.h), or NULL: each written case's response.csv and
+     * spectrum.csv are taken from it instead of parsed (the same bytes
+     * out); everything else is read from dir. Consumed by the build. */
+    gdr_results_memory *memory;
 } gdr_build_options;
 
 /* What gdr_report_build did (wall seconds; the *_cpu_s: CPU seconds of
@@ -100,7 +105,8 @@ typedef struct {
     size_t review_failed;  /* cases whose design-review verdict is fail */
 } gdr_build_outcome;
 
-/* Reads the results folder dir (gdr_results_load), writes dir/review.csv
+/* Reads the results folder dir (gdr_results_load_memory with opt->memory,
+ * else gdr_results_load), writes dir/review.csv
  * and dir/review.json (gdr_review_write), draws every figure
  * into dir/figures (gdr_figures_draw_all) and writes dir/index.html and
  * dir/report.css (gdr_report_write): from the folder's files alone. opt

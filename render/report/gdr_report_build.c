@@ -1,7 +1,10 @@
 /* gdr_report_build.c — a results folder to its report in one call
  * (gdr_report.h): read back, every figure drawn, the page written, with
  * the caller's hook between the figures and the page (where `geardyn
- * report` joins the animation it renders beside). Not here: solving or
+ * report` joins the animation it renders beside). The cases' rows and
+ * spectra come from the caller's in-memory store when it gives one
+ * (gdr_results_memory: `geardyn report CASEFILE`), else from the files.
+ * Not here: solving or
  * anything of the case file (the study wrote the folder), and printing.
  */
 #define _XOPEN_SOURCE 700 /* access */
@@ -44,7 +47,7 @@ gd_status gdr_report_build(const char *dir, const gdr_build_options *opt,
     gdr_figure_list figs = {0};
     stage(opt, GDR_BUILD_READING, dir);
     double t0 = gd_clock_seconds(), c0 = cpu_seconds();
-    gd_status st = gdr_results_load(dir, &res, err);
+    gd_status st = gdr_results_load_memory(dir, opt != NULL ? opt->memory : NULL, &res, err);
     double t1 = gd_clock_seconds(), c1 = cpu_seconds();
     o.load_s = t1 - t0;
     o.load_cpu_s = c1 - c0;

@@ -225,13 +225,26 @@ gd_status gd_analysis_write_spectrum_rows(const char *path, const gd_analysis_pl
                                           const gd_analysis_rows *rows, gd_window w,
                                           gd_spectrum *ws, gd_error *err)
 {
+    return gd_analysis_write_spectrum_rows_seen(path, plan, rows, w, ws, NULL, NULL, err);
+}
+
+gd_status gd_analysis_write_spectrum_rows_seen(const char *path, const gd_analysis_plan *plan,
+                                               const gd_analysis_rows *rows, gd_window w,
+                                               gd_spectrum *ws, gd_analysis_spectrum_seen_fn seen,
+                                               void *ctx, gd_error *err)
+{
     assert(path != NULL && plan != NULL && rows != NULL && ws != NULL);
     const gd_spectrum_window win = plan->spectrum;
     gd_status st = GD_OK;
     size_t bins = gd_spectrum_bins(win.rows);
-    double *amp = malloc(GD_SIGNAL_COUNT * bins * sizeof *amp);
+    /* the amplitudes, then (only for seen) the frequencies and orders as
+     * printed: each computed once, printed and kept */
+    const size_t cols = GD_SIGNAL_COUNT + (seen != NULL ? 2 : 0);
+    double *amp = malloc(cols * bins * sizeof *amp);
     if (amp == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "spectrum.csv: out of memory for %zu bins", bins);
+    double *freq = seen != NULL ? amp + (size_t)GD_SIGNAL_COUNT * bins : NULL;
+    double *ord = seen != NULL ? freq + bins : NULL;
     for (int s = 0; st == GD_OK && s < GD_SIGNAL_COUNT; s++)
         st = gd_spectrum_amplitude(ws, rows->signal[s] + (win.begin - rows->row0), win.rows, w,
                                    amp + (size_t)s * bins, NULL, err);
@@ -247,8 +260,11 @@ gd_status gd_analysis_write_spectrum_rows(const char *path, const gd_analysis_pl
         char line[32 * (GD_SIGNAL_COUNT + 2)];
         for (size_t k = 0; k < bins; k++) {
             size_t len = 0;
-            double order = win.rows_per_period * (double)k / (double)win.rows;
-            len += (size_t)format_double(line + len, sizeof line - len, (double)k * df);
+            const double fk = (double)k * df;
+            const double order = win.rows_per_period * (double)k / (double)win.rows;
+            if (seen != NULL)
+                freq[k] = fk, ord[k] = order;
+            len += (size_t)format_double(line + len, sizeof line - len, fk);
             line[len++] = ',';
             len += (size_t)format_double(line + len, sizeof line - len, order);
             for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
@@ -262,6 +278,12 @@ gd_status gd_analysis_write_spectrum_rows(const char *path, const gd_analysis_pl
         st = gd_atomic_file_commit(&f, err);
     }
     gd_atomic_file_abort(&f);
+    if (st == GD_OK && seen != NULL) {
+        const double *a[GD_SIGNAL_COUNT];
+        for (int s = 0; s < GD_SIGNAL_COUNT; s++)
+            a[s] = amp + (size_t)s * bins;
+        seen(ctx, bins, freq, ord, a);
+    }
     free(amp);
     return st;
 }

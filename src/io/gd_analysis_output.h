@@ -109,6 +109,19 @@ gd_status gd_analysis_write_spectrum_rows(const char *path, const gd_analysis_pl
                                           const gd_analysis_rows *rows, gd_window w,
                                           gd_spectrum *ws, gd_error *err);
 
+/* What spectrum.csv holds, told once it is written: its columns, the
+ * doubles its text prints (amplitude[s]: signal s's). */
+typedef void (*gd_analysis_spectrum_seen_fn)(void *ctx, size_t bins, const double *frequency_Hz,
+                                             const double *order,
+                                             const double *const *amplitude);
+
+/* The same, then seen(ctx, ...) when the file is committed (seen NULL:
+ * gd_analysis_write_spectrum_rows). */
+gd_status gd_analysis_write_spectrum_rows_seen(const char *path, const gd_analysis_plan *plan,
+                                               const gd_analysis_rows *rows, gd_window w,
+                                               gd_spectrum *ws, gd_analysis_spectrum_seen_fn seen,
+                                               void *ctx, gd_error *err);
+
 /* modes.json of m into case_dir (which must exist). */
 gd_status gd_analysis_write_modes_case(const char *case_dir, const gd_model *m, gd_error *err);
 

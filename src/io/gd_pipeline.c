@@ -19,6 +19,11 @@
  * row sink, finish), so that a caller can solve several cases at once in
  * the lanes of gd_solve_batch, each into its own sink; run_case_ex is the
  * three with gd_solve_stream between them.
+ *
+ * An observer (gd_study_observer, geardyn/study.h) is told each row after
+ * it is formatted for response.csv (one indirect call per row; without an
+ * observer none), spectrum.csv's columns once it is written, and whether
+ * the folder was committed.
  */
 #include "gd_pipeline.h"
 #include "gd_pe_output.h"
@@ -35,6 +40,7 @@
 #include "gd_output.h"
 #include "gd_rating_output.h"
 #include "geardyn/solve.h"
+#include "geardyn/study.h"
 #include "geardyn/summary.h"
 
 /* Grows the shared spectrum workspace to hold n samples. */
@@ -49,6 +55,8 @@ static gd_status ensure_workspace(gd_spectrum **ws, size_t n, gd_error *err)
 
 typedef struct {
     gd_output_csv *csv;          /* NULL: no response.csv */
+    void (*obs_row)(void *ctx, const gd_row *row);   /* NULL: no observer of the rows */
+    void *obs_ctx;
     size_t steady_begin;
     gd_summary_acc acc;
     size_t keep_begin, keep_rows;
@@ -63,6 +71,8 @@ static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
             gd_output_csv_row_te(k->csv, row->index, row->t_s, row->signal, row->te_m, err);
         if (st != GD_OK)
             return st;
+        if (k->obs_row != NULL)
+            k->obs_row(k->obs_ctx, row);
     }
     if (row->index >= k->steady_begin)
         gd_summary_acc_add_te(&k->acc, row->signal, row->te_m);
@@ -92,6 +102,8 @@ struct gd_pipeline_case {
     gd_pipeline_extra_fn extra;
     void *extra_ctx;
     gd_pipeline_timing *timing;
+    const gd_study_observer *obs;
+    void *obs_ctx;             /* begin's: NULL, nothing is told */
     gd_casedir cd;
     gd_analysis_plan plan;
     case_sink k;
@@ -113,6 +125,8 @@ static gd_status end_case(gd_pipeline_case *pc, gd_status st, gd_error *err)
         gd_casedir_abort(&pc->cd);
     timing->write_s += gd_clock_seconds() - t0;
     snprintf(timing->kept_path, sizeof timing->kept_path, "%s", pc->cd.kept_path);
+    if (pc->obs_ctx != NULL && pc->obs->end != NULL)
+        pc->obs->end(pc->obs_ctx, st == GD_OK);
     free(pc);
     return st;
 }
@@ -121,6 +135,16 @@ gd_status gd_pipeline_case_begin(const gd_model *m, const char *out_dir, gd_wind
                                  gd_pipeline_extra_fn extra, void *extra_ctx,
                                  gd_pipeline_timing *timing, gd_pipeline_case **out,
                                  gd_error *err)
+{
+    return gd_pipeline_case_begin_observed(m, out_dir, window, extra, extra_ctx, NULL, 0, timing,
+                                           out, err);
+}
+
+gd_status gd_pipeline_case_begin_observed(const gd_model *m, const char *out_dir,
+                                          gd_window window, gd_pipeline_extra_fn extra,
+                                          void *extra_ctx, const gd_study_observer *obs,
+                                          size_t index, gd_pipeline_timing *timing,
+                                          gd_pipeline_case **out, gd_error *err)
 {
     assert(m != NULL && out_dir != NULL && timing != NULL && out != NULL);
     *out = NULL;
@@ -190,6 +214,14 @@ gd_status gd_pipeline_case_begin(const gd_model *m, const char *out_dir, gd_wind
     if (st != GD_OK)
         return end_case(pc, st, err);
     k->csv = pc->response ? &pc->csv : NULL;
+    if (obs != NULL && obs->begin != NULL && pc->response) {
+        pc->obs = obs;
+        pc->obs_ctx = obs->begin(obs->user, index, m, layout.rows);
+        if (pc->obs_ctx != NULL) {
+            k->obs_row = obs->row;
+            k->obs_ctx = pc->obs_ctx;
+        }
+    }
     *out = pc;
     return GD_OK;
 }
@@ -258,7 +290,9 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
     if (st == GD_OK)
         st = path_in(path, sizeof path, dir, "spectrum.csv", err);
     if (st == GD_OK)
-        st = gd_analysis_write_spectrum_rows(path, &plan, &rows, pc->window, *ws, err);
+        st = gd_analysis_write_spectrum_rows_seen(
+            path, &plan, &rows, pc->window, *ws,
+            pc->obs_ctx != NULL ? pc->obs->spectrum : NULL, pc->obs_ctx, err);
     if (st == GD_OK)
         st = gd_analysis_write_modes_case(dir, m, err);
     if (st == GD_OK)   /* potential_energy only: mesh_stiffness.csv, transmission_error.csv */
@@ -273,10 +307,20 @@ gd_status gd_pipeline_run_case_ex(const gd_model *m, const char *out_dir, gd_win
                                   gd_spectrum **ws, gd_pipeline_extra_fn extra,
                                   void *extra_ctx, gd_pipeline_timing *timing, gd_error *err)
 {
+    return gd_pipeline_run_case_observed(m, out_dir, window, ws, extra, extra_ctx, NULL, 0,
+                                         timing, err);
+}
+
+gd_status gd_pipeline_run_case_observed(const gd_model *m, const char *out_dir,
+                                        gd_window window, gd_spectrum **ws,
+                                        gd_pipeline_extra_fn extra, void *extra_ctx,
+                                        const gd_study_observer *obs, size_t index,
+                                        gd_pipeline_timing *timing, gd_error *err)
+{
     assert(m != NULL && out_dir != NULL && ws != NULL && timing != NULL);
     gd_pipeline_case *pc;
-    gd_status st = gd_pipeline_case_begin(m, out_dir, window, extra, extra_ctx, timing, &pc,
-                                          err);
+    gd_status st = gd_pipeline_case_begin_observed(m, out_dir, window, extra, extra_ctx, obs,
+                                                   index, timing, &pc, err);
     if (st != GD_OK)
         return st;
     gd_solve_stats stats;
@@ -299,6 +343,17 @@ void gd_pipeline_run_group(const gd_model *const *models, size_t count, int lane
                            gd_pipeline_timing *const *timing, gd_status *st,
                            gd_error *const *err)
 {
+    gd_pipeline_run_group_observed(models, count, lanes, out_dir, window, ws, extra, extra_ctx,
+                                   NULL, NULL, timing, st, err);
+}
+
+void gd_pipeline_run_group_observed(const gd_model *const *models, size_t count, int lanes,
+                                    const char *out_dir, gd_window window, gd_spectrum **ws,
+                                    gd_pipeline_extra_fn extra, void *extra_ctx,
+                                    const gd_study_observer *obs, const size_t *index,
+                                    gd_pipeline_timing *const *timing, gd_status *st,
+                                    gd_error *const *err)
+{
     assert(count <= GD_PIPELINE_GROUP_MAX);
     gd_pipeline_case *pc[GD_PIPELINE_GROUP_MAX];
     gd_batch_case bc[GD_PIPELINE_GROUP_MAX];
@@ -309,12 +364,13 @@ void gd_pipeline_run_group(const gd_model *const *models, size_t count, int lane
     for (size_t i = 0; i < count; i++) {
         /* Alone on the lanes, a case runs faster on the scalar path. */
         if (w <= 1 || batched < 2 || !gd_rk4_batch_supports(models[i])) {
-            st[i] = gd_pipeline_run_case_ex(models[i], out_dir, window, ws, extra, extra_ctx,
-                                            timing[i], err[i]);
+            st[i] = gd_pipeline_run_case_observed(models[i], out_dir, window, ws, extra,
+                                                  extra_ctx, obs, index ? index[i] : 0,
+                                                  timing[i], err[i]);
             continue;
         }
-        st[i] = gd_pipeline_case_begin(models[i], out_dir, window, extra, extra_ctx, timing[i],
-                                       &pc[nb], err[i]);
+        st[i] = gd_pipeline_case_begin_observed(models[i], out_dir, window, extra, extra_ctx, obs,
+                                                index ? index[i] : 0, timing[i], &pc[nb], err[i]);
         if (st[i] != GD_OK)
             continue;
         bc[nb] = (gd_batch_case){.model = models[i], .sink = gd_pipeline_case_row,

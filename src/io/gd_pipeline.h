@@ -13,6 +13,7 @@
 #include "geardyn/solve.h"
 #include "geardyn/spectrum.h"
 #include "geardyn/status.h"
+#include "geardyn/study.h"
 
 /* What solving and writing one case cost (wall seconds; solve_s includes
  * formatting the rows of response.csv, which are written as they are
@@ -48,6 +49,16 @@ gd_status gd_pipeline_run_case_ex(const gd_model *m, const char *out_dir, gd_win
                                   gd_spectrum **ws, gd_pipeline_extra_fn extra,
                                   void *extra_ctx, gd_pipeline_timing *timing, gd_error *err);
 
+/* The same, telling obs (may be NULL) what case `index` writes
+ * (gd_study_observer, geardyn/study.h: begin once response.csv is open,
+ * each row, spectrum.csv's columns, end with whether the folder was
+ * committed). The files are the same bytes. */
+gd_status gd_pipeline_run_case_observed(const gd_model *m, const char *out_dir,
+                                        gd_window window, gd_spectrum **ws,
+                                        gd_pipeline_extra_fn extra, void *extra_ctx,
+                                        const gd_study_observer *obs, size_t index,
+                                        gd_pipeline_timing *timing, gd_error *err);
+
 /* ---- The same in three steps, for a caller that solves the case itself
  * (several at once in the lanes of gd_solve_batch): begin, then every row
  * to gd_pipeline_case_row(row, pc, err), then finish. The files are the
@@ -61,6 +72,12 @@ gd_status gd_pipeline_case_begin(const gd_model *m, const char *out_dir, gd_wind
                                  gd_pipeline_extra_fn extra, void *extra_ctx,
                                  gd_pipeline_timing *timing, gd_pipeline_case **out,
                                  gd_error *err);
+/* The same with an observer (run_case_observed). */
+gd_status gd_pipeline_case_begin_observed(const gd_model *m, const char *out_dir,
+                                          gd_window window, gd_pipeline_extra_fn extra,
+                                          void *extra_ctx, const gd_study_observer *obs,
+                                          size_t index, gd_pipeline_timing *timing,
+                                          gd_pipeline_case **out, gd_error *err);
 
 /* The case's row sink (gd_row_sink_fn; ctx is the gd_pipeline_case). */
 gd_status gd_pipeline_case_row(const gd_row *row, void *ctx, gd_error *err);
@@ -95,5 +112,13 @@ void gd_pipeline_run_group(const gd_model *const *models, size_t count, int lane
                            gd_pipeline_extra_fn extra, void *extra_ctx,
                            gd_pipeline_timing *const *timing, gd_status *st,
                            gd_error *const *err);
+/* The same, telling obs what case i writes as case index[i] of the study
+ * (obs NULL: run_group; index NULL: all 0). */
+void gd_pipeline_run_group_observed(const gd_model *const *models, size_t count, int lanes,
+                                    const char *out_dir, gd_window window, gd_spectrum **ws,
+                                    gd_pipeline_extra_fn extra, void *extra_ctx,
+                                    const gd_study_observer *obs, const size_t *index,
+                                    gd_pipeline_timing *const *timing, gd_status *st,
+                                    gd_error *const *err);
 
 #endif

@@ -36,6 +36,10 @@
  * the group in the lanes), and a sensitivity case's variations go in the
  * lanes eight at a time (gd_sensitivity_run_case_lanes).
  *
+ * An observer (opt->observer, geardyn/study.h) is told each solved case's
+ * rows and spectrum by the pipeline as they are written, and each twin
+ * after its copy.
+ *
  * Not here: printing (the progress callback says what happens), figures,
  * the report and the animation (render/, driven by the CLI).
  */
@@ -89,6 +93,7 @@ void gd_study_options_default(gd_study_options *opt)
     opt->stride = 0;
     opt->window = GD_WINDOW_RECT;
     opt->jobs = 1;
+    opt->observer = NULL;
     /* GD_BATCH_LANES: anything but a lane width is refused by
      * gd_study_run, naming the variable. */
     const char *lanes = getenv("GD_BATCH_LANES");
@@ -692,8 +697,10 @@ static void case_work(size_t i, int worker, void *ctx)
         return; /* copied from its twin after the loop */
     /* derived.json goes into the case folder before it is committed;
      * a failed case gets a folder of derived.json alone. */
-    c->ok[i] = gd_pipeline_run_case_ex(&c->models[i], c->dir, c->opt->window, &c->ws[worker],
-                                       write_derived, NULL, &c->t[i], &c->case_err[i]) == GD_OK;
+    c->ok[i] = gd_pipeline_run_case_observed(&c->models[i], c->dir, c->opt->window,
+                                             &c->ws[worker], write_derived, NULL,
+                                             c->opt->observer, i, &c->t[i],
+                                             &c->case_err[i]) == GD_OK;
 }
 
 /* The loop's item g: cases g group .. (g + 1) group - 1 but the twins,
@@ -707,7 +714,7 @@ static void case_group_work(size_t g, int worker, void *ctx)
     gd_pipeline_timing *t[GD_STUDY_LANES_MAX] = {NULL};
     gd_status st[GD_STUDY_LANES_MAX];
     gd_error *e[GD_STUDY_LANES_MAX] = {NULL};
-    size_t idx[GD_STUDY_LANES_MAX], k = 0;
+    size_t idx[GD_STUDY_LANES_MAX] = {0}, k = 0;
     for (size_t i = lo; i < hi; i++) {
         gd_error_init(&c->case_err[i]);
         if (c->dup_of[i] >= 0)
@@ -715,8 +722,8 @@ static void case_group_work(size_t g, int worker, void *ctx)
         m[k] = &c->models[i], t[k] = &c->t[i], e[k] = &c->case_err[i];
         idx[k++] = i;
     }
-    gd_pipeline_run_group(m, k, c->lanes, c->dir, c->opt->window, &c->ws[worker],
-                          write_derived, NULL, t, st, e);
+    gd_pipeline_run_group_observed(m, k, c->lanes, c->dir, c->opt->window, &c->ws[worker],
+                                   write_derived, NULL, c->opt->observer, idx, t, st, e);
     for (size_t j = 0; j < k; j++)
         c->ok[idx[j]] = st[j] == GD_OK;
 }
@@ -815,6 +822,9 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
         double t0 = gd_clock_seconds();
         if (ok[j]) {
             ok[i] = copy_case(dir, models[j].spec.id, &models[i], &case_err[i]) == GD_OK;
+            const gd_study_observer *obs = opt->observer;
+            if (ok[i] && obs != NULL && obs->twin != NULL)
+                obs->twin(obs->user, i, &models[i], j);
         } else {
             ok[i] = false;
             gd_error_set(&case_err[i], case_err[j].status,
