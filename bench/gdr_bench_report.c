@@ -12,6 +12,11 @@
  * (gdr_report_build: reading, drawing, writing the page; CPU of every
  * thread) R times, and the figures that cost most CPU, each with its PNG,
  * SVG, PDF and CSV (gdr_figure_info.cpu_s), with the totals per format.
+ * Then R times, interleaved: the study of examples/paper.ini (gd_study_run,
+ * one thread) with the report's in-memory store attached and without, and
+ * the reading stage of the report from the store (`geardyn report
+ * CASEFILE`: each case's rows and spectrum handed over by the study) and
+ * from the files (`--from`: parsed), CPU of this process; the best of each.
  *
  * It times the program itself rather than calling the libraries, so the
  * figure is what a user waits for (process start and all file I/O included).
@@ -24,12 +29,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "gd_clock.h"
 #include "geardyn/status.h"
 #include "gdr_figures.h"
 #include "gdr_report.h"
 #include "gdr_results.h"
+#include "geardyn/study.h"
 
 /* The CPU time (user + system) of the children waited for so far. */
 static double children_cpu(void)
@@ -61,6 +68,57 @@ static double run(const char *cmd, char *last, size_t size, int *status, double 
     double t = gd_clock_seconds() - t0;
     *cpu = children_cpu() - c0;
     return t;
+}
+
+/* This process's CPU seconds (every thread). */
+static double cpu_seconds(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0)
+        return 0.0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The study of the paper into dir with the in-memory store (with) or
+ * without, then the report's build from the store or the files; the best
+ * CPU of the study and of the reading stage into study[with], load[with]. */
+static bool memory_against_files(const char *dir, int runs, double study[2], double load[2])
+{
+    study[0] = study[1] = load[0] = load[1] = 1e300;
+    for (int i = 0; i < runs; i++)
+        for (int with = 0; with < 2; with++) {
+            gdr_results_memory *mem = with ? gdr_results_memory_new() : NULL;
+            gd_study_observer obs;
+            gd_study_options so;
+            gd_study_options_default(&so);
+            if (mem != NULL) {
+                gdr_results_memory_observer(mem, &obs);
+                so.observer = &obs;
+            }
+            gd_study_outcome o;
+            gd_error err;
+            gd_error_init(&err);
+            double c0 = cpu_seconds();
+            gd_status st = gd_study_run(GD_SOURCE_DIR "/examples/paper.ini", &so, dir, NULL, NULL,
+                                        &o, &err);
+            double cs = cpu_seconds() - c0;
+            gdr_build_options bo = {0};
+            bo.memory = mem;
+            gdr_build_outcome out;
+            if (st == GD_OK)
+                st = gdr_report_build(dir, &bo, &out, &err);
+            gdr_results_memory_free(mem);
+            if (st != GD_OK) {
+                fprintf(stderr, "study and report (memory %s): %s\n", with ? "on" : "off",
+                        err.message);
+                return false;
+            }
+            if (cs < study[with])
+                study[with] = cs;
+            if (out.load_cpu_s < load[with])
+                load[with] = out.load_cpu_s;
+        }
+    return true;
 }
 
 /* The report under 2.0 s wall, --from under 0.8 s (README, Speed). */
@@ -161,6 +219,16 @@ int main(int argc, char **argv)
         }
         gdr_figure_list_fini(&figs);
         gdr_results_fini(&res);
+    }
+    {
+        char mdir[4300];
+        snprintf(mdir, sizeof mdir, "%s/memory", dir);
+        double study[2], load[2];
+        if (!memory_against_files(mdir, runs, study, load))
+            return 1;
+        printf("reading stage, CPU (best of %d): from the study's memory %.4f s, from the "
+               "files %.4f s; the study itself: %.3f s with the store, %.3f s without\n",
+               runs, load[1], load[0], study[1], study[0]);
     }
     bool met = best < TARGET_REPORT_S && best_from < TARGET_FROM_S;
     printf("best wall time of the whole report: %.3f s (target < %.1f s: %s)\n", best,

@@ -9,7 +9,9 @@
  *   digit (plus 1e-12 relative for the decimal round trip);
  * - the hostile title appears only escaped;
  * - `report --from DIR` rewrites index.html identically outside the
- *   volatile block and every figure file byte for byte;
+ *   volatile block and every figure file byte for byte: the first drawn
+ *   from what the study handed over in memory (each case's rows and
+ *   spectrum), the second from parsing the folder's files;
  * - claims with closed-form model values get the verdict the stated rule
  *   gives (mean F_z = T_p tan(beta)/R_p: 552 N vs 500 N is +10 %, 755 N vs
  *   800 N is -5.7 %, so "reproduced"; T_m = 60/(300*28) = 7.14 ms against
