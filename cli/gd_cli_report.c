@@ -4,7 +4,8 @@
  * figures and index.html from the folder's files; `--from` is that call
  * only). Without --from the cases' response.csv rows and spectrum.csv
  * columns reach the report in memory, told by the study as it writes
- * them (gdr_results_memory), and the other files are read. The animation of the helix study's middle case (else the
+ * them (gdr_results_memory), and the other files are read. The animation
+ * of the helix study's middle case (else the
  * first) is rendered into DIR/animation/ by a child process forked once the
  * models are resolved (gd_cli_report_anim.c) and joined just before the
  * page is written: it runs beside the study and the figures on the second

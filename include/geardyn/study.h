@@ -91,8 +91,9 @@ typedef struct {
 } gd_study_options;
 
 /* Fills opt with the defaults (no stride override, rectangular window,
- * no observer, jobs 1: a library user opts in to threads; batch_lanes 0, or the value
- * of the environment variable GD_BATCH_LANES when it is set and not empty:
+ * no observer, jobs 1: a library user opts in to threads; batch_lanes 0,
+ * or the value of the environment variable GD_BATCH_LANES when it is set
+ * and not empty:
  * GD_BATCH_LANES=1 forces the scalar path without a new option). */
 GD_API void gd_study_options_default(gd_study_options *opt);
 

@@ -109,7 +109,8 @@ typedef struct {
  * else gdr_results_load), writes dir/review.csv
  * and dir/review.json (gdr_review_write), draws every figure
  * into dir/figures (gdr_figures_draw_all) and writes dir/index.html and
- * dir/report.css (gdr_report_write): from the folder's files alone. opt
+ * dir/report.css (gdr_report_write): from the folder's files alone (but
+ * the cases' rows and spectra, from opt->memory when it is given). opt
  * NULL: no animation. *out (may be NULL) is filled on every return. On
  * failure err says what was not written. The caller owns opt, out, err. */
 gd_status gdr_report_build(const char *dir, const gdr_build_options *opt,
