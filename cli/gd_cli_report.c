@@ -8,6 +8,10 @@
  * page is written: it runs beside the study and the figures on the second
  * core. Progress goes to stderr, only when it is a terminal.
  *
+ * `--from DIR` reads the folder's sweep, tolerance-study and rating files
+ * first (gdr_folder_check.h): one that is not as written is bad input,
+ * exit 2, before anything is drawn or written.
+ *
  * After the page: --pdf prints it to DIR/report.pdf with headless Chromium
  * (found on PATH when the command starts: without it the command is
  * refused before anything is solved, exit 2), and --fail-on-review turns a
@@ -29,6 +33,7 @@
 #include "gd_case_size.h"
 #include "gd_cli.h"
 #include "gd_clock.h"
+#include "gdr_folder_check.h"
 #include "gdr_report.h"
 #include "geardyn/study.h"
 
@@ -214,6 +219,48 @@ static int after_page(const gd_cli_options *opt, const char *chromium, const cha
     return status;
 }
 
+/* What a rejected part of a --from folder should have held. */
+static const char *part_holds(gdr_folder_part part)
+{
+    switch (part) {
+    case GDR_PART_SWEEP:
+        return "a sweep folder is what a [sweep NAME] section wrote: sweep.csv, orders.csv, "
+               "poincare.csv, summary.json, jumps.json (README, Output files)";
+    case GDR_PART_SWEEP_RATING:
+        return "a sweep's rating.csv is what [rating] wrote beside its sweep.csv, a row per "
+               "point of sweep.csv (README, Output files)";
+    case GDR_PART_MONTECARLO:
+        return "a tolerance-study folder is what a [montecarlo NAME] section wrote: "
+               "statistics.json and samples.csv, a row per sample (README, Output files)";
+    case GDR_PART_CASE_RATING:
+        return "a case's rating.json is what [rating] wrote (README, Output files)";
+    default:
+        return RESULTS_FOLDER_HOLDS;
+    }
+}
+
+/* The sweep, tolerance-study and rating files of the folder, read before
+ * anything is drawn or written (the figures would otherwise meet a bad one
+ * halfway, exit 1, with the review written): bad input, exit 2. */
+static bool parts_readable(const char *dir, int *rc)
+{
+    gd_error err;
+    gd_error_init(&err);
+    gdr_folder_part part;
+    gd_status st = gdr_folder_check_parts(dir, &part, &err);
+    if (st == GD_OK)
+        return true;
+    if (st == GD_ERR_NOMEM) {
+        fprintf(stderr, "geardyn report: report not written: %s\n", err.message);
+        *rc = GD_EXIT_FAILED;
+    } else {
+        fprintf(stderr, "geardyn report: --from %s: not a results folder: %s; %s\n", dir,
+                err.message, part_holds(part));
+        *rc = GD_EXIT_USAGE;
+    }
+    return false;
+}
+
 static int report_from(const gd_cli_options *opt, const char *chromium, double t0)
 {
     gdr_build_outcome bo = {0};
@@ -223,6 +270,9 @@ static int report_from(const gd_cli_options *opt, const char *chromium, double t
                 opt->from_dir, errno == ENOENT ? "no such folder" : "not a folder");
         return GD_EXIT_USAGE;
     }
+    int rc = GD_EXIT_OK;
+    if (!parts_readable(opt->from_dir, &rc))
+        return rc;
     bool bad_input = false;
     bool ok = build(opt->from_dir, NULL, &bo, &bad_input);
     if (bad_input)

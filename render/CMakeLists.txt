@@ -39,7 +39,7 @@ gd_add_layer(figures
           figures/gdr_figures.c figures/gdr_sweep_results.c figures/gdr_fig_sweep.c
           figures/gdr_rating_results.c figures/gdr_fig_rating.c
           figures/gdr_mc_results.c figures/gdr_fig_montecarlo.c figures/gdr_json_read.c
-          figures/gdr_folder_find.c figures/gdr_number.c
+          figures/gdr_folder_find.c figures/gdr_folder_check.c figures/gdr_number.c
   LINKS geardyn_plot geardyn_core)
 
 # The report's template and style sheet are compiled in (an installed

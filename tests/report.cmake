@@ -30,3 +30,8 @@ gd_add_test(test_report_montecarlo LIBS geardyn_report)
 # `geardyn report --from` (two reports: slow).
 gd_add_test(test_report_montecarlo_cli SLOW)
 add_dependencies(test_report_montecarlo_cli geardyn)
+# `geardyn report --from` on a folder whose sweep, tolerance-study or
+# rating files are not as written: exit 2, the one line, nothing written
+# (a report and ten refusals: slow).
+gd_add_test(test_report_from_parts SLOW)
+add_dependencies(test_report_from_parts geardyn)

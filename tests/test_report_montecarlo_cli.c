@@ -9,8 +9,8 @@
  *     the page links them;
  *   - the example's [review] limit (dynamic_factor_max = 1.5) is the one
  *     the chapter and the dynamic factor's figure name;
- *   - a statistics.json that does not parse stops the report: exit status
- *     1 and one line naming the file and line.
+ *   - a statistics.json that does not parse is bad input: exit status 2
+ *     and one line naming the file and line.
  * Slow (two reports, ~10 s on a loaded machine).
  */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
@@ -88,12 +88,13 @@ static void test_end_to_end(void **state)
     write_text(path, "{\"name\": \"tolerances\",\n\"samples\": }\n");
     snprintf(cmd, sizeof cmd, "'%s' report --from '%s' --quiet 2>'%s/err.txt'", GD_GEARDYN_EXE,
              rep, dir);
-    assert_int_equal(sh(cmd), 1);
+    assert_int_equal(sh(cmd), 2);
     snprintf(path, sizeof path, "%s/err.txt", dir);
     char *msg = gd_test_read_file(path, NULL);
     assert_non_null(msg);
     char want[1200];
-    snprintf(want, sizeof want, "%s/statistics.json:2: not valid JSON\n", mdir);
+    snprintf(want, sizeof want, "%s/statistics.json:2: not valid JSON; a tolerance-study "
+             "folder is", mdir);
     if (strstr(msg, want) == NULL)
         fail_msg("stderr lacks \"%s\": %s", want, msg);
     free(msg);

@@ -36,23 +36,10 @@ static const gdr_marker dir_marker[2] = {GDR_MARKER_CIRCLE, GDR_MARKER_TRIANGLE}
 static gd_status rows_x(const gdr_sweep *s, const gdr_rating_sweep *r, const char *path,
                         double *x, gd_error *err)
 {
-    for (size_t i = 0; i < r->n; i++) {
-        const gdr_rating_point *p = &r->pt[i];
-        const gdr_sweep_branch *b = &s->branch[p->direction];
-        /* the header is line 1 and the rows follow in order */
-        if (!b->present || p->index >= b->n)
-            return gd_error_set(err, GD_ERR_INPUT, "%s:%zu: no %s point %zu in sweep.csv", path,
-                                i + 2, gdr_sweep_dir_name(p->direction), p->index);
-        const gdr_sweep_point *q = &b->pt[p->index];
-        if (fabs(q->pinion_speed_rpm - p->pinion_speed_rpm) >
-            1e-9 * fmax(1.0, fabs(q->pinion_speed_rpm)))
-            return gd_error_set(err, GD_ERR_INPUT,
-                                "%s:%zu: pinion_speed_rpm %.17g is not sweep.csv's %.17g of "
-                                "that point",
-                                path, i + 2, p->pinion_speed_rpm, q->pinion_speed_rpm);
-        x[i] = gdr_fig_sweep_x(s, q);
-    }
-    return GD_OK;
+    gd_status st = gdr_rating_sweep_match(r, s, path, err);
+    for (size_t i = 0; i < r->n && st == GD_OK; i++)
+        x[i] = gdr_fig_sweep_x(s, &s->branch[r->pt[i].direction].pt[r->pt[i].index]);
+    return st;
 }
 
 /* One series: column col of the rows of direction d (d < 0: of the first

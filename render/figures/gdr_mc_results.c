@@ -5,6 +5,10 @@
  * are read with strtod, which gives back the writer's %.17g values bit for
  * bit.
  *
+ * samples.csv must hold one row per sample (statistics.json's "samples",
+ * the failed ones included) and end every line: a file cut short is
+ * refused at the line or by its count.
+ *
  * Not here: params.json (the chapter names the base case by the folder),
  * the per-sample response files, and any statistic: the figures draw the
  * rows, the chapter prints statistics.json.
@@ -420,8 +424,15 @@ static gd_status read_samples(gdr_mc *m, gd_error *err)
     double prev = -1.0;
     while ((n = getline(&line, &cap, fp)) >= 0) {
         lineno++;
-        if (n > 0 && line[n - 1] == '\n')
-            line[--n] = '\0';
+        /* a line without its end: the file was cut short (its last field
+         * may have lost characters and still parse) */
+        if (n == 0 || line[n - 1] != '\n') {
+            st = gd_error_set(err, GD_ERR_INPUT, "%s:%zu: the line has no end (the file is cut "
+                                                 "short)",
+                              path, lineno);
+            break;
+        }
+        line[--n] = '\0';
         if (n > 0 && line[n - 1] == '\r')
             line[--n] = '\0';
         size_t nf = 0;
@@ -466,6 +477,11 @@ static gd_status read_samples(gdr_mc *m, gd_error *err)
         st = gd_error_set(err, GD_ERR_IO, "%s:%zu: read failed", path, lineno + 1);
     if (st == GD_OK && m->rows == 0)
         st = gd_error_set(err, GD_ERR_INPUT, "%s: no data rows", path);
+    /* one row per sample, the failed ones too (gd_montecarlo_output.c) */
+    if (st == GD_OK && m->rows != m->samples)
+        st = gd_error_set(err, GD_ERR_INPUT, "%s: %zu data rows, expected statistics.json's "
+                                             "\"samples\" %zu (one row per sample)",
+                          path, m->rows, m->samples);
 done:
     fclose(fp);
     free(line);

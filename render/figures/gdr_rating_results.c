@@ -12,8 +12,10 @@
  * shows whatever keys are there (rating.json may hold more keys than the
  * chapter names).
  *
- * Not here: any rating arithmetic, and matching a sweep's rows to its
- * sweep.csv (the figure does that, where it needs the x).
+ * A line without its line end (a file cut short) is refused at that line.
+ * gdr_rating_sweep_match checks rating.csv's rows against the sweep's
+ * sweep.csv (the figure needs it for its x, `report --from` before
+ * anything is drawn). Not here: any rating arithmetic.
  */
 #define _POSIX_C_SOURCE 200809L /* getline */
 
@@ -336,6 +338,13 @@ gd_status gdr_rating_sweep_load(const char *path, gdr_rating_sweep *out, gd_erro
         st = gd_error_set(err, GD_ERR_INPUT, "%s:1: the header is not \"%s\"", path, RATING_HEADER);
     while (st == GD_OK && (len = getline(&line, &cap, fp)) >= 0) {
         lineno++;
+        /* the writer ends every line: one without its end was cut short */
+        if (len == 0 || line[len - 1] != '\n') {
+            st = gd_error_set(err, GD_ERR_INPUT, "%s:%zu: the line has no end (the file is cut "
+                                                 "short)",
+                              path, lineno);
+            break;
+        }
         chomp(line, &len);
         char *f[RATING_COLUMNS];
         if (!split(line, f, RATING_COLUMNS)) {
@@ -368,6 +377,27 @@ gd_status gdr_rating_sweep_load(const char *path, gdr_rating_sweep *out, gd_erro
     }
     out->n = n;
     out->pt = pt;
+    return GD_OK;
+}
+
+gd_status gdr_rating_sweep_match(const gdr_rating_sweep *r, const gdr_sweep *s,
+                                 const char *path, gd_error *err)
+{
+    for (size_t i = 0; i < r->n; i++) {
+        const gdr_rating_point *p = &r->pt[i];
+        const gdr_sweep_branch *b = &s->branch[p->direction];
+        /* the header is line 1 and the rows follow in order */
+        if (!b->present || p->index >= b->n)
+            return gd_error_set(err, GD_ERR_INPUT, "%s:%zu: no %s point %zu in sweep.csv", path,
+                                i + 2, gdr_sweep_dir_name(p->direction), p->index);
+        const gdr_sweep_point *q = &b->pt[p->index];
+        if (fabs(q->pinion_speed_rpm - p->pinion_speed_rpm) >
+            1e-9 * fmax(1.0, fabs(q->pinion_speed_rpm)))
+            return gd_error_set(err, GD_ERR_INPUT,
+                                "%s:%zu: pinion_speed_rpm %.17g is not sweep.csv's %.17g of "
+                                "that point",
+                                path, i + 2, p->pinion_speed_rpm, q->pinion_speed_rpm);
+    }
     return GD_OK;
 }
 

@@ -96,6 +96,12 @@ typedef struct {
 } gdr_rating_sweep;
 
 gd_status gdr_rating_sweep_load(const char *path, gdr_rating_sweep *out, gd_error *err);
+/* Every row of r (read from path) names a point of sweep s, its direction
+ * and index, at that point's pinion speed (to 1e-9 relative); else
+ * GD_ERR_INPUT "PATH:LINE: no up point 7 in sweep.csv" or "PATH:LINE:
+ * pinion_speed_rpm X is not sweep.csv's Y of that point". */
+gd_status gdr_rating_sweep_match(const gdr_rating_sweep *r, const gdr_sweep *s,
+                                 const char *path, gd_error *err);
 void gdr_rating_sweep_fini(gdr_rating_sweep *s);
 
 #endif

@@ -4,6 +4,9 @@
  * summary.json with cJSON. Numbers are read with strtod, which gives back
  * the writer's %.17g values bit for bit.
  *
+ * Every line must end in a line end (the writer's): a file cut short
+ * mid-line is refused, not read with a number missing its last digits.
+ *
  * The row order is checked, not assumed: up rows (index 0..n-1, ascending
  * swept value) before down rows (index 0..n-1, descending), orders.csv row
  * for row the same points, poincare.csv's periods 0..P-1 per point in the
@@ -110,8 +113,13 @@ static gd_status csv_next(csv_reader *r, size_t ncol, bool *eof, gd_error *err)
         return GD_OK;
     }
     r->lineno++;
-    if (n > 0 && r->line[n - 1] == '\n')
-        r->line[--n] = '\0';
+    /* The writer ends every line: one without its end is a file cut short,
+     * whose last number may have lost digits and still parse. */
+    if (n == 0 || r->line[n - 1] != '\n')
+        return gd_error_set(err, GD_ERR_INPUT, "%s:%zu: the line has no end (the file is cut "
+                                               "short)",
+                            r->path, r->lineno);
+    r->line[--n] = '\0';
     if (n > 0 && r->line[n - 1] == '\r')
         r->line[--n] = '\0';
     r->n_fields = 0;
