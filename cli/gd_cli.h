@@ -114,17 +114,24 @@ bool gd_cli_mpi_launched(void);
 int gd_cli_mpi_run(const gd_cli_options *opt);
 #endif
 
-/* gd_cli_sweeps.c. The case file read into *out and its sweeps checked
- * (every point's model resolved; none with --case): false after a one-line
- * error (exit status 2), *out then empty. */
+/* gd_cli_sweeps.c. The case file read into *out and its sweeps and Monte
+ * Carlo sections checked (every point's model resolved, each section's
+ * steps against --max-steps, their files together against the free space
+ * of --out's filesystem: gd_sweep_size.h; none with --case): false after a
+ * one-line error (exit status 2), *out then empty. */
 bool gd_cli_sweeps_load(const gd_cli_options *opt, gd_case_list *out);
 /* The sweeps of list into opt->out_dir (none with --case), with their
  * progress and closing lines: GD_EXIT_OK, or GD_EXIT_FAILED when one failed. */
 int gd_cli_sweeps_run(const gd_cli_options *opt, const gd_case_list *list);
 
 /* gd_cli_montecarlo.c. Every [montecarlo NAME] plan of list made (its base
- * case resolved; none with --case): false after a one-line error. */
-bool gd_cli_montecarlo_check(const gd_cli_options *opt, const gd_case_list *list);
+ * case resolved; none with --case) and its steps checked against
+ * --max-steps: false after a one-line error. *bytes gets what the
+ * sections will write together, *largest the index of the largest
+ * section (its bytes *largest_bytes), for the free-space check of
+ * gd_cli_sweeps_load. */
+bool gd_cli_montecarlo_check(const gd_cli_options *opt, const gd_case_list *list,
+                             double *bytes, size_t *largest, double *largest_bytes);
 /* The sections of list into opt->out_dir (none with --case), with their
  * progress and closing lines: GD_EXIT_OK, or GD_EXIT_FAILED when one failed. */
 int gd_cli_montecarlo_run(const gd_cli_options *opt, const gd_case_list *list);

@@ -1,6 +1,6 @@
 /* gd_cli_montecarlo.c — the [montecarlo NAME] sections of a case file for
  * `run` and `report`: each section's plan made (its base case resolved)
- * before anything is solved, the sections run after the cases and the
+ * and its steps checked against --max-steps before anything is solved, the sections run after the cases and the
  * sweeps with --jobs threads, one live progress line on a terminal
  * (rewritten with \r at most five times a second: samples done of N,
  * samples per second, time left), plain lines when stderr is not a
@@ -12,19 +12,36 @@
 #include <unistd.h>
 
 #include "gd_cli.h"
+#include "gd_sweep_size.h"
 #include "geardyn/montecarlo.h"
 
-bool gd_cli_montecarlo_check(const gd_cli_options *opt, const gd_case_list *list)
+bool gd_cli_montecarlo_check(const gd_cli_options *opt, const gd_case_list *list,
+                             double *bytes, size_t *largest, double *largest_bytes)
 {
+    *bytes = 0.0;
+    *largest = 0;
+    *largest_bytes = -1.0;
     for (size_t i = 0; opt->case_id == NULL && i < list->n_montecarlo; i++) {
         gd_mc_plan *p;
         gd_error err;
         gd_error_init(&err);
-        if (gd_mc_plan_make(list, i, &p, &err) != GD_OK) {
+        gd_mc_size z;
+        gd_status st = gd_mc_plan_make(list, i, &p, &err);
+        if (st == GD_OK) {
+            st = gd_mc_size_estimate(p, &z, &err);
+            if (st == GD_OK)
+                st = gd_mc_size_check_steps(p, &z, opt->max_steps, &err);
+            gd_mc_plan_free(p);
+        }
+        if (st != GD_OK) {
             fprintf(stderr, "%s\n", err.message);
             return false;
         }
-        gd_mc_plan_free(p);
+        *bytes += gd_mc_size_bytes(&z);
+        if (gd_mc_size_bytes(&z) > *largest_bytes) {
+            *largest = i;
+            *largest_bytes = gd_mc_size_bytes(&z);
+        }
     }
     return true;
 }

@@ -38,6 +38,7 @@
 #include "gd_periodicity.h"
 #include "gd_rating_output.h"
 #include "gd_step.h"
+#include "gd_sweep_size.h"
 #include "geardyn/solve.h"
 #include "geardyn/summary.h"
 
@@ -345,9 +346,13 @@ static gd_status solve_point(const gd_sweep_spec *s, const gd_model *m, size_t i
     return GD_OK;
 }
 
-gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
+/* Every point's model resolved and, with z, added to the sweep's cost
+ * (gd_sweep_size.h: the steps and bytes the command line checks). */
+gd_status gd_sweep_check_size(const gd_sweep_spec *s, gd_sweep_size *z, gd_error *err)
 {
     assert(s != NULL);
+    if (z != NULL)
+        gd_sweep_size_init(s, z);
     const size_t n = (size_t)s->points;
     double *values = malloc(n * sizeof *values);
     if (values == NULL)
@@ -362,6 +367,8 @@ gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
         st = point_model(s, values[i], &m, &settle, &e);
         if (st == GD_OK) {
             st = gd_rating_output_check(&m, &e);   /* [rating]: rating.csv rates every point */
+            if (z != NULL)
+                gd_sweep_size_add_point(s, values, i, &m, settle, z);
             gd_model_fini(&m);
         }
         if (st != GD_OK)
@@ -370,6 +377,11 @@ gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
     }
     free(values);
     return st;
+}
+
+gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
+{
+    return gd_sweep_check_size(s, NULL, err);
 }
 
 gd_status gd_sweep_solve_branch(const gd_sweep_spec *s, gd_sweep_direction dir,
