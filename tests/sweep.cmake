@@ -5,3 +5,7 @@
 # A few seconds of solving: slow.
 gd_add_test(test_sweep SLOW)
 add_dependencies(test_sweep geardyn)
+# What a sweep and a Monte Carlo section are estimated to cost before they
+# run (src/io/gd_sweep_size.h) against the steps and bytes of a small one
+# run (under a second of solving).
+gd_add_test(test_sweep_size)
