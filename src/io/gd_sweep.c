@@ -351,13 +351,13 @@ static gd_status solve_point(const gd_sweep_spec *s, const gd_model *m, size_t i
 gd_status gd_sweep_check_size(const gd_sweep_spec *s, gd_sweep_size *z, gd_error *err)
 {
     assert(s != NULL);
-    if (z != NULL)
-        gd_sweep_size_init(s, z);
     const size_t n = (size_t)s->points;
     double *values = malloc(n * sizeof *values);
     if (values == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "sweep '%s': out of memory", s->name);
     gd_sweep_values(s, values);
+    if (z != NULL)
+        gd_sweep_size_init(s, values, z);
     gd_status st = GD_OK;
     for (size_t i = 0; i < n && st == GD_OK; i++) {
         gd_model m;
@@ -368,7 +368,7 @@ gd_status gd_sweep_check_size(const gd_sweep_spec *s, gd_sweep_size *z, gd_error
         if (st == GD_OK) {
             st = gd_rating_output_check(&m, &e);   /* [rating]: rating.csv rates every point */
             if (z != NULL)
-                gd_sweep_size_add_point(s, values, i, &m, settle, z);
+                gd_sweep_size_add_point(values, i, &m, settle, z);
             gd_model_fini(&m);
         }
         if (st != GD_OK)

@@ -35,7 +35,7 @@
 #define RATING_COLUMNS 13.0
 #define MC_OUTPUT_COLUMNS 7.0   /* six numbers and the periodicity */
 
-void gd_sweep_size_init(const gd_sweep_spec *s, gd_sweep_size *z)
+void gd_sweep_size_init(const gd_sweep_spec *s, const double *values, gd_sweep_size *z)
 {
     memset(z, 0, sizeof *z);
     z->directions = s->direction == GD_SWEEP_BOTH ? 2 : 1;
@@ -44,26 +44,29 @@ void gd_sweep_size_init(const gd_sweep_spec *s, gd_sweep_size *z)
     z->table_bytes = 3.0 * JSON_BYTES +
                      rows * (SWEEP_COLUMNS + ORDERS_COLUMNS + RATING_COLUMNS) * cell +
                      rows * (double)s->record_periods * POINCARE_COLUMNS * cell;
-}
-
-/* Whether point i is the nearest to a save value (the lower on a tie), the
- * rule of gd_sweep_solve_branch. */
-static bool is_saved(const gd_sweep_spec *s, const double *values, size_t i)
-{
+    /* each save value's nearest point, the lower on a tie (the rule of
+     * gd_sweep_solve_branch) */
     const size_t n = (size_t)s->points;
+    z->n_save = s->n_save;
     for (size_t j = 0; j < s->n_save; j++) {
         size_t best = 0;
         for (size_t k = 1; k < n; k++)
             if (fabs(values[k] - s->save[j]) < fabs(values[best] - s->save[j]))
                 best = k;
-        if (best == i)
-            return true;
+        z->save_index[j] = best;
     }
+}
+
+static bool is_saved(const gd_sweep_size *z, size_t i)
+{
+    for (size_t j = 0; j < z->n_save; j++)
+        if (z->save_index[j] == i)
+            return true;
     return false;
 }
 
-void gd_sweep_size_add_point(const gd_sweep_spec *s, const double *values, size_t i,
-                             const gd_model *m, int settle, gd_sweep_size *z)
+void gd_sweep_size_add_point(const double *values, size_t i, const gd_model *m, int settle,
+                             gd_sweep_size *z)
 {
     const double steps = (double)m->n_steps;
     z->steps += steps * z->directions;
@@ -74,7 +77,7 @@ void gd_sweep_size_add_point(const gd_sweep_spec *s, const double *values, size_
         z->most_settle = settle;
         z->most_steps_per_period = m->steps_per_mesh_period;
     }
-    if (is_saved(s, values, i)) {
+    if (is_saved(z, i)) {
         gd_case_size cs;
         gd_case_size_estimate(m, GD_CASE_SIZE_RUN, &cs);
         z->response_bytes += cs.response_bytes * z->directions;

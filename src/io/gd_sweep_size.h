@@ -32,20 +32,24 @@ typedef struct {
     double response_bytes;        /* the save points' response.csv, every direction */
     double table_bytes;           /* sweep.csv, orders.csv, poincare.csv, rating.csv, JSON */
     size_t saved;                 /* distinct save points (per direction) */
+    size_t n_save;
+    size_t save_index[GD_SWEEP_MAX_SAVE]; /* the point each save value names */
     /* the point of most steps (one direction) */
     double most_steps, most_value, most_mesh_period_s;
     int most_settle, most_steps_per_period;
 } gd_sweep_size;
 
-/* Zeroes *z for sweep s (its directions and its tables' bytes). */
-void gd_sweep_size_init(const gd_sweep_spec *s, gd_sweep_size *z);
+/* Zeroes *z for sweep s of values[s->points] (ascending, gd_sweep_values):
+ * its directions, its tables' bytes and its save points (the nearest point
+ * of each save_points value, the lower on a tie, as gd_sweep_solve_branch
+ * picks). */
+void gd_sweep_size_init(const gd_sweep_spec *s, const double *values, gd_sweep_size *z);
 
-/* Adds point i of s (values[s->points] ascending, gd_sweep_values) with
- * its resolved model m and settle periods: its steps in every direction,
- * its response.csv when it is a save point (the nearest point of a
- * save_points value, the lower on a tie, as gd_sweep_solve_branch picks). */
-void gd_sweep_size_add_point(const gd_sweep_spec *s, const double *values, size_t i,
-                             const gd_model *m, int settle, gd_sweep_size *z);
+/* Adds point i (of values, as given to init) with its resolved model m
+ * and settle periods: its steps in every direction, its response.csv when
+ * it is a save point. */
+void gd_sweep_size_add_point(const double *values, size_t i, const gd_model *m, int settle,
+                             gd_sweep_size *z);
 
 /* Every file of the sweep together. */
 double gd_sweep_size_bytes(const gd_sweep_size *z);
