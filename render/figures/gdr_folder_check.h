@@ -18,7 +18,7 @@
 /* Which kind of part was rejected. */
 typedef enum {
     GDR_PART_NONE = 0,
-    GDR_PART_SWEEP,        /* a sweep folder (sweep.csv, orders.csv, poincare.csv, summary.json, jumps.json) */
+    GDR_PART_SWEEP,        /* a sweep folder's sweep.csv, orders.csv, poincare.csv, JSON */
     GDR_PART_SWEEP_RATING, /* a sweep folder's rating.csv */
     GDR_PART_MONTECARLO,   /* a tolerance-study folder (statistics.json, samples.csv) */
     GDR_PART_CASE_RATING   /* a case folder's rating.json */
