@@ -1,8 +1,9 @@
 /* gd_cli_montecarlo.c — the [montecarlo NAME] sections of a case file for
  * `run` and `report`: each section's plan made (its base case resolved)
  * and its steps checked against --max-steps before anything is solved;
- * the sections run after the cases and the sweeps with --jobs threads, one live progress line on a terminal
- * (rewritten with \r at most five times a second: samples done of N,
+ * the sections run after the cases and the sweeps with --jobs threads,
+ * one live progress line on a terminal (rewritten with \r at most five
+ * times a second: samples done of N,
  * samples per second, time left), plain lines when stderr is not a
  * terminal (one per tenth of the samples), nothing with --quiet; one
  * closing line per section (README, Commands).
