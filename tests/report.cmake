@@ -35,3 +35,8 @@ add_dependencies(test_report_montecarlo_cli geardyn)
 # CSV files moved away; gaps in what was told fall back to the files (three
 # short studies: slow).
 gd_add_test(test_report_memory SLOW LIBS geardyn_report)
+# `geardyn report --from` on a folder whose sweep, tolerance-study or
+# rating files are not as written: exit 2, the one line, nothing written
+# (a report and ten refusals: slow).
+gd_add_test(test_report_from_parts SLOW)
+add_dependencies(test_report_from_parts geardyn)

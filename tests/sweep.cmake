@@ -9,3 +9,7 @@ add_dependencies(test_sweep geardyn)
 # every sweep file the same bits as the scalar path, at several lane
 # widths and jobs. Several seconds of solving: slow.
 gd_add_test(test_sweep_batch SLOW)
+# What a sweep and a Monte Carlo section are estimated to cost before they
+# run (src/io/gd_sweep_size.h) against the steps and bytes of a small one
+# run (under a second of solving).
+gd_add_test(test_sweep_size)

@@ -50,6 +50,7 @@
 #include "gd_rating_output.h"
 #include "gd_step.h"
 #include "gd_sweep_impl.h"
+#include "gd_sweep_size.h"
 #include "geardyn/solve.h"
 #include "geardyn/summary.h"
 
@@ -245,7 +246,9 @@ static gd_status grow(double **p, size_t *cap, size_t n, gd_error *err)
     return GD_OK;
 }
 
-gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
+/* Every point's model resolved and, with z, added to the sweep's cost
+ * (gd_sweep_size.h: the steps and bytes the command line checks). */
+gd_status gd_sweep_check_size(const gd_sweep_spec *s, gd_sweep_size *z, gd_error *err)
 {
     assert(s != NULL);
     const size_t n = (size_t)s->points;
@@ -253,6 +256,8 @@ gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
     if (values == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "sweep '%s': out of memory", s->name);
     gd_sweep_values(s, values);
+    if (z != NULL)
+        gd_sweep_size_init(s, values, z);
     gd_status st = GD_OK;
     for (size_t i = 0; i < n && st == GD_OK; i++) {
         gd_model m;
@@ -262,6 +267,8 @@ gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
         st = point_model(s, values[i], &m, &settle, &e);
         if (st == GD_OK) {
             st = gd_rating_output_check(&m, &e);   /* [rating]: rating.csv rates every point */
+            if (z != NULL)
+                gd_sweep_size_add_point(values, i, &m, settle, z);
             gd_model_fini(&m);
         }
         if (st != GD_OK)
@@ -554,6 +561,11 @@ static void chain_run_scalar(sweep_chain *ch)
         if (chain_begin(ch) == GD_OK)
             (void)chain_solve_scalar(ch);
     chain_close(ch);
+}
+
+gd_status gd_sweep_check(const gd_sweep_spec *s, gd_error *err)
+{
+    return gd_sweep_check_size(s, NULL, err);
 }
 
 gd_status gd_sweep_solve_branch(const gd_sweep_spec *s, gd_sweep_direction dir,
