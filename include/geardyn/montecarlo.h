@@ -17,7 +17,8 @@
  * samples on any machine, thread, rank or shard count.
  *
  * The split is for shards and MPI ranks: solve any subset of samples
- * (gd_mc_solve_sample), write those rows (gd_mc_write_samples), read rows
+ * (gd_mc_solve_sample, or a run of consecutive ones in the lanes of the
+ * batched RK4: gd_mc_solve_block, the same bits), write those rows (gd_mc_write_samples), read rows
  * back (gd_mc_read_samples, the same bits: %.17g), and compute the
  * statistics from any joined set of rows (gd_mc_write_statistics: the same
  * bytes for the same rows in any order). gd_montecarlo_run does the whole
@@ -99,6 +100,25 @@ typedef struct {
 GD_API gd_status gd_mc_solve_sample(const gd_mc_plan *p, size_t i, const char *save_dir,
                                     gd_mc_row *row, gd_error *err);
 
+/* The most samples gd_mc_solve_block takes (GD_PIPELINE_GROUP_MAX, the
+ * cases a study's thread holds in flight). */
+#define GD_MC_BLOCK_MAX 16
+
+/* Solves samples first .. first + count - 1 (1 <= count <= GD_MC_BLOCK_MAX)
+ * on this thread: rows[k], st[k] and err[k] are sample first + k's, as
+ * gd_mc_solve_sample gives them (the same bits). Those the batched RK4
+ * takes (gd_rk4_batch_supports) are solved together in the lanes of
+ * gd_solve_batch, `lanes` wide (0: GD_BATCH_LANES_DEFAULT; 1: every
+ * sample alone, one at a time), the others (the adaptive method) and a
+ * sample that would be alone on the lanes on the scalar path. With lanes
+ * the block's samples are in memory together (their models, kept rows and,
+ * with save_dir, open response.csv). Returns GD_OK when every st[k] is,
+ * else the first that is not; a lane width not 0, 1, 2, 4 or 8: nothing
+ * solved, every sample GD_ERR_INPUT. */
+GD_API gd_status gd_mc_solve_block(const gd_mc_plan *p, size_t first, size_t count,
+                                   const char *save_dir, int lanes, gd_mc_row *rows,
+                                   gd_status *st, gd_error *err);
+
 /* Writes rows[0..n) (any order, any subset of the samples) to path
  * atomically, sorted by sample: the header, then one line per row,
  * numbers %.17g, a failed sample's outputs empty. GD_ERR_INPUT on a
@@ -154,5 +174,29 @@ typedef void (*gd_mc_progress_fn)(const gd_mc_event *ev, void *user);
 GD_API gd_status gd_montecarlo_run(const char *casefile, const gd_case_list *list,
                                    size_t section, int jobs, const char *out_dir,
                                    gd_mc_progress_fn progress, void *user, gd_error *err);
+
+/* What gd_montecarlo_run_ex may change. */
+typedef struct {
+    int jobs;           /* threads solving samples at once; <= 1: the calling thread */
+    int batch_lanes;    /* samples each thread solves at once in the lanes of the
+                         * batched RK4 (gd_mc_solve_block): 2, 4 or 8; 0 the
+                         * default (GD_BATCH_LANES_DEFAULT); 1 every sample
+                         * alone on the scalar path. The same bytes whatever
+                         * it is (timings apart) */
+} gd_mc_options;
+
+/* jobs 1; batch_lanes 0, or GD_BATCH_LANES as gd_study_options_default
+ * reads it (geardyn/study.h; a value that is not a lane width makes the
+ * run fail with GD_ERR_INPUT naming it). */
+GD_API void gd_mc_options_default(gd_mc_options *opt);
+
+/* gd_montecarlo_run with options: the samples in blocks of up to
+ * GD_MC_BLOCK_MAX (each thread's even share when it fits, as a study's
+ * groups), each block by gd_mc_solve_block. gd_montecarlo_run is this with
+ * gd_mc_options_default's options and its jobs. */
+GD_API gd_status gd_montecarlo_run_ex(const char *casefile, const gd_case_list *list,
+                                      size_t section, const gd_mc_options *opt,
+                                      const char *out_dir, gd_mc_progress_fn progress,
+                                      void *user, gd_error *err);
 
 #endif

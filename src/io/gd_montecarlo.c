@@ -48,8 +48,10 @@
 #include "gd_output.h"
 #include "gd_parallel.h"
 #include "gd_periodicity.h"
+#include "gd_pipeline.h"
 #include "geardyn/model.h"
 #include "geardyn/solve.h"
+#include "geardyn/study.h"
 #include "geardyn/summary.h"
 
 #define GOLDEN 0x9e3779b97f4a7c15ULL
@@ -188,7 +190,7 @@ double gd_mc_draw(const gd_mc_plan *p, size_t i, size_t j)
     }
 }
 
-/* ---- one sample -------------------------------------------------------- */
+/* ---- samples ----------------------------------------------------------- */
 
 typedef struct {
     size_t steady_begin;
@@ -228,82 +230,117 @@ static void fail_row(gd_mc_row *row)
     row->ok = false;
 }
 
-/* Solves model m into row; csv_path not NULL: its response.csv too. */
-static gd_status solve_model(const gd_model *m, const char *csv_path, gd_mc_row *row,
-                             gd_error *err)
+/* A sample in flight. prepare: drawn, its case resolved, its sink set up
+ * and its response.csv open; then solved alone (gd_solve_stream) or in a
+ * lane of gd_solve_batch beside others, each into its own sink; finish:
+ * the periodicity class and the summary's figures into the row, or the
+ * failure. The three steps are apart so that a block of samples can share
+ * the lanes; a sample's bits do not depend on which way it was solved. */
+typedef struct {
+    const gd_mc_plan *p;
+    size_t i;
+    gd_mc_row *row;
+    gd_error *err;
+    gd_case_spec *spec;
+    gd_model m;
+    bool resolved;               /* m to be freed */
+    bool prepared;               /* ready to solve: plan, buf, k (and csv) set */
+    bool prefix;                 /* a failure's message gets the sample's prefix */
+    gd_periodicity_plan plan;
+    double *buf;                 /* the kept rows, then the classifier's scratch */
+    size_t n_keep, keep_begin;
+    sample_sink k;
+    gd_output_csv csv;
+} sample_job;
+
+static void job_init(sample_job *j, const gd_mc_plan *p, size_t i, gd_mc_row *row,
+                     gd_error *err)
 {
+    memset(j, 0, sizeof *j);
+    j->p = p;
+    j->i = i;
+    j->row = row;
+    j->err = err;
+    memset(row, 0, sizeof *row);
+    row->sample = i;
+}
+
+/* Up to the solve. On failure j->prepared stays false (finish tidies up). */
+static gd_status prepare(sample_job *j, const char *save_dir)
+{
+    const gd_mc_plan *p = j->p;
+    gd_error *e = j->err;
+    j->spec = malloc(sizeof *j->spec);
+    if (j->spec == NULL)
+        return gd_error_set(e, GD_ERR_NOMEM, "montecarlo '%s': sample %zu: out of memory",
+                            p->spec.name, j->i);
+    *j->spec = p->base;
+    for (size_t q = 0; q < p->spec.n_inputs; q++)
+        j->row->input[q] = gd_mc_draw(p, j->i, q);
+    j->prefix = true;
+    gd_status st = GD_OK;
+    for (size_t q = 0; q < p->spec.n_inputs && st == GD_OK; q++) {
+        char text[40];
+        snprintf(text, sizeof text, "%.17g", j->row->input[q]);
+        st = gd_casefile_apply_override(j->spec, p->spec.input[q].key, text, e);
+    }
+    if (st != GD_OK)
+        return st;
+    char csv_path[GD_ATOMIC_PATH_MAX];
+    if (save_dir != NULL) {
+        /* The folder's own failures are the machine's, told as they are. */
+        j->prefix = false;
+        char dir[GD_ATOMIC_PATH_MAX];
+        if ((size_t)snprintf(dir, sizeof dir, "%s/sample-%05zu", save_dir, j->i) >=
+                sizeof dir ||
+            (size_t)snprintf(csv_path, sizeof csv_path, "%s/response.csv", dir) >=
+                sizeof csv_path)
+            return gd_error_set(e, GD_ERR_IO, "'%s': path too long", save_dir);
+        st = gd_atomic_file_mkdirs(dir, e);
+        if (st != GD_OK)
+            return st;
+        j->prefix = true;
+    }
+    st = gd_model_resolve(j->spec, &j->m, e);
+    if (st != GD_OK)
+        return st;
+    j->resolved = true;
+    const gd_model *m = &j->m;
     gd_solve_layout layout;
-    gd_status st = gd_solve_layout_of(m, &layout, err);
+    st = gd_solve_layout_of(m, &layout, e);
     if (st != GD_OK)
         return st;
     const size_t mp = m->spec.spectrum_periods > 0 ? (size_t)m->spec.spectrum_periods : 0;
-    gd_periodicity_plan plan;
     st = gd_periodicity_plan_make(layout.rows, layout.steady_begin, layout.dt_row_s,
-                                  m->mesh_period_s, mp > 0 ? mp + 1 : 0, &plan, err);
+                                  m->mesh_period_s, mp > 0 ? mp + 1 : 0, &j->plan, e);
     if (st != GD_OK)
         return st;
-    const size_t keep_begin = plan.keep_begin < layout.rows ? plan.keep_begin : layout.rows;
-    const size_t keep_rows = layout.rows - keep_begin;
-    const size_t n_keep = GD_PERIODICITY_SIGNALS * keep_rows;
-    const size_t n_scratch = GD_PERIODICITY_SIGNALS * (plan.samples + 1);
+    const gd_periodicity_plan *plan = &j->plan;
+    j->keep_begin = plan->keep_begin < layout.rows ? plan->keep_begin : layout.rows;
+    const size_t keep_rows = layout.rows - j->keep_begin;
+    j->n_keep = GD_PERIODICITY_SIGNALS * keep_rows;
+    const size_t n_scratch = GD_PERIODICITY_SIGNALS * (plan->samples + 1);
     if (keep_rows > (SIZE_MAX / sizeof(double) - n_scratch) / GD_PERIODICITY_SIGNALS)
-        return gd_error_set(err, GD_ERR_NOMEM, "%zu rows do not fit in memory", keep_rows);
-    double *buf = malloc((n_keep + n_scratch + 1) * sizeof *buf);
-    if (buf == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "out of memory for %zu rows", keep_rows);
-    sample_sink k;
-    memset(&k, 0, sizeof k);
-    k.steady_begin = layout.steady_begin;
-    gd_summary_acc_init(&k.acc, m);
-    k.keep_begin = keep_begin;
-    k.first_row = plan.first_row;
-    k.t_first_s = (double)plan.first_row * plan.dt_row_s;
-    k.psig = gd_periodicity_signals();
+        return gd_error_set(e, GD_ERR_NOMEM, "%zu rows do not fit in memory", keep_rows);
+    j->buf = malloc((j->n_keep + n_scratch + 1) * sizeof *j->buf);
+    if (j->buf == NULL)
+        return gd_error_set(e, GD_ERR_NOMEM, "out of memory for %zu rows", keep_rows);
+    sample_sink *k = &j->k;
+    k->steady_begin = layout.steady_begin;
+    gd_summary_acc_init(&k->acc, m);
+    k->keep_begin = j->keep_begin;
+    k->first_row = plan->first_row;
+    k->t_first_s = (double)plan->first_row * plan->dt_row_s;
+    k->psig = gd_periodicity_signals();
     for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
-        k.keep[q] = buf + (size_t)q * keep_rows;
-
-    gd_output_csv csv;
-    if (csv_path != NULL) {
-        st = gd_output_csv_open_te(&csv, csv_path, gd_model_has_excitation(m), err);
-        if (st != GD_OK) {
-            free(buf);
+        k->keep[q] = j->buf + (size_t)q * keep_rows;
+    if (save_dir != NULL) {
+        st = gd_output_csv_open_te(&j->csv, csv_path, gd_model_has_excitation(m), e);
+        if (st != GD_OK)
             return st;
-        }
-        k.csv = &csv;
+        k->csv = &j->csv;
     }
-    gd_solve_stats stats;
-    st = gd_solve_stream(m, NULL, sink_row, &k, &stats, err);
-    if (st == GD_OK)
-        gd_summary_acc_set_contact(&k.acc, &stats.contact);
-    if (csv_path != NULL) {
-        if (st == GD_OK)
-            st = gd_output_csv_finish(&csv, err);
-        else
-            gd_output_csv_abort(&csv);
-        if (st == GD_OK)
-            st = gd_atomic_file_commit(&csv.file, err);
-    }
-    gd_periodicity per;
-    if (st == GD_OK) {
-        const double *x[GD_PERIODICITY_SIGNALS];
-        for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
-            x[q] = k.keep[q];
-        st = gd_periodicity_classify_rows(&plan, x, keep_begin, k.t_first_s, buf + n_keep,
-                                          &per, err);
-    }
-    free(buf);
-    if (st != GD_OK)
-        return st;
-    gd_summary sm;
-    gd_summary_acc_finish(&k.acc, m, &sm);
-    row->output[GD_MC_OUT_DYNAMIC_FACTOR] = sm.dynamic_factor;
-    row->output[GD_MC_OUT_F_N_MAX] = sm.steady[GD_SIG_F_N].max;
-    row->output[GD_MC_OUT_DELTA_RMS] = sm.steady[GD_SIG_DELTA].rms;
-    row->output[GD_MC_OUT_DELTA_P2P] = sm.steady[GD_SIG_DELTA].p2p;
-    row->output[GD_MC_OUT_CONTACT_LOSS] = sm.loss_fraction;
-    row->output[GD_MC_OUT_BACKSIDE] = sm.backside_fraction;
-    snprintf(row->periodicity, sizeof row->periodicity, "%s", per.class_name);
-    row->ok = true;
+    j->prepared = true;
     return GD_OK;
 }
 
@@ -312,77 +349,189 @@ static gd_status solve_model(const gd_model *m, const char *csv_path, gd_mc_row 
  * machine's (memory, files). */
 static bool sample_fault(gd_status st) { return st != GD_ERR_NOMEM && st != GD_ERR_IO; }
 
-gd_status gd_mc_solve_sample(const gd_mc_plan *p, size_t i, const char *save_dir,
-                             gd_mc_row *row, gd_error *err)
+/* After the solve (st its status, stats its statistics; st is the
+ * preparation's when that failed): the row, everything freed. Returns as
+ * gd_mc_solve_sample. */
+static gd_status finish(sample_job *j, gd_status st, const gd_solve_stats *stats)
 {
-    assert(p != NULL && row != NULL && i < p->spec.samples);
-    memset(row, 0, sizeof *row);
-    row->sample = i;
-    gd_error local;
-    gd_error_init(&local);
-    gd_error *e = err != NULL ? err : &local;
-    gd_case_spec *spec = malloc(sizeof *spec);
-    if (spec == NULL) {
-        fail_row(row);
-        return gd_error_set(e, GD_ERR_NOMEM, "montecarlo '%s': sample %zu: out of memory",
-                            p->spec.name, i);
-    }
-    *spec = p->base;
-    gd_status st = GD_OK;
-    for (size_t j = 0; j < p->spec.n_inputs; j++)
-        row->input[j] = gd_mc_draw(p, i, j);
-    for (size_t j = 0; j < p->spec.n_inputs && st == GD_OK; j++) {
-        char text[40];
-        snprintf(text, sizeof text, "%.17g", row->input[j]);
-        st = gd_casefile_apply_override(spec, p->spec.input[j].key, text, e);
-    }
-    char csv_path[GD_ATOMIC_PATH_MAX];
-    const char *csv = NULL;
-    if (st == GD_OK && save_dir != NULL) {
-        char dir[GD_ATOMIC_PATH_MAX];
-        if ((size_t)snprintf(dir, sizeof dir, "%s/sample-%05zu", save_dir, i) >= sizeof dir ||
-            (size_t)snprintf(csv_path, sizeof csv_path, "%s/response.csv", dir) >=
-                sizeof csv_path)
-            st = gd_error_set(e, GD_ERR_IO, "'%s': path too long", save_dir);
+    gd_error *e = j->err;
+    if (j->prepared) {
+        sample_sink *k = &j->k;
         if (st == GD_OK)
-            st = gd_atomic_file_mkdirs(dir, e);
-        csv = csv_path;
-        if (st != GD_OK) {
-            free(spec);
-            fail_row(row);
-            return st;
+            gd_summary_acc_set_contact(&k->acc, &stats->contact);
+        if (k->csv != NULL) {
+            if (st == GD_OK)
+                st = gd_output_csv_finish(&j->csv, e);
+            else
+                gd_output_csv_abort(&j->csv);
+            if (st == GD_OK)
+                st = gd_atomic_file_commit(&j->csv.file, e);
         }
-    }
-    gd_model m;
-    if (st == GD_OK) {
-        st = gd_model_resolve(spec, &m, e);
+        gd_periodicity per;
         if (st == GD_OK) {
-            st = solve_model(&m, csv, row, e);
-            gd_model_fini(&m);
+            const double *x[GD_PERIODICITY_SIGNALS];
+            for (int q = 0; q < GD_PERIODICITY_SIGNALS; q++)
+                x[q] = k->keep[q];
+            st = gd_periodicity_classify_rows(&j->plan, x, j->keep_begin, k->t_first_s,
+                                              j->buf + j->n_keep, &per, e);
+        }
+        if (st == GD_OK) {
+            gd_summary sm;
+            gd_summary_acc_finish(&k->acc, &j->m, &sm);
+            gd_mc_row *row = j->row;
+            row->output[GD_MC_OUT_DYNAMIC_FACTOR] = sm.dynamic_factor;
+            row->output[GD_MC_OUT_F_N_MAX] = sm.steady[GD_SIG_F_N].max;
+            row->output[GD_MC_OUT_DELTA_RMS] = sm.steady[GD_SIG_DELTA].rms;
+            row->output[GD_MC_OUT_DELTA_P2P] = sm.steady[GD_SIG_DELTA].p2p;
+            row->output[GD_MC_OUT_CONTACT_LOSS] = sm.loss_fraction;
+            row->output[GD_MC_OUT_BACKSIDE] = sm.backside_fraction;
+            snprintf(row->periodicity, sizeof row->periodicity, "%s", per.class_name);
+            row->ok = true;
         }
     }
-    free(spec);
+    free(j->buf);
+    j->buf = NULL;
+    if (j->resolved)
+        gd_model_fini(&j->m);
+    j->resolved = false;
+    free(j->spec);
+    j->spec = NULL;
     if (st == GD_OK)
         return GD_OK;
-    fail_row(row);
+    fail_row(j->row);
+    if (!j->prefix)
+        return st;
+    const gd_mc_plan *p = j->p;
     char msg[GD_ERROR_MESSAGE_MAX];
     snprintf(msg, sizeof msg, "%s", e->message);
     gd_error_init(e);
     gd_error_set(e, st, "%s:%d: montecarlo '%s': sample %zu: %s",
                  p->casefile[0] != '\0' ? p->casefile : p->base.source_path, p->spec.line,
-                 p->spec.name, i, msg);
+                 p->spec.name, j->i, msg);
     return sample_fault(st) ? GD_OK : st;
 }
 
+/* A prepared sample solved on the scalar path, then finished. */
+static gd_status solve_alone(sample_job *j)
+{
+    gd_solve_stats stats;
+    const gd_status st = gd_solve_stream(&j->m, NULL, sink_row, &j->k, &stats, j->err);
+    return finish(j, st, &stats);
+}
+
+gd_status gd_mc_solve_sample(const gd_mc_plan *p, size_t i, const char *save_dir,
+                             gd_mc_row *row, gd_error *err)
+{
+    assert(p != NULL && row != NULL && i < p->spec.samples);
+    gd_error local;
+    gd_error_init(&local);
+    sample_job j;
+    job_init(&j, p, i, row, err != NULL ? err : &local);
+    const gd_status st = prepare(&j, save_dir);
+    return st == GD_OK ? solve_alone(&j) : finish(&j, st, NULL);
+}
+
+static bool lanes_valid(int lanes)
+{
+    return lanes == 0 || lanes == 1 || lanes == 2 || lanes == 4 || lanes == 8;
+}
+
+gd_status gd_mc_solve_block(const gd_mc_plan *p, size_t first, size_t count,
+                            const char *save_dir, int lanes, gd_mc_row *rows, gd_status *st,
+                            gd_error *err)
+{
+    assert(p != NULL && rows != NULL && st != NULL && err != NULL);
+    assert(count >= 1 && count <= GD_MC_BLOCK_MAX && first + count <= p->spec.samples);
+    sample_job job[GD_MC_BLOCK_MAX];
+    for (size_t k = 0; k < count; k++) {
+        gd_error_init(&err[k]);
+        job_init(&job[k], p, first + k, &rows[k], &err[k]);
+    }
+    if (!lanes_valid(lanes)) {
+        for (size_t k = 0; k < count; k++) {
+            fail_row(&rows[k]);
+            st[k] = gd_error_set(&err[k], GD_ERR_INPUT,
+                                 "montecarlo '%s': batch lanes %d (GD_BATCH_LANES or "
+                                 "gd_mc_options.batch_lanes: 0, 1, 2, 4 or 8)",
+                                 p->spec.name, lanes);
+        }
+        return GD_ERR_INPUT;
+    }
+    const int w = lanes == 0 ? GD_BATCH_LANES_DEFAULT : lanes;
+    if (w <= 1 || count < 2) {
+        /* One at a time: a sample in memory at once, as gd_mc_solve_sample. */
+        for (size_t k = 0; k < count; k++) {
+            st[k] = prepare(&job[k], save_dir);
+            st[k] = st[k] == GD_OK ? solve_alone(&job[k]) : finish(&job[k], st[k], NULL);
+        }
+    } else {
+        bool lane[GD_MC_BLOCK_MAX];
+        size_t nb = 0;
+        for (size_t k = 0; k < count; k++) {
+            st[k] = prepare(&job[k], save_dir);
+            lane[k] = st[k] == GD_OK && gd_rk4_batch_supports(&job[k].m);
+            nb += lane[k];
+        }
+        /* Alone on the lanes, a sample runs faster on the scalar path. */
+        gd_batch_case bc[GD_MC_BLOCK_MAX];
+        size_t idx[GD_MC_BLOCK_MAX], n = 0;
+        for (size_t k = 0; k < count; k++) {
+            if (lane[k] && nb >= 2) {
+                bc[n] = (gd_batch_case){.model = &job[k].m, .sink = sink_row,
+                                        .ctx = &job[k].k};
+                idx[n++] = k;
+            } else if (st[k] == GD_OK) {
+                st[k] = solve_alone(&job[k]);
+            } else {
+                st[k] = finish(&job[k], st[k], NULL);
+            }
+        }
+        if (n > 0) {
+            /* The narrowest width that holds the samples, so that no lane
+             * runs empty (more samples than lanes: a lane that finishes
+             * takes the next). */
+            const int fit = n <= 2 ? 2 : n <= 4 ? 4 : 8;
+            gd_error berr;
+            gd_error_init(&berr);
+            const gd_status bst = gd_solve_batch(bc, n, fit < w ? fit : w, &berr);
+            const gd_solve_stats zero = {0};
+            for (size_t b = 0; b < n; b++) {
+                sample_job *j = &job[idx[b]];
+                if (bst != GD_OK)
+                    *j->err = berr;
+                else if (bc[b].status != GD_OK)
+                    *j->err = bc[b].err;
+                st[idx[b]] = finish(j, bst == GD_OK ? bc[b].status : bst,
+                                    bst == GD_OK ? &bc[b].stats : &zero);
+            }
+        }
+    }
+    for (size_t k = 0; k < count; k++)
+        if (st[k] != GD_OK)
+            return st[k];
+    return GD_OK;
+}
+
 /* ---- the whole section ------------------------------------------------- */
+
+void gd_mc_options_default(gd_mc_options *opt)
+{
+    /* GD_BATCH_LANES read as the study reads it. */
+    gd_study_options so;
+    gd_study_options_default(&so);
+    opt->jobs = 1;
+    opt->batch_lanes = so.batch_lanes;
+}
 
 typedef struct {
     const gd_mc_plan *plan;
     gd_mc_row *rows;
     gd_status *st;
-    gd_error *err;               /* per worker */
+    gd_error *err;               /* per worker: GD_MC_BLOCK_MAX each */
     char **sample_msg;           /* per sample: the failure, or NULL */
     const char *save_dir;
+    int lanes;
+    size_t group;                /* samples per block */
     gd_mc_progress_fn progress;
     void *user;
     size_t done, failed;
@@ -391,23 +540,31 @@ typedef struct {
     double t0;
 } run_ctx;
 
-static void work(size_t i, int worker, void *ctx)
+static size_t block_count(const run_ctx *c, size_t g)
+{
+    const size_t first = g * c->group, N = c->plan->spec.samples;
+    return N - first < c->group ? N - first : c->group;
+}
+
+static void work(size_t g, int worker, void *ctx)
 {
     run_ctx *c = ctx;
-    gd_error *e = &c->err[worker];
-    gd_error_init(e);
-    c->st[i] = gd_mc_solve_sample(c->plan, i, c->save_dir, &c->rows[i], e);
-    if (!c->rows[i].ok) {
-        const size_t len = strlen(e->message);
-        c->sample_msg[i] = malloc(len + 1);
-        if (c->sample_msg[i] != NULL)
-            memcpy(c->sample_msg[i], e->message, len + 1);
+    const size_t first = g * c->group, n = block_count(c, g);
+    gd_error *e = &c->err[(size_t)worker * GD_MC_BLOCK_MAX];
+    (void)gd_mc_solve_block(c->plan, first, n, c->save_dir, c->lanes, &c->rows[first],
+                            &c->st[first], e);
+    for (size_t k = 0; k < n; k++) {
+        if (c->rows[first + k].ok)
+            continue;
+        const size_t len = strlen(e[k].message);
+        c->sample_msg[first + k] = malloc(len + 1);
+        if (c->sample_msg[first + k] != NULL)
+            memcpy(c->sample_msg[first + k], e[k].message, len + 1);
     }
 }
 
-static void done(size_t i, void *ctx)
+static void done_sample(run_ctx *c, size_t i)
 {
-    run_ctx *c = ctx;
     c->done = i + 1;
     if (c->st[i] != GD_OK && c->first == GD_OK) {
         c->first = c->st[i];
@@ -430,6 +587,15 @@ static void done(size_t i, void *ctx)
     c->progress(&ev, c->user);
 }
 
+/* A block's samples told in sample order, once it and every earlier block
+ * are done (gd_parallel_run's order). */
+static void done(size_t g, void *ctx)
+{
+    run_ctx *c = ctx;
+    for (size_t k = 0, n = block_count(c, g); k < n; k++)
+        done_sample(c, g * c->group + k);
+}
+
 static void tell(const run_ctx *c, gd_mc_event_kind kind, const char *name, const char *msg)
 {
     if (c->progress == NULL)
@@ -443,7 +609,17 @@ gd_status gd_montecarlo_run(const char *casefile, const gd_case_list *list, size
                             int jobs, const char *out_dir, gd_mc_progress_fn progress,
                             void *user, gd_error *err)
 {
-    assert(list != NULL && section < list->n_montecarlo && out_dir != NULL);
+    gd_mc_options opt;
+    gd_mc_options_default(&opt);
+    opt.jobs = jobs;
+    return gd_montecarlo_run_ex(casefile, list, section, &opt, out_dir, progress, user, err);
+}
+
+gd_status gd_montecarlo_run_ex(const char *casefile, const gd_case_list *list, size_t section,
+                               const gd_mc_options *opt, const char *out_dir,
+                               gd_mc_progress_fn progress, void *user, gd_error *err)
+{
+    assert(list != NULL && section < list->n_montecarlo && out_dir != NULL && opt != NULL);
     const gd_mc_spec *s = &list->montecarlo[section];
     run_ctx c;
     memset(&c, 0, sizeof c);
@@ -453,17 +629,34 @@ gd_status gd_montecarlo_run(const char *casefile, const gd_case_list *list, size
     gd_error e;
     gd_error_init(&e);
     gd_mc_plan *plan = NULL;
-    gd_status st = gd_mc_plan_make(list, section, &plan, &e);
+    gd_status st = GD_OK;
+    if (!lanes_valid(opt->batch_lanes))
+        st = gd_error_set(&e, GD_ERR_INPUT,
+                          "montecarlo '%s': batch lanes %d (GD_BATCH_LANES or "
+                          "gd_mc_options.batch_lanes: 0, 1, 2, 4 or 8)",
+                          s->name, opt->batch_lanes);
+    if (st == GD_OK)
+        st = gd_mc_plan_make(list, section, &plan, &e);
     if (st == GD_OK && casefile != NULL)
         snprintf(plan->casefile, sizeof plan->casefile, "%s", casefile);
     c.plan = plan;
     const size_t N = s->samples;
+    const int jobs = opt->jobs;
     const int workers = jobs < 1 ? 1 : jobs > GD_PARALLEL_MAX_JOBS ? GD_PARALLEL_MAX_JOBS : jobs;
+    c.lanes = opt->batch_lanes;
+    /* Each worker's even share in one block when it fits, as the study's
+     * groups (gd_pipeline_group_size); 1 on the scalar path. */
+    c.group = gd_pipeline_group_size(N, workers,
+                                     c.lanes == 0 ? GD_BATCH_LANES_DEFAULT : c.lanes);
+    if (c.group > GD_MC_BLOCK_MAX)
+        c.group = GD_MC_BLOCK_MAX;
+    if (c.group < 1)
+        c.group = 1;
     if (st == GD_OK) {
         c.rows = malloc(N * sizeof *c.rows);
         c.st = malloc(N * sizeof *c.st);
         c.sample_msg = calloc(N, sizeof *c.sample_msg);
-        c.err = calloc((size_t)workers, sizeof *c.err);
+        c.err = calloc((size_t)workers * GD_MC_BLOCK_MAX, sizeof *c.err);
         if (c.rows == NULL || c.st == NULL || c.sample_msg == NULL || c.err == NULL)
             st = gd_error_set(&e, GD_ERR_NOMEM, "montecarlo '%s': out of memory for %zu samples",
                               s->name, N);
@@ -477,7 +670,7 @@ gd_status gd_montecarlo_run(const char *casefile, const gd_case_list *list, size
     if (st == GD_OK) {
         c.save_dir = s->save_responses ? cd.tmp_path : NULL;
         const gd_parallel_loop loop = {NULL, work, done, &c};
-        st = gd_parallel_run(N, workers, &loop, &e);
+        st = gd_parallel_run((N + c.group - 1) / c.group, workers, &loop, &e);
     }
     if (st == GD_OK && c.first != GD_OK) {
         st = c.first;

@@ -361,10 +361,23 @@ static cJSON *mc_item(const gd_shard_plan *p, size_t k, const char *dir, bool *a
                 gd_json_add_number(frag, "count", (double)it->count) &&
                 gd_json_add(frag, "rows", rows);
     size_t failed = 0;
+    /* The block's samples GD_MC_BLOCK_MAX at a time in the lanes of the
+     * batched RK4 (gd_mc_solve_block, as gd_montecarlo_run solves them). */
+    gd_mc_row rowv[GD_MC_BLOCK_MAX];
+    gd_status stv[GD_MC_BLOCK_MAX];
+    gd_error ev[GD_MC_BLOCK_MAX];
+    size_t have = 0, at = 0;
     for (size_t i = it->first; good && st == GD_OK && i < it->first + it->count; i++) {
-        gd_mc_row row;
-        gd_error_init(&e);
-        st = gd_mc_solve_sample(plan, i, s->save_responses ? stage : NULL, &row, &e);
+        if (at == have) {
+            const size_t left = it->first + it->count - i;
+            have = left < GD_MC_BLOCK_MAX ? left : GD_MC_BLOCK_MAX;
+            at = 0;
+            (void)gd_mc_solve_block(plan, i, have, s->save_responses ? stage : NULL,
+                                    p->opt.batch_lanes, rowv, stv, ev);
+        }
+        const gd_mc_row row = rowv[at];
+        st = stv[at];
+        e = ev[at++];
         if (st != GD_OK)
             break;
         failed += !row.ok;
