@@ -61,6 +61,12 @@ bool gd_cli_parse(int argc, char **argv, int first, const char *allowed,
 bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *count);
 void gd_cli_models_free(gd_model *models, size_t count);
 
+/* GD_BATCH_LANES as the study reads it (gd_study_options_default) into
+ * *lanes (0 when unset: the default width); prints "geardyn run:
+ * GD_BATCH_LANES=...: not 0, 1, 2, 4 or 8" and returns false for another
+ * value. */
+bool gd_cli_batch_lanes(int *lanes);
+
 /* A solved case's lines, printed after its group in case order (--jobs):
  * the one-line error naming the case, or the note about a replaced folder
  * that was kept. */

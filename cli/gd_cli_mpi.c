@@ -298,6 +298,9 @@ int gd_cli_mpi_run(const gd_cli_options *opt)
                     : opt->no_response ? "--no-response" : "--shard");
             good = 0;
         }
+        int lanes_checked;
+        if (good && !gd_cli_batch_lanes(&lanes_checked))
+            good = 0;
         gd_case_list sweeps;
         if (good && !gd_cli_sweeps_load(opt, &sweeps))
             good = 0;
@@ -313,7 +316,11 @@ int gd_cli_mpi_run(const gd_cli_options *opt)
     MPI_Bcast(&good, 1, MPI_INT, 0, MPI_COMM_WORLD);
     int rc = GD_EXIT_USAGE;
     gd_shard_plan p;
-    gd_study_options so = {.stride = opt->stride, .window = opt->window, .jobs = 1};
+    int lanes = 0;
+    if (good)
+        (void)gd_cli_batch_lanes(&lanes); /* checked on rank 0 */
+    gd_study_options so = {.stride = opt->stride, .window = opt->window, .jobs = 1,
+                           .batch_lanes = lanes};
     gd_error err;
     gd_error_init(&err);
     if (good && gd_shard_plan_make(opt->casefile, &so, &p, &err) != GD_OK) {

@@ -96,6 +96,19 @@ static void print_group(size_t g, void *ctx)
         print_one(i, ctx);
 }
 
+bool gd_cli_batch_lanes(int *lanes)
+{
+    gd_study_options so;
+    gd_study_options_default(&so);
+    const int w = so.batch_lanes;
+    *lanes = w;
+    if (w == 0 || w == 1 || w == 2 || w == 4 || w == 8)
+        return true;
+    fprintf(stderr, "geardyn run: GD_BATCH_LANES=%s: not 0, 1, 2, 4 or 8\n",
+            getenv("GD_BATCH_LANES"));
+    return false;
+}
+
 int gd_cli_run(int argc, char **argv)
 {
     gd_cli_options opt;
@@ -119,17 +132,14 @@ int gd_cli_run(int argc, char **argv)
         return GD_EXIT_USAGE;
     }
     const int jobs = (size_t)opt.jobs > n ? (int)(n ? n : 1) : opt.jobs;
-    /* GD_BATCH_LANES as the study reads it (gd_study_options_default). */
-    gd_study_options so;
-    gd_study_options_default(&so);
-    const int lanes = so.batch_lanes == 0 ? GD_BATCH_LANES_DEFAULT : so.batch_lanes;
-    if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8) {
-        fprintf(stderr, "geardyn run: GD_BATCH_LANES=%s: not 0, 1, 2, 4 or 8\n",
-                getenv("GD_BATCH_LANES"));
+    int lanes;
+    if (!gd_cli_batch_lanes(&lanes)) {
         gd_cli_models_free(models, n);
         gd_case_list_fini(&sweeps);
         return GD_EXIT_USAGE;
     }
+    if (lanes == 0)
+        lanes = GD_BATCH_LANES_DEFAULT;
     const size_t group = gd_pipeline_group_size(n, jobs, lanes);
     run_state s = {&opt, models, calloc((size_t)jobs, sizeof(gd_spectrum *)),
                    calloc(n ? n : 1, sizeof(case_result)), 0, n, group, lanes};

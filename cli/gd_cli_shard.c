@@ -131,7 +131,11 @@ int gd_cli_run_shard(const gd_cli_options *opt)
         return GD_EXIT_USAGE;
     gd_cli_models_free(models, count);
 
-    gd_study_options so = {.stride = opt->stride, .window = opt->window, .jobs = opt->jobs};
+    int lanes;
+    if (!gd_cli_batch_lanes(&lanes))
+        return GD_EXIT_USAGE;
+    gd_study_options so = {.stride = opt->stride, .window = opt->window, .jobs = opt->jobs,
+                           .batch_lanes = lanes};
     shard_print p = {opt, k, n};
     gd_shard_outcome out;
     gd_error err;
