@@ -34,6 +34,7 @@
 #include "geardyn/model.h"
 #include "geardyn/montecarlo.h"
 #include "geardyn/solve.h"
+#include "geardyn/summary.h"
 
 #define N_SAMPLES 40
 /* The samples of seed 3 whose drawn amplitude is not below the drawn mean
@@ -398,6 +399,54 @@ static void test_cli_lanes(void **state)
     }
 }
 
+/* gd_summary_acc_add_some (what a sample's sink adds): the signals asked
+ * for the same bits as gd_summary_acc_add_te gives, over rows of ripples
+ * and a NaN-free spread of magnitudes; GD_SUMMARY_ALL the whole summary. */
+static void test_summary_some(void **state)
+{
+    (void)state;
+    char path[512];
+    gd_case_list list;
+    load("sum", NULL, NULL, "", path, sizeof path, &list);
+    gd_model m;
+    gd_error err;
+    gd_error_init(&err);
+    if (gd_model_resolve(&list.cases[0], &m, &err) != GD_OK)
+        fail_msg("%s", err.message);
+    gd_summary_acc all, some, every;
+    gd_summary_acc_init(&all, &m);
+    gd_summary_acc_init(&some, &m);
+    gd_summary_acc_init(&every, &m);
+    const unsigned mask = (1u << GD_SIG_F_N) | (1u << GD_SIG_DELTA);
+    for (int i = 0; i < 5000; i++) {
+        double sig[GD_SIGNAL_COUNT];
+        for (int q = 0; q < GD_SIGNAL_COUNT; q++)
+            sig[q] = ldexp(1.0 + 0.3 * sin(0.37 * i + q), (i / 700) - 20 + q) - 1e-7 * q;
+        const double te = 1e-6 * cos(0.11 * i);
+        gd_summary_acc_add_te(&all, sig, te);
+        gd_summary_acc_add_some(&some, sig, te, mask);
+        gd_summary_acc_add_some(&every, sig, te, GD_SUMMARY_ALL);
+    }
+    gd_summary a, b, c;
+    memset(&a, 0, sizeof a);   /* padding compared too */
+    memset(&b, 0, sizeof b);
+    memset(&c, 0, sizeof c);
+    gd_summary_acc_finish(&all, &m, &a);
+    gd_summary_acc_finish(&some, &m, &b);
+    gd_summary_acc_finish(&every, &m, &c);
+    assert_memory_equal(&a, &c, sizeof a);
+    assert_memory_equal(&a.steady[GD_SIG_F_N], &b.steady[GD_SIG_F_N], sizeof(gd_stats));
+    assert_memory_equal(&a.steady[GD_SIG_DELTA], &b.steady[GD_SIG_DELTA], sizeof(gd_stats));
+    assert_memory_equal(&a.dynamic_factor, &b.dynamic_factor, sizeof(double));
+    assert_true(a.steady[GD_SIG_DELTA].rms > 0.0);
+    assert_true(a.steady_rows == 5000 && b.steady_rows == 5000);
+    /* a signal not asked for: not kept */
+    assert_true(a.steady[GD_SIG_K].max != 0.0 && b.steady[GD_SIG_K].max == 0.0);
+    assert_true(a.te.p2p > 0.0 && b.te.p2p == 0.0);
+    gd_model_fini(&m);
+    gd_case_list_fini(&list);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -405,6 +454,7 @@ int main(void)
         cmocka_unit_test(test_folder),
         cmocka_unit_test(test_adaptive),
         cmocka_unit_test(test_cli_lanes),
+        cmocka_unit_test(test_summary_some),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

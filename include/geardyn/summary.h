@@ -73,6 +73,17 @@ GD_API void gd_summary_acc_init(gd_summary_acc *acc, const gd_model *m);
 GD_API void gd_summary_acc_add(gd_summary_acc *acc, const double *signal);
 /* The same with the row's excitation e(t) (gd_row.te_m). */
 GD_API void gd_summary_acc_add_te(gd_summary_acc *acc, const double *signal, double te_m);
+/* gd_summary_acc_add_te for the figures of some signals alone: bit
+ * (1u << s) of mask for signal s, GD_SUMMARY_TE for te_m's (GD_SUMMARY_ALL:
+ * gd_summary_acc_add_te). Those figures are the same bits; the others are
+ * not kept (finish gives zeros for them: not to be read). The rows and the
+ * row contact shares are counted as by gd_summary_acc_add_te. For a caller
+ * that reads a few figures per row of a long stream (a Monte Carlo
+ * sample's: F_n and delta), where the other tracks cost most of the sink. */
+#define GD_SUMMARY_TE (1u << GD_SIGNAL_COUNT)
+#define GD_SUMMARY_ALL (((1u << GD_SIGNAL_COUNT) - 1u) | GD_SUMMARY_TE)
+GD_API void gd_summary_acc_add_some(gd_summary_acc *acc, const double *signal, double te_m,
+                                    unsigned mask);
 /* The steady window's contact from the solve's steps (gd_solve_stats.contact),
  * once the solve is done: the shares and impacts then come from it, as
  * gd_summary_compute takes them from the response. Without it (a contact

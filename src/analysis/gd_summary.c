@@ -297,16 +297,26 @@ static void track_finish(double sum_s, double sum_c, double sq_s, double sq_c, i
 
 void gd_summary_acc_add_te(gd_summary_acc *acc, const double *signal, double te_m)
 {
+    gd_summary_acc_add_some(acc, signal, te_m, GD_SUMMARY_ALL);
+}
+
+void gd_summary_acc_add_some(gd_summary_acc *acc, const double *signal, double te_m,
+                             unsigned mask)
+{
     assert(acc != NULL && signal != NULL);
     const bool first = acc->rows == 0;
     for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
+        if (!(mask & (1u << s)))
+            continue;
         const track k = {&acc->sum_s[s], &acc->sum_c[s], &acc->sq_s[s], &acc->sq_c[s],
                          &acc->lo[s],    &acc->hi[s],    &acc->sq_exp[s]};
         track_add(&k, first, signal[s]);
     }
-    const track t = {&acc->te_sum_s, &acc->te_sum_c, &acc->te_sq_s, &acc->te_sq_c,
-                     &acc->te_lo,    &acc->te_hi,    &acc->te_sq_exp};
-    track_add(&t, first, te_m);
+    if (mask & GD_SUMMARY_TE) {
+        const track t = {&acc->te_sum_s, &acc->te_sum_c, &acc->te_sq_s, &acc->te_sq_c,
+                         &acc->te_lo,    &acc->te_hi,    &acc->te_sq_exp};
+        track_add(&t, first, te_m);
+    }
     /* The row fallback of the contact figures (gd_summary_acc_set_contact
      * replaces it): shares of rows, on x = delta - e. */
     const double x = signal[GD_SIG_DELTA] - te_m, D = acc->backlash_half_m;

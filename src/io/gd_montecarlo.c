@@ -1,6 +1,7 @@
 /* gd_montecarlo.c — the plan of a [montecarlo NAME] section, its samples
- * and the solve of one sample (geardyn/montecarlo.h); the whole section in
- * process (gd_montecarlo_run).
+ * and their solve, one alone or a block of consecutive ones in the lanes
+ * of the batched RK4 (geardyn/montecarlo.h); the whole section in process
+ * (gd_montecarlo_run, in blocks per thread).
  *
  * The generator. SplitMix64 (Steele, Lea & Flood 2014, "Fast splittable
  * pseudorandom number generators", OOPSLA) is a counter passed through a
@@ -25,9 +26,14 @@
  *
  * A sample is the base case with each drawn key set as a case file would
  * (gd_casefile_apply_override, the value as %.17g text in the key's unit),
- * resolved and solved streaming: summary.json's figures (gd_summary_acc)
- * and its periodicity class (the same plan as a case's analysis) from the
- * rows, no response kept, no file unless save_responses.
+ * resolved and solved streaming: summary.json's figures (gd_summary_acc,
+ * the tracks of F_n and delta alone) and its periodicity class (the same
+ * plan as a case's analysis) from the rows, no response kept, no file
+ * unless save_responses. A block's samples are prepared together, step
+ * together in gd_solve_batch's lanes, each into its own sink, and are
+ * finished one by one; gd_solve_batch gives gd_solve_stream's bits, so a
+ * row does not depend on the block, the lanes or the thread. Not here:
+ * which process solves which block (gd_shard.c, cli/gd_cli_mpi.c).
  */
 #include "geardyn/montecarlo.h"
 
@@ -212,8 +218,12 @@ static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
             return st;
     }
     const size_t i = row->index;
+    /* The figures of samples.csv need F_n's max and delta's rms and range
+     * alone (the contact shares come from the steps): the other tracks
+     * would be most of a sample's time. */
     if (i >= k->steady_begin)
-        gd_summary_acc_add_te(&k->acc, row->signal, row->te_m);
+        gd_summary_acc_add_some(&k->acc, row->signal, row->te_m,
+                                (1u << GD_SIG_F_N) | (1u << GD_SIG_DELTA));
     if (i == k->first_row)
         k->t_first_s = row->t_s;
     if (i >= k->keep_begin)
