@@ -15,7 +15,10 @@
  *     sequence (samples in order, the failures told);
  *   - the adaptive method: refused by the lanes, solved on the scalar path
  *     inside a block, the same rows;
- *   - geardyn run --shard with GD_BATCH_LANES=3: exit status 2, one line.
+ *   - geardyn run --shard (and without) with GD_BATCH_LANES=3: exit status
+ *     2, one line; gd_shard_run with batch_lanes 3: GD_ERR_INPUT;
+ *   - gd_summary_acc_add_some: the signals asked for the bits of
+ *     gd_summary_acc_add_te, GD_SUMMARY_ALL the whole summary.
  * The cases are tests/data/bad_inputs/base.ini (40 lines) with a section
  * appended from line 41.
  */
@@ -33,6 +36,7 @@
 #include "geardyn/casefile.h"
 #include "geardyn/model.h"
 #include "geardyn/montecarlo.h"
+#include "geardyn/shard.h"
 #include "geardyn/solve.h"
 #include "geardyn/summary.h"
 
@@ -397,6 +401,18 @@ static void test_cli_lanes(void **state)
         assert_string_equal(text, "geardyn run: GD_BATCH_LANES=3: not 0, 1, 2, 4 or 8\n");
         free(text);
     }
+    /* the library's shard: refused before anything is read */
+    gd_study_options so;
+    gd_study_options_default(&so);
+    so.batch_lanes = 3;
+    gd_shard_outcome out;
+    gd_error err;
+    gd_error_init(&err);
+    char dir[600];
+    snprintf(dir, sizeof dir, "%s/shard", work);
+    assert_int_equal(gd_shard_run(path, &so, 0, 2, dir, NULL, NULL, &out, &err), GD_ERR_INPUT);
+    assert_string_equal(err.message, "batch lanes 3 (GD_BATCH_LANES or "
+                                     "gd_study_options.batch_lanes: 0, 1, 2, 4 or 8)");
 }
 
 /* gd_summary_acc_add_some (what a sample's sink adds): the signals asked

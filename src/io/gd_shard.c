@@ -59,6 +59,10 @@ gd_status gd_shard_plan_make(const char *casefile, const gd_study_options *opt,
         p->opt = *opt;
     else
         gd_study_options_default(&p->opt);
+    const int lanes = p->opt.batch_lanes;   /* the Monte Carlo blocks' */
+    if (lanes != 0 && lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8)
+        return gd_error_set(err, GD_ERR_INPUT, "batch lanes %d (GD_BATCH_LANES or "
+                            "gd_study_options.batch_lanes: 0, 1, 2, 4 or 8)", lanes);
     if ((size_t)snprintf(p->casefile, sizeof p->casefile, "%s", casefile) >= sizeof p->casefile)
         return gd_error_set(err, GD_ERR_INPUT, "%s: path too long", casefile);
     gd_report_settings_default(&p->settings);
