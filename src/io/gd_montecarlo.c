@@ -452,21 +452,30 @@ gd_status gd_mc_solve_block(const gd_mc_plan *p, size_t first, size_t count,
 {
     assert(p != NULL && rows != NULL && st != NULL && err != NULL);
     assert(count >= 1 && count <= GD_MC_BLOCK_MAX && first + count <= p->spec.samples);
-    sample_job job[GD_MC_BLOCK_MAX];
+    /* About 19 kB a sample (its model, its response.csv writer): on the
+     * heap, not on a caller's thread stack. */
+    sample_job *job = lanes_valid(lanes) ? malloc(count * sizeof *job) : NULL;
     for (size_t k = 0; k < count; k++) {
         gd_error_init(&err[k]);
-        job_init(&job[k], p, first + k, &rows[k], &err[k]);
-    }
-    if (!lanes_valid(lanes)) {
-        for (size_t k = 0; k < count; k++) {
-            fail_row(&rows[k]);
+        memset(&rows[k], 0, sizeof rows[k]);
+        rows[k].sample = first + k;
+        if (job != NULL) {
+            job_init(&job[k], p, first + k, &rows[k], &err[k]);
+            continue;
+        }
+        fail_row(&rows[k]);
+        if (lanes_valid(lanes))
+            st[k] = gd_error_set(&err[k], GD_ERR_NOMEM,
+                                 "montecarlo '%s': sample %zu: out of memory", p->spec.name,
+                                 first + k);
+        else
             st[k] = gd_error_set(&err[k], GD_ERR_INPUT,
                                  "montecarlo '%s': batch lanes %d (GD_BATCH_LANES or "
                                  "gd_mc_options.batch_lanes: 0, 1, 2, 4 or 8)",
                                  p->spec.name, lanes);
-        }
-        return GD_ERR_INPUT;
     }
+    if (job == NULL)
+        return st[0];
     const int w = lanes == 0 ? GD_BATCH_LANES_DEFAULT : lanes;
     if (w <= 1 || count < 2) {
         /* One at a time: a sample in memory at once, as gd_mc_solve_sample. */
@@ -516,6 +525,7 @@ gd_status gd_mc_solve_block(const gd_mc_plan *p, size_t first, size_t count,
             }
         }
     }
+    free(job);
     for (size_t k = 0; k < count; k++)
         if (st[k] != GD_OK)
             return st[k];
