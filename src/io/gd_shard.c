@@ -59,6 +59,10 @@ gd_status gd_shard_plan_make(const char *casefile, const gd_study_options *opt,
         p->opt = *opt;
     else
         gd_study_options_default(&p->opt);
+    const int lanes = p->opt.batch_lanes;   /* the Monte Carlo blocks' */
+    if (lanes != 0 && lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8)
+        return gd_error_set(err, GD_ERR_INPUT, "batch lanes %d (GD_BATCH_LANES or "
+                            "gd_study_options.batch_lanes: 0, 1, 2, 4 or 8)", lanes);
     if ((size_t)snprintf(p->casefile, sizeof p->casefile, "%s", casefile) >= sizeof p->casefile)
         return gd_error_set(err, GD_ERR_INPUT, "%s: path too long", casefile);
     gd_report_settings_default(&p->settings);
@@ -361,10 +365,23 @@ static cJSON *mc_item(const gd_shard_plan *p, size_t k, const char *dir, bool *a
                 gd_json_add_number(frag, "count", (double)it->count) &&
                 gd_json_add(frag, "rows", rows);
     size_t failed = 0;
+    /* The block's samples GD_MC_BLOCK_MAX at a time in the lanes of the
+     * batched RK4 (gd_mc_solve_block, as gd_montecarlo_run solves them). */
+    gd_mc_row rowv[GD_MC_BLOCK_MAX];
+    gd_status stv[GD_MC_BLOCK_MAX];
+    gd_error ev[GD_MC_BLOCK_MAX];
+    size_t have = 0, at = 0;
     for (size_t i = it->first; good && st == GD_OK && i < it->first + it->count; i++) {
-        gd_mc_row row;
-        gd_error_init(&e);
-        st = gd_mc_solve_sample(plan, i, s->save_responses ? stage : NULL, &row, &e);
+        if (at == have) {
+            const size_t left = it->first + it->count - i;
+            have = left < GD_MC_BLOCK_MAX ? left : GD_MC_BLOCK_MAX;
+            at = 0;
+            (void)gd_mc_solve_block(plan, i, have, s->save_responses ? stage : NULL,
+                                    p->opt.batch_lanes, rowv, stv, ev);
+        }
+        const gd_mc_row row = rowv[at];
+        st = stv[at];
+        e = ev[at++];
         if (st != GD_OK)
             break;
         failed += !row.ok;
