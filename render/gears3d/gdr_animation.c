@@ -44,7 +44,15 @@
  * Encoding: frame i's two PNGs and its WebP frame are written on a
  * second thread while frame i + 1 renders (two slots of frames between
  * the threads, encoded in frame order, so the files are those of one
- * thread; gdr_animate_options.encode_beside).
+ * thread; gdr_animate_options.encode_beside). Each WebP frame is a whole
+ * lossy key frame of its own (WebPEncode, method 0, the RGB imported
+ * straight into YUV), and contact.webp is their sequence put together by
+ * the mux (WebPMuxPushFrame, WebPMuxAssemble): about half the CPU of
+ * WebPAnimEncoder, which compares every frame with the one before, makes
+ * the blocks alike transparent and compresses that alpha plane losslessly
+ * (48 overview frames at 800 x 600, quality 80: 0.82 -> 0.41 s of CPU,
+ * the same 41.9 dB PSNR against the PNGs; the file 0.82 -> 1.50 MB, since
+ * nothing is taken from the frame before).
  *
  * Does not: draw shafts, housings or tooth deflection; the contact lines
  * sit where the rigid kinematics put them (the vibratory theta, about a
@@ -653,7 +661,7 @@ typedef struct {
     /* read-only while the thread runs */
     const gdr_animate_options *opt;
     const char *out_dir, *case_id;
-    WebPAnimEncoder *enc;
+    WebPData *webp;            /* frame i's WebP bitstream in webp[i]; NULL: no WebP */
     int frame_ms;
     /* the encoder's own */
     gd_status st;
@@ -674,19 +682,32 @@ static gd_status encode_frame(encoder *e, const enc_slot *sl)
     if ((st = gdr_png_write_rgba(path, opt->width, opt->height, (size_t)opt->width * 4, sl->rgba, texts, 3, &e->err)) != GD_OK) return st;
     double c = gd_clock_seconds();
     e->png_s += c - b;
-    if (e->enc) {
+    if (e->webp) {
         WebPConfig cfg;
         WebPPicture pic;
+        WebPMemoryWriter w;
         if (!WebPConfigInit(&cfg) || !WebPPictureInit(&pic)) return gd_error_set(&e->err, GD_ERR_NUMERIC, "libwebp: version mismatch");
         cfg.quality = opt->webp_quality;
-        cfg.method = 1;   /* fast: the frames are smooth shading and flat background */
-        pic.use_argb = 1;
+        /* fastest: the frames are smooth shading and flat background, and
+         * method 0 gives them the PSNR of method 1 (the top comment) */
+        cfg.method = 0;
+        pic.use_argb = 0;   /* RGB -> YUV 4:2:0 at the import, no ARGB copy */
         pic.width = opt->width;
         pic.height = opt->height;
-        int ok = WebPPictureImportRGBA(&pic, sl->rgba, opt->width * 4) &&
-                 WebPAnimEncoderAdd(e->enc, &pic, sl->index * e->frame_ms, &cfg);
+        WebPMemoryWriterInit(&w);
+        pic.writer = WebPMemoryWrite;
+        pic.custom_ptr = &w;
+        /* RGBX: the frames are opaque, so no alpha plane */
+        int ok = WebPPictureImportRGBX(&pic, sl->rgba, opt->width * 4) && WebPEncode(&cfg, &pic);
+        int code = (int)pic.error_code;
         WebPPictureFree(&pic);
-        if (!ok) return gd_error_set(&e->err, GD_ERR_NUMERIC, "libwebp: frame %d: %s", sl->index, WebPAnimEncoderGetError(e->enc));
+        if (!ok) {
+            WebPMemoryWriterClear(&w);
+            return gd_error_set(&e->err, code == VP8_ENC_ERROR_OUT_OF_MEMORY ? GD_ERR_NOMEM : GD_ERR_NUMERIC,
+                                "libwebp: frame %d: encoding error %d", sl->index, code);
+        }
+        e->webp[sl->index].bytes = w.mem;
+        e->webp[sl->index].size = w.size;
     }
     double d = gd_clock_seconds();
     e->webp_s += d - c;
@@ -778,7 +799,8 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
     pthread_t ecd_tid;
     double *tv = calloc((size_t)N * 9, sizeof(double));
     gdr_frame_state *fs = calloc((size_t)N, sizeof *fs);
-    WebPAnimEncoder *enc = NULL;
+    WebPData *frames_webp = NULL;   /* each frame's bitstream (encode_frame) */
+    WebPMux *mux = NULL;
     WebPData webp = {NULL, 0};
     cJSON *root = NULL;
     if (!tv || !fs) { st = gd_error_set(err, GD_ERR_NOMEM, "animation of %d frames", N); goto done; }
@@ -812,12 +834,8 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
     stt.triangles = gdr_scene_triangles(scene);
 
     if (opt->write_webp) {
-        WebPAnimEncoderOptions eo;
-        if (!WebPAnimEncoderOptionsInit(&eo)) { st = gd_error_set(err, GD_ERR_NUMERIC, "libwebp: version mismatch"); goto done; }
-        eo.anim_params.loop_count = 0;
-        eo.allow_mixed = 0;
-        enc = WebPAnimEncoderNew(opt->width, opt->height, &eo);
-        if (!enc) { st = gd_error_set(err, GD_ERR_NOMEM, "libwebp: animation encoder %dx%d", opt->width, opt->height); goto done; }
+        frames_webp = calloc((size_t)N, sizeof *frames_webp);
+        if (!frames_webp) { st = gd_error_set(err, GD_ERR_NOMEM, "animation: %d WebP frames", N); goto done; }
     }
     int frame_ms = 1000 / (opt->fps > 0 ? opt->fps : 16);
     for (int k = 0; k < ENC_SLOTS; k++) {
@@ -828,7 +846,7 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
     ecd.opt = opt;
     ecd.out_dir = out_dir;
     ecd.case_id = m->spec.id;
-    ecd.enc = enc;
+    ecd.webp = frames_webp;
     ecd.frame_ms = frame_ms;
     gd_error_init(&ecd.err);
     if (pthread_mutex_init(&ecd.lock, NULL) != 0) { st = gd_error_set(err, GD_ERR_NOMEM, "animation: a mutex"); goto done; }
@@ -878,10 +896,35 @@ gd_status gdr_animate_case_stats(const gd_model *m, const gd_response *r,
     stt.png_s = ecd.png_s;
     stt.webp_s = ecd.webp_s;
     char path[GD_ATOMIC_PATH_MAX];
-    if (enc) {
+    if (frames_webp) {
+        /* The frames in order, each shown frame_ms, each a whole canvas
+         * (opaque: no blending, nothing disposed), looped forever on the
+         * white background WebPAnimEncoder used. The mux refers to the
+         * frames' bytes (copy_data 0) until it is assembled. */
         double c = gd_clock_seconds();
-        if (!WebPAnimEncoderAdd(enc, NULL, N * frame_ms, NULL) || !WebPAnimEncoderAssemble(enc, &webp)) {
-            st = gd_error_set(err, GD_ERR_NUMERIC, "libwebp: assembling the animation: %s", WebPAnimEncoderGetError(enc));
+        mux = WebPMuxNew();
+        if (!mux) { st = gd_error_set(err, GD_ERR_NOMEM, "libwebp: a mux for %d frames", N); goto done; }
+        for (int i = 0; i < N; i++) {
+            WebPMuxFrameInfo fi;
+            memset(&fi, 0, sizeof fi);
+            fi.bitstream = frames_webp[i];
+            fi.duration = frame_ms;
+            fi.id = WEBP_CHUNK_ANMF;
+            fi.dispose_method = WEBP_MUX_DISPOSE_NONE;
+            fi.blend_method = WEBP_MUX_NO_BLEND;
+            WebPMuxError me = WebPMuxPushFrame(mux, &fi, 0);
+            if (me != WEBP_MUX_OK) {
+                st = gd_error_set(err, me == WEBP_MUX_MEMORY_ERROR ? GD_ERR_NOMEM : GD_ERR_NUMERIC,
+                                  "libwebp: adding frame %d to the animation: mux error %d", i, (int)me);
+                goto done;
+            }
+        }
+        WebPMuxAnimParams ap = {0xffffffffu, 0};   /* bgcolor white, loop_count 0: forever */
+        WebPMuxError me = WebPMuxSetAnimationParams(mux, &ap);
+        if (me == WEBP_MUX_OK) me = WebPMuxAssemble(mux, &webp);
+        if (me != WEBP_MUX_OK) {
+            st = gd_error_set(err, me == WEBP_MUX_MEMORY_ERROR ? GD_ERR_NOMEM : GD_ERR_NUMERIC,
+                              "libwebp: assembling the animation: mux error %d", (int)me);
             goto done;
         }
         if ((st = join(path, sizeof path, out_dir, "contact.webp", err)) != GD_OK) goto done;
@@ -937,7 +980,10 @@ done:
     }
     cJSON_Delete(root);
     WebPDataClear(&webp);
-    if (enc) WebPAnimEncoderDelete(enc);
+    WebPMuxDelete(mux);
+    if (frames_webp)
+        for (int i = 0; i < N; i++) WebPDataClear(&frames_webp[i]);
+    free(frames_webp);
     free(pixels);
     free(fs);
     free(tv);
