@@ -11,7 +11,12 @@
  *     0.009 and 0.017 %), while frames a tenth of a mesh period apart
  *     differ far more (the bound is a real one: asserted >= 10x);
  *   - the same frame rendered twice is the same bytes (the plain and the
- *     full fragment programs, the copy of the resolved frame).
+ *     full fragment programs, the copy of the resolved frame);
+ *   - the multisample resolve limited to the rectangle the gears and
+ *     lines can cover gives the same bytes as resolving every pixel
+ *     (gdr_animate_options.resolve_whole), in the overview, the overview
+ *     seen from twice as far (the gears in a small part of the frame) and
+ *     the close view (the wheel cut, the gears past the frame's edges).
  * Does not time anything: bench/gdr_bench_frames measures the cost.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -168,12 +173,52 @@ static void test_lighter_mesh_same_look(void **state)
     gdr_scene_free(sf);
 }
 
+static void test_partial_resolve_same_bytes(void **state)
+{
+    fixture *f = *state;
+    gd_error err = {0};
+    const size_t n = (size_t)W * H * 4;
+    uint8_t *a = malloc(n), *b = malloc(n);
+    assert_non_null(a);
+    assert_non_null(b);
+    for (int v = 0; v < 3; v++) {
+        gdr_animate_options part, whole;
+        gdr_animate_options_default(&part);
+        assert_false(part.resolve_whole); /* the default */
+        if (v == 1) part.view_zoom = 0.5;
+        if (v == 2) part.view = GDR_VIEW_MESH;
+        whole = part;
+        whole.resolve_whole = true;
+        gdr_scene *sp = NULL, *sw = NULL;
+        assert_int_equal(gdr_scene_alloc(&f->m, &part, &sp, &err), GD_OK);
+        assert_int_equal(gdr_scene_alloc(&f->m, &whole, &sw, &err), GD_OK);
+        uint8_t bg[3];
+        gdr_scene_background(sp, bg);
+        for (int k = 0; k < 3; k++) {
+            gdr_frame_state st = row_state(&f->r, f->r.steady_begin + (size_t)k * 11);
+            assert_int_equal(gdr_scene_render(sp, &st, a, NULL, &err), GD_OK);
+            assert_int_equal(gdr_scene_render(sw, &st, b, NULL, &err), GD_OK);
+            assert_memory_equal(a, b, n);
+            /* not a blank frame: most pixels are the background, not all */
+            size_t background = 0;
+            for (size_t i = 0; i < (size_t)W * H; i++)
+                background += a[4 * i] == bg[0] && a[4 * i + 1] == bg[1] && a[4 * i + 2] == bg[2];
+            assert_true(background < (size_t)W * H * 95 / 100);
+        }
+        gdr_scene_free(sp);
+        gdr_scene_free(sw);
+    }
+    free(a);
+    free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_overview_density),
         cmocka_unit_test(test_triangles_by_view),
         cmocka_unit_test(test_lighter_mesh_same_look),
+        cmocka_unit_test(test_partial_resolve_same_bytes),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

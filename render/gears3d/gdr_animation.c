@@ -367,7 +367,8 @@ gd_status gdr_scene_alloc(const gd_model *m, const gdr_animate_options *opt,
     s->wheel_margin = 0.3 * s->poa.base_pitch_m;
     set_camera(s);
     gdr_gl_config cfg = {opt->width, opt->height, opt->supersample,
-                         {s->background[0], s->background[1], s->background[2]}};
+                         {s->background[0], s->background[1], s->background[2]},
+                         opt->resolve_whole};
     if ((st = gdr_gl_alloc(&cfg, &s->gl, err)) != GD_OK) goto fail;
     for (int w = 0; w < 2; w++)
         if ((st = gdr_gl_set_mesh(s->gl, w, &s->mesh[w], err)) != GD_OK) goto fail;

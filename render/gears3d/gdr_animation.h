@@ -58,6 +58,10 @@ typedef struct {
      * thread while frame i + 1 renders; false: one after the other on the
      * calling thread. The files are the same bytes either way. */
     bool encode_beside;
+    /* default false: the 3D frame's multisample resolve only where the
+     * gears and lines can be (gdr_gl_config.resolve_whole); true: every
+     * pixel. The same bytes either way (test_anim_frame_cost). */
+    bool resolve_whole;
 } gdr_animate_options;
 
 void gdr_animate_options_default(gdr_animate_options *opt);

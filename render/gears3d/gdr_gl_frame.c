@@ -16,6 +16,18 @@
  * every fragment it shades; without them a 48-frame animation costs about
  * 12 % less rasterising CPU (48 overview frames at 4x multisampling, CPU
  * time of the process, interleaved runs), the same bytes.
+ *
+ * The multisample resolve (a blit: a shader fetching every sample of every
+ * pixel) is limited to the rectangle the frame's meshes and tubes can
+ * cover: the projection of each mesh's bounding cylinder about its z axis
+ * and of the tubes' vertices, 2 pixels wider. Outside it every sample
+ * holds the clear colour, whose mean is that colour, so clearing the
+ * output buffer to the same colour there gives the same bytes
+ * (test_anim_frame_cost compares with the whole resolve). On the overview
+ * the rectangle is half the frame (597 x 399 of 800 x 600); the 3D frames
+ * cost 2-3 % less CPU (144 frames of each kind alternating in one
+ * process, the machine loaded: 10.55 against 10.88 s, 11.47 against
+ * 11.71 s), the resolve having been 7-12 % of it.
  */
 #define _XOPEN_SOURCE 700 /* M_PI */
 #include "gdr_gl_frame.h"
@@ -50,6 +62,9 @@ struct gdr_gl {
     GLuint vao;
     GLuint vbo_pos[GDR_GL_MAX_MESHES], vbo_nrm[GDR_GL_MAX_MESHES], ibo[GDR_GL_MAX_MESHES];
     GLsizei n_index[GDR_GL_MAX_MESHES];
+    float mesh_cyl[GDR_GL_MAX_MESHES][3];  /* the mesh's bounding cylinder about its z axis:
+                                            * radius, min z, max z (m) */
+    bool resolve_whole;
     GLuint ov_pos, ov_nrm, ov_rgb;
     GLuint fbo, rb_color, rb_depth;        /* multisample target (0: supersampling) */
     int samples;
@@ -190,6 +205,7 @@ gd_status gdr_gl_alloc(const gdr_gl_config *cfg, gdr_gl **out, gd_error *err)
     gl->width = cfg->width;
     gl->height = cfg->height;
     gl->ss = cfg->supersample;
+    gl->resolve_whole = cfg->resolve_whole;
     /* The first MakeCurrent is at the output size (multisampling needs no
      * more); only the supersampling fallback makes it larger. */
     gl->bw = cfg->width;
@@ -308,6 +324,17 @@ gd_status gdr_gl_set_mesh(gdr_gl *gl, int slot, const gdr_mesh *m, gd_error *err
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gl->ibo[slot]);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(3 * m->n_triangles * sizeof(uint32_t)), m->index, GL_STATIC_DRAW);
     gl->n_index[slot] = (GLsizei)(3 * m->n_triangles);
+    float *cyl = gl->mesh_cyl[slot];
+    double r2 = 0;
+    cyl[1] = INFINITY;
+    cyl[2] = -INFINITY;
+    for (size_t v = 0; v < m->n_vertices; v++) {
+        const float *p = m->position + 3 * v;
+        r2 = fmax(r2, (double)p[0] * p[0] + (double)p[1] * p[1]);
+        cyl[1] = fminf(cyl[1], p[2]);
+        cyl[2] = fmaxf(cyl[2], p[2]);
+    }
+    cyl[0] = (float)(sqrt(r2) * (1 + 1e-6));
     if (glGetError() != GL_NO_ERROR)
         return gd_error_set(err, GD_ERR_NOMEM, "OpenGL could not hold a mesh of %zu triangles", m->n_triangles);
     return GD_OK;
@@ -383,6 +410,23 @@ void gdr_gl_model_matrix(float m[16], double angle_rad, double tx_m, double ty_m
     m[12] = (float)tx_m; m[13] = (float)ty_m; m[14] = (float)tz_m; m[15] = 1;
 }
 
+#define RIM_SIDES 48
+
+/* Grows the pixel rectangle r (x0, y0, x1, y1; OpenGL's window
+ * coordinates, y up) by point p (model coordinates) seen through the
+ * matrix mvp; false when p is not in front of the eye (w <= 0: its
+ * projection is unbounded). */
+static bool grow_rect(const gdr_gl *gl, const mat4 mvp, const float p[3], double r[4])
+{
+    vec4 in = {p[0], p[1], p[2], 1.0f}, c;
+    glm_mat4_mulv((vec4 *)mvp, in, c);
+    if (!(c[3] > 0)) return false;
+    double x = 0.5 * ((double)c[0] / c[3] + 1) * gl->width, y = 0.5 * ((double)c[1] / c[3] + 1) * gl->height;
+    r[0] = fmin(r[0], x); r[1] = fmin(r[1], y);
+    r[2] = fmax(r[2], x); r[3] = fmax(r[3], y);
+    return true;
+}
+
 static void set_attrib(GLuint index, GLuint vbo)
 {
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
@@ -448,12 +492,25 @@ gd_status gdr_gl_render(gdr_gl *gl, const gdr_camera *cam, const gdr_gl_instance
     }
     glDisableVertexAttribArray(2);
     glVertexAttrib3f(2, 0, 0, 0);
+    /* The rectangle to resolve (the top comment): grown by what is drawn. */
+    double rect[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+    bool whole = gl->resolve_whole;
     for (int k = 0; k < n_inst; k++) {
         int s = inst[k].slot;
         if (s < 0 || s >= GDR_GL_MAX_MESHES || !gl->vbo_pos[s]) continue;
         mat4 model, mvp;
         memcpy(model, inst[k].model, sizeof model);
         glm_mat4_mul(vp, model, mvp);
+        /* The mesh's bounding cylinder: its rims as polygons of RIM_SIDES
+         * about the circles (corners at R / cos(pi / RIM_SIDES)), whose
+         * hull holds the cylinder and projects into their points' box. */
+        const float *cyl = gl->mesh_cyl[s];
+        double rc = cyl[0] / cos(M_PI / RIM_SIDES);
+        for (int c = 0; c < 2 * RIM_SIDES && !whole; c++) {
+            double a = 2 * M_PI * (c / 2) / RIM_SIDES;
+            float p[3] = {(float)(rc * cos(a) * (1 + 1e-6)), (float)(rc * sin(a) * (1 + 1e-6)), cyl[1 + (c & 1)]};
+            whole = !grow_rect(gl, mvp, p, rect);
+        }
         mat3 nmat;
         glm_mat4_pick3(model, nmat);   /* rigid motion: the rotation is its own normal matrix */
         /* A cut-away instance: clipped by its plane, culling off so that
@@ -491,6 +548,8 @@ gd_status gdr_gl_render(gdr_gl *gl, const gdr_camera *cam, const gdr_gl_instance
     if (overlay && overlay->n_vertices > 0) {
         mat4 id = GLM_MAT4_IDENTITY_INIT;
         mat3 id3 = GLM_MAT3_IDENTITY_INIT;
+        for (size_t v = 0; v < overlay->n_vertices && !whole; v++)
+            whole = !grow_rect(gl, vp, overlay->position + 3 * v, rect);
         for (int q = 0; q < 2; q++) {
             const program *P = &gl->prog[q];
             glUseProgram(P->id);
@@ -542,10 +601,26 @@ gd_status gdr_gl_render(gdr_gl *gl, const gdr_camera *cam, const gdr_gl_instance
         glDisableVertexAttribArray(2);
     }
     if (gl->samples) {   /* resolve into the OSMesa buffer */
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, gl->fbo);
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-        glBlitFramebuffer(0, 0, gl->width, gl->height, 0, 0, gl->width, gl->height,
-                          GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        int x0 = 0, y0 = 0, x1 = gl->width, y1 = gl->height;
+        if (!whole) {
+            /* 2 pixels beyond the projected points: a sample a pixel away
+             * from a vertex is never covered by its triangles, nor is one
+             * the rounding of float coordinates moves by less than that */
+            /* (clamped to the frame in double first: nothing drawn leaves
+             * the rectangle at +-infinity, and no cast may overflow) */
+            double W = gl->width, H = gl->height;
+            x0 = (int)fmin(fmax(floor(rect[0]) - 2, 0), W);
+            y0 = (int)fmin(fmax(floor(rect[1]) - 2, 0), H);
+            x1 = (int)fmin(fmax(ceil(rect[2]) + 2, 0), W);
+            y1 = (int)fmin(fmax(ceil(rect[3]) + 2, 0), H);
+            glBindFramebuffer(GL_FRAMEBUFFER, 0);
+            glClear(GL_COLOR_BUFFER_BIT);   /* the clear colour set above */
+        }
+        if (x1 > x0 && y1 > y0) {
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, gl->fbo);
+            glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+            glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        }
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
     }
     glFinish();

@@ -12,6 +12,7 @@
 #ifndef GDR_GL_FRAME_H
 #define GDR_GL_FRAME_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -23,11 +24,15 @@
 typedef struct gdr_gl gdr_gl;
 
 /* width x height output pixels; supersample 1..4 (s x s samples a pixel);
- * background RGB in [0, 1]. */
+ * background RGB in [0, 1]. With multisampling only the rectangle the
+ * frame's meshes and tubes can cover is resolved, the rest cleared to the
+ * background (the same bytes: gdr_gl_frame.c); resolve_whole resolves
+ * every pixel (for the tests that compare the two). */
 typedef struct {
     int width, height;
     int supersample;
     float background[3];
+    bool resolve_whole;
 } gdr_gl_config;
 
 /* On success *out is owned by the caller (gdr_gl_free). Fails with
