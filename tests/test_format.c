@@ -198,15 +198,30 @@ static void test_powers_of_ten(void **state)
         check_around(strtod(text, NULL), &t);
     }
     /* Every power of ten's neighbourhood is a near-miss of the exponent
-     * test; only 1e17..1e22 (exact doubles, inexact 10^k entries) may be
-     * left to snprintf, 6 values and their negatives at most. */
+     * (the binade's threshold, gd_format.c); the exact E leaves none of
+     * them to snprintf, 1e17..1e22 (exact doubles, inexact 10^k entries)
+     * included. */
     print_message("powers of ten: %lu values, %lu left to snprintf\n", t.checked, t.fallbacks);
-    assert_true(t.fallbacks <= 12);
-    /* The fallback is exercised: 1e17 sits on the band's edge. */
+    assert_int_equal(t.fallbacks, 0);
     char buf[GD_FORMAT_DOUBLE17_MAX + 1];
-    assert_int_equal(gd_format_double17_fast(1e17, buf), 0);
-    assert_int_equal(gd_format_double17(1e17, buf), 5);
+    assert_int_equal(gd_format_double17_fast(1e17, buf), 5);
     assert_string_equal(buf, "1e+17");
+}
+
+/* The fallback alone (snprintf, the point made '.') writes snprintf's
+ * text: no double is known to reach it through gd_format_double17, so it
+ * is checked directly. */
+static void test_fallback(void **state)
+{
+    (void)state;
+    static const double xs[] = {0.0, -0.0, 1e17, 1e22, 0x1p-25, -0.1, 1e-5, DBL_TRUE_MIN,
+                                -DBL_MAX, 562949953421312.125, 609855454.74462068};
+    for (size_t i = 0; i < sizeof xs / sizeof xs[0]; i++) {
+        char ref[64], buf[GD_FORMAT_DOUBLE17_MAX + 1];
+        snprintf(ref, sizeof ref, "%.17g", xs[i]);
+        assert_int_equal(gd_format_double17_fallback(xs[i], buf), strlen(ref));
+        assert_string_equal(buf, ref);
+    }
 }
 
 static void test_powers_of_two_and_subnormals(void **state)
@@ -270,6 +285,32 @@ static void test_ties(void **state)
     assert_true(ties >= 1000);
 }
 
+/* Every layout with every count of significant digits: texts of n = 1..17
+ * random digits (the last not 0) at exponents -330..310, read by strtod,
+ * so the point falls at every place of the fixed layouts (E = -4..16) and
+ * the trailing zeros of the 17 digits run from 0 to 16 in each. */
+static void test_digit_counts(void **state)
+{
+    (void)state;
+    tally t = {0};
+    for (int e = -330; e <= 310; e++)
+        for (int n = 1; n <= 17; n++)
+            for (int rep = 0; rep < (e >= -6 && e <= 18 ? 40 : 2); rep++) {
+                char text[48];
+                int len = 0;
+                text[len++] = (char)('1' + rng_next() % 9);
+                text[len++] = '.';
+                for (int i = 1; i < n; i++)
+                    text[len++] = (char)('0' + (i == n - 1 ? 1 + rng_next() % 9 : rng_next() % 10));
+                snprintf(text + len, sizeof text - (size_t)len, "e%d", e);
+                check(strtod(text, NULL), &t);
+                check(-strtod(text, NULL), &t);
+            }
+    print_message("digit counts: %lu values, %lu left to snprintf\n", t.checked, t.fallbacks);
+    assert_true(t.checked >= 50000);
+    assert_int_equal(t.fallbacks, 0);
+}
+
 static void test_random(void **state)
 {
     (void)state;
@@ -302,8 +343,10 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_known_texts),
         cmocka_unit_test(test_integers),
         cmocka_unit_test(test_powers_of_ten),
+        cmocka_unit_test(test_fallback),
         cmocka_unit_test(test_powers_of_two_and_subnormals),
         cmocka_unit_test(test_ties),
+        cmocka_unit_test(test_digit_counts),
         cmocka_unit_test(test_random),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -22,31 +22,31 @@
  * with them when nothing follows; the exponent has at least two digits.
  *
  * Fast path. x = M 2^b with M in [2^63, 2^64) (the 53-bit significand shifted
- * up; subnormals normalised the same way). Guess E from b and M's leading
- * bits (log10_estimate), take k = 16 - E
- * and the table entry 10^k = (P + theta) 2^q with P a 128-bit integer in
- * [2^127, 2^128) and theta in [0, 1) (P is the truncated value, exact for
- * 0 <= k <= 55). Then, exactly in integers,
- *     D := |x| 10^k = (M P + M theta) 2^(b+q),
+ * up; subnormals normalised the same way), l2 = b + 63 = floor(log2 |x|).
+ * E, before rounding, is exact from a table by l2: the binade [2^l2,
+ * 2^(l2+1)) holds at most one power of ten, 10^(E0+1) with E0 =
+ * floor(l2 log10 2), and E = E0 + (M >= ten_above), ten_above the least M
+ * at or above it (log2_table). So D := |x| 10^k lies in [1e16, 1e17) for
+ * k = 16 - E, and no retry is needed. With the table entry 10^k = (P +
+ * theta) 2^q, P a 128-bit integer in [2^127, 2^128) and theta in [0, 1) (P
+ * is the truncated value, exact for 0 <= k <= 55), exactly in integers,
+ *     D = (M P + M theta) 2^(b+q),
  * and with the 192-bit product M P = H 2^64 + L (H 128-bit, L 64-bit) and
  * t := -(b + q) - 64,
  *     D 2^t = H + (L + M theta) / 2^64,   0 <= (L + M theta)/2^64 < 2,
- * because L < 2^64 and M theta < 2^64. So D 2^t lies in [H, H + 2): the
- * integer part of D is N = H >> t or N + 1, and with F = H mod 2^t,
- *   - F <= 2^(t-1) - 2  gives D < N + 1/2 (R = N);
- *   - F >= 2^(t-1) + 1  gives N + 1/2 < D < N + 1 + 2^-t (R = N + 1);
- *   - F in {2^(t-1) - 1, 2^(t-1)}: D may be a tie or on either side of one:
- *     we do not decide, snprintf does (and the result is then exact by
- *     construction, being glibc's own).
- * The exponent: N >= 1e17 proves D >= 1e17 (E one too small: retry with
- * E + 1); N <= 1e16 - 2, or N = 1e16 - 1 with F <= 2^t - 2, proves D < 1e16
- * (E one too big: retry with E - 1); N = 1e16 - 1 with F = 2^t - 1 is within
- * the bound of 1e16 and goes to snprintf. N = 1e17 - 1 rounding up to 1e17
- * needs no care: it becomes R = 1e16 with E + 1, which is also what D just
- * above 1e17 gives at E + 1 (D/10 < 1e16 + 2^-t rounds down to 1e16).
+ * because L < 2^64 and M theta < 2^64. So D 2^t lies in [H, H + 2). As D
+ * is in [2^53.15, 2^56.48) and M P in [2^190, 2^192), t lies in [70, 74].
+ * Rounding: R = (H + 2^(t-1)) >> t, the nearest integer to H / 2^t, is
+ * the nearest to D unless D may sit on the other side of N + 1/2 (N =
+ * H >> t): with F = H mod 2^t, D 2^t in [H, H + 2) crosses (N + 1/2) 2^t
+ * only for F in {2^(t-1) - 1, 2^(t-1)}, i.e. the low t bits of
+ * H + 2^(t-1) are 2^t - 1 or 0. There we do not decide, snprintf does (and
+ * the result is then exact by construction, being glibc's own). R = 1e17
+ * (99999999999999999.5 and up) is written 1e16 at E + 1.
  * For 0 <= k <= 55, 5^k < 2^128 and the entry is exact (theta = 0): then
- * D 2^t = H + L/2^64 exactly and every case is decided, exact ties too (to
- * even: a tie is F = 2^(t-1) with L = 0). That is where all ties live: a
+ * D 2^t = H + L/2^64 exactly and every case is decided: an exact tie is
+ * F = 2^(t-1) with L = 0, where R = N + 1 goes to even. That is where all
+ * ties live: a
  * tie is a value with exactly 18 significant digits, the last a 5, so
  * x = n 2^-j with n odd and j >= 1, whose digits are those of n 5^j; 18 of
  * them need 5^j < 1e18, j <= 25, so x >= 2^-25 (E >= -8, k <= 24), and
@@ -54,17 +54,23 @@
  * has no fraction to tie on: below 2^53 it has at most 16 digits, above
  * it it is even.) Examples: 2^-25 =
  * 2.98023223876953125e-08, 2^49 + 1/8 = 562949953421312.125.
- * For D in [1e15, 1e18] t lies in [66, 79], so H >> t fits 64 bits and
- * 2^t is representable in 128 bits. The undecided band of the inexact
- * entries is 2 in 2^t of the fraction, about 1e-20 a number for random
- * values (none in 10^7 in test_format). The exact doubles 1e17..1e22, whose
- * 10^k entries are inexact, sit at its edge; 1e17 falls in it.
+ * The undecided band of the inexact entries is 2 in 2^t of the fraction,
+ * about 1e-21 a number for random values; no double is known to fall in
+ * it (none of 10^7 random values, the powers of ten and their neighbours
+ * in test_format). The exact doubles 1e17..1e22, whose 10^k entries are
+ * inexact, give F = 2^t - 1 or 2^t - 2 (D an integer approached from
+ * below), far from the band. (An earlier version guessed E from l2 and
+ * M's leading bits and retried when N left [1e16, 1e17); the exact E
+ * removed the retry and its branch, and 1e17, which sat on the retry
+ * test's edge, from the fallback.)
  *
- * The table. 10^k for k in [K_MIN, K_MAX] (every E a double can have, with
- * room for the retries), computed once, at first use, with a small
+ * The tables. 10^k for k in [K_MIN, K_MAX] (every k = 16 - E, and the
+ * powers of ten of every binade), computed once, at first use, with a small
  * schoolbook bignum: 5^k exactly, its top 128 bits for k >= 0, and
  * floor(2^(127+L) / 5^n) by binary long division for k = -n < 0 (L the bit
- * length of 5^n). About 1 ms once a process (gd_bench prints the figure);
+ * length of 5^n); ten_above of each binade from the entry of 10^(E0+1);
+ * the point's masks and the exponents' texts for the layout. About 1 ms
+ * once a process (gd_bench prints the figure);
  * generating the table at build time would need a generator program and a
  * custom command in CMake for a cost nobody sees.
  *
@@ -82,10 +88,13 @@
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdbool.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 __extension__ typedef unsigned __int128 u128;
 
-#define K_MIN (-300)           /* 10^-300: largest E is 308, k = 16 - E - retries */
+#define K_MIN (-324)           /* 10^-324: E0 of DBL_TRUE_MIN's binade (log2_table) */
 #define K_MAX 350              /* 10^350: smallest E is -324 (DBL_TRUE_MIN) */
 #define TEN16 UINT64_C(10000000000000000)
 #define TEN17 UINT64_C(100000000000000000)
@@ -95,9 +104,23 @@ __extension__ typedef unsigned __int128 u128;
 typedef struct {
     uint64_t hi, lo;
     int32_t q;
+    int32_t exact;             /* theta = 0 (0 <= k <= EXACT_K_MAX) */
 } pow10_entry;
 
 static pow10_entry pow10_table[K_MAX - K_MIN + 1];
+
+/* For each binade [2^l2, 2^(l2+1)) of the doubles (subnormals included):
+ * E0 = floor(l2 log10 2), and ten_above = ceil(10^(E0+1) 2^(63-l2)), the
+ * least M in [2^63, 2^64) with M 2^(l2-63) >= 10^(E0+1) (UINT64_MAX when
+ * 10^(E0+1) is beyond the binade). So E = E0 + (M >= ten_above). */
+#define L2_MIN (-1074)
+#define L2_MAX 1023
+typedef struct {
+    uint64_t ten_above;
+    int32_t e0;
+} log2_entry;
+
+static log2_entry log2_table[L2_MAX - L2_MIN + 1];
 /* pthread_once rather than C11's call_once: the same guarantee, and the
  * one ThreadSanitizer sees (glibc's call_once calls its pthread_once
  * internally, past TSan's interceptor, so every first use of the table
@@ -180,6 +203,8 @@ static void big_sub(big *a, const big *b, int n)
     assert(borrow == 0);
 }
 
+static void layout_init(void);
+
 static void pow10_init(void)
 {
     big five = {{1}};                       /* 5^n, n = 0, 1, ... */
@@ -219,28 +244,30 @@ static void pow10_init(void)
             e->q = -127 - len - n;
         }
     }
+    for (int k = K_MIN; k <= K_MAX; k++)
+        pow10_table[k - K_MIN].exact = k >= 0 && k <= EXACT_K_MAX;
+    for (int l2 = L2_MIN; l2 <= L2_MAX; l2++) {
+        /* l2 log10 2 is at least 1/2136 from an integer for 0 < |l2| <
+         * 2136 (the convergent 643/2136 of log10 2), far beyond the
+         * double product's error. */
+        const int e0 = (int)floor((double)l2 * 0.30102999566398119521);
+        const pow10_entry *at = &pow10_table[e0 - K_MIN], *up = &pow10_table[e0 + 1 - K_MIN];
+        assert(at->q + 127 <= l2 && up->q + 127 >= l2);   /* 10^E0 <= 2^l2 < 10^(E0+1) */
+        uint64_t ten_above = UINT64_MAX;
+        if (up->q + 127 == l2) {
+            /* 10^(E0+1) 2^(63-l2) = (P + theta) / 2^64: rounded up. */
+            const bool whole = up->exact && up->lo == 0;
+            ten_above = up->hi + (whole ? 0u : 1u);
+            if (ten_above == 0)
+                ten_above = UINT64_MAX;
+        }
+        log2_table[l2 - L2_MIN] = (log2_entry){ten_above, e0};
+    }
+    layout_init();
     atomic_store_explicit(&pow10_ready, true, memory_order_release);
 }
 
 /* ----------------------------------------------------------- the digits */
-
-static const char digit_pairs[] =
-    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-    "8081828384858687888990919293949596979899";
-
-/* floor(log10(M 2^b)) or one off either way, for M in [2^63, 2^64): log2 of
- * it taken as b + 63 + (M / 2^63 - 1) (linear in the significand, low by at
- * most 0.086), in 20-bit fixed point, times 315653 / 2^20 = log10 2 - 8e-7.
- * The estimate is off only within about 0.03 of a power of ten; the retry
- * loop corrects it there (with b + 63 alone it was off for 30 % of values). */
-static int log10_estimate(uint64_t m, int b)
-{
-    const int64_t l2 = (int64_t)(b + 63) * (INT64_C(1) << 20) + (int64_t)((m << 1) >> 44);
-    const int64_t v = l2 * 315653;
-    const int64_t one = INT64_C(1) << 40;
-    return (int)(v >= 0 ? v / one : -((-v + one - 1) / one));
-}
 
 /* The 8 decimal digits of v < 10^8 as 8 ASCII bytes in a word, the first
  * digit in the lowest byte (the order memcpy stores them on x86-64), built
@@ -259,69 +286,160 @@ static inline uint64_t digits8_word(uint32_t v)
     return x | UINT64_C(0x3030303030303030);
 }
 
+/* Digits 2..17 of R, the first in the lowest byte of w1 (memcpy's order on
+ * x86-64), and the number nd of them up to the last that is not '0'. */
+typedef struct {
+    uint64_t w1, w2;
+    int nd;
+} digits16;
+
+#if defined(__SSE2__)
+/* SSE2 (every x86-64 has it, so no -march): both 8-digit halves at once,
+ * in the 16-bit lanes, by the multiply-high sequence of the u64toa_sse2
+ * printer (Wojciech Mula's method, as in RapidJSON's itoa benchmarks):
+ * abcdefgh splits into abcd and efgh (x / 10^4 = x 0xd1b71759 >> 45 for
+ * x < 10^8), each is copied into four lanes times 4, and one multiply-high
+ * by 8389, 5243, 13108, 32768 then one by 2^7, 2^11, 2^13, 2^15 leaves a,
+ * ab, abc, abcd in them (x / 10^3, 10^2, 10 and 1 for x < 10^4); the lane
+ * less ten times its left neighbour is the digit. test_format checks every
+ * 16-digit group it makes against snprintf. */
+static inline digits16 make_digits16(uint64_t rest)
+{
+    const uint32_t a = (uint32_t)(rest / 100000000u), b = (uint32_t)(rest % 100000000u);
+    const __m128i v = _mm_set_epi64x((long long)b, (long long)a);
+    const __m128i q = _mm_srli_epi64(_mm_mul_epu32(v, _mm_set1_epi32((int)0xd1b71759u)), 45);
+    const __m128i r = _mm_sub_epi32(v, _mm_mul_epu32(q, _mm_set1_epi32(10000)));
+    const __m128i x = _mm_slli_epi64(_mm_or_si128(q, _mm_slli_epi64(r, 16)), 2);
+    const __m128i div = _mm_set_epi16(-32768, 13108, 5243, 8389, -32768, 13108, 5243, 8389);
+    const __m128i sh = _mm_set_epi16(-32768, 1 << 13, 1 << 11, 1 << 7,
+                                     -32768, 1 << 13, 1 << 11, 1 << 7);
+    const __m128i ten = _mm_set1_epi16(10);
+    __m128i h = _mm_unpacklo_epi16(x, x);
+    __m128i l = _mm_unpackhi_epi16(x, x);
+    h = _mm_mulhi_epu16(_mm_mulhi_epu16(_mm_unpacklo_epi32(h, h), div), sh);
+    l = _mm_mulhi_epu16(_mm_mulhi_epu16(_mm_unpacklo_epi32(l, l), div), sh);
+    h = _mm_sub_epi16(h, _mm_slli_epi64(_mm_mullo_epi16(h, ten), 16));
+    l = _mm_sub_epi16(l, _mm_slli_epi64(_mm_mullo_epi16(l, ten), 16));
+    const __m128i d = _mm_packus_epi16(h, l);
+    const unsigned nz = ~(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(d, _mm_setzero_si128()))
+                        & 0xffffu;
+    const __m128i text = _mm_add_epi8(d, _mm_set1_epi8('0'));
+    digits16 g;
+    g.w1 = (uint64_t)_mm_cvtsi128_si64(text);
+    g.w2 = (uint64_t)_mm_cvtsi128_si64(_mm_unpackhi_epi64(text, text));
+    g.nd = 31 - __builtin_clz((nz << 1) | 1u);   /* highest set bit + 1; 0 for none */
+    return g;
+}
+#else
+/* The 8 decimal digits of v < 10^8 as 8 ASCII bytes in a word, the first
+ * digit in the lowest byte, built in registers: v splits into two 4-digit
+ * halves in 32-bit lanes, each into two 2-digit quarters in 16-bit lanes,
+ * each into two digits in bytes; the divisions are products, exact for the
+ * lanes' ranges (x / 100 = (x 10486) >> 20 for x < 10^4, x / 10 =
+ * (x 103) >> 10 for x < 100), and no lane's product reaches the next
+ * lane's bits. */
+static inline uint64_t digits8_word(uint32_t v)
+{
+    uint64_t x = (uint64_t)(v / 10000u) | (uint64_t)(v % 10000u) << 32;
+    uint64_t hi = ((x * 10486u) >> 20) & UINT64_C(0x0000007F0000007F);
+    x = hi | (x - hi * 100u) << 16;
+    hi = ((x * 103u) >> 10) & UINT64_C(0x000F000F000F000F);
+    x = hi | (x - hi * 10u) << 8;
+    return x | UINT64_C(0x3030303030303030);
+}
+
+static inline digits16 make_digits16(uint64_t rest)
+{
+    digits16 g;
+    g.w1 = digits8_word((uint32_t)(rest / 100000000u));
+    g.w2 = digits8_word((uint32_t)(rest % 100000000u));
+    const uint64_t z1 = g.w1 ^ UINT64_C(0x3030303030303030);
+    const uint64_t z2 = g.w2 ^ UINT64_C(0x3030303030303030);
+    g.nd = z2 != 0 ? 16 - __builtin_clzll(z2) / 8 : z1 != 0 ? 8 - __builtin_clzll(z1) / 8 : 0;
+    return g;
+}
+#endif
+
+/* The fixed layout with E in [0, 16] writes digits 2..17 after the first
+ * as one 16-byte word, A (digit j + 2 at byte j) where the integer part
+ * goes and A one byte up (B) after the point: keep selects A's bytes
+ * 0 .. E - 1, dot is '.' at byte E, the rest is B's. */
+typedef struct {
+    u128 keep, rest, dot;
+} point_masks;
+static point_masks point_table[17];
+
+/* "e+XX", "e-XX" or "e-XXX" for E in [-324, 308] in the low bytes, the
+ * length in the top byte. */
+#define EXP_MIN (-324)
+#define EXP_MAX 308
+static uint64_t exp_table[EXP_MAX - EXP_MIN + 1];
+
+static void layout_init(void)
+{
+    for (int e = 0; e <= 16; e++) {
+        const u128 ones = ~(u128)0;
+        const u128 keep = e == 0 ? 0 : ones >> (128 - 8 * e);
+        const u128 dot_byte = e < 16 ? (u128)0xff << (8 * e) : 0;
+        point_table[e].keep = keep;
+        point_table[e].rest = ~(keep | dot_byte);
+        point_table[e].dot = e < 16 ? (u128)'.' << (8 * e) : 0;
+    }
+    for (int e = EXP_MIN; e <= EXP_MAX; e++) {
+        char text[8] = {0};
+        const int n = snprintf(text, sizeof text, "e%c%02d", e < 0 ? '-' : '+', e < 0 ? -e : e);
+        assert(n == 4 || n == 5);
+        uint64_t w = (uint64_t)n << 56;
+        for (int i = 0; i < n; i++)
+            w |= (uint64_t)(unsigned char)text[i] << (8 * i);
+        exp_table[e - EXP_MIN] = w;
+    }
+}
+
 /* Writes sign, R's 17 digits at exponent E in the %.17g layout into buf,
  * which has GD_FORMAT_DOUBLE17_ROOM bytes of room; returns the length.
- * Why this way: the digits are made in registers and stored with fixed-size
- * stores that may run past the text (at most 36 bytes from buf are
- * written), and nothing just stored is loaded back. The earlier version
- * composed the text in a local array and copied it out, and that copy's
- * 16-byte load of bytes just written by narrower stores cannot be served
- * from the store buffer: perf put a sixth of the formatter's time on that
- * one load. */
+ * Why this way: every byte is stored by a fixed-size store from registers,
+ * some past the text (at most 27 bytes from buf are written), whatever the
+ * point's place and the trailing zeros; the length is arithmetic. The only
+ * branches are the three layouts, which follow a column of response.csv
+ * (a branch on data, the point's place or the trailing zeros, mispredicts
+ * on every row). An earlier version composed the text in a local array
+ * and copied it out, and that copy's 16-byte load of bytes just written by
+ * narrower stores could not be served from the store buffer (perf put a
+ * sixth of the time on that load): nothing stored here is loaded back. */
 static inline size_t layout(char *buf, int negative, uint64_t r, int e)
 {
-    const uint64_t rest = r % TEN16;                  /* digits 2..17 */
-    const char d0 = (char)('0' + r / TEN16);
-    const uint64_t w1 = digits8_word((uint32_t)(rest / 100000000u));
-    const uint64_t w2 = digits8_word((uint32_t)(rest % 100000000u));
-    /* Trailing zeros: the zero digits are the bytes 0x30; the last digits
-     * are the highest bytes. */
-    const uint64_t z1 = w1 ^ UINT64_C(0x3030303030303030);
-    const uint64_t z2 = w2 ^ UINT64_C(0x3030303030303030);
-    const int nd = z2 != 0 ? 17 - __builtin_clzll(z2) / 8
-                   : z1 != 0 ? 9 - __builtin_clzll(z1) / 8 : 1;
-    const u128 d16 = (u128)w2 << 64 | w1;           /* digits 2..17 as bytes */
-
+    const uint64_t d0 = r / TEN16;
+    const digits16 g = make_digits16(r - d0 * TEN16);
+    const char c0 = (char)('0' + d0);
     char *p = buf;
     *p = '-';
     p += negative;
-    if (e < -4 || e >= 17) {
-        p[0] = d0;
-        p[1] = '.';
-        memcpy(p + 2, &w1, 8);
-        memcpy(p + 10, &w2, 8);
-        p += nd > 1 ? nd + 1 : 1;                 /* no point when nothing follows */
-        unsigned ae = (unsigned)(e < 0 ? -e : e);
-        p[0] = 'e';
-        p[1] = e < 0 ? '-' : '+';
-        p += 2;
-        if (ae >= 100) {
-            *p++ = (char)('0' + ae / 100u);
-            ae %= 100u;
-        }
-        memcpy(p, digit_pairs + 2 * ae, 2);
-        p += 2;
-    } else if (e >= 0) {
-        p[0] = d0;
-        memcpy(p + 1, &w1, 8);
-        memcpy(p + 9, &w2, 8);
-        if (nd > e + 1) {                         /* then e <= 15 */
-            /* The fraction, digits e + 2 .. 17, after the point. */
-            const u128 frac = d16 >> (8 * e);
-            const uint64_t f1 = (uint64_t)frac, f2 = (uint64_t)(frac >> 64);
-            p[e + 1] = '.';
-            memcpy(p + e + 2, &f1, 8);
-            memcpy(p + e + 10, &f2, 8);
-            p += nd + 1;
-        } else {
-            p += e + 1;
-        }
-    } else {
+    if ((unsigned)e <= 16u) {
+        const point_masks *pm = &point_table[e];
+        const u128 a = (u128)g.w2 << 64 | g.w1;
+        const u128 text = (a & pm->keep) | ((a << 8) & pm->rest) | pm->dot;
+        const uint64_t t1 = (uint64_t)text, t2 = (uint64_t)(text >> 64);
+        p[0] = c0;
+        memcpy(p + 1, &t1, 8);
+        memcpy(p + 9, &t2, 8);
+        p[17] = (char)(g.w2 >> 56);
+        p += g.nd > e ? g.nd + 2 : e + 1;         /* no point in an integer */
+    } else if (e >= -4 && e < 0) {
         memcpy(p, "0.000000", 8);                 /* "0." and -e - 1 zeros */
-        p[1 - e] = d0;
-        memcpy(p + 2 - e, &w1, 8);
-        memcpy(p + 10 - e, &w2, 8);
-        p += 1 - e + nd;
+        p[1 - e] = c0;
+        memcpy(p + 2 - e, &g.w1, 8);
+        memcpy(p + 10 - e, &g.w2, 8);
+        p += 2 - e + g.nd;
+    } else {
+        p[0] = c0;
+        p[1] = '.';
+        memcpy(p + 2, &g.w1, 8);
+        memcpy(p + 10, &g.w2, 8);
+        p += g.nd + 1 + (g.nd != 0);              /* no point when nothing follows */
+        const uint64_t w = exp_table[e - EXP_MIN];
+        memcpy(p, &w, 8);
+        p += w >> 56;
     }
     *p = '\0';
     return (size_t)(p - buf);
@@ -341,77 +459,52 @@ static size_t fast_room(double x, char *buf)
     const int negative = (int)(bits >> 63);
     const uint64_t frac = bits & ((UINT64_C(1) << 52) - 1);
     const int biased = (int)((bits >> 52) & 0x7ff);
-    if (biased == 0 && frac == 0) {
-        char *p = buf;
-        if (negative)
-            *p++ = '-';
-        *p++ = '0';
-        *p = '\0';
-        return (size_t)(p - buf);
+    uint64_t mn;                                  /* M in [2^63, 2^64) */
+    int l2;                                       /* floor(log2 |x|) */
+    if (biased != 0) {
+        mn = (frac | (UINT64_C(1) << 52)) << 11;
+        l2 = biased - 1023;
+    } else {
+        if (frac == 0) {
+            char *p = buf;
+            *p = '-';
+            p += negative;
+            memcpy(p, "0", 2);
+            return (size_t)(p + 1 - buf);
+        }
+        const int lz = __builtin_clzll(frac);
+        mn = frac << lz;
+        l2 = -1074 + 63 - lz;
     }
-    const uint64_t m = biased == 0 ? frac : frac | (UINT64_C(1) << 52);
-    const int e2 = biased == 0 ? -1074 : biased - 1075;
-    const int lz = __builtin_clzll(m);
-    const uint64_t mn = m << lz;                  /* M in [2^63, 2^64) */
-    const int b = e2 - lz;                        /* |x| = M 2^b */
-
-    int e = log10_estimate(mn, b);
-    for (int tries = 0; tries < 4; tries++) {
-        const int k = 16 - e;
-        if (k < K_MIN || k > K_MAX)
-            return 0;                             /* cannot happen for a double */
-        const pow10_entry *pe = &pow10_table[k - K_MIN];
-        const u128 lo = (u128)mn * pe->lo;
-        const u128 h = (u128)mn * pe->hi + (lo >> 64); /* < 2^128: see the top */
-        const int t = -(b + pe->q) - 64;
-        if (t < 66 || t > 79)
-            return 0;                             /* outside the proven range */
-        const u128 one = (u128)1 << t;
-        const uint64_t n = (uint64_t)(h >> t);
-        const u128 f = h & (one - 1);
-        if (n >= TEN17) {
-            e++;                                  /* D >= N >= 1e17 */
-            continue;
-        }
-        const u128 half = one >> 1;
-        uint64_t r;
-        if (k >= 0 && k <= EXACT_K_MAX) {
-            /* theta = 0: D 2^t = H + L/2^64 exactly, so decide everything. */
-            if (n < TEN16) {
-                e--;
-                continue;
-            }
-            if (f < half)
-                r = n;
-            else if (f > half || (uint64_t)lo != 0)
-                r = n + 1;
-            else
-                r = n + (n & 1u);                 /* an exact tie: to even */
-            if (r == TEN17) {
-                r = TEN16;
-                e++;
-            }
-            return layout(buf, negative, r, e);
-        }
-        if (n < TEN16 - 1 || (n == TEN16 - 1 && f + 2 <= one)) {
-            e--;                                  /* D < H/2^t + 2^(1-t) <= 1e16 */
-            continue;
-        }
-        if (n == TEN16 - 1)
-            return 0;                             /* within the bound of 1e16 */
-        if (f + 2 <= half)
-            r = n;
-        else if (f > half)
-            r = n + 1;
-        else
-            return 0;                             /* a tie, or too close to one */
-        if (r == TEN17) {
-            r = TEN16;
-            e++;
-        }
-        return layout(buf, negative, r, e);
+    /* E exactly: E0, or E0 + 1 from the power of ten inside the binade. */
+    const log2_entry *le = &log2_table[l2 - L2_MIN];
+    const int e = le->e0 + (mn >= le->ten_above);
+    const pow10_entry *pe = &pow10_table[16 - e - K_MIN];
+    /* D 2^t = H + (L + M theta)/2^64, t = s + 64 in [70, 74] (see the top). */
+    const u128 lo = (u128)mn * pe->lo;
+    const u128 h = (u128)mn * pe->hi + (uint64_t)(lo >> 64);
+    const uint64_t hh = (uint64_t)(h >> 64), hl = (uint64_t)h;
+    const int s = -l2 - pe->q - 65;
+    assert(s >= 6 && s <= 10);
+    /* R = (H + 2^(t-1)) >> t, without the 64-bit overflow of hh + 2^(s-1);
+     * fs:hl are the low t bits of H + 2^(t-1). */
+    uint64_t r = ((hh >> 1) + (UINT64_C(1) << (s - 2))) >> (s - 1);
+    const uint64_t mask = (UINT64_C(1) << s) - 1;
+    const uint64_t fs = (hh + (UINT64_C(1) << (s - 1))) & mask;
+    if (pe->exact) {
+        /* theta = 0: D 2^t = H + L/2^64 exactly; F = 2^(t-1), L = 0 is an
+         * exact tie, and R = N + 1 then goes to even. */
+        r &= ~(uint64_t)((fs | hl | (uint64_t)lo) == 0 ? 1u : 0u);
+    } else if ((fs | hl) == 0 || ((fs ^ mask) | ~hl) == 0) {
+        return 0;                                 /* F in {2^(t-1) - 1, 2^(t-1)} */
     }
-    return 0;
+    int ex = e;
+    if (r == TEN17) {
+        r = TEN16;                                /* 99999999999999999.5 and up */
+        ex++;
+    }
+    assert(r >= TEN16 && r < TEN17);
+    return layout(buf, negative, r, ex);
 }
 
 /* snprintf decides; it writes the locale's decimal point, the contract '.'.
@@ -433,6 +526,11 @@ static size_t by_snprintf(double x, char *buf)
     assert(len <= GD_FORMAT_DOUBLE17_MAX);
     memcpy(buf, tmp, len + 1);             /* the fallback writes only len + 1 bytes */
     return len;
+}
+
+size_t gd_format_double17_fallback(double x, char *buf)
+{
+    return by_snprintf(x, buf);
 }
 
 size_t gd_format_double17_fast(double x, char *buf)

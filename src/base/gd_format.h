@@ -41,4 +41,9 @@ size_t gd_format_double17_room(double x, char *buf);
  * which count how often that happens. */
 size_t gd_format_double17_fast(double x, char *buf);
 
+/* The fallback alone: snprintf's %.17g with the locale's point made '.',
+ * into buf of GD_FORMAT_DOUBLE17_MAX + 1 bytes; for test_format, since no
+ * double is known to take it (gd_format.c). */
+size_t gd_format_double17_fallback(double x, char *buf);
+
 #endif
