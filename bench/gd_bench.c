@@ -299,11 +299,12 @@ static double write_rows(const gd_response *r, FILE *f)
     return cpu_seconds() - t0;
 }
 
-/* The same rows with gd_format_double17, a row at a time into a buffer and
- * fwrite, as gd_output.c does; counts the numbers left to snprintf. */
+/* The same rows with gd_format_doubles17_room, a row at a time into a
+ * buffer and fwrite, as gd_output.c does; counts the numbers left to snprintf. */
 static double write_rows_fast(const gd_response *r, FILE *f, size_t *fallbacks)
 {
-    char line[(GD_SIGNAL_COUNT + 1) * (GD_FORMAT_DOUBLE17_MAX + 1) + GD_FORMAT_DOUBLE17_ROOM];
+    char line[GD_FORMAT_DOUBLES17_ROOM(GD_SIGNAL_COUNT + 1) + 1];
+    double cells[GD_SIGNAL_COUNT + 1];
     char probe[GD_FORMAT_DOUBLE17_MAX + 1];
     *fallbacks = 0;
     for (size_t i = 0; i < r->rows; i++) {
@@ -315,11 +316,10 @@ static double write_rows_fast(const gd_response *r, FILE *f, size_t *fallbacks)
     }
     const double t0 = cpu_seconds();
     for (size_t i = 0; i < r->rows; i++) {
-        size_t len = gd_format_double17_room(r->t_s[i], line);
-        for (int c = 0; c < GD_SIGNAL_COUNT; c++) {
-            line[len++] = ',';
-            len += gd_format_double17_room(r->signal[c][i], line + len);
-        }
+        cells[0] = r->t_s[i];
+        for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+            cells[c + 1] = r->signal[c][i];
+        size_t len = gd_format_doubles17_room(cells, GD_SIGNAL_COUNT + 1, line);
         line[len++] = '\n';
         fwrite(line, 1, len, f);
     }

@@ -10,7 +10,11 @@
  *     to even and are decided by the fast path itself (the proof in
  *     gd_format.c says all ties fall where the table is exact);
  *   - the fallback (the fast path's "cannot decide") is taken less often
- *     than 1 in 10^6 on random values, and gives the right text when taken.
+ *     than 1 in 10^6 on random values (no value of these sweeps takes it),
+ *     and gives snprintf's text (checked directly);
+ *   - every layout with 1..17 significant digits at every exponent;
+ *   - rows of 1..13 numbers (gd_format_doubles17_room) as snprintf's texts
+ *     joined by commas, nothing written past the room.
  * Sweeps: powers of ten 1e-320..1e308 and powers of two 2^-1074..2^1023
  * with both neighbours and both signs, subnormals, and random doubles:
  * raw bit patterns over all exponents and log-uniform values in the
@@ -311,6 +315,44 @@ static void test_digit_counts(void **state)
     assert_int_equal(t.fallbacks, 0);
 }
 
+/* gd_format_doubles17_room, the row writer's call: n = 1..13 numbers of
+ * every kind (random bits, the solver's ranges, zeros, powers of ten,
+ * ties) joined by commas, against snprintf's texts joined the same way,
+ * and nothing written past GD_FORMAT_DOUBLES17_ROOM(n). */
+static void test_rows(void **state)
+{
+    (void)state;
+    enum { MAX_N = 13 };
+    for (int rep = 0; rep < 20000; rep++) {
+        const size_t n = 1 + (size_t)(rep % MAX_N);
+        double x[MAX_N];
+        char want[MAX_N * 32] = "";
+        size_t want_len = 0;
+        for (size_t i = 0; i < n; i++) {
+            const uint64_t kind = rng_next() % 6;
+            double v = kind == 0   ? from_bits(rng_next())
+                       : kind == 1 ? 1e-9 * pow(1e12, rng_unit())
+                       : kind == 2 ? 0.0
+                       : kind == 3 ? pow(10.0, (double)(int)(rng_next() % 40) - 20.0)
+                       : kind == 4 ? ldexp((double)(rng_next() >> 40 | 1u), -25)
+                                   : (double)(rng_next() % 1000000);
+            if (!isfinite(v))
+                v = 1.5;
+            x[i] = rng_next() % 2 ? -v : v;
+            want_len += (size_t)snprintf(want + want_len, sizeof want - want_len, "%s%.17g",
+                                         i > 0 ? "," : "", x[i]);
+        }
+        char buf[GD_FORMAT_DOUBLES17_ROOM(MAX_N) + 8];
+        memset(buf, 'X', sizeof buf);
+        const size_t len = gd_format_doubles17_room(x, n, buf);
+        if (len != want_len || strcmp(buf, want) != 0)
+            fail_msg("row of %zu: wrote \"%s\" (%zu), snprintf writes \"%s\"", n, buf, len, want);
+        for (size_t i = GD_FORMAT_DOUBLES17_ROOM(n); i < sizeof buf; i++)
+            if (buf[i] != 'X')
+                fail_msg("row of %zu: wrote past GD_FORMAT_DOUBLES17_ROOM(n) bytes", n);
+    }
+}
+
 static void test_random(void **state)
 {
     (void)state;
@@ -347,6 +389,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_powers_of_two_and_subnormals),
         cmocka_unit_test(test_ties),
         cmocka_unit_test(test_digit_counts),
+        cmocka_unit_test(test_rows),
         cmocka_unit_test(test_random),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -286,14 +286,23 @@ static inline uint64_t digits8_word(uint32_t v)
     return x | UINT64_C(0x3030303030303030);
 }
 
-/* Digits 2..17 of R, the first in the lowest byte of w1 (memcpy's order on
- * x86-64), and the number nd of them up to the last that is not '0'. */
+/* The fixed layout with E in [0, 16] writes digits 2..17 after the first
+ * as one 16-byte word, A (digit j + 2 at byte j) where the integer part
+ * goes and A one byte up (B) after the point: keep selects A's bytes
+ * 0 .. E - 1, dot is '.' at byte E, the rest is B's. */
 typedef struct {
-    uint64_t w1, w2;
+    uint64_t keep[2], rest[2], dot[2];
+} point_masks;
+static point_masks point_table[17];
+
+#if defined(__SSE2__)
+/* Digits 2..17 of R as 16 ASCII bytes, the first in the lowest byte, and
+ * the number nd of them up to the last that is not '0'. */
+typedef struct {
+    __m128i text;
     int nd;
 } digits16;
 
-#if defined(__SSE2__)
 /* SSE2 (every x86-64 has it, so no -march): both 8-digit halves at once,
  * in the 16-bit lanes, by the multiply-high sequence of the u64toa_sse2
  * printer (Wojciech Mula's method, as in RapidJSON's itoa benchmarks):
@@ -323,14 +332,39 @@ static inline digits16 make_digits16(uint64_t rest)
     const __m128i d = _mm_packus_epi16(h, l);
     const unsigned nz = ~(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(d, _mm_setzero_si128()))
                         & 0xffffu;
-    const __m128i text = _mm_add_epi8(d, _mm_set1_epi8('0'));
     digits16 g;
-    g.w1 = (uint64_t)_mm_cvtsi128_si64(text);
-    g.w2 = (uint64_t)_mm_cvtsi128_si64(_mm_unpackhi_epi64(text, text));
+    g.text = _mm_add_epi8(d, _mm_set1_epi8('0'));
     g.nd = 31 - __builtin_clz((nz << 1) | 1u);   /* highest set bit + 1; 0 for none */
     return g;
 }
+
+static inline void store16(char *p, const digits16 *g)
+{
+    _mm_storeu_si128((__m128i *)(void *)p, g->text);
+}
+
+/* The 16 digits at p + 1 with the point after the first E: 17 bytes. */
+static inline void store16_point(char *p, const digits16 *g, int e)
+{
+    const point_masks *pm = &point_table[e];
+    const __m128i a = g->text;
+    const __m128i keep = _mm_loadu_si128((const __m128i *)(const void *)pm->keep);
+    const __m128i rest = _mm_loadu_si128((const __m128i *)(const void *)pm->rest);
+    const __m128i dot = _mm_loadu_si128((const __m128i *)(const void *)pm->dot);
+    const __m128i text = _mm_or_si128(_mm_or_si128(_mm_and_si128(a, keep),
+                                                   _mm_and_si128(_mm_slli_si128(a, 1), rest)),
+                                      dot);
+    _mm_storeu_si128((__m128i *)(void *)(p + 1), text);
+    p[17] = (char)(_mm_extract_epi16(a, 7) >> 8);
+}
 #else
+/* Digits 2..17 of R, the first in the lowest byte of w1 (memcpy's order on
+ * x86-64), and the number nd of them up to the last that is not '0'. */
+typedef struct {
+    uint64_t w1, w2;
+    int nd;
+} digits16;
+
 /* The 8 decimal digits of v < 10^8 as 8 ASCII bytes in a word, the first
  * digit in the lowest byte, built in registers: v splits into two 4-digit
  * halves in 32-bit lanes, each into two 2-digit quarters in 16-bit lanes,
@@ -358,16 +392,27 @@ static inline digits16 make_digits16(uint64_t rest)
     g.nd = z2 != 0 ? 16 - __builtin_clzll(z2) / 8 : z1 != 0 ? 8 - __builtin_clzll(z1) / 8 : 0;
     return g;
 }
-#endif
 
-/* The fixed layout with E in [0, 16] writes digits 2..17 after the first
- * as one 16-byte word, A (digit j + 2 at byte j) where the integer part
- * goes and A one byte up (B) after the point: keep selects A's bytes
- * 0 .. E - 1, dot is '.' at byte E, the rest is B's. */
-typedef struct {
-    u128 keep, rest, dot;
-} point_masks;
-static point_masks point_table[17];
+static inline void store16(char *p, const digits16 *g)
+{
+    memcpy(p, &g->w1, 8);
+    memcpy(p + 8, &g->w2, 8);
+}
+
+static inline void store16_point(char *p, const digits16 *g, int e)
+{
+    const point_masks *pm = &point_table[e];
+    const u128 keep = (u128)pm->keep[1] << 64 | pm->keep[0];
+    const u128 rest = (u128)pm->rest[1] << 64 | pm->rest[0];
+    const u128 dot = (u128)pm->dot[1] << 64 | pm->dot[0];
+    const u128 a = (u128)g->w2 << 64 | g->w1;
+    const u128 text = (a & keep) | ((a << 8) & rest) | dot;
+    const uint64_t t1 = (uint64_t)text, t2 = (uint64_t)(text >> 64);
+    memcpy(p + 1, &t1, 8);
+    memcpy(p + 9, &t2, 8);
+    p[17] = (char)(g->w2 >> 56);
+}
+#endif
 
 /* "e+XX", "e-XX" or "e-XXX" for E in [-324, 308] in the low bytes, the
  * length in the top byte. */
@@ -381,9 +426,10 @@ static void layout_init(void)
         const u128 ones = ~(u128)0;
         const u128 keep = e == 0 ? 0 : ones >> (128 - 8 * e);
         const u128 dot_byte = e < 16 ? (u128)0xff << (8 * e) : 0;
-        point_table[e].keep = keep;
-        point_table[e].rest = ~(keep | dot_byte);
-        point_table[e].dot = e < 16 ? (u128)'.' << (8 * e) : 0;
+        const u128 rest = ~(keep | dot_byte), dot = e < 16 ? (u128)'.' << (8 * e) : 0;
+        point_table[e] = (point_masks){{(uint64_t)keep, (uint64_t)(keep >> 64)},
+                                       {(uint64_t)rest, (uint64_t)(rest >> 64)},
+                                       {(uint64_t)dot, (uint64_t)(dot >> 64)}};
     }
     for (int e = EXP_MIN; e <= EXP_MAX; e++) {
         char text[8] = {0};
@@ -416,26 +462,18 @@ static inline size_t layout(char *buf, int negative, uint64_t r, int e)
     *p = '-';
     p += negative;
     if ((unsigned)e <= 16u) {
-        const point_masks *pm = &point_table[e];
-        const u128 a = (u128)g.w2 << 64 | g.w1;
-        const u128 text = (a & pm->keep) | ((a << 8) & pm->rest) | pm->dot;
-        const uint64_t t1 = (uint64_t)text, t2 = (uint64_t)(text >> 64);
         p[0] = c0;
-        memcpy(p + 1, &t1, 8);
-        memcpy(p + 9, &t2, 8);
-        p[17] = (char)(g.w2 >> 56);
+        store16_point(p, &g, e);
         p += g.nd > e ? g.nd + 2 : e + 1;         /* no point in an integer */
     } else if (e >= -4 && e < 0) {
         memcpy(p, "0.000000", 8);                 /* "0." and -e - 1 zeros */
         p[1 - e] = c0;
-        memcpy(p + 2 - e, &g.w1, 8);
-        memcpy(p + 10 - e, &g.w2, 8);
+        store16(p + 2 - e, &g);
         p += 2 - e + g.nd;
     } else {
         p[0] = c0;
         p[1] = '.';
-        memcpy(p + 2, &g.w1, 8);
-        memcpy(p + 10, &g.w2, 8);
+        store16(p + 2, &g);
         p += g.nd + 1 + (g.nd != 0);              /* no point when nothing follows */
         const uint64_t w = exp_table[e - EXP_MIN];
         memcpy(p, &w, 8);
@@ -447,12 +485,18 @@ static inline size_t layout(char *buf, int negative, uint64_t r, int e)
 
 /* ------------------------------------------------------------ public API */
 
-/* The fast path into buf of GD_FORMAT_DOUBLE17_ROOM bytes; 0 when undecided. */
-static size_t fast_room(double x, char *buf)
+static void ensure_tables(void)
 {
-    assert(isfinite(x) && buf != NULL);
     if (!atomic_load_explicit(&pow10_ready, memory_order_acquire))
         pthread_once(&pow10_once, pow10_init);
+}
+
+/* The fast path into buf of GD_FORMAT_DOUBLE17_ROOM bytes; 0 when undecided.
+ * The tables must exist (ensure_tables). Inlined into each caller: the
+ * row writer's loop keeps its constants in registers across numbers. */
+static inline __attribute__((always_inline)) size_t fast_room(double x, char *buf)
+{
+    assert(isfinite(x) && buf != NULL);
 
     uint64_t bits;
     memcpy(&bits, &x, sizeof bits);
@@ -484,8 +528,7 @@ static size_t fast_room(double x, char *buf)
     const u128 lo = (u128)mn * pe->lo;
     const u128 h = (u128)mn * pe->hi + (uint64_t)(lo >> 64);
     const uint64_t hh = (uint64_t)(h >> 64), hl = (uint64_t)h;
-    const int s = -l2 - pe->q - 65;
-    assert(s >= 6 && s <= 10);
+    const int s = -l2 - pe->q - 65;               /* in [6, 10]: see the top */
     /* R = (H + 2^(t-1)) >> t, without the 64-bit overflow of hh + 2^(s-1);
      * fs:hl are the low t bits of H + 2^(t-1). */
     uint64_t r = ((hh >> 1) + (UINT64_C(1) << (s - 2))) >> (s - 1);
@@ -503,7 +546,6 @@ static size_t fast_room(double x, char *buf)
         r = TEN16;                                /* 99999999999999999.5 and up */
         ex++;
     }
-    assert(r >= TEN16 && r < TEN17);
     return layout(buf, negative, r, ex);
 }
 
@@ -535,6 +577,7 @@ size_t gd_format_double17_fallback(double x, char *buf)
 
 size_t gd_format_double17_fast(double x, char *buf)
 {
+    ensure_tables();
     char out[GD_FORMAT_DOUBLE17_ROOM];
     const size_t len = fast_room(x, out);
     if (len > 0)
@@ -550,6 +593,23 @@ size_t gd_format_double17(double x, char *buf)
 
 size_t gd_format_double17_room(double x, char *buf)
 {
+    ensure_tables();
     size_t len = fast_room(x, buf);
     return len > 0 ? len : by_snprintf(x, buf);
+}
+
+size_t gd_format_doubles17_room(const double *x, size_t n, char *buf)
+{
+    assert(x != NULL && n > 0);
+    ensure_tables();
+    char *p = buf;
+    for (size_t i = 0; i < n; i++) {
+        size_t len = fast_room(x[i], p);
+        if (len == 0)
+            len = by_snprintf(x[i], p);
+        p += len;
+        *p++ = ',';                               /* the last one is taken back */
+    }
+    *--p = '\0';
+    return (size_t)(p - buf);
 }

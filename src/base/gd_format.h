@@ -34,6 +34,13 @@ size_t gd_format_double17(double x, char *buf);
  * array (gd_format.c says why that copy is slow). */
 size_t gd_format_double17_room(double x, char *buf);
 
+/* x[0], ..., x[n - 1] (n >= 1, all finite) as %.17g separated by commas,
+ * NUL-terminated, into buf with GD_FORMAT_DOUBLES17_ROOM(n) bytes of room,
+ * any of which may be written; returns the length. One call a row of
+ * response.csv: the fast path is inlined in the loop. */
+#define GD_FORMAT_DOUBLES17_ROOM(n) ((size_t)(n) * (GD_FORMAT_DOUBLE17_MAX + 1) + GD_FORMAT_DOUBLE17_ROOM)
+size_t gd_format_doubles17_room(const double *x, size_t n, char *buf);
+
 /* The fast path alone: as gd_format_double17, but returns 0 and leaves buf
  * unspecified where the 128-bit product cannot decide the rounding (ties,
  * and values within the error bound of a rounding boundary); those are the

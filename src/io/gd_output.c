@@ -286,6 +286,8 @@ static gd_status stage_summary(const char *path, const gd_model *m, const gd_sum
  * number's formatting may write past its text. */
 _Static_assert(NUM_MAX >= GD_FORMAT_DOUBLE17_ROOM, "room for gd_format_double17_room");
 #define ROW_MAX ((size_t)(GD_SIGNAL_COUNT + 2) * (NUM_MAX + 1) + 1)   /* with te_m */
+_Static_assert(ROW_MAX >= GD_FORMAT_DOUBLES17_ROOM(GD_SIGNAL_COUNT + 2) + 1,
+               "room for gd_format_doubles17_room and the newline");
 
 static gd_status not_finite_cell(const gd_output_csv *w, size_t row, double t,
                                  const char *column, double v, gd_error *err)
@@ -353,19 +355,16 @@ gd_status gd_output_csv_row_te(gd_output_csv *w, size_t row, double t, const dou
             return not_finite_cell(w, row, t, column_names[c], signal[c], err);
     if (w->te && !isfinite(te_m))
         return not_finite_cell(w, row, t, "te_m", te_m, err);
-    /* gd_format_double17_room: ROW_MAX leaves every number NUM_MAX + 1 >=
-     * GD_FORMAT_DOUBLE17_ROOM bytes of room past its start. */
+    /* One call for the row (the formatter's loop inlines its fast path);
+     * ROW_MAX leaves it GD_FORMAT_DOUBLES17_ROOM of the row's numbers. */
+    double cells[GD_SIGNAL_COUNT + 2];
+    cells[0] = t;
+    memcpy(cells + 1, signal, sizeof(double) * GD_SIGNAL_COUNT);
+    cells[GD_SIGNAL_COUNT + 1] = te_m;
     char *buf = w->buf;
     size_t used = w->used;
-    used += gd_format_double17_room(t, buf + used);
-    for (int c = 0; c < GD_SIGNAL_COUNT; c++) {
-        buf[used++] = ',';
-        used += gd_format_double17_room(signal[c], buf + used);
-    }
-    if (w->te) {
-        buf[used++] = ',';
-        used += gd_format_double17_room(te_m, buf + used);
-    }
+    used += gd_format_doubles17_room(cells, (size_t)GD_SIGNAL_COUNT + 1 + (w->te ? 1 : 0),
+                                     buf + used);
     buf[used++] = '\n';
     w->used = used;
     return GD_OK;
