@@ -35,7 +35,10 @@
  * t := -(b + q) - 64,
  *     D 2^t = H + (L + M theta) / 2^64,   0 <= (L + M theta)/2^64 < 2,
  * because L < 2^64 and M theta < 2^64. So D 2^t lies in [H, H + 2). As D
- * is in [2^53.15, 2^56.48) and M P in [2^190, 2^192), t lies in [70, 74].
+ * is in [2^53.15, 2^56.48) and M P in [2^190, 2^192), t lies in [70, 74];
+ * M has at most 53 significant bits, so M >> (t - 70) is exact, and the
+ * product is made with it: then t = 70 for every x (the same bounds hold
+ * for that M), and the rounding below takes constant shifts.
  * Rounding: R = (H + 2^(t-1)) >> t, the nearest integer to H / 2^t, is
  * the nearest to D unless D may sit on the other side of N + 1/2 (N =
  * H >> t): with F = H mod 2^t, D 2^t in [H, H + 2) crosses (N + 1/2) 2^t
@@ -315,7 +318,9 @@ typedef struct {
 static inline digits16 make_digits16(uint64_t rest)
 {
     const uint32_t a = (uint32_t)(rest / 100000000u), b = (uint32_t)(rest % 100000000u);
-    const __m128i v = _mm_set_epi64x((long long)b, (long long)a);
+    /* Two moves and an unpack: _mm_set_epi64x went through the stack. */
+    const __m128i v = _mm_unpacklo_epi64(_mm_cvtsi64_si128((long long)a),
+                                         _mm_cvtsi64_si128((long long)b));
     const __m128i q = _mm_srli_epi64(_mm_mul_epu32(v, _mm_set1_epi32((int)0xd1b71759u)), 45);
     const __m128i r = _mm_sub_epi32(v, _mm_mul_epu32(q, _mm_set1_epi32(10000)));
     const __m128i x = _mm_slli_epi64(_mm_or_si128(q, _mm_slli_epi64(r, 16)), 2);
@@ -496,7 +501,6 @@ static void ensure_tables(void)
  * row writer's loop keeps its constants in registers across numbers. */
 static inline __attribute__((always_inline)) size_t fast_room(double x, char *buf)
 {
-    assert(isfinite(x) && buf != NULL);
 
     uint64_t bits;
     memcpy(&bits, &x, sizeof bits);
@@ -524,22 +528,23 @@ static inline __attribute__((always_inline)) size_t fast_room(double x, char *bu
     const log2_entry *le = &log2_table[l2 - L2_MIN];
     const int e = le->e0 + (mn >= le->ten_above);
     const pow10_entry *pe = &pow10_table[16 - e - K_MIN];
-    /* D 2^t = H + (L + M theta)/2^64, t = s + 64 in [70, 74] (see the top). */
-    const u128 lo = (u128)mn * pe->lo;
-    const u128 h = (u128)mn * pe->hi + (uint64_t)(lo >> 64);
+    /* t = -(b + q) - 64 is in [70, 74] (see the top); M's low 11 bits are
+     * zero, so M >> (t - 70) is exact and gives t = 70 whatever x:
+     * D 2^70 = H + (L + M theta)/2^64 for that M. */
+    const uint64_t m70 = mn >> (-l2 - pe->q - 71);
+    const u128 lo = (u128)m70 * pe->lo;
+    const u128 h = (u128)m70 * pe->hi + (uint64_t)(lo >> 64);
     const uint64_t hh = (uint64_t)(h >> 64), hl = (uint64_t)h;
-    const int s = -l2 - pe->q - 65;               /* in [6, 10]: see the top */
-    /* R = (H + 2^(t-1)) >> t, without the 64-bit overflow of hh + 2^(s-1);
-     * fs:hl are the low t bits of H + 2^(t-1). */
-    uint64_t r = ((hh >> 1) + (UINT64_C(1) << (s - 2))) >> (s - 1);
-    const uint64_t mask = (UINT64_C(1) << s) - 1;
-    const uint64_t fs = (hh + (UINT64_C(1) << (s - 1))) & mask;
+    /* R = (H + 2^69) >> 70 (N < 2^57, so hh + 2^5 does not overflow); fs:hl
+     * are the low 70 bits of H + 2^69. */
+    uint64_t r = (hh + 32u) >> 6;
+    const uint64_t fs = (hh + 32u) & 63u;
     if (pe->exact) {
-        /* theta = 0: D 2^t = H + L/2^64 exactly; F = 2^(t-1), L = 0 is an
+        /* theta = 0: D 2^70 = H + L/2^64 exactly; F = 2^69, L = 0 is an
          * exact tie, and R = N + 1 then goes to even. */
         r &= ~(uint64_t)((fs | hl | (uint64_t)lo) == 0 ? 1u : 0u);
-    } else if ((fs | hl) == 0 || ((fs ^ mask) | ~hl) == 0) {
-        return 0;                                 /* F in {2^(t-1) - 1, 2^(t-1)} */
+    } else if ((fs | hl) == 0 || ((fs ^ 63u) | ~hl) == 0) {
+        return 0;                                 /* F in {2^69 - 1, 2^69} */
     }
     int ex = e;
     if (r == TEN17) {
@@ -577,6 +582,7 @@ size_t gd_format_double17_fallback(double x, char *buf)
 
 size_t gd_format_double17_fast(double x, char *buf)
 {
+    assert(isfinite(x) && buf != NULL);
     ensure_tables();
     char out[GD_FORMAT_DOUBLE17_ROOM];
     const size_t len = fast_room(x, out);
@@ -593,6 +599,7 @@ size_t gd_format_double17(double x, char *buf)
 
 size_t gd_format_double17_room(double x, char *buf)
 {
+    assert(isfinite(x) && buf != NULL);
     ensure_tables();
     size_t len = fast_room(x, buf);
     return len > 0 ? len : by_snprintf(x, buf);
