@@ -458,11 +458,9 @@ static void layout_init(void)
  * and copied it out, and that copy's 16-byte load of bytes just written by
  * narrower stores could not be served from the store buffer (perf put a
  * sixth of the time on that load): nothing stored here is loaded back. */
-static inline size_t layout(char *buf, int negative, uint64_t r, int e)
+static inline size_t place(char *buf, int negative, char c0, const digits16 *gp, int e)
 {
-    const uint64_t d0 = r / TEN16;
-    const digits16 g = make_digits16(r - d0 * TEN16);
-    const char c0 = (char)('0' + d0);
+    const digits16 g = *gp;
     char *p = buf;
     *p = '-';
     p += negative;
@@ -488,6 +486,21 @@ static inline size_t layout(char *buf, int negative, uint64_t r, int e)
     return (size_t)(p - buf);
 }
 
+/* R's first digit as a character, and its other 16 digits. */
+static inline char split_digits(uint64_t r, digits16 *g)
+{
+    const uint64_t d0 = r / TEN16;
+    *g = make_digits16(r - d0 * TEN16);
+    return (char)('0' + d0);
+}
+
+static inline size_t layout(char *buf, int negative, uint64_t r, int e)
+{
+    digits16 g;
+    const char c0 = split_digits(r, &g);
+    return place(buf, negative, c0, &g, e);
+}
+
 /* ------------------------------------------------------------ public API */
 
 static void ensure_tables(void)
@@ -496,15 +509,14 @@ static void ensure_tables(void)
         pthread_once(&pow10_once, pow10_init);
 }
 
-/* The fast path into buf of GD_FORMAT_DOUBLE17_ROOM bytes; 0 when undecided.
- * The tables must exist (ensure_tables). Inlined into each caller: the
- * row writer's loop keeps its constants in registers across numbers. */
-static inline __attribute__((always_inline)) size_t fast_room(double x, char *buf)
-{
+/* What the fast path decides for x: DECIDED with R in [1e16, 1e17) and E
+ * (after rounding) in *r, *e; ZERO for 0 and -0; UNDECIDED for snprintf.
+ * The tables must exist (ensure_tables). */
+enum { DECIDED, ZERO, UNDECIDED };
 
-    uint64_t bits;
-    memcpy(&bits, &x, sizeof bits);
-    const int negative = (int)(bits >> 63);
+static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t *r_out,
+                                                        int *e_out)
+{
     const uint64_t frac = bits & ((UINT64_C(1) << 52) - 1);
     const int biased = (int)((bits >> 52) & 0x7ff);
     uint64_t mn;                                  /* M in [2^63, 2^64) */
@@ -513,13 +525,8 @@ static inline __attribute__((always_inline)) size_t fast_room(double x, char *bu
         mn = (frac | (UINT64_C(1) << 52)) << 11;
         l2 = biased - 1023;
     } else {
-        if (frac == 0) {
-            char *p = buf;
-            *p = '-';
-            p += negative;
-            memcpy(p, "0", 2);
-            return (size_t)(p + 1 - buf);
-        }
+        if (frac == 0)
+            return ZERO;
         const int lz = __builtin_clzll(frac);
         mn = frac << lz;
         l2 = -1074 + 63 - lz;
@@ -544,15 +551,34 @@ static inline __attribute__((always_inline)) size_t fast_room(double x, char *bu
          * exact tie, and R = N + 1 then goes to even. */
         r &= ~(uint64_t)((fs | hl | (uint64_t)lo) == 0 ? 1u : 0u);
     } else if ((fs | hl) == 0 || ((fs ^ 63u) | ~hl) == 0) {
-        return 0;                                 /* F in {2^69 - 1, 2^69} */
+        return UNDECIDED;                         /* F in {2^69 - 1, 2^69} */
     }
-    int ex = e;
-    if (r == TEN17) {
-        r = TEN16;                                /* 99999999999999999.5 and up */
-        ex++;
-    }
-    return layout(buf, negative, r, ex);
+    const int carry = r == TEN17;                 /* 99999999999999999.5 and up */
+    *r_out = carry ? TEN16 : r;
+    *e_out = e + carry;
+    return DECIDED;
 }
+
+/* The fast path into buf of GD_FORMAT_DOUBLE17_ROOM bytes; 0 when undecided. */
+static inline size_t fast_room(double x, char *buf)
+{
+    uint64_t bits, r;
+    int e;
+    memcpy(&bits, &x, sizeof bits);
+    const int negative = (int)(bits >> 63);
+    const int st = decide(bits, &r, &e);
+    if (st == DECIDED)
+        return layout(buf, negative, r, e);
+    if (st == UNDECIDED)
+        return 0;
+    char *p = buf;
+    *p = '-';
+    p += negative;
+    memcpy(p, "0", 2);
+    return (size_t)(p + 1 - buf);
+}
+
+
 
 /* snprintf decides; it writes the locale's decimal point, the contract '.'.
  * buf has GD_FORMAT_DOUBLE17_MAX + 1 bytes of room at least. */
@@ -605,17 +631,52 @@ size_t gd_format_double17_room(double x, char *buf)
     return len > 0 ? len : by_snprintf(x, buf);
 }
 
+/* In three passes over up to ROW_CHUNK numbers: decide every R and E,
+ * make every number's digits, then place them. Each number's chain (the
+ * table loads, the products, the divisions, the SIMD digits, the length)
+ * is some 60 cycles of latency and 130 instructions, so one number after
+ * another in a single loop kept hardly two in the out-of-order window;
+ * the passes' iterations are independent, and the core overlaps them
+ * (17.9 -> see the README's Speed section). */
+#define ROW_CHUNK 16
+
 size_t gd_format_doubles17_room(const double *x, size_t n, char *buf)
 {
     assert(x != NULL && n > 0);
     ensure_tables();
     char *p = buf;
-    for (size_t i = 0; i < n; i++) {
-        size_t len = fast_room(x[i], p);
-        if (len == 0)
-            len = by_snprintf(x[i], p);
-        p += len;
-        *p++ = ',';                               /* the last one is taken back */
+    for (size_t at = 0; at < n; at += ROW_CHUNK) {
+        const size_t m = n - at < ROW_CHUNK ? n - at : ROW_CHUNK;
+        uint64_t r[ROW_CHUNK];
+        int e[ROW_CHUNK], st[ROW_CHUNK];
+        for (size_t i = 0; i < m; i++) {
+            uint64_t bits;                        /* no array of these: GCC copied */
+            memcpy(&bits, &x[at + i], sizeof bits);   /* it with rep movsq */
+            r[i] = TEN16;                         /* digits made for every i */
+            e[i] = 0;
+            st[i] = decide(bits, &r[i], &e[i]);
+        }
+        digits16 g[ROW_CHUNK];
+        char c0[ROW_CHUNK];
+        for (size_t i = 0; i < m; i++)
+            c0[i] = split_digits(r[i], &g[i]);
+        for (size_t i = 0; i < m; i++) {
+            uint64_t bits;
+            memcpy(&bits, &x[at + i], sizeof bits);
+            const int negative = (int)(bits >> 63);
+            size_t len;
+            if (st[i] == DECIDED) {
+                len = place(p, negative, c0[i], &g[i], e[i]);
+            } else if (st[i] == ZERO) {
+                p[0] = '-';
+                p[negative] = '0';
+                len = 1 + (size_t)negative;
+            } else {
+                len = by_snprintf(x[at + i], p);
+            }
+            p += len;
+            *p++ = ',';                           /* the last one is taken back */
+        }
     }
     *--p = '\0';
     return (size_t)(p - buf);
