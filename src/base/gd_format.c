@@ -91,7 +91,7 @@
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdbool.h>
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(GD_FORMAT_SCALAR)
 #include <emmintrin.h>
 #endif
 
@@ -272,23 +272,6 @@ static void pow10_init(void)
 
 /* ----------------------------------------------------------- the digits */
 
-/* The 8 decimal digits of v < 10^8 as 8 ASCII bytes in a word, the first
- * digit in the lowest byte (the order memcpy stores them on x86-64), built
- * in registers: v splits into two 4-digit halves in 32-bit lanes, each
- * into two 2-digit quarters in 16-bit lanes, each into two digits in bytes;
- * the divisions are products, exact for the lanes' ranges (x / 100 =
- * (x 10486) >> 20 for x < 10^4, x / 10 = (x 103) >> 10 for x < 100), and no
- * lane's product reaches the next lane's bits. */
-static inline uint64_t digits8_word(uint32_t v)
-{
-    uint64_t x = (uint64_t)(v / 10000u) | (uint64_t)(v % 10000u) << 32;
-    uint64_t hi = ((x * 10486u) >> 20) & UINT64_C(0x0000007F0000007F);
-    x = hi | (x - hi * 100u) << 16;
-    hi = ((x * 103u) >> 10) & UINT64_C(0x000F000F000F000F);
-    x = hi | (x - hi * 10u) << 8;
-    return x | UINT64_C(0x3030303030303030);
-}
-
 /* The fixed layout with E in [0, 16] writes digits 2..17 after the first
  * as one 16-byte word, A (digit j + 2 at byte j) where the integer part
  * goes and A one byte up (B) after the point: keep selects A's bytes
@@ -298,7 +281,7 @@ typedef struct {
 } point_masks;
 static point_masks point_table[17];
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(GD_FORMAT_SCALAR)
 /* Digits 2..17 of R as 16 ASCII bytes, the first in the lowest byte, and
  * the number nd of them up to the last that is not '0'. */
 typedef struct {
@@ -335,11 +318,13 @@ static inline digits16 make_digits16(uint64_t rest)
     h = _mm_sub_epi16(h, _mm_slli_epi64(_mm_mullo_epi16(h, ten), 16));
     l = _mm_sub_epi16(l, _mm_slli_epi64(_mm_mullo_epi16(l, ten), 16));
     const __m128i d = _mm_packus_epi16(h, l);
-    const unsigned nz = ~(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(d, _mm_setzero_si128()))
-                        & 0xffffu;
+    /* zero: bit j for a digit j that is 0. nd is the highest bit of
+     * (~zero << 1 | 1) over 17 bits, 0 when every digit is 0; 31 ^ clz is
+     * one bsr. */
+    const unsigned zero = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(d, _mm_setzero_si128()));
     digits16 g;
     g.text = _mm_add_epi8(d, _mm_set1_epi8('0'));
-    g.nd = 31 - __builtin_clz((nz << 1) | 1u);   /* highest set bit + 1; 0 for none */
+    g.nd = 31 ^ __builtin_clz((zero << 1) ^ 0x1ffffu);
     return g;
 }
 
@@ -363,7 +348,9 @@ static inline void store16_point(char *p, const digits16 *g, int e)
     p[17] = (char)(_mm_extract_epi16(a, 7) >> 8);
 }
 #else
-/* Digits 2..17 of R, the first in the lowest byte of w1 (memcpy's order on
+/* Without SSE2 (or built with -DGD_FORMAT_SCALAR, which is how this path
+ * was checked: test_format passes on it too).
+ * Digits 2..17 of R, the first in the lowest byte of w1 (memcpy's order on
  * x86-64), and the number nd of them up to the last that is not '0'. */
 typedef struct {
     uint64_t w1, w2;
@@ -521,6 +508,8 @@ static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t 
     const int biased = (int)((bits >> 52) & 0x7ff);
     uint64_t mn;                                  /* M in [2^63, 2^64) */
     int l2;                                       /* floor(log2 |x|) */
+    *r_out = TEN16;                               /* harmless digits when not DECIDED */
+    *e_out = 0;
     if (biased != 0) {
         mn = (frac | (UINT64_C(1) << 52)) << 11;
         l2 = biased - 1023;
@@ -652,8 +641,6 @@ size_t gd_format_doubles17_room(const double *x, size_t n, char *buf)
         for (size_t i = 0; i < m; i++) {
             uint64_t bits;                        /* no array of these: GCC copied */
             memcpy(&bits, &x[at + i], sizeof bits);   /* it with rep movsq */
-            r[i] = TEN16;                         /* digits made for every i */
-            e[i] = 0;
             st[i] = decide(bits, &r[i], &e[i]);
         }
         digits16 g[ROW_CHUNK];
