@@ -8,7 +8,8 @@
  * layout, so a shortest-round-trip printer would change the files. Debian
  * 12's float-to-text libraries besides glibc (libdouble-conversion-dev,
  * libdragonbox-dev, libfmt-dev) are C++, and geardyn is C17 throughout.
- * The README's Speed section gives the measured gain (about seven times).
+ * The README's Speed section gives the measured gain (some twenty times
+ * in response.csv's rows).
  *
  * What glibc writes. Its printf is exact: it rounds the exact binary value
  * of x to 17 significant digits, to nearest, ties to even (under the default
@@ -296,8 +297,9 @@ typedef struct {
  * x < 10^8), each is copied into four lanes times 4, and one multiply-high
  * by 8389, 5243, 13108, 32768 then one by 2^7, 2^11, 2^13, 2^15 leaves a,
  * ab, abc, abcd in them (x / 10^3, 10^2, 10 and 1 for x < 10^4); the lane
- * less ten times its left neighbour is the digit. test_format checks every
- * 16-digit group it makes against snprintf. */
+ * less ten times its left neighbour is the digit. Checked once for every
+ * one of the 10^8 values of each half, digits and nd (a throwaway program,
+ * not in the suite); test_format compares the texts with snprintf's. */
 static inline digits16 make_digits16(uint64_t rest)
 {
     const uint32_t a = (uint32_t)(rest / 100000000u), b = (uint32_t)(rest % 100000000u);
@@ -626,7 +628,7 @@ size_t gd_format_double17_room(double x, char *buf)
  * is some 60 cycles of latency and 130 instructions, so one number after
  * another in a single loop kept hardly two in the out-of-order window;
  * the passes' iterations are independent, and the core overlaps them
- * (17.9 -> see the README's Speed section). */
+ * (17.9 -> 15.7 ns a number on response.csv's values, thread CPU time). */
 #define ROW_CHUNK 16
 
 size_t gd_format_doubles17_room(const double *x, size_t n, char *buf)

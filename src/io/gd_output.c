@@ -5,13 +5,14 @@
  * Numbers. The JSON files go through gd_json_stage_file (gd_json.h): every
  * number is the shortest of %.15g, %.16g, %.17g that reads back to the same
  * bits, and a NaN or Inf is refused, naming the key. response.csv uses
- * %.17g as the contract says, written by gd_format_double17 (gd_format.c),
+ * %.17g as the contract says, written by gd_format.c's formatter,
  * which gives snprintf's exact bytes at a tenth of its cost and always a
  * '.' for the point. glibc's printf is correctly rounded, so both are
  * deterministic.
  *
- * Speed. response.csv is formatted into one 1 MiB buffer with
- * gd_format_double17 and written with fwrite in blocks of about that size;
+ * Speed. response.csv is formatted into one 1 MiB buffer, a row at a time
+ * with one gd_format_doubles17_room call (which overlaps the row's numbers,
+ * gd_format.c), and written with fwrite in blocks of about that size;
  * there is no stdio call per number. The same writer takes rows one at a
  * time (gd_output_csv_*), so the pipeline streams them as they are solved
  * and never holds more than the buffer.
