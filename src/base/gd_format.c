@@ -300,9 +300,8 @@ typedef struct {
  * less ten times its left neighbour is the digit. Checked once for every
  * one of the 10^8 values of each half, digits and nd (a throwaway program,
  * not in the suite); test_format compares the texts with snprintf's. */
-static inline digits16 make_digits16(uint64_t rest)
+static inline digits16 make_digits16(uint32_t a, uint32_t b)
 {
-    const uint32_t a = (uint32_t)(rest / 100000000u), b = (uint32_t)(rest % 100000000u);
     /* Two moves and an unpack: _mm_set_epi64x went through the stack. */
     const __m128i v = _mm_unpacklo_epi64(_mm_cvtsi64_si128((long long)a),
                                          _mm_cvtsi64_si128((long long)b));
@@ -376,11 +375,11 @@ static inline uint64_t digits8_word(uint32_t v)
     return x | UINT64_C(0x3030303030303030);
 }
 
-static inline digits16 make_digits16(uint64_t rest)
+static inline digits16 make_digits16(uint32_t a, uint32_t b)
 {
     digits16 g;
-    g.w1 = digits8_word((uint32_t)(rest / 100000000u));
-    g.w2 = digits8_word((uint32_t)(rest % 100000000u));
+    g.w1 = digits8_word(a);
+    g.w2 = digits8_word(b);
     const uint64_t z1 = g.w1 ^ UINT64_C(0x3030303030303030);
     const uint64_t z2 = g.w2 ^ UINT64_C(0x3030303030303030);
     g.nd = z2 != 0 ? 16 - __builtin_clzll(z2) / 8 : z1 != 0 ? 8 - __builtin_clzll(z1) / 8 : 0;
@@ -478,8 +477,12 @@ static inline size_t place(char *buf, int negative, char c0, const digits16 *gp,
 /* R's first digit as a character, and its other 16 digits. */
 static inline char split_digits(uint64_t r, digits16 *g)
 {
-    const uint64_t d0 = r / TEN16;
-    *g = make_digits16(r - d0 * TEN16);
+    /* r / 10^8 first, then the 9-digit quotient in 32 bits: a shorter
+     * chain than r / 10^16 and then the rest / 10^8. */
+    const uint64_t q = r / 100000000u;            /* < 10^9 + 1 */
+    const uint32_t b = (uint32_t)(r - q * 100000000u);
+    const uint32_t d0 = (uint32_t)q / 100000000u;
+    *g = make_digits16((uint32_t)q - d0 * 100000000u, b);
     return (char)('0' + d0);
 }
 
