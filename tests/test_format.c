@@ -10,7 +10,11 @@
  *     to even and are decided by the fast path itself (the proof in
  *     gd_format.c says all ties fall where the table is exact);
  *   - the fallback (the fast path's "cannot decide") is taken less often
- *     than 1 in 10^6 on random values, and gives the right text when taken.
+ *     than 1 in 10^6 on random values (no value of these sweeps takes it),
+ *     and gives snprintf's text (checked directly);
+ *   - every layout with 1..17 significant digits at every exponent;
+ *   - rows of 1..13 numbers (gd_format_doubles17_room) as snprintf's texts
+ *     joined by commas, nothing written past the room.
  * Sweeps: powers of ten 1e-320..1e308 and powers of two 2^-1074..2^1023
  * with both neighbours and both signs, subnormals, and random doubles:
  * raw bit patterns over all exponents and log-uniform values in the
@@ -198,15 +202,30 @@ static void test_powers_of_ten(void **state)
         check_around(strtod(text, NULL), &t);
     }
     /* Every power of ten's neighbourhood is a near-miss of the exponent
-     * test; only 1e17..1e22 (exact doubles, inexact 10^k entries) may be
-     * left to snprintf, 6 values and their negatives at most. */
+     * (the binade's threshold, gd_format.c); the exact E leaves none of
+     * them to snprintf, 1e17..1e22 (exact doubles, inexact 10^k entries)
+     * included. */
     print_message("powers of ten: %lu values, %lu left to snprintf\n", t.checked, t.fallbacks);
-    assert_true(t.fallbacks <= 12);
-    /* The fallback is exercised: 1e17 sits on the band's edge. */
+    assert_int_equal(t.fallbacks, 0);
     char buf[GD_FORMAT_DOUBLE17_MAX + 1];
-    assert_int_equal(gd_format_double17_fast(1e17, buf), 0);
-    assert_int_equal(gd_format_double17(1e17, buf), 5);
+    assert_int_equal(gd_format_double17_fast(1e17, buf), 5);
     assert_string_equal(buf, "1e+17");
+}
+
+/* The fallback alone (snprintf, the point made '.') writes snprintf's
+ * text: no double is known to reach it through gd_format_double17, so it
+ * is checked directly. */
+static void test_fallback(void **state)
+{
+    (void)state;
+    static const double xs[] = {0.0, -0.0, 1e17, 1e22, 0x1p-25, -0.1, 1e-5, DBL_TRUE_MIN,
+                                -DBL_MAX, 562949953421312.125, 609855454.74462068};
+    for (size_t i = 0; i < sizeof xs / sizeof xs[0]; i++) {
+        char ref[64], buf[GD_FORMAT_DOUBLE17_MAX + 1];
+        snprintf(ref, sizeof ref, "%.17g", xs[i]);
+        assert_int_equal(gd_format_double17_fallback(xs[i], buf), strlen(ref));
+        assert_string_equal(buf, ref);
+    }
 }
 
 static void test_powers_of_two_and_subnormals(void **state)
@@ -270,6 +289,70 @@ static void test_ties(void **state)
     assert_true(ties >= 1000);
 }
 
+/* Every layout with every count of significant digits: texts of n = 1..17
+ * random digits (the last not 0) at exponents -330..310, read by strtod,
+ * so the point falls at every place of the fixed layouts (E = -4..16) and
+ * the trailing zeros of the 17 digits run from 0 to 16 in each. */
+static void test_digit_counts(void **state)
+{
+    (void)state;
+    tally t = {0};
+    for (int e = -330; e <= 310; e++)
+        for (int n = 1; n <= 17; n++)
+            for (int rep = 0; rep < (e >= -6 && e <= 18 ? 40 : 2); rep++) {
+                char text[48];
+                int len = 0;
+                text[len++] = (char)('1' + rng_next() % 9);
+                text[len++] = '.';
+                for (int i = 1; i < n; i++)
+                    text[len++] = (char)('0' + (i == n - 1 ? 1 + rng_next() % 9 : rng_next() % 10));
+                snprintf(text + len, sizeof text - (size_t)len, "e%d", e);
+                check(strtod(text, NULL), &t);
+                check(-strtod(text, NULL), &t);
+            }
+    print_message("digit counts: %lu values, %lu left to snprintf\n", t.checked, t.fallbacks);
+    assert_true(t.checked >= 50000);
+    assert_int_equal(t.fallbacks, 0);
+}
+
+/* gd_format_doubles17_room, the row writer's call: n = 1..13 numbers of
+ * every kind (random bits, the solver's ranges, zeros, powers of ten,
+ * ties) joined by commas, against snprintf's texts joined the same way,
+ * and nothing written past GD_FORMAT_DOUBLES17_ROOM(n). */
+static void test_rows(void **state)
+{
+    (void)state;
+    enum { MAX_N = 13 };
+    for (int rep = 0; rep < 20000; rep++) {
+        const size_t n = 1 + (size_t)(rep % MAX_N);
+        double x[MAX_N];
+        char want[MAX_N * 32] = "";
+        size_t want_len = 0;
+        for (size_t i = 0; i < n; i++) {
+            const uint64_t kind = rng_next() % 6;
+            double v = kind == 0   ? from_bits(rng_next())
+                       : kind == 1 ? 1e-9 * pow(1e12, rng_unit())
+                       : kind == 2 ? 0.0
+                       : kind == 3 ? pow(10.0, (double)(int)(rng_next() % 40) - 20.0)
+                       : kind == 4 ? ldexp((double)(rng_next() >> 40 | 1u), -25)
+                                   : (double)(rng_next() % 1000000);
+            if (!isfinite(v))
+                v = 1.5;
+            x[i] = rng_next() % 2 ? -v : v;
+            want_len += (size_t)snprintf(want + want_len, sizeof want - want_len, "%s%.17g",
+                                         i > 0 ? "," : "", x[i]);
+        }
+        char buf[GD_FORMAT_DOUBLES17_ROOM(MAX_N) + 8];
+        memset(buf, 'X', sizeof buf);
+        const size_t len = gd_format_doubles17_room(x, n, buf);
+        if (len != want_len || strcmp(buf, want) != 0)
+            fail_msg("row of %zu: wrote \"%s\" (%zu), snprintf writes \"%s\"", n, buf, len, want);
+        for (size_t i = GD_FORMAT_DOUBLES17_ROOM(n); i < sizeof buf; i++)
+            if (buf[i] != 'X')
+                fail_msg("row of %zu: wrote past GD_FORMAT_DOUBLES17_ROOM(n) bytes", n);
+    }
+}
+
 static void test_random(void **state)
 {
     (void)state;
@@ -302,8 +385,11 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_known_texts),
         cmocka_unit_test(test_integers),
         cmocka_unit_test(test_powers_of_ten),
+        cmocka_unit_test(test_fallback),
         cmocka_unit_test(test_powers_of_two_and_subnormals),
         cmocka_unit_test(test_ties),
+        cmocka_unit_test(test_digit_counts),
+        cmocka_unit_test(test_rows),
         cmocka_unit_test(test_random),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

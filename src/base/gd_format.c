@@ -8,7 +8,8 @@
  * layout, so a shortest-round-trip printer would change the files. Debian
  * 12's float-to-text libraries besides glibc (libdouble-conversion-dev,
  * libdragonbox-dev, libfmt-dev) are C++, and geardyn is C17 throughout.
- * The README's Speed section gives the measured gain (about seven times).
+ * The README's Speed section gives the measured gain (some twenty times
+ * in response.csv's rows).
  *
  * What glibc writes. Its printf is exact: it rounds the exact binary value
  * of x to 17 significant digits, to nearest, ties to even (under the default
@@ -22,31 +23,34 @@
  * with them when nothing follows; the exponent has at least two digits.
  *
  * Fast path. x = M 2^b with M in [2^63, 2^64) (the 53-bit significand shifted
- * up; subnormals normalised the same way). Guess E from b and M's leading
- * bits (log10_estimate), take k = 16 - E
- * and the table entry 10^k = (P + theta) 2^q with P a 128-bit integer in
- * [2^127, 2^128) and theta in [0, 1) (P is the truncated value, exact for
- * 0 <= k <= 55). Then, exactly in integers,
- *     D := |x| 10^k = (M P + M theta) 2^(b+q),
+ * up; subnormals normalised the same way), l2 = b + 63 = floor(log2 |x|).
+ * E, before rounding, is exact from a table by l2: the binade [2^l2,
+ * 2^(l2+1)) holds at most one power of ten, 10^(E0+1) with E0 =
+ * floor(l2 log10 2), and E = E0 + (M >= ten_above), ten_above the least M
+ * at or above it (log2_table). So D := |x| 10^k lies in [1e16, 1e17) for
+ * k = 16 - E, and no retry is needed. With the table entry 10^k = (P +
+ * theta) 2^q, P a 128-bit integer in [2^127, 2^128) and theta in [0, 1) (P
+ * is the truncated value, exact for 0 <= k <= 55), exactly in integers,
+ *     D = (M P + M theta) 2^(b+q),
  * and with the 192-bit product M P = H 2^64 + L (H 128-bit, L 64-bit) and
  * t := -(b + q) - 64,
  *     D 2^t = H + (L + M theta) / 2^64,   0 <= (L + M theta)/2^64 < 2,
- * because L < 2^64 and M theta < 2^64. So D 2^t lies in [H, H + 2): the
- * integer part of D is N = H >> t or N + 1, and with F = H mod 2^t,
- *   - F <= 2^(t-1) - 2  gives D < N + 1/2 (R = N);
- *   - F >= 2^(t-1) + 1  gives N + 1/2 < D < N + 1 + 2^-t (R = N + 1);
- *   - F in {2^(t-1) - 1, 2^(t-1)}: D may be a tie or on either side of one:
- *     we do not decide, snprintf does (and the result is then exact by
- *     construction, being glibc's own).
- * The exponent: N >= 1e17 proves D >= 1e17 (E one too small: retry with
- * E + 1); N <= 1e16 - 2, or N = 1e16 - 1 with F <= 2^t - 2, proves D < 1e16
- * (E one too big: retry with E - 1); N = 1e16 - 1 with F = 2^t - 1 is within
- * the bound of 1e16 and goes to snprintf. N = 1e17 - 1 rounding up to 1e17
- * needs no care: it becomes R = 1e16 with E + 1, which is also what D just
- * above 1e17 gives at E + 1 (D/10 < 1e16 + 2^-t rounds down to 1e16).
+ * because L < 2^64 and M theta < 2^64. So D 2^t lies in [H, H + 2). As D
+ * is in [2^53.15, 2^56.48) and M P in [2^190, 2^192), t lies in [70, 74];
+ * M has at most 53 significant bits, so M >> (t - 70) is exact, and the
+ * product is made with it: then t = 70 for every x (the same bounds hold
+ * for that M), and the rounding below takes constant shifts.
+ * Rounding: R = (H + 2^(t-1)) >> t, the nearest integer to H / 2^t, is
+ * the nearest to D unless D may sit on the other side of N + 1/2 (N =
+ * H >> t): with F = H mod 2^t, D 2^t in [H, H + 2) crosses (N + 1/2) 2^t
+ * only for F in {2^(t-1) - 1, 2^(t-1)}, i.e. the low t bits of
+ * H + 2^(t-1) are 2^t - 1 or 0. There we do not decide, snprintf does (and
+ * the result is then exact by construction, being glibc's own). R = 1e17
+ * (99999999999999999.5 and up) is written 1e16 at E + 1.
  * For 0 <= k <= 55, 5^k < 2^128 and the entry is exact (theta = 0): then
- * D 2^t = H + L/2^64 exactly and every case is decided, exact ties too (to
- * even: a tie is F = 2^(t-1) with L = 0). That is where all ties live: a
+ * D 2^t = H + L/2^64 exactly and every case is decided: an exact tie is
+ * F = 2^(t-1) with L = 0, where R = N + 1 goes to even. That is where all
+ * ties live: a
  * tie is a value with exactly 18 significant digits, the last a 5, so
  * x = n 2^-j with n odd and j >= 1, whose digits are those of n 5^j; 18 of
  * them need 5^j < 1e18, j <= 25, so x >= 2^-25 (E >= -8, k <= 24), and
@@ -54,17 +58,23 @@
  * has no fraction to tie on: below 2^53 it has at most 16 digits, above
  * it it is even.) Examples: 2^-25 =
  * 2.98023223876953125e-08, 2^49 + 1/8 = 562949953421312.125.
- * For D in [1e15, 1e18] t lies in [66, 79], so H >> t fits 64 bits and
- * 2^t is representable in 128 bits. The undecided band of the inexact
- * entries is 2 in 2^t of the fraction, about 1e-20 a number for random
- * values (none in 10^7 in test_format). The exact doubles 1e17..1e22, whose
- * 10^k entries are inexact, sit at its edge; 1e17 falls in it.
+ * The undecided band of the inexact entries is 2 in 2^t of the fraction,
+ * about 1e-21 a number for random values; no double is known to fall in
+ * it (none of 10^7 random values, the powers of ten and their neighbours
+ * in test_format). The exact doubles 1e17..1e22, whose 10^k entries are
+ * inexact, give F = 2^t - 1 or 2^t - 2 (D an integer approached from
+ * below), far from the band. (An earlier version guessed E from l2 and
+ * M's leading bits and retried when N left [1e16, 1e17); the exact E
+ * removed the retry and its branch, and 1e17, which sat on the retry
+ * test's edge, from the fallback.)
  *
- * The table. 10^k for k in [K_MIN, K_MAX] (every E a double can have, with
- * room for the retries), computed once, at first use, with a small
+ * The tables. 10^k for k in [K_MIN, K_MAX] (every k = 16 - E, and the
+ * powers of ten of every binade), computed once, at first use, with a small
  * schoolbook bignum: 5^k exactly, its top 128 bits for k >= 0, and
  * floor(2^(127+L) / 5^n) by binary long division for k = -n < 0 (L the bit
- * length of 5^n). About 1 ms once a process (gd_bench prints the figure);
+ * length of 5^n); ten_above of each binade from the entry of 10^(E0+1);
+ * the point's masks and the exponents' texts for the layout. About 1 ms
+ * once a process (gd_bench prints the figure);
  * generating the table at build time would need a generator program and a
  * custom command in CMake for a cost nobody sees.
  *
@@ -82,10 +92,13 @@
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdbool.h>
+#if defined(__SSE2__) && !defined(GD_FORMAT_SCALAR)
+#include <emmintrin.h>
+#endif
 
 __extension__ typedef unsigned __int128 u128;
 
-#define K_MIN (-300)           /* 10^-300: largest E is 308, k = 16 - E - retries */
+#define K_MIN (-324)           /* 10^-324: E0 of DBL_TRUE_MIN's binade (log2_table) */
 #define K_MAX 350              /* 10^350: smallest E is -324 (DBL_TRUE_MIN) */
 #define TEN16 UINT64_C(10000000000000000)
 #define TEN17 UINT64_C(100000000000000000)
@@ -95,9 +108,23 @@ __extension__ typedef unsigned __int128 u128;
 typedef struct {
     uint64_t hi, lo;
     int32_t q;
+    int32_t exact;             /* theta = 0 (0 <= k <= EXACT_K_MAX) */
 } pow10_entry;
 
 static pow10_entry pow10_table[K_MAX - K_MIN + 1];
+
+/* For each binade [2^l2, 2^(l2+1)) of the doubles (subnormals included):
+ * E0 = floor(l2 log10 2), and ten_above = ceil(10^(E0+1) 2^(63-l2)), the
+ * least M in [2^63, 2^64) with M 2^(l2-63) >= 10^(E0+1) (UINT64_MAX when
+ * 10^(E0+1) is beyond the binade). So E = E0 + (M >= ten_above). */
+#define L2_MIN (-1074)
+#define L2_MAX 1023
+typedef struct {
+    uint64_t ten_above;
+    int32_t e0;
+} log2_entry;
+
+static log2_entry log2_table[L2_MAX - L2_MIN + 1];
 /* pthread_once rather than C11's call_once: the same guarantee, and the
  * one ThreadSanitizer sees (glibc's call_once calls its pthread_once
  * internally, past TSan's interceptor, so every first use of the table
@@ -180,6 +207,8 @@ static void big_sub(big *a, const big *b, int n)
     assert(borrow == 0);
 }
 
+static void layout_init(void);
+
 static void pow10_init(void)
 {
     big five = {{1}};                       /* 5^n, n = 0, 1, ... */
@@ -219,36 +248,123 @@ static void pow10_init(void)
             e->q = -127 - len - n;
         }
     }
+    for (int k = K_MIN; k <= K_MAX; k++)
+        pow10_table[k - K_MIN].exact = k >= 0 && k <= EXACT_K_MAX;
+    for (int l2 = L2_MIN; l2 <= L2_MAX; l2++) {
+        /* l2 log10 2 is at least 1/2136 from an integer for 0 < |l2| <
+         * 2136 (the convergent 643/2136 of log10 2), far beyond the
+         * double product's error. */
+        const int e0 = (int)floor((double)l2 * 0.30102999566398119521);
+        const pow10_entry *at = &pow10_table[e0 - K_MIN], *up = &pow10_table[e0 + 1 - K_MIN];
+        assert(at->q + 127 <= l2 && up->q + 127 >= l2);   /* 10^E0 <= 2^l2 < 10^(E0+1) */
+        uint64_t ten_above = UINT64_MAX;
+        if (up->q + 127 == l2) {
+            /* 10^(E0+1) 2^(63-l2) = (P + theta) / 2^64: rounded up. */
+            const bool whole = up->exact && up->lo == 0;
+            ten_above = up->hi + (whole ? 0u : 1u);
+            if (ten_above == 0)
+                ten_above = UINT64_MAX;
+        }
+        log2_table[l2 - L2_MIN] = (log2_entry){ten_above, e0};
+    }
+    layout_init();
     atomic_store_explicit(&pow10_ready, true, memory_order_release);
 }
 
 /* ----------------------------------------------------------- the digits */
 
-static const char digit_pairs[] =
-    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-    "8081828384858687888990919293949596979899";
+/* The fixed layout with E in [0, 16] writes digits 2..17 after the first
+ * as one 16-byte word, A (digit j + 2 at byte j) where the integer part
+ * goes and A one byte up (B) after the point: keep selects A's bytes
+ * 0 .. E - 1, dot is '.' at byte E, the rest is B's. */
+typedef struct {
+    uint64_t keep[2], rest[2], dot[2];
+} point_masks;
+static point_masks point_table[17];
 
-/* floor(log10(M 2^b)) or one off either way, for M in [2^63, 2^64): log2 of
- * it taken as b + 63 + (M / 2^63 - 1) (linear in the significand, low by at
- * most 0.086), in 20-bit fixed point, times 315653 / 2^20 = log10 2 - 8e-7.
- * The estimate is off only within about 0.03 of a power of ten; the retry
- * loop corrects it there (with b + 63 alone it was off for 30 % of values). */
-static int log10_estimate(uint64_t m, int b)
+#if defined(__SSE2__) && !defined(GD_FORMAT_SCALAR)
+/* Digits 2..17 of R as 16 ASCII bytes, the first in the lowest byte, and
+ * the number nd of them up to the last that is not '0'. */
+typedef struct {
+    __m128i text;
+    int nd;
+} digits16;
+
+/* SSE2 (every x86-64 has it, so no -march): both 8-digit halves at once,
+ * in the 16-bit lanes, by the multiply-high sequence of the u64toa_sse2
+ * printer (Wojciech Mula's method, as in RapidJSON's itoa benchmarks):
+ * abcdefgh splits into abcd and efgh (x / 10^4 = x 0xd1b71759 >> 45 for
+ * x < 10^8), each is copied into four lanes times 4, and one multiply-high
+ * by 8389, 5243, 13108, 32768 then one by 2^7, 2^11, 2^13, 2^15 leaves a,
+ * ab, abc, abcd in them (x / 10^3, 10^2, 10 and 1 for x < 10^4); the lane
+ * less ten times its left neighbour is the digit. Checked once for every
+ * one of the 10^8 values of each half, digits and nd (a throwaway program,
+ * not in the suite); test_format compares the texts with snprintf's. */
+static inline digits16 make_digits16(uint32_t a, uint32_t b)
 {
-    const int64_t l2 = (int64_t)(b + 63) * (INT64_C(1) << 20) + (int64_t)((m << 1) >> 44);
-    const int64_t v = l2 * 315653;
-    const int64_t one = INT64_C(1) << 40;
-    return (int)(v >= 0 ? v / one : -((-v + one - 1) / one));
+    /* Two moves and an unpack: _mm_set_epi64x went through the stack. */
+    const __m128i v = _mm_unpacklo_epi64(_mm_cvtsi64_si128((long long)a),
+                                         _mm_cvtsi64_si128((long long)b));
+    const __m128i q = _mm_srli_epi64(_mm_mul_epu32(v, _mm_set1_epi32((int)0xd1b71759u)), 45);
+    const __m128i r = _mm_sub_epi32(v, _mm_mul_epu32(q, _mm_set1_epi32(10000)));
+    const __m128i x = _mm_slli_epi64(_mm_or_si128(q, _mm_slli_epi64(r, 16)), 2);
+    const __m128i div = _mm_set_epi16(-32768, 13108, 5243, 8389, -32768, 13108, 5243, 8389);
+    const __m128i sh = _mm_set_epi16(-32768, 1 << 13, 1 << 11, 1 << 7,
+                                     -32768, 1 << 13, 1 << 11, 1 << 7);
+    const __m128i ten = _mm_set1_epi16(10);
+    __m128i h = _mm_unpacklo_epi16(x, x);
+    __m128i l = _mm_unpackhi_epi16(x, x);
+    h = _mm_mulhi_epu16(_mm_mulhi_epu16(_mm_unpacklo_epi32(h, h), div), sh);
+    l = _mm_mulhi_epu16(_mm_mulhi_epu16(_mm_unpacklo_epi32(l, l), div), sh);
+    h = _mm_sub_epi16(h, _mm_slli_epi64(_mm_mullo_epi16(h, ten), 16));
+    l = _mm_sub_epi16(l, _mm_slli_epi64(_mm_mullo_epi16(l, ten), 16));
+    const __m128i d = _mm_packus_epi16(h, l);
+    /* zero: bit j for a digit j that is 0. nd is the highest bit of
+     * (~zero << 1 | 1) over 17 bits, 0 when every digit is 0; 31 ^ clz is
+     * one bsr. */
+    const unsigned zero = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(d, _mm_setzero_si128()));
+    digits16 g;
+    g.text = _mm_add_epi8(d, _mm_set1_epi8('0'));
+    g.nd = 31 ^ __builtin_clz((zero << 1) ^ 0x1ffffu);
+    return g;
 }
 
+static inline void store16(char *p, const digits16 *g)
+{
+    _mm_storeu_si128((__m128i *)(void *)p, g->text);
+}
+
+/* The 16 digits at p + 1 with the point after the first E: 17 bytes. */
+static inline void store16_point(char *p, const digits16 *g, int e)
+{
+    const point_masks *pm = &point_table[e];
+    const __m128i a = g->text;
+    const __m128i keep = _mm_loadu_si128((const __m128i *)(const void *)pm->keep);
+    const __m128i rest = _mm_loadu_si128((const __m128i *)(const void *)pm->rest);
+    const __m128i dot = _mm_loadu_si128((const __m128i *)(const void *)pm->dot);
+    const __m128i text = _mm_or_si128(_mm_or_si128(_mm_and_si128(a, keep),
+                                                   _mm_and_si128(_mm_slli_si128(a, 1), rest)),
+                                      dot);
+    _mm_storeu_si128((__m128i *)(void *)(p + 1), text);
+    p[17] = (char)(_mm_extract_epi16(a, 7) >> 8);
+}
+#else
+/* Without SSE2 (or built with -DGD_FORMAT_SCALAR, which is how this path
+ * was checked: test_format passes on it too).
+ * Digits 2..17 of R, the first in the lowest byte of w1 (memcpy's order on
+ * x86-64), and the number nd of them up to the last that is not '0'. */
+typedef struct {
+    uint64_t w1, w2;
+    int nd;
+} digits16;
+
 /* The 8 decimal digits of v < 10^8 as 8 ASCII bytes in a word, the first
- * digit in the lowest byte (the order memcpy stores them on x86-64), built
- * in registers: v splits into two 4-digit halves in 32-bit lanes, each
- * into two 2-digit quarters in 16-bit lanes, each into two digits in bytes;
- * the divisions are products, exact for the lanes' ranges (x / 100 =
- * (x 10486) >> 20 for x < 10^4, x / 10 = (x 103) >> 10 for x < 100), and no
- * lane's product reaches the next lane's bits. */
+ * digit in the lowest byte, built in registers: v splits into two 4-digit
+ * halves in 32-bit lanes, each into two 2-digit quarters in 16-bit lanes,
+ * each into two digits in bytes; the divisions are products, exact for the
+ * lanes' ranges (x / 100 = (x 10486) >> 20 for x < 10^4, x / 10 =
+ * (x 103) >> 10 for x < 100), and no lane's product reaches the next
+ * lane's bits. */
 static inline uint64_t digits8_word(uint32_t v)
 {
     uint64_t x = (uint64_t)(v / 10000u) | (uint64_t)(v % 10000u) << 32;
@@ -259,160 +375,204 @@ static inline uint64_t digits8_word(uint32_t v)
     return x | UINT64_C(0x3030303030303030);
 }
 
+static inline digits16 make_digits16(uint32_t a, uint32_t b)
+{
+    digits16 g;
+    g.w1 = digits8_word(a);
+    g.w2 = digits8_word(b);
+    const uint64_t z1 = g.w1 ^ UINT64_C(0x3030303030303030);
+    const uint64_t z2 = g.w2 ^ UINT64_C(0x3030303030303030);
+    g.nd = z2 != 0 ? 16 - __builtin_clzll(z2) / 8 : z1 != 0 ? 8 - __builtin_clzll(z1) / 8 : 0;
+    return g;
+}
+
+static inline void store16(char *p, const digits16 *g)
+{
+    memcpy(p, &g->w1, 8);
+    memcpy(p + 8, &g->w2, 8);
+}
+
+static inline void store16_point(char *p, const digits16 *g, int e)
+{
+    const point_masks *pm = &point_table[e];
+    const u128 keep = (u128)pm->keep[1] << 64 | pm->keep[0];
+    const u128 rest = (u128)pm->rest[1] << 64 | pm->rest[0];
+    const u128 dot = (u128)pm->dot[1] << 64 | pm->dot[0];
+    const u128 a = (u128)g->w2 << 64 | g->w1;
+    const u128 text = (a & keep) | ((a << 8) & rest) | dot;
+    const uint64_t t1 = (uint64_t)text, t2 = (uint64_t)(text >> 64);
+    memcpy(p + 1, &t1, 8);
+    memcpy(p + 9, &t2, 8);
+    p[17] = (char)(g->w2 >> 56);
+}
+#endif
+
+/* "e+XX", "e-XX" or "e-XXX" for E in [-324, 308] in the low bytes, the
+ * length in the top byte. */
+#define EXP_MIN (-324)
+#define EXP_MAX 308
+static uint64_t exp_table[EXP_MAX - EXP_MIN + 1];
+
+static void layout_init(void)
+{
+    for (int e = 0; e <= 16; e++) {
+        const u128 ones = ~(u128)0;
+        const u128 keep = e == 0 ? 0 : ones >> (128 - 8 * e);
+        const u128 dot_byte = e < 16 ? (u128)0xff << (8 * e) : 0;
+        const u128 rest = ~(keep | dot_byte), dot = e < 16 ? (u128)'.' << (8 * e) : 0;
+        point_table[e] = (point_masks){{(uint64_t)keep, (uint64_t)(keep >> 64)},
+                                       {(uint64_t)rest, (uint64_t)(rest >> 64)},
+                                       {(uint64_t)dot, (uint64_t)(dot >> 64)}};
+    }
+    for (int e = EXP_MIN; e <= EXP_MAX; e++) {
+        char text[8] = {0};
+        const int n = snprintf(text, sizeof text, "e%c%02d", e < 0 ? '-' : '+', e < 0 ? -e : e);
+        assert(n == 4 || n == 5);
+        uint64_t w = (uint64_t)n << 56;
+        for (int i = 0; i < n; i++)
+            w |= (uint64_t)(unsigned char)text[i] << (8 * i);
+        exp_table[e - EXP_MIN] = w;
+    }
+}
+
 /* Writes sign, R's 17 digits at exponent E in the %.17g layout into buf,
  * which has GD_FORMAT_DOUBLE17_ROOM bytes of room; returns the length.
- * Why this way: the digits are made in registers and stored with fixed-size
- * stores that may run past the text (at most 36 bytes from buf are
- * written), and nothing just stored is loaded back. The earlier version
- * composed the text in a local array and copied it out, and that copy's
- * 16-byte load of bytes just written by narrower stores cannot be served
- * from the store buffer: perf put a sixth of the formatter's time on that
- * one load. */
-static inline size_t layout(char *buf, int negative, uint64_t r, int e)
+ * Why this way: every byte is stored by a fixed-size store from registers,
+ * some past the text (at most 27 bytes from buf are written), whatever the
+ * point's place and the trailing zeros; the length is arithmetic. The only
+ * branches are the three layouts, which follow a column of response.csv
+ * (a branch on data, the point's place or the trailing zeros, mispredicts
+ * on every row). An earlier version composed the text in a local array
+ * and copied it out, and that copy's 16-byte load of bytes just written by
+ * narrower stores could not be served from the store buffer (perf put a
+ * sixth of the time on that load): nothing stored here is loaded back. */
+static inline size_t place(char *buf, int negative, char c0, const digits16 *gp, int e)
 {
-    const uint64_t rest = r % TEN16;                  /* digits 2..17 */
-    const char d0 = (char)('0' + r / TEN16);
-    const uint64_t w1 = digits8_word((uint32_t)(rest / 100000000u));
-    const uint64_t w2 = digits8_word((uint32_t)(rest % 100000000u));
-    /* Trailing zeros: the zero digits are the bytes 0x30; the last digits
-     * are the highest bytes. */
-    const uint64_t z1 = w1 ^ UINT64_C(0x3030303030303030);
-    const uint64_t z2 = w2 ^ UINT64_C(0x3030303030303030);
-    const int nd = z2 != 0 ? 17 - __builtin_clzll(z2) / 8
-                   : z1 != 0 ? 9 - __builtin_clzll(z1) / 8 : 1;
-    const u128 d16 = (u128)w2 << 64 | w1;           /* digits 2..17 as bytes */
-
+    const digits16 g = *gp;
     char *p = buf;
     *p = '-';
     p += negative;
-    if (e < -4 || e >= 17) {
-        p[0] = d0;
-        p[1] = '.';
-        memcpy(p + 2, &w1, 8);
-        memcpy(p + 10, &w2, 8);
-        p += nd > 1 ? nd + 1 : 1;                 /* no point when nothing follows */
-        unsigned ae = (unsigned)(e < 0 ? -e : e);
-        p[0] = 'e';
-        p[1] = e < 0 ? '-' : '+';
-        p += 2;
-        if (ae >= 100) {
-            *p++ = (char)('0' + ae / 100u);
-            ae %= 100u;
-        }
-        memcpy(p, digit_pairs + 2 * ae, 2);
-        p += 2;
-    } else if (e >= 0) {
-        p[0] = d0;
-        memcpy(p + 1, &w1, 8);
-        memcpy(p + 9, &w2, 8);
-        if (nd > e + 1) {                         /* then e <= 15 */
-            /* The fraction, digits e + 2 .. 17, after the point. */
-            const u128 frac = d16 >> (8 * e);
-            const uint64_t f1 = (uint64_t)frac, f2 = (uint64_t)(frac >> 64);
-            p[e + 1] = '.';
-            memcpy(p + e + 2, &f1, 8);
-            memcpy(p + e + 10, &f2, 8);
-            p += nd + 1;
-        } else {
-            p += e + 1;
-        }
-    } else {
+    if ((unsigned)e <= 16u) {
+        p[0] = c0;
+        store16_point(p, &g, e);
+        p += g.nd > e ? g.nd + 2 : e + 1;         /* no point in an integer */
+    } else if (e >= -4 && e < 0) {
         memcpy(p, "0.000000", 8);                 /* "0." and -e - 1 zeros */
-        p[1 - e] = d0;
-        memcpy(p + 2 - e, &w1, 8);
-        memcpy(p + 10 - e, &w2, 8);
-        p += 1 - e + nd;
+        p[1 - e] = c0;
+        store16(p + 2 - e, &g);
+        p += 2 - e + g.nd;
+    } else {
+        p[0] = c0;
+        p[1] = '.';
+        store16(p + 2, &g);
+        p += g.nd + 1 + (g.nd != 0);              /* no point when nothing follows */
+        const uint64_t w = exp_table[e - EXP_MIN];
+        memcpy(p, &w, 8);
+        p += w >> 56;
     }
     *p = '\0';
     return (size_t)(p - buf);
 }
 
+/* R's first digit as a character, and its other 16 digits. */
+static inline char split_digits(uint64_t r, digits16 *g)
+{
+    /* r / 10^8 first, then the 9-digit quotient in 32 bits: a shorter
+     * chain than r / 10^16 and then the rest / 10^8. */
+    const uint64_t q = r / 100000000u;            /* < 10^9 + 1 */
+    const uint32_t b = (uint32_t)(r - q * 100000000u);
+    const uint32_t d0 = (uint32_t)q / 100000000u;
+    *g = make_digits16((uint32_t)q - d0 * 100000000u, b);
+    return (char)('0' + d0);
+}
+
+static inline size_t layout(char *buf, int negative, uint64_t r, int e)
+{
+    digits16 g;
+    const char c0 = split_digits(r, &g);
+    return place(buf, negative, c0, &g, e);
+}
+
 /* ------------------------------------------------------------ public API */
 
-/* The fast path into buf of GD_FORMAT_DOUBLE17_ROOM bytes; 0 when undecided. */
-static size_t fast_room(double x, char *buf)
+static void ensure_tables(void)
 {
-    assert(isfinite(x) && buf != NULL);
     if (!atomic_load_explicit(&pow10_ready, memory_order_acquire))
         pthread_once(&pow10_once, pow10_init);
+}
 
-    uint64_t bits;
-    memcpy(&bits, &x, sizeof bits);
-    const int negative = (int)(bits >> 63);
+/* What the fast path decides for x: DECIDED with R in [1e16, 1e17) and E
+ * (after rounding) in *r, *e; ZERO for 0 and -0; UNDECIDED for snprintf.
+ * The tables must exist (ensure_tables). */
+enum { DECIDED, ZERO, UNDECIDED };
+
+static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t *r_out,
+                                                        int *e_out)
+{
     const uint64_t frac = bits & ((UINT64_C(1) << 52) - 1);
     const int biased = (int)((bits >> 52) & 0x7ff);
-    if (biased == 0 && frac == 0) {
-        char *p = buf;
-        if (negative)
-            *p++ = '-';
-        *p++ = '0';
-        *p = '\0';
-        return (size_t)(p - buf);
+    uint64_t mn;                                  /* M in [2^63, 2^64) */
+    int l2;                                       /* floor(log2 |x|) */
+    *r_out = TEN16;                               /* harmless digits when not DECIDED */
+    *e_out = 0;
+    if (biased != 0) {
+        mn = (frac | (UINT64_C(1) << 52)) << 11;
+        l2 = biased - 1023;
+    } else {
+        if (frac == 0)
+            return ZERO;
+        const int lz = __builtin_clzll(frac);
+        mn = frac << lz;
+        l2 = -1074 + 63 - lz;
     }
-    const uint64_t m = biased == 0 ? frac : frac | (UINT64_C(1) << 52);
-    const int e2 = biased == 0 ? -1074 : biased - 1075;
-    const int lz = __builtin_clzll(m);
-    const uint64_t mn = m << lz;                  /* M in [2^63, 2^64) */
-    const int b = e2 - lz;                        /* |x| = M 2^b */
-
-    int e = log10_estimate(mn, b);
-    for (int tries = 0; tries < 4; tries++) {
-        const int k = 16 - e;
-        if (k < K_MIN || k > K_MAX)
-            return 0;                             /* cannot happen for a double */
-        const pow10_entry *pe = &pow10_table[k - K_MIN];
-        const u128 lo = (u128)mn * pe->lo;
-        const u128 h = (u128)mn * pe->hi + (lo >> 64); /* < 2^128: see the top */
-        const int t = -(b + pe->q) - 64;
-        if (t < 66 || t > 79)
-            return 0;                             /* outside the proven range */
-        const u128 one = (u128)1 << t;
-        const uint64_t n = (uint64_t)(h >> t);
-        const u128 f = h & (one - 1);
-        if (n >= TEN17) {
-            e++;                                  /* D >= N >= 1e17 */
-            continue;
-        }
-        const u128 half = one >> 1;
-        uint64_t r;
-        if (k >= 0 && k <= EXACT_K_MAX) {
-            /* theta = 0: D 2^t = H + L/2^64 exactly, so decide everything. */
-            if (n < TEN16) {
-                e--;
-                continue;
-            }
-            if (f < half)
-                r = n;
-            else if (f > half || (uint64_t)lo != 0)
-                r = n + 1;
-            else
-                r = n + (n & 1u);                 /* an exact tie: to even */
-            if (r == TEN17) {
-                r = TEN16;
-                e++;
-            }
-            return layout(buf, negative, r, e);
-        }
-        if (n < TEN16 - 1 || (n == TEN16 - 1 && f + 2 <= one)) {
-            e--;                                  /* D < H/2^t + 2^(1-t) <= 1e16 */
-            continue;
-        }
-        if (n == TEN16 - 1)
-            return 0;                             /* within the bound of 1e16 */
-        if (f + 2 <= half)
-            r = n;
-        else if (f > half)
-            r = n + 1;
-        else
-            return 0;                             /* a tie, or too close to one */
-        if (r == TEN17) {
-            r = TEN16;
-            e++;
-        }
-        return layout(buf, negative, r, e);
+    /* E exactly: E0, or E0 + 1 from the power of ten inside the binade. */
+    const log2_entry *le = &log2_table[l2 - L2_MIN];
+    const int e = le->e0 + (mn >= le->ten_above);
+    const pow10_entry *pe = &pow10_table[16 - e - K_MIN];
+    /* t = -(b + q) - 64 is in [70, 74] (see the top); M's low 11 bits are
+     * zero, so M >> (t - 70) is exact and gives t = 70 whatever x:
+     * D 2^70 = H + (L + M theta)/2^64 for that M. */
+    const uint64_t m70 = mn >> (-l2 - pe->q - 71);
+    const u128 lo = (u128)m70 * pe->lo;
+    const u128 h = (u128)m70 * pe->hi + (uint64_t)(lo >> 64);
+    const uint64_t hh = (uint64_t)(h >> 64), hl = (uint64_t)h;
+    /* R = (H + 2^69) >> 70 (N < 2^57, so hh + 2^5 does not overflow); fs:hl
+     * are the low 70 bits of H + 2^69. */
+    uint64_t r = (hh + 32u) >> 6;
+    const uint64_t fs = (hh + 32u) & 63u;
+    if (pe->exact) {
+        /* theta = 0: D 2^70 = H + L/2^64 exactly; F = 2^69, L = 0 is an
+         * exact tie, and R = N + 1 then goes to even. */
+        r &= ~(uint64_t)((fs | hl | (uint64_t)lo) == 0 ? 1u : 0u);
+    } else if ((fs | hl) == 0 || ((fs ^ 63u) | ~hl) == 0) {
+        return UNDECIDED;                         /* F in {2^69 - 1, 2^69} */
     }
-    return 0;
+    const int carry = r == TEN17;                 /* 99999999999999999.5 and up */
+    *r_out = carry ? TEN16 : r;
+    *e_out = e + carry;
+    return DECIDED;
 }
+
+/* The fast path into buf of GD_FORMAT_DOUBLE17_ROOM bytes; 0 when undecided. */
+static inline size_t fast_room(double x, char *buf)
+{
+    uint64_t bits, r;
+    int e;
+    memcpy(&bits, &x, sizeof bits);
+    const int negative = (int)(bits >> 63);
+    const int st = decide(bits, &r, &e);
+    if (st == DECIDED)
+        return layout(buf, negative, r, e);
+    if (st == UNDECIDED)
+        return 0;
+    char *p = buf;
+    *p = '-';
+    p += negative;
+    memcpy(p, "0", 2);
+    return (size_t)(p + 1 - buf);
+}
+
+
 
 /* snprintf decides; it writes the locale's decimal point, the contract '.'.
  * buf has GD_FORMAT_DOUBLE17_MAX + 1 bytes of room at least. */
@@ -435,8 +595,15 @@ static size_t by_snprintf(double x, char *buf)
     return len;
 }
 
+size_t gd_format_double17_fallback(double x, char *buf)
+{
+    return by_snprintf(x, buf);
+}
+
 size_t gd_format_double17_fast(double x, char *buf)
 {
+    assert(isfinite(x) && buf != NULL);
+    ensure_tables();
     char out[GD_FORMAT_DOUBLE17_ROOM];
     const size_t len = fast_room(x, out);
     if (len > 0)
@@ -452,6 +619,57 @@ size_t gd_format_double17(double x, char *buf)
 
 size_t gd_format_double17_room(double x, char *buf)
 {
+    assert(isfinite(x) && buf != NULL);
+    ensure_tables();
     size_t len = fast_room(x, buf);
     return len > 0 ? len : by_snprintf(x, buf);
+}
+
+/* In three passes over up to ROW_CHUNK numbers: decide every R and E,
+ * make every number's digits, then place them. Each number's chain (the
+ * table loads, the products, the divisions, the SIMD digits, the length)
+ * is some 60 cycles of latency and 130 instructions, so one number after
+ * another in a single loop kept hardly two in the out-of-order window;
+ * the passes' iterations are independent, and the core overlaps them
+ * (17.9 -> 15.7 ns a number on response.csv's values, thread CPU time). */
+#define ROW_CHUNK 16
+
+size_t gd_format_doubles17_room(const double *x, size_t n, char *buf)
+{
+    assert(x != NULL && n > 0);
+    ensure_tables();
+    char *p = buf;
+    for (size_t at = 0; at < n; at += ROW_CHUNK) {
+        const size_t m = n - at < ROW_CHUNK ? n - at : ROW_CHUNK;
+        uint64_t r[ROW_CHUNK];
+        int e[ROW_CHUNK], st[ROW_CHUNK];
+        for (size_t i = 0; i < m; i++) {
+            uint64_t bits;                        /* no array of these: GCC copied */
+            memcpy(&bits, &x[at + i], sizeof bits);   /* it with rep movsq */
+            st[i] = decide(bits, &r[i], &e[i]);
+        }
+        digits16 g[ROW_CHUNK];
+        char c0[ROW_CHUNK];
+        for (size_t i = 0; i < m; i++)
+            c0[i] = split_digits(r[i], &g[i]);
+        for (size_t i = 0; i < m; i++) {
+            uint64_t bits;
+            memcpy(&bits, &x[at + i], sizeof bits);
+            const int negative = (int)(bits >> 63);
+            size_t len;
+            if (st[i] == DECIDED) {
+                len = place(p, negative, c0[i], &g[i], e[i]);
+            } else if (st[i] == ZERO) {
+                p[0] = '-';
+                p[negative] = '0';
+                len = 1 + (size_t)negative;
+            } else {
+                len = by_snprintf(x[at + i], p);
+            }
+            p += len;
+            *p++ = ',';                           /* the last one is taken back */
+        }
+    }
+    *--p = '\0';
+    return (size_t)(p - buf);
 }

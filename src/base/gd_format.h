@@ -2,7 +2,8 @@
  *
  * glibc's snprintf("%.17g") costs 250-400 ns a number, several times what
  * the solver spends making it; gd_format_double17 writes the same bytes in
- * a few tens of ns (see gd_format.c for the method and its error bound).
+ * a few tens of ns, gd_format_doubles17_room about 16 ns a number of a row
+ * (see gd_format.c for the method and its error bound).
  * The text is always the one snprintf(buf, n, "%.17g", x) writes in the C
  * locale under the default rounding mode (round to nearest): the decimal
  * point is always '.', whatever the locale.
@@ -34,11 +35,23 @@ size_t gd_format_double17(double x, char *buf);
  * array (gd_format.c says why that copy is slow). */
 size_t gd_format_double17_room(double x, char *buf);
 
+/* x[0], ..., x[n - 1] (n >= 1, all finite) as %.17g separated by commas,
+ * NUL-terminated, into buf with GD_FORMAT_DOUBLES17_ROOM(n) bytes of room,
+ * any of which may be written; returns the length. One call a row of
+ * response.csv: the fast path is inlined in the loop. */
+#define GD_FORMAT_DOUBLES17_ROOM(n) ((size_t)(n) * (GD_FORMAT_DOUBLE17_MAX + 1) + GD_FORMAT_DOUBLE17_ROOM)
+size_t gd_format_doubles17_room(const double *x, size_t n, char *buf);
+
 /* The fast path alone: as gd_format_double17, but returns 0 and leaves buf
  * unspecified where the 128-bit product cannot decide the rounding (ties,
  * and values within the error bound of a rounding boundary); those are the
  * cases gd_format_double17 hands to snprintf. For tests and the benchmark,
  * which count how often that happens. */
 size_t gd_format_double17_fast(double x, char *buf);
+
+/* The fallback alone: snprintf's %.17g with the locale's point made '.',
+ * into buf of GD_FORMAT_DOUBLE17_MAX + 1 bytes; for test_format, since no
+ * double is known to take it (gd_format.c). */
+size_t gd_format_double17_fallback(double x, char *buf);
 
 #endif

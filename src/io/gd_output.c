@@ -5,13 +5,14 @@
  * Numbers. The JSON files go through gd_json_stage_file (gd_json.h): every
  * number is the shortest of %.15g, %.16g, %.17g that reads back to the same
  * bits, and a NaN or Inf is refused, naming the key. response.csv uses
- * %.17g as the contract says, written by gd_format_double17 (gd_format.c),
+ * %.17g as the contract says, written by gd_format.c's formatter,
  * which gives snprintf's exact bytes at a tenth of its cost and always a
  * '.' for the point. glibc's printf is correctly rounded, so both are
  * deterministic.
  *
- * Speed. response.csv is formatted into one 1 MiB buffer with
- * gd_format_double17 and written with fwrite in blocks of about that size;
+ * Speed. response.csv is formatted into one 1 MiB buffer, a row at a time
+ * with one gd_format_doubles17_room call (which overlaps the row's numbers,
+ * gd_format.c), and written with fwrite in blocks of about that size;
  * there is no stdio call per number. The same writer takes rows one at a
  * time (gd_output_csv_*), so the pipeline streams them as they are solved
  * and never holds more than the buffer.
@@ -286,6 +287,8 @@ static gd_status stage_summary(const char *path, const gd_model *m, const gd_sum
  * number's formatting may write past its text. */
 _Static_assert(NUM_MAX >= GD_FORMAT_DOUBLE17_ROOM, "room for gd_format_double17_room");
 #define ROW_MAX ((size_t)(GD_SIGNAL_COUNT + 2) * (NUM_MAX + 1) + 1)   /* with te_m */
+_Static_assert(ROW_MAX >= GD_FORMAT_DOUBLES17_ROOM(GD_SIGNAL_COUNT + 2) + 1,
+               "room for gd_format_doubles17_room and the newline");
 
 static gd_status not_finite_cell(const gd_output_csv *w, size_t row, double t,
                                  const char *column, double v, gd_error *err)
@@ -353,19 +356,16 @@ gd_status gd_output_csv_row_te(gd_output_csv *w, size_t row, double t, const dou
             return not_finite_cell(w, row, t, column_names[c], signal[c], err);
     if (w->te && !isfinite(te_m))
         return not_finite_cell(w, row, t, "te_m", te_m, err);
-    /* gd_format_double17_room: ROW_MAX leaves every number NUM_MAX + 1 >=
-     * GD_FORMAT_DOUBLE17_ROOM bytes of room past its start. */
+    /* One call for the row (the formatter's loop inlines its fast path);
+     * ROW_MAX leaves it GD_FORMAT_DOUBLES17_ROOM of the row's numbers. */
+    double cells[GD_SIGNAL_COUNT + 2];
+    cells[0] = t;
+    memcpy(cells + 1, signal, sizeof(double) * GD_SIGNAL_COUNT);
+    cells[GD_SIGNAL_COUNT + 1] = te_m;
     char *buf = w->buf;
     size_t used = w->used;
-    used += gd_format_double17_room(t, buf + used);
-    for (int c = 0; c < GD_SIGNAL_COUNT; c++) {
-        buf[used++] = ',';
-        used += gd_format_double17_room(signal[c], buf + used);
-    }
-    if (w->te) {
-        buf[used++] = ',';
-        used += gd_format_double17_room(te_m, buf + used);
-    }
+    used += gd_format_doubles17_room(cells, (size_t)GD_SIGNAL_COUNT + 1 + (w->te ? 1 : 0),
+                                     buf + used);
     buf[used++] = '\n';
     w->used = used;
     return GD_OK;
