@@ -1,7 +1,9 @@
 # Benchmarks: programs that print figures, never run as tests.
 
-# The hot RK4 loop and the whole examples/paper.ini run, split by stage.
-add_executable(gd_bench gd_bench.c gd_bench_batch.c)
+# The hot RK4 loop and the whole examples/paper.ini run, split by stage;
+# the command rows, judged only when /proc/stat shows the machine free
+# (gd_bench_idle.c).
+add_executable(gd_bench gd_bench.c gd_bench_batch.c gd_bench_idle.c)
 target_compile_options(gd_bench PRIVATE ${GD_WARNINGS})
 target_link_libraries(gd_bench PRIVATE geardyn_core)
 target_compile_definitions(gd_bench PRIVATE GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

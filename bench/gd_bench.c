@@ -34,6 +34,7 @@
 #include <unistd.h>
 
 #include "gd_clock.h"
+#include "gd_bench_idle.h"
 #include "gd_bench_batch.h"
 #include "gd_ref_kernel.h"
 #include "../tests/paper_case.h"
@@ -387,6 +388,16 @@ static int whole_paper_run(const char *casefile)
 /* The child's CPU seconds (user + system) of the last run_geardyn. */
 static double child_cpu_s;
 
+/* This process's CPU seconds (user + system, every thread). */
+static double self_cpu_seconds(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) != 0)
+        return 0.0;
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
+           + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
 static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
 {
     const char *argv[16] = {GD_GEARDYN_EXE};
@@ -499,34 +510,56 @@ static int command_rows(const char *casefile)
     fputs("\n", f);
     fclose(in);
     fclose(f);
-    /* --jobs 1 and 2 interleaved, three of each, best wall time, with the
-     * CPU time of the same run and the load average just before it. On a
-     * machine that other jobs load, the wall-time speed-up says how many
-     * free cores there were, not what --jobs 2 can do: the target is judged
-     * only when the load average before the runs was below 0.5 (some idle
-     * core for each worker); besides, 2 CPU(jobs 1) / CPU(jobs 2) is the
-     * speed-up if each worker had a core of its own and the work split
-     * evenly (an upper bound: it ignores the serial start and end). */
+    /* --jobs 1 and 2 interleaved, five of each, best wall time, with the
+     * CPU time of the same run. On a machine that other jobs load, the
+     * wall-time speed-up says how many free cores there were, not what
+     * --jobs 2 can do: the target is judged only when the runs had the
+     * machine, by measurement (gd_bench_idle.h): /proc/stat before and
+     * after each run, less the CPU time of the child and of this process,
+     * is what the rest of the machine took; more than a tenth of a core,
+     * or steal above 3 %, and the row is "not measurable". Besides, 2
+     * CPU(jobs 1) / CPU(jobs 2) is the speed-up if each worker had a core
+     * of its own and the work split evenly (an upper bound: it ignores the
+     * serial start and end). */
     double best[2] = {0.0, 0.0}, cpu[2] = {0.0, 0.0}, wall, rss, load_max = 0.0;
-    for (int rep = 0; rep < 3; rep++)
+    gd_bench_idle idle = {0};
+    const double tick_s = gd_bench_tick_seconds();
+    for (int rep = 0; rep < 5; rep++)
         for (int j = 0; j < 2; j++) {
             const char *args[] = {"run", ini, "--out", out, "--jobs", j ? "2" : "1", NULL};
             load_max = fmax(load_max, load1());
+            gd_bench_ticks t0, t1;
+            const double self0 = self_cpu_seconds();
+            const int ok0 = gd_bench_ticks_read(&t0);
             if (!run_geardyn(args, &wall, &rss))
                 return 0;
+            const int ok1 = gd_bench_ticks_read(&t1);
+            gd_bench_idle_add(&idle, ok0, &t0, ok1, &t1, tick_s, wall,
+                              child_cpu_s + self_cpu_seconds() - self0);
             if (best[j] == 0.0 || wall < best[j])
                 best[j] = wall;
             if (cpu[j] == 0.0 || child_cpu_s < cpu[j])
                 cpu[j] = child_cpu_s;
         }
     const double speedup = best[0] / best[1], ideal = 2.0 * cpu[0] / cpu[1];
+    const double others = gd_bench_idle_others_cores(&idle);
+    const double steal = gd_bench_idle_steal_share(&idle);
+    const int quiet = gd_bench_idle_quiet(&idle, 0.10, 0.03);
     printf("run, 20-case study, --jobs 1   : %.3f s wall, %.3f s CPU\n", best[0], cpu[0]);
     printf("run, 20-case study, --jobs 2   : %.3f s wall, %.3f s CPU, speed-up %.2f x wall; "
-           "%.2f x with a core per worker (2 CPU1 / CPU2); load average up to %.2f\n",
-           best[1], cpu[1], speedup, ideal, load_max);
-    add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x",
-                load_max >= 0.5 ? -2 : speedup >= 1.8 ? 1 : 0,
-                "%.2f x wall, %.2f x CPU-bound (load %.1f)", speedup, ideal, load_max);
+           "%.2f x with a core per worker (2 CPU1 / CPU2)\n", best[1], cpu[1], speedup, ideal);
+    printf("  over the %d runs (%.2f s wall): the runs %.2f s CPU, the rest of the machine "
+           "%.3f s = %.1f %% of a core, steal %.1f %% (/proc/stat%s); load average up to "
+           "%.2f\n", idle.runs, idle.wall_s, idle.own_cpu_s, others * idle.wall_s,
+           100.0 * others, 100.0 * steal,
+           idle.unreadable ? ", NOT READ for some runs" : "", load_max);
+    if (quiet)
+        add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", speedup >= 1.8,
+                    "%.2f x wall, %.2f x CPU-bound", speedup, ideal);
+    else
+        add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", -2,
+                    "%.2f x (others %.0f %% of a core, steal %.0f %%)", speedup,
+                    100.0 * others, 100.0 * steal);
     const char *run[] = {"run", casefile, "--out", out, "--jobs", "1", NULL};
     if (!run_geardyn(run, &wall, &rss))
         return 0;

@@ -8,3 +8,8 @@ add_dependencies(test_jobs geardyn)
 # scalar path's bytes: three studies of eight short cases (about 5 s): slow.
 gd_add_test(test_study_batch SLOW)
 add_dependencies(test_study_batch geardyn)
+# The benchmark's test of a free machine for its --jobs row
+# (bench/gd_bench_idle.c: /proc/stat less the runs' own CPU time).
+gd_add_test(test_bench_idle)
+target_sources(test_bench_idle PRIVATE ${PROJECT_SOURCE_DIR}/bench/gd_bench_idle.c)
+target_include_directories(test_bench_idle PRIVATE ${PROJECT_SOURCE_DIR}/bench)
