@@ -1,7 +1,7 @@
 /* gd_cli_cases.c — what the subcommands share about cases: load the case
- * file and resolve every selected case before anything is written, with
- * errors that name file, line and key; solve one case into the output
- * folder.
+ * file and resolve every selected case before anything is written (--jobs
+ * of them at once, then checked in case order), with errors that name
+ * file, line and key; solve one case into the output folder.
  */
 #include <math.h>
 #include <stdio.h>
@@ -10,6 +10,7 @@
 
 #include "gd_case_size.h"
 #include "gd_cli.h"
+#include "gd_parallel.h"
 
 static void print_ids(const gd_case_list *list)
 {
@@ -121,6 +122,36 @@ static bool check_space(const gd_cli_options *opt, const gd_case_list *list, siz
     return true;
 }
 
+/* --stride and --no-response over a case's own values. */
+static void apply_overrides(const gd_cli_options *opt, gd_case_spec *spec)
+{
+    if (opt->stride > 0)
+        spec->output_stride = opt->stride;
+    if (opt->no_response)
+        spec->omit_response = true;
+}
+
+/* The cases' models resolved by a parallel loop (gd_parallel.h): case i
+ * into m[i], its status and error into st[i], err[i]. */
+typedef struct {
+    const gd_cli_options *opt;
+    const gd_case_list *list;
+    size_t first;
+    gd_model *m;
+    gd_status *st;
+    gd_error *err;
+} resolve_state;
+
+static void resolve_one(size_t i, int worker, void *ctx)
+{
+    (void)worker;
+    resolve_state *rs = ctx;
+    gd_case_spec spec = rs->list->cases[rs->first + i];
+    apply_overrides(rs->opt, &spec);
+    gd_error_init(&rs->err[i]);
+    rs->st[i] = gd_model_resolve(&spec, &rs->m[i], &rs->err[i]);
+}
+
 bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *count)
 {
     gd_case_list list = {0};
@@ -158,13 +189,31 @@ bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *co
     double total = kind == GD_CASE_SIZE_REPORT ? GD_CASE_SIZE_REPORT_BYTES : 0.0;
     gd_case_size largest = {0};
     size_t largest_i = 0;
+    /* The models resolved --jobs at once (each resolve is independent and
+     * the modal analysis in it is a good part of the serial start of a
+     * many-case run), then checked in case order, so that the error printed
+     * is the first case's that fails, as on one thread. */
+    resolve_state rs = {opt, &list, first, m, calloc(n ? n : 1, sizeof *rs.st),
+                        calloc(n ? n : 1, sizeof *rs.err)};
+    if (rs.st == NULL || rs.err == NULL) {
+        fprintf(stderr, "geardyn: out of memory\n");
+        free(rs.st);
+        free(rs.err);
+        free(m);
+        gd_case_list_fini(&list);
+        return false;
+    }
+    const gd_parallel_loop loop = {NULL, resolve_one, NULL, &rs};
+    if (gd_parallel_run(n, opt->jobs, &loop, &err) != GD_OK) {
+        /* Its bookkeeping only: resolve on this thread instead. */
+        for (size_t i = 0; i < n; i++)
+            resolve_one(i, 0, &rs);
+    }
     for (size_t i = 0; i < n; i++) {
         gd_case_spec spec = list.cases[first + i];
-        if (opt->stride > 0)
-            spec.output_stride = opt->stride;
-        if (opt->no_response)
-            spec.omit_response = true;
-        gd_status st = gd_model_resolve(&spec, &m[i], &err);
+        apply_overrides(opt, &spec);
+        gd_status st = rs.st[i];
+        err = rs.err[i];
         if (st == GD_OK && kind == GD_CASE_SIZE_REPORT && spec.omit_response) {
             st = gd_error_set(&err, GD_ERR_INPUT, "the report draws every case's time "
                               "histories from its response.csv: remove it, or use geardyn run "
@@ -178,7 +227,9 @@ bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *co
             st = gd_case_size_check(&m[i], &size, opt->max_steps, 0.0, &err);
         if (st != GD_OK) {
             print_resolve_error(opt, &list, first + i, &spec, &err);
-            gd_cli_models_free(m, i + 1); /* a failed resolve left m[i] finalised */
+            gd_cli_models_free(m, n); /* a failed resolve left its model finalised */
+            free(rs.st);
+            free(rs.err);
             gd_case_list_fini(&list);
             return false;
         }
@@ -188,6 +239,8 @@ bool gd_cli_load_models(const gd_cli_options *opt, gd_model **models, size_t *co
             largest_i = i;
         }
     }
+    free(rs.st);
+    free(rs.err);
     /* The memory before the space: memory grows only with the analysis
      * window (the rows stream to disk), so a case that needs more than the
      * machine has is refused for that, however large its output. */
