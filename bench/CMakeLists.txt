@@ -5,7 +5,7 @@
 # (gd_bench_idle.c).
 add_executable(gd_bench gd_bench.c gd_bench_batch.c gd_bench_idle.c)
 target_compile_options(gd_bench PRIVATE ${GD_WARNINGS})
-target_link_libraries(gd_bench PRIVATE geardyn_core)
+target_link_libraries(gd_bench PRIVATE geardyn_core Threads::Threads)
 target_compile_definitions(gd_bench PRIVATE GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GD_GEARDYN_EXE="$<TARGET_FILE:geardyn>")
 add_dependencies(gd_bench geardyn)

@@ -14,7 +14,9 @@
  * writing / solve ratio of the paper's case.
  *
  * At the end, every figure with a target beside it, met or not, and the
- * load average (the machine's other work) at the start and the end.
+ * load average at the start and the end. The --jobs speed-up is judged
+ * only when the machine was free during its runs, by /proc/stat
+ * (gd_bench_idle.h), not by the load average.
  *
  *     gd_bench [seconds_of_simulated_time [casefile]]     (default 20)
  *     gd_bench --kernel [T] | --writing | --commands [casefile]
@@ -27,6 +29,7 @@
 #include <string.h>
 
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -429,6 +432,53 @@ static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
+/* The paper's case solved on a thread of its own, its thread CPU time out
+ * (0 on failure): the unit of pair_slowdown. */
+typedef struct {
+    const gd_model *m;
+    double cpu_s;
+} solve_job;
+
+static void *solve_thread(void *p)
+{
+    solve_job *j = p;
+    j->cpu_s = best_solve(j->m, 0, 1, NULL);
+    return NULL;
+}
+
+/* How much slower each of two vCPUs runs when both are busy: the same
+ * solve (the paper's case, 0.3 s, the scalar hot loop) on one thread
+ * alone, then on two at once, in thread CPU time, best of 3 each. A busy
+ * sibling that shares the physical core (SMT on the host; the guest sees
+ * two plain cores) or its caches takes a share of each thread's speed,
+ * which no steal counter shows: --jobs 2 then costs more CPU than
+ * --jobs 1 however even its split. Returns CPU(two at once) / CPU(alone),
+ * or 0 when it could not be measured. Only a quiet machine gives the
+ * host's figure (another job on the other vCPU slows "alone" too). */
+static double pair_slowdown(void)
+{
+    gd_model m;
+    if (!resolve(0.3, 0, GD_METHOD_RK4, &m))
+        return 0.0;
+    double alone = 0.0, pair = 0.0;
+    for (int rep = 0; rep < 3; rep++) {
+        solve_job a = {&m, 0.0}, b = {&m, 0.0};
+        solve_thread(&a);
+        if (a.cpu_s > 0.0 && (alone == 0.0 || a.cpu_s < alone))
+            alone = a.cpu_s;
+        pthread_t t;
+        if (pthread_create(&t, NULL, solve_thread, &b) != 0)
+            break;
+        solve_thread(&a);
+        pthread_join(t, NULL);
+        const double both = 0.5 * (a.cpu_s + b.cpu_s);
+        if (a.cpu_s > 0.0 && b.cpu_s > 0.0 && (pair == 0.0 || both < pair))
+            pair = both;
+    }
+    gd_model_fini(&m);
+    return alone > 0.0 && pair > 0.0 ? pair / alone : 0.0;
+}
+
 /* The writing of the paper's case (18 deg, 1 s, the automatic stride: what
  * `geardyn run` writes) against its solve, in thread CPU time (the wall
  * time of a loaded machine says nothing): the solve alone (rows dropped),
@@ -542,6 +592,7 @@ static int command_rows(const char *casefile)
                 cpu[j] = child_cpu_s;
         }
     const double speedup = best[0] / best[1], ideal = 2.0 * cpu[0] / cpu[1];
+    const double slowdown = pair_slowdown();
     const double others = gd_bench_idle_others_cores(&idle);
     const double steal = gd_bench_idle_steal_share(&idle);
     const int quiet = gd_bench_idle_quiet(&idle, 0.10, 0.03);
@@ -553,9 +604,12 @@ static int command_rows(const char *casefile)
            "%.2f\n", idle.runs, idle.wall_s, idle.own_cpu_s, others * idle.wall_s,
            100.0 * others, 100.0 * steal,
            idle.unreadable ? ", NOT READ for some runs" : "", load_max);
+    printf("  two busy vCPUs               : the paper's case solved on two threads at once "
+           "takes %.2f x the CPU time of one alone (1.00: the cores share nothing; more: "
+           "--jobs 2 pays it on every case)\n", slowdown);
     if (quiet)
         add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", speedup >= 1.8,
-                    "%.2f x wall, %.2f x CPU-bound", speedup, ideal);
+                    "%.2f x wall, %.2f x CPU-bound, pair %.2f", speedup, ideal, slowdown);
     else
         add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", -2,
                     "%.2f x (others %.0f %% of a core, steal %.0f %%)", speedup,
