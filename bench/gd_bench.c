@@ -19,7 +19,7 @@
  * (gd_bench_idle.h), not by the load average.
  *
  *     gd_bench [seconds_of_simulated_time [casefile]]     (default 20)
- *     gd_bench --kernel [T] | --writing | --commands [casefile]
+ *     gd_bench --kernel [T] | --writing | --commands [casefile] | --pair
  *                                       (one group of rows alone)
  */
 #define _DEFAULT_SOURCE /* wait4, mkdtemp */
@@ -447,8 +447,9 @@ static void *solve_thread(void *p)
 }
 
 /* How much slower each of two vCPUs runs when both are busy: the same
- * solve (the paper's case, 0.3 s, the scalar hot loop) on one thread
- * alone, then on two at once, in thread CPU time, best of 3 each. A busy
+ * solve (the paper's case, 10 s, a row per mesh period: the scalar hot
+ * loop, about 0.1 s of CPU) on one thread alone, then on two at once, in
+ * thread CPU time, best of 3 each. A busy
  * sibling that shares the physical core (SMT on the host; the guest sees
  * two plain cores) or its caches takes a share of each thread's speed,
  * which no steal counter shows: --jobs 2 then costs more CPU than
@@ -458,7 +459,11 @@ static void *solve_thread(void *p)
 static double pair_slowdown(void)
 {
     gd_model m;
-    if (!resolve(0.3, 0, GD_METHOD_RK4, &m))
+    if (!resolve(10.0, 0, GD_METHOD_RK4, &m))
+        return 0.0;
+    const int np = m.steps_per_mesh_period;   /* a row per mesh period */
+    gd_model_fini(&m);
+    if (!resolve(10.0, np, GD_METHOD_RK4, &m))
         return 0.0;
     double alone = 0.0, pair = 0.0;
     for (int rep = 0; rep < 3; rep++) {
@@ -671,6 +676,12 @@ int main(int argc, char **argv)
         const int ok = kernel_rows(&m, 9);
         gd_model_fini(&m);
         return ok ? 0 : 1;
+    }
+    /* gd_bench --pair: the two-busy-vCPUs figure only (command_rows). */
+    if (argc > 1 && strcmp(argv[1], "--pair") == 0) {
+        const double r = pair_slowdown();
+        printf("two busy vCPUs: %.2f x the CPU time of one alone\n", r);
+        return r > 0.0 ? 0 : 1;
     }
     /* gd_bench --writing: the writing / solve row only. */
     if (argc > 1 && strcmp(argv[1], "--writing") == 0)
