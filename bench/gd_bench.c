@@ -577,6 +577,7 @@ static int command_rows(const char *casefile)
      * of its own and the work split evenly (an upper bound: it ignores the
      * serial start and end). */
     double best[2] = {0.0, 0.0}, cpu[2] = {0.0, 0.0}, wall, rss, load_max = 0.0;
+    double walls[5][2], cpus[5][2];
     gd_bench_idle idle = {0};
     const double tick_s = gd_bench_tick_seconds();
     for (int rep = 0; rep < 5; rep++)
@@ -591,12 +592,31 @@ static int command_rows(const char *casefile)
             const int ok1 = gd_bench_ticks_read(&t1);
             gd_bench_idle_add(&idle, ok0, &t0, ok1, &t1, tick_s, wall,
                               child_cpu_s + self_cpu_seconds() - self0);
+            walls[rep][j] = wall;
+            cpus[rep][j] = child_cpu_s;
             if (best[j] == 0.0 || wall < best[j])
                 best[j] = wall;
             if (cpu[j] == 0.0 || child_cpu_s < cpu[j])
                 cpu[j] = child_cpu_s;
         }
     const double speedup = best[0] / best[1], ideal = 2.0 * cpu[0] / cpu[1];
+    /* The median of the five pairs' own ratios, and the spread of one
+     * thread's CPU time: on this host a lone thread's speed moves by up to
+     * a third from run to run with nothing else in the guest, and a best
+     * of five favours --jobs 1 (one lucky vCPU) over --jobs 2 (two at
+     * once), so the best-of ratio alone can say NOT MET for the host. */
+    double pair_ratio[5], cpu1_min = cpus[0][0], cpu1_max = cpus[0][0];
+    for (int rep = 0; rep < 5; rep++) {
+        pair_ratio[rep] = walls[rep][0] / walls[rep][1];
+        cpu1_min = fmin(cpu1_min, cpus[rep][0]);
+        cpu1_max = fmax(cpu1_max, cpus[rep][0]);
+    }
+    for (int a = 1; a < 5; a++)   /* insertion sort of five */
+        for (int b = a; b > 0 && pair_ratio[b - 1] > pair_ratio[b]; b--) {
+            const double t = pair_ratio[b];
+            pair_ratio[b] = pair_ratio[b - 1];
+            pair_ratio[b - 1] = t;
+        }
     const double slowdown = pair_slowdown();
     const double others = gd_bench_idle_others_cores(&idle);
     const double steal = gd_bench_idle_steal_share(&idle);
@@ -609,12 +629,16 @@ static int command_rows(const char *casefile)
            "%.2f\n", idle.runs, idle.wall_s, idle.own_cpu_s, others * idle.wall_s,
            100.0 * others, 100.0 * steal,
            idle.unreadable ? ", NOT READ for some runs" : "", load_max);
+    printf("  pair by pair                 : median %.2f x wall (%.2f .. %.2f); --jobs 1 "
+           "took %.3f .. %.3f s of CPU over its five runs\n", pair_ratio[2], pair_ratio[0],
+           pair_ratio[4], cpu1_min, cpu1_max);
     printf("  two busy vCPUs               : the paper's case solved on two threads at once "
            "takes %.2f x the CPU time of one alone (1.00: the cores share nothing; more: "
            "--jobs 2 pays it on every case)\n", slowdown);
     if (quiet)
         add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", speedup >= 1.8,
-                    "%.2f x wall, %.2f x CPU-bound, pair %.2f", speedup, ideal, slowdown);
+                    "%.2f x wall (median pair %.2f), %.2f x CPU-bound", speedup,
+                    pair_ratio[2], ideal);
     else
         add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", -2,
                     "%.2f x (others %.0f %% of a core, steal %.0f %%)", speedup,
