@@ -14,10 +14,12 @@
  * writing / solve ratio of the paper's case.
  *
  * At the end, every figure with a target beside it, met or not, and the
- * load average (the machine's other work) at the start and the end.
+ * load average at the start and the end. The --jobs speed-up is judged
+ * only when the machine was free during its runs, by /proc/stat
+ * (gd_bench_idle.h), not by the load average.
  *
  *     gd_bench [seconds_of_simulated_time [casefile]]     (default 20)
- *     gd_bench --kernel [T] | --writing | --commands [casefile]
+ *     gd_bench --kernel [T] | --writing | --commands [casefile] | --pair
  *                                       (one group of rows alone)
  */
 #define _DEFAULT_SOURCE /* wait4, mkdtemp */
@@ -27,6 +29,7 @@
 #include <string.h>
 
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -34,6 +37,7 @@
 #include <unistd.h>
 
 #include "gd_clock.h"
+#include "gd_bench_idle.h"
 #include "gd_bench_batch.h"
 #include "gd_ref_kernel.h"
 #include "../tests/paper_case.h"
@@ -387,6 +391,16 @@ static int whole_paper_run(const char *casefile)
 /* The child's CPU seconds (user + system) of the last run_geardyn. */
 static double child_cpu_s;
 
+/* This process's CPU seconds (user + system, every thread). */
+static double self_cpu_seconds(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) != 0)
+        return 0.0;
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
+           + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
 static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
 {
     const char *argv[16] = {GD_GEARDYN_EXE};
@@ -416,6 +430,58 @@ static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
     child_cpu_s = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
                   + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+/* The paper's case solved on a thread of its own, its thread CPU time out
+ * (0 on failure): the unit of pair_slowdown. */
+typedef struct {
+    const gd_model *m;
+    double cpu_s;
+} solve_job;
+
+static void *solve_thread(void *p)
+{
+    solve_job *j = p;
+    j->cpu_s = best_solve(j->m, 0, 1, NULL);
+    return NULL;
+}
+
+/* How much slower each of two vCPUs runs when both are busy: the same
+ * solve (the paper's case, 10 s, a row per mesh period: the scalar hot
+ * loop, about 0.1 s of CPU) on one thread alone, then on two at once, in
+ * thread CPU time, best of 3 each. A busy
+ * sibling that shares the physical core (SMT on the host; the guest sees
+ * two plain cores) or its caches takes a share of each thread's speed,
+ * which no steal counter shows: --jobs 2 then costs more CPU than
+ * --jobs 1 however even its split. Returns CPU(two at once) / CPU(alone),
+ * or 0 when it could not be measured. Only a quiet machine gives the
+ * host's figure (another job on the other vCPU slows "alone" too). */
+static double pair_slowdown(void)
+{
+    gd_model m;
+    if (!resolve(10.0, 0, GD_METHOD_RK4, &m))
+        return 0.0;
+    const int np = m.steps_per_mesh_period;   /* a row per mesh period */
+    gd_model_fini(&m);
+    if (!resolve(10.0, np, GD_METHOD_RK4, &m))
+        return 0.0;
+    double alone = 0.0, pair = 0.0;
+    for (int rep = 0; rep < 3; rep++) {
+        solve_job a = {&m, 0.0}, b = {&m, 0.0};
+        solve_thread(&a);
+        if (a.cpu_s > 0.0 && (alone == 0.0 || a.cpu_s < alone))
+            alone = a.cpu_s;
+        pthread_t t;
+        if (pthread_create(&t, NULL, solve_thread, &b) != 0)
+            break;
+        solve_thread(&a);
+        pthread_join(t, NULL);
+        const double both = 0.5 * (a.cpu_s + b.cpu_s);
+        if (a.cpu_s > 0.0 && b.cpu_s > 0.0 && (pair == 0.0 || both < pair))
+            pair = both;
+    }
+    gd_model_fini(&m);
+    return alone > 0.0 && pair > 0.0 ? pair / alone : 0.0;
 }
 
 /* The writing of the paper's case (18 deg, 1 s, the automatic stride: what
@@ -499,34 +565,84 @@ static int command_rows(const char *casefile)
     fputs("\n", f);
     fclose(in);
     fclose(f);
-    /* --jobs 1 and 2 interleaved, three of each, best wall time, with the
-     * CPU time of the same run and the load average just before it. On a
-     * machine that other jobs load, the wall-time speed-up says how many
-     * free cores there were, not what --jobs 2 can do: the target is judged
-     * only when the load average before the runs was below 0.5 (some idle
-     * core for each worker); besides, 2 CPU(jobs 1) / CPU(jobs 2) is the
-     * speed-up if each worker had a core of its own and the work split
-     * evenly (an upper bound: it ignores the serial start and end). */
+    /* --jobs 1 and 2 interleaved, five of each, best wall time, with the
+     * CPU time of the same run. On a machine that other jobs load, the
+     * wall-time speed-up says how many free cores there were, not what
+     * --jobs 2 can do: the target is judged only when the runs had the
+     * machine, by measurement (gd_bench_idle.h): /proc/stat before and
+     * after each run, less the CPU time of the child and of this process,
+     * is what the rest of the machine took; more than a tenth of a core,
+     * or steal above 3 %, and the row is "not measurable". Besides, 2
+     * CPU(jobs 1) / CPU(jobs 2) is the speed-up if each worker had a core
+     * of its own and the work split evenly (an upper bound: it ignores the
+     * serial start and end). */
     double best[2] = {0.0, 0.0}, cpu[2] = {0.0, 0.0}, wall, rss, load_max = 0.0;
-    for (int rep = 0; rep < 3; rep++)
+    double walls[5][2], cpus[5][2];
+    gd_bench_idle idle = {0};
+    const double tick_s = gd_bench_tick_seconds();
+    for (int rep = 0; rep < 5; rep++)
         for (int j = 0; j < 2; j++) {
             const char *args[] = {"run", ini, "--out", out, "--jobs", j ? "2" : "1", NULL};
             load_max = fmax(load_max, load1());
+            gd_bench_ticks t0, t1;
+            const double self0 = self_cpu_seconds();
+            const int ok0 = gd_bench_ticks_read(&t0);
             if (!run_geardyn(args, &wall, &rss))
                 return 0;
+            const int ok1 = gd_bench_ticks_read(&t1);
+            gd_bench_idle_add(&idle, ok0, &t0, ok1, &t1, tick_s, wall,
+                              child_cpu_s + self_cpu_seconds() - self0);
+            walls[rep][j] = wall;
+            cpus[rep][j] = child_cpu_s;
             if (best[j] == 0.0 || wall < best[j])
                 best[j] = wall;
             if (cpu[j] == 0.0 || child_cpu_s < cpu[j])
                 cpu[j] = child_cpu_s;
         }
     const double speedup = best[0] / best[1], ideal = 2.0 * cpu[0] / cpu[1];
+    /* The median of the five pairs' own ratios, and the spread of one
+     * thread's CPU time: on this host a lone thread's speed moves by up to
+     * a third from run to run with nothing else in the guest, and a best
+     * of five favours --jobs 1 (one lucky vCPU) over --jobs 2 (two at
+     * once), so the best-of ratio alone can say NOT MET for the host. */
+    double pair_ratio[5], cpu1_min = cpus[0][0], cpu1_max = cpus[0][0];
+    for (int rep = 0; rep < 5; rep++) {
+        pair_ratio[rep] = walls[rep][0] / walls[rep][1];
+        cpu1_min = fmin(cpu1_min, cpus[rep][0]);
+        cpu1_max = fmax(cpu1_max, cpus[rep][0]);
+    }
+    for (int a = 1; a < 5; a++)   /* insertion sort of five */
+        for (int b = a; b > 0 && pair_ratio[b - 1] > pair_ratio[b]; b--) {
+            const double t = pair_ratio[b];
+            pair_ratio[b] = pair_ratio[b - 1];
+            pair_ratio[b - 1] = t;
+        }
+    const double slowdown = pair_slowdown();
+    const double others = gd_bench_idle_others_cores(&idle);
+    const double steal = gd_bench_idle_steal_share(&idle);
+    const int quiet = gd_bench_idle_quiet(&idle, 0.10, 0.03);
     printf("run, 20-case study, --jobs 1   : %.3f s wall, %.3f s CPU\n", best[0], cpu[0]);
     printf("run, 20-case study, --jobs 2   : %.3f s wall, %.3f s CPU, speed-up %.2f x wall; "
-           "%.2f x with a core per worker (2 CPU1 / CPU2); load average up to %.2f\n",
-           best[1], cpu[1], speedup, ideal, load_max);
-    add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x",
-                load_max >= 0.5 ? -2 : speedup >= 1.8 ? 1 : 0,
-                "%.2f x wall, %.2f x CPU-bound (load %.1f)", speedup, ideal, load_max);
+           "%.2f x with a core per worker (2 CPU1 / CPU2)\n", best[1], cpu[1], speedup, ideal);
+    printf("  over the %d runs (%.2f s wall): the runs %.2f s CPU, the rest of the machine "
+           "%.3f s = %.1f %% of a core, steal %.1f %% (/proc/stat%s); load average up to "
+           "%.2f\n", idle.runs, idle.wall_s, idle.own_cpu_s, others * idle.wall_s,
+           100.0 * others, 100.0 * steal,
+           idle.unreadable ? ", NOT READ for some runs" : "", load_max);
+    printf("  pair by pair                 : median %.2f x wall (%.2f .. %.2f); --jobs 1 "
+           "took %.3f .. %.3f s of CPU over its five runs\n", pair_ratio[2], pair_ratio[0],
+           pair_ratio[4], cpu1_min, cpu1_max);
+    printf("  two busy vCPUs               : the paper's case solved on two threads at once "
+           "takes %.2f x the CPU time of one alone (1.00: the cores share nothing; more: "
+           "--jobs 2 pays it on every case)\n", slowdown);
+    if (quiet)
+        add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", speedup >= 1.8,
+                    "%.2f x wall (median pair %.2f), %.2f x CPU-bound", speedup,
+                    pair_ratio[2], ideal);
+    else
+        add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", -2,
+                    "%.2f x (others %.0f %% of a core, steal %.0f %%)", speedup,
+                    100.0 * others, 100.0 * steal);
     const char *run[] = {"run", casefile, "--out", out, "--jobs", "1", NULL};
     if (!run_geardyn(run, &wall, &rss))
         return 0;
@@ -584,6 +700,12 @@ int main(int argc, char **argv)
         const int ok = kernel_rows(&m, 9);
         gd_model_fini(&m);
         return ok ? 0 : 1;
+    }
+    /* gd_bench --pair: the two-busy-vCPUs figure only (command_rows). */
+    if (argc > 1 && strcmp(argv[1], "--pair") == 0) {
+        const double r = pair_slowdown();
+        printf("two busy vCPUs: %.2f x the CPU time of one alone\n", r);
+        return r > 0.0 ? 0 : 1;
     }
     /* gd_bench --writing: the writing / solve row only. */
     if (argc > 1 && strcmp(argv[1], "--writing") == 0)
