@@ -492,19 +492,35 @@ static double pair_slowdown(void)
  * without response.csv. response.csv costs the difference of the last
  * two; all the files, the pipeline less the solve and the analysis (the
  * pipeline without response.csv less the solve is the analysis and the
- * small files, counted as writing here). Best of 5. */
+ * small files, counted as writing here).
+ *
+ * WRITING_RUNS sittings of the three, back to back, the two pipelines in
+ * alternating order, each into a folder of its own (an overwrite would
+ * charge one run for freeing the other's pages: README, Speed, Writing).
+ * The ratio is the median of the sittings' own ratios: this host's speed
+ * moves by a fifth from one second to the next, so the difference of two
+ * best-of times taken seconds apart came out anywhere from -0.3 to 1.3;
+ * within one sitting (about 60 ms) the three share the host's state. */
+#define WRITING_RUNS 21
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 static int writing_row(void)
 {
     gd_model m;
     if (!resolve(1.0, 0, GD_METHOD_RK4, &m))
         return 0;
     size_t rows = 0;
-    double solve = 0.0, full = 0.0, bare = 0.0;
+    double solve = 0.0, full = 0.0, bare = 0.0, ratio[WRITING_RUNS], all[WRITING_RUNS];
     char dir[] = "/tmp/gd_bench_write.XXXXXX";
     if (mkdtemp(dir) == NULL)
         return 0;
     gd_spectrum *ws = NULL;
-    for (int run = 0; run < 5; run++) {
+    for (int run = 0; run < WRITING_RUNS; run++) {
         gd_solve_stats st;
         gd_error err = {0};
         double c0 = cpu_seconds();
@@ -513,27 +529,39 @@ static int writing_row(void)
         const double s = cpu_seconds() - c0;
         if (solve == 0.0 || s < solve)
             solve = s;
-        for (int with = 0; with < 2; with++) {
+        double c[2];
+        for (int k = 0; k < 2; k++) {
+            const int with = (run + k) % 2;
+            char sub[sizeof dir + 16];
+            snprintf(sub, sizeof sub, "%s/%d%c", dir, run, with ? 'f' : 'b');
             gd_pipeline_timing t;
             m.spec.omit_response = with == 0;
             c0 = cpu_seconds();
-            if (gd_pipeline_run_case(&m, dir, GD_WINDOW_RECT, &ws, &t, &err) != GD_OK) {
+            if (gd_pipeline_run_case(&m, sub, GD_WINDOW_RECT, &ws, &t, &err) != GD_OK) {
                 fprintf(stderr, "gd_bench: %s\n", err.message);
                 return 0;
             }
-            const double c = cpu_seconds() - c0;
+            c[with] = cpu_seconds() - c0;
             double *best = with ? &full : &bare;
-            if (*best == 0.0 || c < *best)
-                *best = c;
+            if (*best == 0.0 || c[with] < *best)
+                *best = c[with];
         }
+        ratio[run] = (c[1] - c[0]) / s;
+        all[run] = (c[1] - s) / s;
     }
     gd_spectrum_free(ws);
-    printf("paper case 1 s, stride %d      : solve %.4f s; response.csv %.4f s: %.2f of the "
-           "solve; every file and the analysis %.4f s: %.2f (CPU time)\n", m.output_stride,
-           solve, full - bare, (full - bare) / solve, full - solve, (full - solve) / solve);
-    add_verdict("response.csv / solve, paper case 1 s (CPU)", "<= 0.5",
-                (full - bare) / solve <= 0.5 ? 1 : 0, "%.2f (%.4f s / %.4f s)",
-                (full - bare) / solve, full - bare, solve);
+    qsort(ratio, WRITING_RUNS, sizeof ratio[0], cmp_double);
+    qsort(all, WRITING_RUNS, sizeof all[0], cmp_double);
+    const double med = ratio[WRITING_RUNS / 2];
+    printf("paper case 1 s, stride %d      : solve %.4f s; response.csv %.4f s; every file and "
+           "the analysis %.4f s (CPU time, best of %d)\n", m.output_stride, solve, full - bare,
+           full - solve, WRITING_RUNS);
+    printf("  response.csv / solve         : median %.2f of %d sittings (quartiles %.2f .. %.2f); "
+           "every file and the analysis / solve: median %.2f\n", med, WRITING_RUNS,
+           ratio[WRITING_RUNS / 4], ratio[3 * WRITING_RUNS / 4], all[WRITING_RUNS / 2]);
+    add_verdict("response.csv / solve, paper case 1 s (CPU)", "<= 0.5", med <= 0.5 ? 1 : 0,
+                "%.2f (median; quartiles %.2f .. %.2f)", med, ratio[WRITING_RUNS / 4],
+                ratio[3 * WRITING_RUNS / 4]);
     gd_model_fini(&m);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
