@@ -67,6 +67,11 @@ void gd_cli_models_free(gd_model *models, size_t count);
  * value. */
 bool gd_cli_batch_lanes(int *lanes);
 
+/* The free bytes of --out's filesystem (gd_case_size_free_bytes) and the
+ * folder they were read at; false after one line on stderr. */
+bool gd_cli_free_space(const gd_cli_options *opt, double *free_bytes, char *where,
+                       size_t where_size);
+
 /* A solved case's lines, printed after its group in case order (--jobs):
  * the one-line error naming the case, or the note about a replaced folder
  * that was kept. */

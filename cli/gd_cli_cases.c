@@ -91,6 +91,21 @@ static void print_resolve_error(const gd_cli_options *opt, const gd_case_list *l
                 *which ? ", " : "", which, why);
 }
 
+/* The free bytes of --out's filesystem (of its nearest existing parent)
+ * into *free_bytes and that folder into where; false after the one line
+ * that says why it could not be read. */
+bool gd_cli_free_space(const gd_cli_options *opt, double *free_bytes, char *where,
+                       size_t where_size)
+{
+    gd_error err;
+    gd_error_init(&err);
+    if (gd_case_size_free_bytes(opt->out_dir, free_bytes, where, where_size, &err) != GD_OK) {
+        fprintf(stderr, "geardyn %s: --out %s: %s\n", opt->command, opt->out_dir, err.message);
+        return false;
+    }
+    return true;
+}
+
 /* The free space of --out's filesystem against every case's files (the
  * largest case blamed), and the one line that announces an output over
  * 1 GB. */
@@ -102,10 +117,8 @@ static bool check_space(const gd_cli_options *opt, const gd_case_list *list, siz
     gd_error_init(&err);
     double free_bytes = 0.0;
     char where[GD_PATH_MAX];
-    if (gd_case_size_free_bytes(opt->out_dir, &free_bytes, where, sizeof where, &err) != GD_OK) {
-        fprintf(stderr, "geardyn %s: --out %s: %s\n", opt->command, opt->out_dir, err.message);
+    if (!gd_cli_free_space(opt, &free_bytes, where, sizeof where))
         return false;
-    }
     if (strcmp(opt->command, "animate") == 0)
         return true; /* its frames are a few MB (not counted) */
     if (gd_case_size_check_space(&m[largest_i], largest, total, n, free_bytes, where, &err) !=

@@ -38,10 +38,8 @@ static bool check_space(const gd_cli_options *opt, const gd_case_list *list,
     gd_error_init(&err);
     double free_bytes = 0.0;
     char where[GD_PATH_MAX];
-    if (gd_case_size_free_bytes(opt->out_dir, &free_bytes, where, sizeof where, &err) != GD_OK) {
-        fprintf(stderr, "geardyn %s: --out %s: %s\n", opt->command, opt->out_dir, err.message);
+    if (!gd_cli_free_space(opt, &free_bytes, where, sizeof where))
         return false;
-    }
     gd_status st = GD_OK;
     if (largest >= mc_largest_bytes) {
         st = gd_sweep_size_check_space(&list->sweeps[largest_sweep], &sizes[largest_sweep], total,
