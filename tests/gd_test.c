@@ -152,3 +152,17 @@ void gd_test_write_edited_case(const char *base, const char *dir, const char *na
     fclose(f);
     free(text);
 }
+
+void gd_test_replace(char **text, const char *from, const char *to)
+{
+    char *p = strstr(*text, from);
+    assert_non_null(p);
+    size_t a = (size_t)(p - *text), lf = strlen(from), lt = strlen(to), n = strlen(*text);
+    char *r = malloc(n - lf + lt + 1);
+    assert_non_null(r);
+    memcpy(r, *text, a);
+    memcpy(r + a, to, lt);
+    memcpy(r + a + lt, p + lf, n - a - lf + 1);
+    free(*text);
+    *text = r;
+}

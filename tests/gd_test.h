@@ -70,4 +70,8 @@ void gd_test_write_edited_case(const char *base, const char *dir, const char *na
                                const char *edit_old, const char *edit_new, const char *extra,
                                char *path, size_t cap);
 
+/* Replaces the first `from` in the malloc'd string *text by `to`
+ * (reallocates *text); fails the test (cmocka) when `from` is not there. */
+void gd_test_replace(char **text, const char *from, const char *to);
+
 #endif

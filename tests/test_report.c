@@ -76,19 +76,6 @@ static bool exists(const char *path)
     return stat(path, &st) == 0;
 }
 
-/* Replaces the first "from" in *text by "to" (reallocates). */
-static void replace(char **text, const char *from, const char *to)
-{
-    char *p = strstr(*text, from);
-    assert_non_null(p);
-    size_t a = (size_t)(p - *text), lf = strlen(from), lt = strlen(to), n = strlen(*text);
-    char *r = malloc(n - lf + lt + 1);
-    memcpy(r, *text, a);
-    memcpy(r + a, to, lt);
-    memcpy(r + a + lt, p + lf, n - a - lf + 1);
-    free(*text);
-    *text = r;
-}
 
 static int run(const char *args, char *err_text, size_t size)
 {
@@ -111,9 +98,9 @@ static int setup(void **state)
     char *ini = gd_test_read_file(GD_SOURCE_DIR "/examples/paper.ini", NULL);
     if (ini == NULL)
         return -1;
-    replace(&ini, "t_end_s = 1.0", "t_end_s = 0.2");
-    replace(&ini, "t_steady_s = 0.5", "t_steady_s = 0.1");
-    replace(&ini, "title = Helix-angle study (Table 1, Figure 2)", "title = <script>alert(1)</script>");
+    gd_test_replace(&ini, "t_end_s = 1.0", "t_end_s = 0.2");
+    gd_test_replace(&ini, "t_steady_s = 0.5", "t_steady_s = 0.1");
+    gd_test_replace(&ini, "title = Helix-angle study (Table 1, Figure 2)", "title = <script>alert(1)</script>");
     char path[600];
     snprintf(path, sizeof path, "%s/short.ini", work);
     FILE *f = fopen(path, "wb");
@@ -754,13 +741,13 @@ static void test_failed_case(void **state)
 {
     char *ini = gd_test_read_file(GD_SOURCE_DIR "/examples/paper.ini", NULL);
     assert_non_null(ini);
-    replace(&ini, "t_end_s = 1.0", "t_end_s = 0.2");
-    replace(&ini, "t_steady_s = 0.5", "t_steady_s = 0.1");
-    replace(&ini, "steps_per_mesh_period = auto", "steps_per_mesh_period = 128");
+    gd_test_replace(&ini, "t_end_s = 1.0", "t_end_s = 0.2");
+    gd_test_replace(&ini, "t_steady_s = 0.5", "t_steady_s = 0.1");
+    gd_test_replace(&ini, "steps_per_mesh_period = auto", "steps_per_mesh_period = 128");
     /* RK4 refuses that step for 1e17 N/m up front (exit 2); the adaptive
      * method takes it and fails in the solver, which is what this tests. */
-    replace(&ini, "method = rk4", "method = adaptive");
-    replace(&ini, "ids = torque-100, torque-200, torque-300",
+    gd_test_replace(&ini, "method = rk4", "method = adaptive");
+    gd_test_replace(&ini, "ids = torque-100, torque-200, torque-300",
             "ids = torque-100, torque-200, torque-300\n"
             "pinion.support_stiffness_y_N_per_m = 7.6e8, 7.6e8, 1e17");
     char path[900];

@@ -46,19 +46,6 @@ static char casefile[600];
 static const char *const ids[6] = {"helix-10",   "helix-18",   "helix-25",
                                    "torque-100", "torque-200", "torque-300"};
 
-/* Replaces the first "from" in *text by "to" (reallocates). */
-static void replace(char **text, const char *from, const char *to)
-{
-    char *p = strstr(*text, from);
-    assert_non_null(p);
-    size_t a = (size_t)(p - *text), lf = strlen(from), lt = strlen(to), n = strlen(*text);
-    char *r = malloc(n - lf + lt + 1);
-    memcpy(r, *text, a);
-    memcpy(r + a, to, lt);
-    memcpy(r + a + lt, p + lf, n - a - lf + 1);
-    free(*text);
-    *text = r;
-}
 
 static int setup(void **state)
 {
@@ -69,8 +56,8 @@ static int setup(void **state)
     char *ini = gd_test_read_file(GD_SOURCE_DIR "/examples/paper.ini", NULL);
     if (ini == NULL)
         return -1;
-    replace(&ini, "t_end_s = 1.0", "t_end_s = 0.2");
-    replace(&ini, "t_steady_s = 0.5", "t_steady_s = 0.1");
+    gd_test_replace(&ini, "t_end_s = 1.0", "t_end_s = 0.2");
+    gd_test_replace(&ini, "t_steady_s = 0.5", "t_steady_s = 0.1");
     char *cut = strstr(ini, "\n[sensitivity]");
     if (cut == NULL)
         return -1;
