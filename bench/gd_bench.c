@@ -581,18 +581,8 @@ static int command_rows(const char *casefile)
     char ini[128], out[128];
     snprintf(ini, sizeof ini, "%s/study20.ini", dir);
     snprintf(out, sizeof out, "%s/out", dir);
-    FILE *in = fopen(casefile, "r"), *f = fopen(ini, "w");
-    if (in == NULL || f == NULL)
+    if (!gd_bench_write_study20(casefile, ini))
         return 0;
-    char line[1024];
-    while (fgets(line, sizeof line, in) != NULL && strncmp(line, "[study", 6) != 0)
-        fputs(line, f);
-    fputs("\n[study torque]\noperation.pinion_torque_N_m = ", f);
-    for (int i = 0; i < 20; i++)
-        fprintf(f, "%s%d", i ? ", " : "", 50 + 10 * i);
-    fputs("\n", f);
-    fclose(in);
-    fclose(f);
     /* --jobs 1 and 2 interleaved, five of each, best wall time, with the
      * CPU time of the same run. On a machine that other jobs load, the
      * wall-time speed-up says how many free cores there were, not what

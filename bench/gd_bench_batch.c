@@ -161,13 +161,11 @@ static int lane_rows(double t_end, double *ratio4)
     return 1;
 }
 
-/* casefile without its studies, plus a torque study of 20 values, into
- * dir/study20.ini. */
-static int write_study(const char *casefile, const char *ini)
+int gd_bench_write_study20(const char *casefile, const char *ini)
 {
     FILE *in = fopen(casefile, "r"), *f = fopen(ini, "w");
     if (in == NULL || f == NULL) {
-        fprintf(stderr, "gd_bench_batch: cannot read %s or write %s\n", casefile, ini);
+        fprintf(stderr, "gd_bench: cannot read %s or write %s\n", casefile, ini);
         if (in != NULL)
             fclose(in);
         if (f != NULL)
@@ -193,7 +191,7 @@ static int study_rows(const char *casefile)
     char ini[128], out[128];
     snprintf(ini, sizeof ini, "%s/study20.ini", dir);
     snprintf(out, sizeof out, "%s/out", dir);
-    if (!write_study(casefile, ini))
+    if (!gd_bench_write_study20(casefile, ini))
         return 0;
     /* [jobs 1, 2] x [lanes 1, 4] */
     double wall[2][2] = {{0.0}}, cpu[2][2] = {{0.0}}, solve[2][2] = {{0.0}};

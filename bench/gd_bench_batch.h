@@ -8,4 +8,9 @@
  * cases without excitation. */
 int gd_bench_batch_rows(double t_end, const char *casefile, double *ratio4);
 
+/* casefile without its studies, plus a torque study of 20 values (50 to
+ * 240 N m), into the file ini: the 20-case study of gd_bench's rows.
+ * Returns 1 on success, 0 (a message on stderr) on failure. */
+int gd_bench_write_study20(const char *casefile, const char *ini);
+
 #endif

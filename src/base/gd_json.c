@@ -189,6 +189,21 @@ gd_status gd_json_write_file(const char *path, cJSON *root, gd_error *err)
     return st;
 }
 
+gd_status gd_json_write_file_in(const char *dir, const char *name, cJSON *root,
+                                gd_error *err)
+{
+    char path[GD_ATOMIC_PATH_MAX];
+    gd_status st;
+    if (root == NULL)
+        st = gd_error_set(err, GD_ERR_NOMEM, "%s/%s: out of memory", dir, name);
+    else if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path)
+        st = gd_error_set(err, GD_ERR_IO, "'%s/%s': path too long", dir, name);
+    else
+        st = gd_json_write_file(path, root, err);
+    cJSON_Delete(root);
+    return st;
+}
+
 gd_status gd_json_read_file(const char *path, struct cJSON **out, gd_error *err)
 {
     *out = NULL;

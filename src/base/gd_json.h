@@ -72,6 +72,13 @@ gd_status gd_json_stage_file(gd_atomic_file *f, const char *path, struct cJSON *
 /* gd_json_stage_file, then the rename onto path. */
 gd_status gd_json_write_file(const char *path, struct cJSON *root, gd_error *err);
 
+/* gd_json_write_file onto dir/name, taking root (deleted on every return):
+ * for the builders whose tree is written once and dropped. root NULL is
+ * GD_ERR_NOMEM "dir/name: out of memory"; a path over GD_ATOMIC_PATH_MAX
+ * is GD_ERR_IO "'dir/name': path too long". */
+gd_status gd_json_write_file_in(const char *dir, const char *name, struct cJSON *root,
+                                gd_error *err);
+
 /* Reads the file at path whole and parses it into *out (the caller frees
  * it with cJSON_Delete). GD_ERR_IO "PATH: cannot open: why" / "PATH: read
  * failed", GD_ERR_INPUT "PATH:LINE: not valid JSON" (the line cJSON

@@ -457,20 +457,6 @@ static double number_of(const cJSON *o, const char *key)
     return cJSON_IsNumber(v) ? v->valuedouble : 0.0;
 }
 
-static gd_status write_tree(const char *dir, const char *name, cJSON *tree, gd_error *err)
-{
-    char path[GD_ATOMIC_PATH_MAX];
-    gd_status st;
-    if (tree == NULL)
-        st = gd_error_set(err, GD_ERR_NOMEM, "%s/%s: out of memory", dir, name);
-    else if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path)
-        st = gd_error_set(err, GD_ERR_IO, "'%s/%s': path too long", dir, name);
-    else
-        st = gd_json_write_file(path, tree, err);
-    cJSON_Delete(tree);
-    return st;
-}
-
 gd_status gd_shard_assemble(const char *dir, cJSON *const *fragments, size_t n_items,
                             size_t n_cases, bool has_sensitivity, const cJSON *prov_head,
                             gd_error *err)
@@ -513,7 +499,7 @@ gd_status gd_shard_assemble(const char *dir, cJSON *const *fragments, size_t n_i
                 good = gd_json_append(checks, cJSON_Duplicate(x, 1));
         }
     }
-    gd_status st = write_tree(dir, "audit.json", gd_json_finish(audit, good), err);
+    gd_status st = gd_json_write_file_in(dir, "audit.json", gd_json_finish(audit, good), err);
     if (st == GD_OK && has_sensitivity) {
         cJSON *sens = gd_sensitivity_json(NULL, 0);
         cJSON *scases = cJSON_GetObjectItemCaseSensitive(sens, "cases");
@@ -523,7 +509,7 @@ gd_status gd_shard_assemble(const char *dir, cJSON *const *fragments, size_t n_i
             if (s != NULL)
                 good = gd_json_append(scases, cJSON_Duplicate(s, 1));
         }
-        st = write_tree(dir, "sensitivity.json", gd_json_finish(sens, good), err);
+        st = gd_json_write_file_in(dir, "sensitivity.json", gd_json_finish(sens, good), err);
     }
     if (st == GD_OK) {
         /* provenance.json: the head's input, this date, the cases in case
@@ -557,7 +543,7 @@ gd_status gd_shard_assemble(const char *dir, cJSON *const *fragments, size_t n_i
         for (int q = 0; q < 5; q++)
             good = good && gd_json_add_number(tm_, names[q], sum[q]);
         good = good && cJSON_ReplaceItemInObjectCaseSensitive(prov, "timings", tm_);
-        st = write_tree(dir, "provenance.json", gd_json_finish(prov, good), err);
+        st = gd_json_write_file_in(dir, "provenance.json", gd_json_finish(prov, good), err);
     }
     free(entry);
     return st;
@@ -715,7 +701,7 @@ gd_status gd_shard_run(const char *casefile, const gd_study_options *opt, int sh
             good = l.frag[j] != NULL && gd_json_append(items, l.frag[j]);
             l.frag[j] = NULL;
         }
-        st = write_tree(dir, "shard.json", gd_json_finish(root, good), err);
+        st = gd_json_write_file_in(dir, "shard.json", gd_json_finish(root, good), err);
     }
     for (size_t j = 0; l.frag != NULL && j < n_owned; j++)
         cJSON_Delete(l.frag[j]);

@@ -417,20 +417,6 @@ static cJSON *summary_json(const sweep_run *w)
     return gd_json_finish(o, ok);
 }
 
-static gd_status write_json_file(const char *dir, const char *name, cJSON *o, gd_error *err)
-{
-    char path[GD_ATOMIC_PATH_MAX];
-    gd_status st;
-    if (o == NULL)
-        st = gd_error_set(err, GD_ERR_NOMEM, "%s/%s: out of memory", dir, name);
-    else if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path)
-        st = gd_error_set(err, GD_ERR_IO, "'%s/%s': path too long", dir, name);
-    else
-        st = gd_json_write_file(path, o, err);
-    cJSON_Delete(o);
-    return st;
-}
-
 static gd_status write_sweep_files(const sweep_run *w, const char *dir, gd_error *err)
 {
     gd_model base;
@@ -453,10 +439,10 @@ static gd_status write_sweep_files(const sweep_run *w, const char *dir, gd_error
     if (st == GD_OK) {
         cJSON *j = jumps_json(w, &base, err, &st);
         if (st == GD_OK)
-            st = write_json_file(dir, "jumps.json", j, err);
+            st = gd_json_write_file_in(dir, "jumps.json", j, err);
     }
     if (st == GD_OK)
-        st = write_json_file(dir, "summary.json", summary_json(w), err);
+        st = gd_json_write_file_in(dir, "summary.json", summary_json(w), err);
     gd_model_fini(&base);
     return st;
 }
