@@ -14,7 +14,13 @@
  *     and gives snprintf's text (checked directly);
  *   - every layout with 1..17 significant digits at every exponent;
  *   - rows of 1..13 numbers (gd_format_doubles17_room) as snprintf's texts
- *     joined by commas, nothing written past the room.
+ *     joined by commas, nothing written past the room, on each digits
+ *     path (SSE2 and AVX2, forced with gd_format_set_path; AVX2 where the
+ *     CPU has it, and then it must be the default);
+ *   - per path, random_count / 2 numbers in rows of 1..40 (every remainder of
+ *     the four-at-once pass, rows over several chunks): random bits,
+ *     subnormals, powers of ten, integers, zeros of both signs, ties, the
+ *     solver's ranges, each against snprintf.
  * Sweeps: powers of ten 1e-320..1e308 and powers of two 2^-1074..2^1023
  * with both neighbours and both signs, subnormals, and random doubles:
  * raw bit patterns over all exponents and log-uniform values in the
@@ -319,9 +325,9 @@ static void test_digit_counts(void **state)
  * every kind (random bits, the solver's ranges, zeros, powers of ten,
  * ties) joined by commas, against snprintf's texts joined the same way,
  * and nothing written past GD_FORMAT_DOUBLES17_ROOM(n). */
-static void test_rows(void **state)
+static void rows_on_path(gd_format_path path)
 {
-    (void)state;
+    assert_int_equal(gd_format_set_path(path), path);
     enum { MAX_N = 13 };
     for (int rep = 0; rep < 20000; rep++) {
         const size_t n = 1 + (size_t)(rep % MAX_N);
@@ -351,6 +357,116 @@ static void test_rows(void **state)
             if (buf[i] != 'X')
                 fail_msg("row of %zu: wrote past GD_FORMAT_DOUBLES17_ROOM(n) bytes", n);
     }
+    gd_format_set_path(GD_FORMAT_PATH_AUTO);
+}
+
+/* Whether this CPU and OS run AVX2, asked apart from gd_format.c. */
+static bool cpu_has_avx2(void)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+#else
+    return false;
+#endif
+}
+
+/* The paths that this machine can run: both on the x86-64 CPUs geardyn is
+ * measured on (README, Speed). */
+static int paths(gd_format_path out[2])
+{
+    int n = 0;
+    out[n++] = GD_FORMAT_PATH_BASE;
+    if (cpu_has_avx2())
+        out[n++] = GD_FORMAT_PATH_AVX2;
+    return n;
+}
+
+static void test_paths(void **state)
+{
+    (void)state;
+    const gd_format_path want = cpu_has_avx2() ? GD_FORMAT_PATH_AVX2 : GD_FORMAT_PATH_BASE;
+    assert_int_equal(gd_format_path_in_use(), want);             /* the first use's choice */
+    assert_int_equal(gd_format_set_path(GD_FORMAT_PATH_BASE), GD_FORMAT_PATH_BASE);
+    assert_int_equal(gd_format_path_in_use(), GD_FORMAT_PATH_BASE);
+    /* AVX2 is refused where it cannot run, and the path stays. */
+    assert_int_equal(gd_format_set_path(GD_FORMAT_PATH_AVX2), want);
+    assert_int_equal(gd_format_set_path(GD_FORMAT_PATH_AUTO), want);
+    print_message("digits path: %s\n", want == GD_FORMAT_PATH_AVX2 ? "AVX2" : "SSE2 only");
+}
+
+static void test_rows(void **state)
+{
+    (void)state;
+    gd_format_path p[2];
+    const int np = paths(p);
+    for (int k = 0; k < np; k++)
+        rows_on_path(p[k]);
+}
+
+/* One number of a mixed row: every kind the formatter treats apart. */
+static double row_value(void)
+{
+    const uint64_t kind = rng_next() % 10;
+    double v;
+    switch (kind) {
+    case 0: v = from_bits(rng_next()); break;                           /* any bits */
+    case 1: v = from_bits(rng_next() & ((UINT64_C(1) << 52) - 1)); break;  /* subnormal */
+    case 2: v = pow(10.0, (double)(int)(rng_next() % 640) - 323.0); break; /* 1e-323..1e316 */
+    case 3: v = (double)(rng_next() >> (rng_next() % 64)); break;          /* integers */
+    case 4: v = 0.0; break;                                              /* 0 and -0 */
+    case 5: v = ldexp((double)(rng_next() >> 40 | 1u), -25); break;      /* ties, ... */
+    case 6: v = 1e-9 * pow(1e6, rng_unit()); break;                      /* m */
+    case 7: v = 1e2 * pow(1e7, rng_unit()); break;                       /* N/m, N */
+    case 8: v = 1e-8 * pow(1e4, rng_unit()); break;                      /* rad */
+    default: v = (double)(rng_next() % 100000) * 5.5803571428571427e-05; break; /* t_s */
+    }
+    if (!isfinite(v))
+        v = DBL_MAX;
+    return rng_next() % 2 ? -v : v;
+}
+
+/* random_count / 2 numbers a path (10^6 over both paths by default, 10^7
+ * in test_format_10M), in rows of 1..40 (every remainder of the
+ * four-at-once digits, and rows over the 16-number chunks), each row
+ * against snprintf's texts joined by commas; the paths' bytes are the
+ * same rows (the generator restarts for each path). */
+static void test_rows_random(void **state)
+{
+    (void)state;
+    enum { MAX_N = 40 };
+    gd_format_path p[2];
+    const int np = paths(p);
+    for (int k = 0; k < np; k++) {
+        assert_int_equal(gd_format_set_path(p[k]), p[k]);
+        rng_state = UINT64_C(0x243F6A8885A308D3);
+        unsigned long numbers = 0, rows = 0;
+        while (numbers < (unsigned long)random_count / 2) {
+            const size_t n = 1 + (size_t)(rng_next() % MAX_N);
+            double x[MAX_N];
+            char want[MAX_N * 32];
+            size_t want_len = 0;
+            for (size_t i = 0; i < n; i++) {
+                x[i] = row_value();
+                want_len += (size_t)snprintf(want + want_len, sizeof want - want_len,
+                                             "%s%.17g", i > 0 ? "," : "", x[i]);
+            }
+            char buf[GD_FORMAT_DOUBLES17_ROOM(MAX_N) + 8];
+            memset(buf, 'X', sizeof buf);
+            const size_t len = gd_format_doubles17_room(x, n, buf);
+            if (len != want_len || memcmp(buf, want, want_len + 1) != 0)
+                fail_msg("%s, row of %zu: wrote \"%s\" (%zu), snprintf writes \"%s\"",
+                         p[k] == GD_FORMAT_PATH_AVX2 ? "AVX2" : "SSE2", n, buf, len, want);
+            if (buf[GD_FORMAT_DOUBLES17_ROOM(n)] != 'X')
+                fail_msg("row of %zu: wrote past GD_FORMAT_DOUBLES17_ROOM(n) bytes", n);
+            numbers += n;
+            rows++;
+        }
+        print_message("%s: %lu numbers in %lu rows as snprintf writes them\n",
+                      p[k] == GD_FORMAT_PATH_AVX2 ? "AVX2" : "SSE2", numbers, rows);
+        assert_true(numbers >= (unsigned long)random_count / 2);
+    }
+    gd_format_set_path(GD_FORMAT_PATH_AUTO);
 }
 
 static void test_random(void **state)
@@ -389,7 +505,9 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_powers_of_two_and_subnormals),
         cmocka_unit_test(test_ties),
         cmocka_unit_test(test_digit_counts),
+        cmocka_unit_test(test_paths),
         cmocka_unit_test(test_rows),
+        cmocka_unit_test(test_rows_random),
         cmocka_unit_test(test_random),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

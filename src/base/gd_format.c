@@ -94,6 +94,13 @@
 #include <stdbool.h>
 #if defined(__SSE2__) && !defined(GD_FORMAT_SCALAR)
 #include <emmintrin.h>
+/* The AVX2 digits pass of gd_format_doubles17_room: compiled for AVX2 by
+ * a target attribute (the rest of the file stays baseline x86-64, no
+ * -march), chosen at the table's build when the CPU and the OS have it. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define GD_FORMAT_AVX2 1
+#include <immintrin.h>
+#endif
 #endif
 
 __extension__ typedef unsigned __int128 u128;
@@ -134,6 +141,9 @@ static pthread_once_t pow10_once = PTHREAD_ONCE_INIT;
  * table exists costs an acquire load, not a call of pthread_once (a call
  * through the PLT each number, with the registers it clobbers). */
 static atomic_bool pow10_ready;
+/* Which digits pass gd_format_doubles17_room takes (gd_format_set_path):
+ * chosen in pow10_init, before pow10_ready is released. */
+static atomic_int digits_path = GD_FORMAT_PATH_BASE;
 
 /* ------------------------------------------------------------ the table */
 
@@ -208,6 +218,8 @@ static void big_sub(big *a, const big *b, int n)
 }
 
 static void layout_init(void);
+static bool avx2_usable(void);
+static void ensure_tables(void);
 
 static void pow10_init(void)
 {
@@ -268,6 +280,8 @@ static void pow10_init(void)
         log2_table[l2 - L2_MIN] = (log2_entry){ten_above, e0};
     }
     layout_init();
+    atomic_store_explicit(&digits_path, avx2_usable() ? GD_FORMAT_PATH_AVX2 : GD_FORMAT_PATH_BASE,
+                          memory_order_relaxed);
     atomic_store_explicit(&pow10_ready, true, memory_order_release);
 }
 
@@ -493,6 +507,129 @@ static inline size_t layout(char *buf, int negative, uint64_t r, int e)
     return place(buf, negative, c0, &g, e);
 }
 
+/* ------------------------------------------------- the digits, 4 at once */
+
+#if GD_FORMAT_AVX2
+/* Digits 2..9 of r (in [10^16, 10^17)) in the low 32 bits, 10..17 in the
+ * high 32; its first digit as a character into *c0. */
+static inline uint64_t halves(uint64_t r, char *c0)
+{
+    const uint64_t q = r / 100000000u;
+    const uint32_t d0 = (uint32_t)q / 100000000u;
+    *c0 = (char)('0' + d0);
+    return ((uint32_t)q - d0 * 100000000u) | (uint64_t)(uint32_t)(r - q * 100000000u) << 32;
+}
+
+/* Four copies of each 4-digit value (times 4) in 16-bit lanes into its
+ * four digits: make_digits16's last step on 256 bits. */
+__attribute__((target("avx2"))) static inline __m256i quarter_digits(__m256i x, __m256i div,
+                                                                      __m256i sh)
+{
+    const __m256i t = _mm256_mulhi_epu16(_mm256_mulhi_epu16(x, div), sh);
+    return _mm256_sub_epi16(t, _mm256_slli_epi64(_mm256_mullo_epi16(t, _mm256_set1_epi16(10)),
+                                                 16));
+}
+
+/* split_digits of r[0..m-1], the 16 digits of four numbers in one
+ * 256-bit pass: make_digits16's arithmetic (each 8-digit half into two
+ * 4-digit quarters, each quarter into four digits by two multiply-highs)
+ * on eight halves at once. The halves sit in 32-bit lanes in the order
+ * a0 b0 a2 b2 | a1 b1 a3 b3 (a: digits 2..9 of a number, b: 10..17), so
+ * that the in-lane unpacks leave numbers 0 and 1 in the two 128-bit lanes
+ * of one result and 2 and 3 in the other. x / 10^4 = (x 0xd1b71759) >> 45
+ * in 64 bits: one multiply for the even lanes, one after a shift by 32 for
+ * the odd (whose quotient lands in its lane by >> 13 and a blend); x -
+ * 10^4 q by a 16-bit multiply-add (q < 2^14). The division of R by 10^8
+ * stays scalar (AVX2 has no 64-bit multiply-high), and so do the decide
+ * and place passes: compiling the whole row for AVX2 and BMI2 with this
+ * pass inlined was slower (0.96 of the SSE2 path's time, against 0.92 for
+ * this; interleaved runs on response.csv's values, README Speed). m need
+ * not be a multiple of four: the rest take make_digits16. */
+__attribute__((target("avx2"), noinline)) static void digits_avx2(const uint64_t *r, size_t m,
+                                                                  digits16 *g, char *c0)
+{
+    const __m256i inv = _mm256_set1_epi32((int)0xd1b71759u);
+    const __m256i tenk = _mm256_set1_epi32(10000);
+    const __m256i div = _mm256_set_epi16(-32768, 13108, 5243, 8389, -32768, 13108, 5243, 8389,
+                                         -32768, 13108, 5243, 8389, -32768, 13108, 5243, 8389);
+    const __m256i sh = _mm256_set_epi16(-32768, 1 << 13, 1 << 11, 1 << 7, -32768, 1 << 13,
+                                        1 << 11, 1 << 7, -32768, 1 << 13, 1 << 11, 1 << 7,
+                                        -32768, 1 << 13, 1 << 11, 1 << 7);
+    const __m256i zero = _mm256_setzero_si256(), ascii = _mm256_set1_epi8('0');
+    size_t i = 0;
+    for (; i + 4 <= m; i += 4) {
+        /* The halves from registers: eight 32-bit stores read back as one
+         * 256-bit load cannot be forwarded from the store buffer (perf put
+         * a quarter of the pass on that load, and the pass was slower than
+         * SSE2's). */
+        const long long w0 = (long long)halves(r[i], &c0[i]);
+        const long long w1 = (long long)halves(r[i + 1], &c0[i + 1]);
+        const long long w2 = (long long)halves(r[i + 2], &c0[i + 2]);
+        const long long w3 = (long long)halves(r[i + 3], &c0[i + 3]);
+        const __m128i lo = _mm_insert_epi64(_mm_cvtsi64_si128(w0), w2, 1);
+        const __m128i hi = _mm_insert_epi64(_mm_cvtsi64_si128(w1), w3, 1);
+        const __m256i x8 = _mm256_inserti128_si256(_mm256_castsi128_si256(lo), hi, 1);
+        const __m256i qe = _mm256_srli_epi64(_mm256_mul_epu32(x8, inv), 45);
+        const __m256i qo =
+            _mm256_srli_epi64(_mm256_mul_epu32(_mm256_srli_epi64(x8, 32), inv), 13);
+        const __m256i q = _mm256_blend_epi32(qe, qo, 0xaa);
+        const __m256i rem = _mm256_sub_epi32(x8, _mm256_madd_epi16(q, tenk));
+        const __m256i x = _mm256_slli_epi32(_mm256_or_si256(q, _mm256_slli_epi32(rem, 16)), 2);
+        const __m256i h = _mm256_unpacklo_epi16(x, x), l = _mm256_unpackhi_epi16(x, x);
+        /* n01: numbers 0 | 1, n23: 2 | 3, the digits as bytes 0..9 (no
+         * array of the four quarters: GCC kept one on the stack). */
+        const __m256i n01 =
+            _mm256_packus_epi16(quarter_digits(_mm256_unpacklo_epi32(h, h), div, sh),
+                                quarter_digits(_mm256_unpackhi_epi32(h, h), div, sh));
+        const __m256i n23 =
+            _mm256_packus_epi16(quarter_digits(_mm256_unpacklo_epi32(l, l), div, sh),
+                                quarter_digits(_mm256_unpackhi_epi32(l, l), div, sh));
+        const unsigned z01 = (unsigned)_mm256_movemask_epi8(_mm256_cmpeq_epi8(n01, zero));
+        const unsigned z23 = (unsigned)_mm256_movemask_epi8(_mm256_cmpeq_epi8(n23, zero));
+        const __m256i t01 = _mm256_add_epi8(n01, ascii), t23 = _mm256_add_epi8(n23, ascii);
+        g[i].text = _mm256_castsi256_si128(t01);
+        g[i + 1].text = _mm256_extracti128_si256(t01, 1);
+        g[i + 2].text = _mm256_castsi256_si128(t23);
+        g[i + 3].text = _mm256_extracti128_si256(t23, 1);
+        /* As make_digits16: the highest non-zero digit over 16 bits each. */
+        g[i].nd = 31 ^ __builtin_clz(((z01 & 0xffffu) << 1) ^ 0x1ffffu);
+        g[i + 1].nd = 31 ^ __builtin_clz(((z01 >> 16) << 1) ^ 0x1ffffu);
+        g[i + 2].nd = 31 ^ __builtin_clz(((z23 & 0xffffu) << 1) ^ 0x1ffffu);
+        g[i + 3].nd = 31 ^ __builtin_clz(((z23 >> 16) << 1) ^ 0x1ffffu);
+    }
+    for (; i < m; i++)
+        c0[i] = split_digits(r[i], &g[i]);
+}
+
+static bool avx2_usable(void)
+{
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+}
+#else
+static bool avx2_usable(void)
+{
+    return false;
+}
+#endif
+
+gd_format_path gd_format_set_path(gd_format_path path)
+{
+    ensure_tables();
+    if (path == GD_FORMAT_PATH_AUTO)
+        path = avx2_usable() ? GD_FORMAT_PATH_AVX2 : GD_FORMAT_PATH_BASE;
+    if (path == GD_FORMAT_PATH_AVX2 && !avx2_usable())
+        return (gd_format_path)atomic_load_explicit(&digits_path, memory_order_relaxed);
+    atomic_store_explicit(&digits_path, path, memory_order_relaxed);
+    return path;
+}
+
+gd_format_path gd_format_path_in_use(void)
+{
+    ensure_tables();
+    return (gd_format_path)atomic_load_explicit(&digits_path, memory_order_relaxed);
+}
+
 /* ------------------------------------------------------------ public API */
 
 static void ensure_tables(void)
@@ -638,6 +775,11 @@ size_t gd_format_doubles17_room(const double *x, size_t n, char *buf)
 {
     assert(x != NULL && n > 0);
     ensure_tables();
+    /* The digits pass is the only difference between the paths (see
+     * digits_avx2 for why the rest stays baseline). */
+    const bool wide = atomic_load_explicit(&digits_path, memory_order_relaxed) ==
+                      GD_FORMAT_PATH_AVX2;
+    (void)wide;                                   /* without GD_FORMAT_AVX2 */
     char *p = buf;
     for (size_t at = 0; at < n; at += ROW_CHUNK) {
         const size_t m = n - at < ROW_CHUNK ? n - at : ROW_CHUNK;
@@ -650,8 +792,13 @@ size_t gd_format_doubles17_room(const double *x, size_t n, char *buf)
         }
         digits16 g[ROW_CHUNK];
         char c0[ROW_CHUNK];
-        for (size_t i = 0; i < m; i++)
-            c0[i] = split_digits(r[i], &g[i]);
+#if GD_FORMAT_AVX2
+        if (wide)
+            digits_avx2(r, m, g, c0);
+        else
+#endif
+            for (size_t i = 0; i < m; i++)
+                c0[i] = split_digits(r[i], &g[i]);
         for (size_t i = 0; i < m; i++) {
             uint64_t bits;
             memcpy(&bits, &x[at + i], sizeof bits);

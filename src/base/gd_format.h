@@ -54,4 +54,23 @@ size_t gd_format_double17_fast(double x, char *buf);
  * double is known to take it (gd_format.c). */
 size_t gd_format_double17_fallback(double x, char *buf);
 
+/* The digits pass of gd_format_doubles17_room: BASE is SSE2 (baseline
+ * x86-64; portable C elsewhere), AVX2 makes the digits of four numbers in
+ * one 256-bit pass (gd_format.c). The first use picks AVX2 where the CPU
+ * and the OS support it. The texts are the same bytes on either. */
+typedef enum {
+    GD_FORMAT_PATH_AUTO,
+    GD_FORMAT_PATH_BASE,
+    GD_FORMAT_PATH_AVX2,
+} gd_format_path;
+
+/* Makes every later gd_format_doubles17_room call (all threads) take
+ * path; AUTO is the first use's choice. Returns the path now in use: not
+ * AVX2 where it is not supported. For test_format and the benchmark, which
+ * compare the two; not to be called while another thread formats. */
+gd_format_path gd_format_set_path(gd_format_path path);
+
+/* The path gd_format_doubles17_room takes now. */
+gd_format_path gd_format_path_in_use(void);
+
 #endif
