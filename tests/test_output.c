@@ -4,20 +4,24 @@
  * response.csv header, row count and strtod round trip, byte-identical
  * repeated writes, and failures (a failing or non-finite extension, a
  * non-finite cell, a folder that cannot be made) that leave no file and no
- * temporary behind. Also measures the CSV writer's time per number.
+ * temporary behind; the atomic writer's blocks allocated ahead (fallocate)
+ * and the file still exactly the bytes written. Also measures the CSV
+ * writer's time per number.
  */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE       /* fallocate, to ask whether the file system has it */
 
 #include "gd_test.h"
 
 #include <cJSON.h>
 #include <dirent.h>
+#include <fcntl.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "gd_atomic_file.h"
@@ -753,6 +757,57 @@ static void test_atomic_file_abort_and_replace(void **state)
     assert_non_null(strstr(e.message, "No such file or directory"));
 }
 
+/* Writes of GD_ATOMIC_RESERVE_MIN bytes and more allocate their blocks
+ * first (fallocate, mode 0), so the temporary's size is the bytes written
+ * so far even while stdio still holds the tail of the write; the file is
+ * the bytes written, of exactly their length, whatever the block sizes. */
+static void test_atomic_file_reserves_blocks(void **state)
+{
+    (void)state;
+    char dir[512], path[600], tmp[GD_ATOMIC_PATH_MAX + 32];
+    path_in(dir, sizeof dir, "reserve/");
+    gd_error e = {0};
+    assert_int_equal(gd_atomic_file_mkdirs(dir, &e), GD_OK);
+    snprintf(path, sizeof path, "%sblocks.bin", dir);
+    static const size_t sizes[] = {(300u << 10) + 100u, 1u, (1u << 20) + 7u, 256u << 10,
+                                   (256u << 10) - 1u, 4096u, (512u << 10) + 3u};
+    size_t total = 0;
+    for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; i++)
+        total += sizes[i];
+    unsigned char *data = malloc(total);
+    assert_non_null(data);
+    for (size_t i = 0; i < total; i++)
+        data[i] = (unsigned char)(i * 2654435761u >> 13);
+    gd_atomic_file f;
+    assert_int_equal(gd_atomic_file_open(&f, path, &e), GD_OK);
+    snprintf(tmp, sizeof tmp, "%s", f.tmp_path);
+    /* Whether this file system allocates ahead at all (tmpfs and ext4 do). */
+    int fd = open(tmp, O_WRONLY);
+    assert_true(fd >= 0);
+    const bool ahead = fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, 4096) == 0;
+    close(fd);
+    size_t at = 0;
+    for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
+        assert_int_equal(gd_atomic_file_write(&f, data + at, sizes[i], &e), GD_OK);
+        at += sizes[i];
+        struct stat sb;
+        assert_int_equal(stat(tmp, &sb), 0);
+        if (ahead && sizes[i] >= GD_ATOMIC_RESERVE_MIN)
+            assert_int_equal((size_t)sb.st_size, at);   /* the tail is still in stdio */
+        else
+            assert_true((size_t)sb.st_size <= at);
+    }
+    print_message("reserve: the file system %s allocate ahead\n", ahead ? "does" : "does not");
+    assert_int_equal(gd_atomic_file_commit(&f, &e), GD_OK);
+    size_t len = 0;
+    char *back = gd_test_read_file(path, &len);
+    assert_non_null(back);
+    assert_int_equal(len, total);
+    assert_memory_equal(back, data, total);
+    free(back);
+    free(data);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -768,6 +823,7 @@ int main(void)
         cmocka_unit_test(test_write_case_failure_keeps_previous_set),
         cmocka_unit_test(test_folder_cannot_be_created),
         cmocka_unit_test(test_atomic_file_abort_and_replace),
+        cmocka_unit_test(test_atomic_file_reserves_blocks),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

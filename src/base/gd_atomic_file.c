@@ -6,12 +6,13 @@
  * keeps two runs from writing into each other's temporary; the last rename
  * wins).
  */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE       /* fallocate (Linux); otherwise POSIX.1-2008 */
 
 #include "gd_atomic_file.h"
 
 #include <assert.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -44,11 +45,35 @@ gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err
     return GD_OK;
 }
 
+/* Allocates the blocks of the n bytes about to be written at the end of
+ * the temporary in one call (Linux fallocate, mode 0: the file's size
+ * becomes what the write then makes it). Why: ext4's delayed allocation
+ * otherwise reserves the blocks page by page inside write(2); ahead of
+ * response.csv's 1 MiB blocks this took 0.35-0.5 of the 1.7 ms of kernel
+ * time of the paper case's 4.6 MB, thread CPU time (README, Speed,
+ * Formatting). A file system without it (EOPNOTSUPP) or a failure leaves
+ * the write to do as before (a full disk then fails the write, as before);
+ * posix_fallocate is not used, as glibc emulates it by writing every
+ * block. The bytes of the file are the same. */
+static void reserve(FILE *fp, size_t n)
+{
+#if defined(__linux__)
+    if (n < GD_ATOMIC_RESERVE_MIN)
+        return;
+    const off_t at = ftello(fp);
+    if (at >= 0)
+        (void)fallocate(fileno(fp), 0, at, (off_t)n);
+#else
+    (void)fp, (void)n;
+#endif
+}
+
 gd_status gd_atomic_file_write(gd_atomic_file *f, const void *data, size_t n, gd_error *err)
 {
     assert(f != NULL && f->state == GD_ATOMIC_OPEN);
     if (n == 0)
         return GD_OK;
+    reserve(f->fp, n);
     if (fwrite(data, 1, n, f->fp) != n) {
         int e = errno;
         gd_atomic_file_abort(f);

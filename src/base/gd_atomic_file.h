@@ -46,7 +46,10 @@ typedef struct {
 
 /* Creates "<path>.tmp.<pid>" for writing (binary). */
 gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err);
-/* fwrite of n bytes to the temporary; on failure aborts f. */
+/* fwrite of n bytes to the temporary; on failure aborts f. From
+ * GD_ATOMIC_RESERVE_MIN bytes on, the blocks are allocated first, in one
+ * call (Linux fallocate; gd_atomic_file.c says why). */
+#define GD_ATOMIC_RESERVE_MIN ((size_t)256 << 10)
 gd_status gd_atomic_file_write(gd_atomic_file *f, const void *data, size_t n,
                                gd_error *err);
 /* Flushes and closes the temporary, checking for write errors; on failure

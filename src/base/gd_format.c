@@ -27,7 +27,7 @@
  * E, before rounding, is exact from a table by l2: the binade [2^l2,
  * 2^(l2+1)) holds at most one power of ten, 10^(E0+1) with E0 =
  * floor(l2 log10 2), and E = E0 + (M >= ten_above), ten_above the least M
- * at or above it (log2_table). So D := |x| 10^k lies in [1e16, 1e17) for
+ * at or above it (binade_table). So D := |x| 10^k lies in [1e16, 1e17) for
  * k = 16 - E, and no retry is needed. With the table entry 10^k = (P +
  * theta) 2^q, P a 128-bit integer in [2^127, 2^128) and theta in [0, 1) (P
  * is the truncated value, exact for 0 <= k <= 55), exactly in integers,
@@ -105,7 +105,7 @@
 
 __extension__ typedef unsigned __int128 u128;
 
-#define K_MIN (-324)           /* 10^-324: E0 of DBL_TRUE_MIN's binade (log2_table) */
+#define K_MIN (-324)           /* 10^-324: E0 of DBL_TRUE_MIN's binade (binade_table) */
 #define K_MAX 350              /* 10^350: smallest E is -324 (DBL_TRUE_MIN) */
 #define TEN16 UINT64_C(10000000000000000)
 #define TEN17 UINT64_C(100000000000000000)
@@ -126,12 +126,24 @@ static pow10_entry pow10_table[K_MAX - K_MIN + 1];
  * 10^(E0+1) is beyond the binade). So E = E0 + (M >= ten_above). */
 #define L2_MIN (-1074)
 #define L2_MAX 1023
+/* What decide needs for one E: 10^k's P for k = 16 - E, E, the shift of M
+ * that makes t = 70 (-l2 - q - 71, in [0, 4]) and whether 10^k is exact.
+ * Both choices of a binade sit in its entry, so decide makes one table
+ * load, selected by M >= ten_above, instead of a load for E0, the
+ * arithmetic of k and of the shift, and a load of 10^k after it (fewer
+ * instructions a number, and one dependent load less). */
+typedef struct {
+    uint64_t hi, lo;
+    int32_t e;
+    uint8_t shift, exact;
+} binade_choice;
+
 typedef struct {
     uint64_t ten_above;
-    int32_t e0;
-} log2_entry;
+    binade_choice c[2];        /* E = E0, E0 + 1 */
+} binade_entry;
 
-static log2_entry log2_table[L2_MAX - L2_MIN + 1];
+static binade_entry binade_table[L2_MAX - L2_MIN + 1];
 /* pthread_once rather than C11's call_once: the same guarantee, and the
  * one ThreadSanitizer sees (glibc's call_once calls its pthread_once
  * internally, past TSan's interceptor, so every first use of the table
@@ -277,7 +289,20 @@ static void pow10_init(void)
             if (ten_above == 0)
                 ten_above = UINT64_MAX;
         }
-        log2_table[l2 - L2_MIN] = (log2_entry){ten_above, e0};
+        binade_entry *be = &binade_table[l2 - L2_MIN];
+        be->ten_above = ten_above;
+        for (int j = 0; j < 2; j++) {
+            const pow10_entry *pe = &pow10_table[16 - (e0 + j) - K_MIN];
+            int shift = -l2 - pe->q - 71;
+            /* t in [70, 74] for the choices some M of the binade takes:
+             * E0 unless 10^(E0+1) is its lowest value, E0 + 1 if inside. */
+            const bool taken = j == 0 ? ten_above > UINT64_C(1) << 63 : ten_above != UINT64_MAX;
+            if (!taken)
+                shift = 0;
+            assert(shift >= 0 && shift <= 4);
+            be->c[j] = (binade_choice){pe->hi, pe->lo, e0 + j, (uint8_t)shift,
+                                       (uint8_t)pe->exact};
+        }
     }
     layout_init();
     atomic_store_explicit(&digits_path, avx2_usable() ? GD_FORMAT_PATH_AVX2 : GD_FORMAT_PATH_BASE,
@@ -650,26 +675,26 @@ static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t 
     const int biased = (int)((bits >> 52) & 0x7ff);
     uint64_t mn;                                  /* M in [2^63, 2^64) */
     int l2;                                       /* floor(log2 |x|) */
-    *r_out = TEN16;                               /* harmless digits when not DECIDED */
-    *e_out = 0;
     if (biased != 0) {
         mn = (frac | (UINT64_C(1) << 52)) << 11;
         l2 = biased - 1023;
     } else {
-        if (frac == 0)
+        if (frac == 0) {
+            *r_out = TEN16;                       /* harmless digits */
+            *e_out = 0;
             return ZERO;
+        }
         const int lz = __builtin_clzll(frac);
         mn = frac << lz;
         l2 = -1074 + 63 - lz;
     }
     /* E exactly: E0, or E0 + 1 from the power of ten inside the binade. */
-    const log2_entry *le = &log2_table[l2 - L2_MIN];
-    const int e = le->e0 + (mn >= le->ten_above);
-    const pow10_entry *pe = &pow10_table[16 - e - K_MIN];
+    const binade_entry *be = &binade_table[l2 - L2_MIN];
+    const binade_choice *pe = &be->c[mn >= be->ten_above];
     /* t = -(b + q) - 64 is in [70, 74] (see the top); M's low 11 bits are
      * zero, so M >> (t - 70) is exact and gives t = 70 whatever x:
      * D 2^70 = H + (L + M theta)/2^64 for that M. */
-    const uint64_t m70 = mn >> (-l2 - pe->q - 71);
+    const uint64_t m70 = mn >> pe->shift;
     const u128 lo = (u128)m70 * pe->lo;
     const u128 h = (u128)m70 * pe->hi + (uint64_t)(lo >> 64);
     const uint64_t hh = (uint64_t)(h >> 64), hl = (uint64_t)h;
@@ -682,11 +707,13 @@ static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t 
          * exact tie, and R = N + 1 then goes to even. */
         r &= ~(uint64_t)((fs | hl | (uint64_t)lo) == 0 ? 1u : 0u);
     } else if ((fs | hl) == 0 || ((fs ^ 63u) | ~hl) == 0) {
+        *r_out = TEN16;
+        *e_out = 0;
         return UNDECIDED;                         /* F in {2^69 - 1, 2^69} */
     }
     const int carry = r == TEN17;                 /* 99999999999999999.5 and up */
     *r_out = carry ? TEN16 : r;
-    *e_out = e + carry;
+    *e_out = pe->e + carry;
     return DECIDED;
 }
 
