@@ -586,7 +586,8 @@ __attribute__((target("avx2"), noinline)) static void digits_avx2(const uint64_t
         /* The halves from registers: eight 32-bit stores read back as one
          * 256-bit load cannot be forwarded from the store buffer (perf put
          * a quarter of the pass on that load, and the pass was slower than
-         * SSE2's). */
+         * SSE2's). Splitting R in the vector unit too (q = R / 10^8 from
+         * doubles, corrected by the sign of R - 10^8 q) was no faster. */
         const long long w0 = (long long)halves(r[i], &c0[i]);
         const long long w1 = (long long)halves(r[i + 1], &c0[i + 1]);
         const long long w2 = (long long)halves(r[i + 2], &c0[i + 2]);
@@ -695,11 +696,25 @@ static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t 
      * zero, so M >> (t - 70) is exact and gives t = 70 whatever x:
      * D 2^70 = H + (L + M theta)/2^64 for that M. */
     const uint64_t m70 = mn >> pe->shift;
-    const u128 lo = (u128)m70 * pe->lo;
-    const u128 h = (u128)m70 * pe->hi + (uint64_t)(lo >> 64);
-    const uint64_t hh = (uint64_t)(h >> 64), hl = (uint64_t)h;
+    const u128 h1 = (u128)m70 * pe->hi;
     /* R = (H + 2^69) >> 70 (N < 2^57, so hh + 2^5 does not overflow); fs:hl
-     * are the low 70 bits of H + 2^69. */
+     * are the low 70 bits of H + 2^69. H = h1 + floor(m70 lo / 2^64) lies
+     * in [h1, h1 + 2^64): when bits 64..69 of h1 + 2^69 are 1..61, those
+     * of H + 2^69 are 1..62, so R is h1's and neither a tie (fs = 0) nor
+     * undecided (fs 0 or 63): the second product is skipped (61 of 64
+     * numbers; a branch the predictor misses about 1 time in 20, cheaper
+     * than the product, its carries and the tests after it). */
+    const uint64_t fs1 = ((uint64_t)(h1 >> 64) + 32u) & 63u;
+    if (fs1 - 1u < 61u) {
+        const uint64_t r = ((uint64_t)(h1 >> 64) + 32u) >> 6;
+        const int carry = r == TEN17;
+        *r_out = carry ? TEN16 : r;
+        *e_out = pe->e + carry;
+        return DECIDED;
+    }
+    const u128 lo = (u128)m70 * pe->lo;
+    const u128 h = h1 + (uint64_t)(lo >> 64);
+    const uint64_t hh = (uint64_t)(h >> 64), hl = (uint64_t)h;
     uint64_t r = (hh + 32u) >> 6;
     const uint64_t fs = (hh + 32u) & 63u;
     if (pe->exact) {
