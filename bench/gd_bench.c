@@ -19,7 +19,7 @@
  * (gd_bench_idle.h), not by the load average.
  *
  *     gd_bench [seconds_of_simulated_time [casefile]]     (default 20)
- *     gd_bench --kernel [T] | --writing | --commands [casefile] | --pair
+ *     gd_bench --kernel [T] | --writing | --format | --commands [casefile] | --pair
  *                                       (one group of rows alone)
  */
 #define _DEFAULT_SOURCE /* wait4, mkdtemp */
@@ -329,6 +329,76 @@ static double write_rows_fast(const gd_response *r, FILE *f, size_t *fallbacks)
     }
     fflush(f);
     return cpu_seconds() - t0;
+}
+
+/* gd_bench --format: the formatter alone on the paper case's response.csv
+ * values (1 s, the automatic stride), a row per call into a 1 MiB buffer
+ * as gd_output.c does, no write: each digits path in turn (SSE2, AVX2;
+ * gd_format_set_path), FORMAT_RUNS sittings, thread CPU time. The median
+ * of the sittings' own AVX2 / SSE2 ratios, as the host's speed moves
+ * between sittings (README, Speed). */
+#define FORMAT_RUNS 31
+
+static int cmp_double(const void *a, const void *b);
+
+static int format_rows(void)
+{
+    gd_model m;
+    gd_response r;
+    if (!resolve(1.0, 0, GD_METHOD_RK4, &m) || best_solve(&m, 0, 1, &r) == 0.0)
+        return 0;
+    enum { BUF = 1 << 20, ROW = GD_FORMAT_DOUBLES17_ROOM(GD_SIGNAL_COUNT + 1) + 1 };
+    char *buf = malloc(BUF);
+    if (buf == NULL)
+        return 0;
+    const gd_format_path paths[2] = {GD_FORMAT_PATH_BASE, GD_FORMAT_PATH_AVX2};
+    int np = gd_format_set_path(GD_FORMAT_PATH_AVX2) == GD_FORMAT_PATH_AVX2 ? 2 : 1;
+    double t[2][FORMAT_RUNS], ratio[FORMAT_RUNS];
+    size_t bytes = 0;
+    for (int run = 0; run < FORMAT_RUNS; run++)
+        for (int k = 0; k < np; k++) {
+            const int p = (run + k) % np;               /* alternating order */
+            gd_format_set_path(paths[p]);
+            double cells[GD_SIGNAL_COUNT + 1];
+            size_t used = 0;
+            bytes = 0;
+            const double c0 = cpu_seconds();
+            for (size_t i = 0; i < r.rows; i++) {
+                if (BUF - used < ROW) {
+                    bytes += used;
+                    used = 0;
+                }
+                cells[0] = r.t_s[i];
+                for (int c = 0; c < GD_SIGNAL_COUNT; c++)
+                    cells[c + 1] = r.signal[c][i];
+                used += gd_format_doubles17_room(cells, GD_SIGNAL_COUNT + 1, buf + used);
+                buf[used++] = '\n';
+            }
+            t[p][run] = cpu_seconds() - c0;
+            bytes += used;
+        }
+    gd_format_set_path(GD_FORMAT_PATH_AUTO);
+    const double numbers = (double)r.rows * (1 + GD_SIGNAL_COUNT);
+    for (int run = 0; run < FORMAT_RUNS; run++)
+        ratio[run] = np == 2 ? t[1][run] / t[0][run] : 1.0;
+    for (int p = 0; p < np; p++)
+        qsort(t[p], FORMAT_RUNS, sizeof t[p][0], cmp_double);
+    qsort(ratio, FORMAT_RUNS, sizeof ratio[0], cmp_double);
+    printf("formatting response.csv's rows  : %zu rows, %.1f MB, no write; ns a number, median "
+           "of %d sittings (quartiles):\n", r.rows, (double)bytes / 1e6, FORMAT_RUNS);
+    for (int p = 0; p < np; p++)
+        printf("  %-4s digits                  : %.2f (%.2f .. %.2f)\n",
+               p ? "AVX2" : "SSE2", 1e9 * t[p][FORMAT_RUNS / 2] / numbers,
+               1e9 * t[p][FORMAT_RUNS / 4] / numbers, 1e9 * t[p][3 * FORMAT_RUNS / 4] / numbers);
+    if (np == 2)
+        printf("  AVX2 / SSE2                  : %.3f (%.3f .. %.3f), sitting by sitting\n",
+               ratio[FORMAT_RUNS / 2], ratio[FORMAT_RUNS / 4], ratio[3 * FORMAT_RUNS / 4]);
+    else
+        printf("  (no AVX2 on this CPU)\n");
+    free(buf);
+    gd_response_fini(&r);
+    gd_model_fini(&m);
+    return 1;
 }
 
 /* The whole examples/paper.ini run through the same pipeline as
@@ -725,6 +795,9 @@ int main(int argc, char **argv)
         printf("two busy vCPUs: %.2f x the CPU time of one alone\n", r);
         return r > 0.0 ? 0 : 1;
     }
+    /* gd_bench --format: the formatter's ns a number on each digits path. */
+    if (argc > 1 && strcmp(argv[1], "--format") == 0)
+        return format_rows() ? 0 : 1;
     /* gd_bench --writing: the writing / solve row only. */
     if (argc > 1 && strcmp(argv[1], "--writing") == 0)
         return writing_row() ? 0 : 1;
@@ -844,6 +917,8 @@ int main(int argc, char **argv)
     printf("  writing vs hot solve of 1 s  : %.1f x the integration time%s\n",
            best_fast / s_hot, bytes_fast == bytes ? "" : " (SIZE DIFFERS FROM %.17g!)");
     gd_response_fini(&r);
+    if (!format_rows())
+        return 1;
     const char *casefile = argc > 2 ? argv[2] : GD_SOURCE_DIR "/examples/paper.ini";
     if (!whole_paper_run(casefile))
         return 1;
