@@ -68,6 +68,16 @@
  * removed the retry and its branch, and 1e17, which sat on the retry
  * test's edge, from the fallback.)
  *
+ * The digits. R splits by 10^8 into its first digit and two 8-digit
+ * halves, whose 16 digits SSE2 multiply-highs make in one 128-bit pass
+ * (make_digits16). In rows (gd_format_doubles17_room) a CPU with AVX2 makes
+ * four numbers' digits in one 256-bit pass instead (digits_avx2), chosen
+ * at the tables' build; gd_format_set_path forces either, and test_format
+ * checks both against snprintf. Either way the bytes are the same. Most
+ * numbers skip the product's low half: the high half alone leaves the
+ * 70-bit fraction less than 2^64 short, which decides R unless the
+ * fraction's top six bits are 0, 62 or 63 (decide).
+ *
  * The tables. 10^k for k in [K_MIN, K_MAX] (every k = 16 - E, and the
  * powers of ten of every binade), computed once, at first use, with a small
  * schoolbook bignum: 5^k exactly, its top 128 bits for k >= 0, and

@@ -2,8 +2,9 @@
  *
  * glibc's snprintf("%.17g") costs 250-400 ns a number, several times what
  * the solver spends making it; gd_format_double17 writes the same bytes in
- * a few tens of ns, gd_format_doubles17_room about 16 ns a number of a row
- * (see gd_format.c for the method and its error bound).
+ * a few tens of ns, gd_format_doubles17_room about 14 ns a number of a row
+ * with AVX2 in this host's faster state, 22-25 in its slower one
+ * (gd_bench --format; gd_format.c for the method and its error bound).
  * The text is always the one snprintf(buf, n, "%.17g", x) writes in the C
  * locale under the default rounding mode (round to nearest): the decimal
  * point is always '.', whatever the locale.
