@@ -148,8 +148,9 @@ typedef struct {
     uint8_t shift, exact;
 } binade_choice;
 
+/* 64-byte aligned: an entry is one cache line, and its index a shift. */
 typedef struct {
-    uint64_t ten_above;
+    _Alignas(64) uint64_t ten_above;
     binade_choice c[2];        /* E = E0, E0 + 1 */
 } binade_entry;
 
