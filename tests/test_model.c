@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "geardyn/model.h"
+#include "gd_model_rhs.h"
 #include "paper_case.h"
 
 static const double betas[3] = {10.0, 18.0, 25.0};
@@ -622,6 +623,37 @@ static void test_rigid_body_invariant(void **state)
     }
 }
 
+/* gd_model_rhs_along (the mesh direction handed in, as the generic and
+ * adaptive solves call it) gives gd_model_rhs's bits: every derivative
+ * compared as bytes, over random states, times and both projections, with
+ * damping in and out of the backlash. */
+static void test_rhs_along_same_bits(void **state)
+{
+    (void)state;
+    unsigned long long x = 777;
+    for (int ib = 0; ib < 3; ib++) {
+        gd_case_spec s;
+        paper_case(&s, betas[ib]);
+        if (ib == 1)
+            s.projection = GD_PROJECTION_LINE_OF_ACTION;
+        if (ib == 2)
+            s.damping_in_backlash = false;
+        gd_model m;
+        resolve_ok(&s, &m);
+        double v[GD_DOF];
+        gd_model_mesh_direction(&m, v);
+        for (int trial = 0; trial < 200; trial++) {
+            double y[GD_STATE_DIM], a[GD_STATE_DIM], b[GD_STATE_DIM];
+            random_state(&m, &x, y);
+            const double t = 0.05 * (rnd(&x) + 1.0);
+            assert_int_equal(gd_model_rhs(t, y, a, &m), 0);
+            assert_int_equal(gd_model_rhs_along(&m, v, t, y, b), 0);
+            assert_memory_equal(a, b, sizeof a);
+        }
+        gd_model_fini(&m);
+    }
+}
+
 /* The static start makes the rhs vanish with constant stiffness: every
  * acceleration below 1e-10 of F/m (round-off in delta is ~1e-16 of
  * R th ~ 1e-4 m, times k / m). */
@@ -718,6 +750,7 @@ int main(void)
         cmocka_unit_test(test_rhs_equations),
         cmocka_unit_test(test_energy_balance),
         cmocka_unit_test(test_rigid_body_invariant),
+        cmocka_unit_test(test_rhs_along_same_bits),
         cmocka_unit_test(test_static_state),
         cmocka_unit_test(test_stiffness_matrix),
         cmocka_unit_test(test_error_keys),

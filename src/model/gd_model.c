@@ -19,6 +19,7 @@
 #include "geardyn/model.h"
 
 #include "gd_excitation.h"
+#include "gd_model_rhs.h"
 
 #include <assert.h>
 #include <math.h>
@@ -87,6 +88,12 @@ int gd_model_rhs(double t, const double *y, double *dydt, void *params)
     const gd_model *m = params;
     double v[GD_DOF];
     gd_model_mesh_direction(m, v);
+    return gd_model_rhs_along(m, v, t, y, dydt);
+}
+
+int gd_model_rhs_along(const gd_model *m, const double v[GD_DOF], double t, const double *y,
+                       double *dydt)
+{
     double delta = 0.0, delta_dot = 0.0;
     for (int i = 0; i < GD_DOF; i++) {
         delta += v[i] * y[i];

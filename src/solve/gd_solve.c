@@ -18,6 +18,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "gd_model_rhs.h"
 #include "gd_ode.h"
 #include "gd_rk4.h"
 
@@ -78,12 +79,29 @@ static void watch_step(double t, const double *y, void *ctx)
     w->x_prev = x;
 }
 
+/* gd_model_rhs with the mesh direction taken once per solve (it depends
+ * on the helix angle alone): the same bits, without a sin and a cos per
+ * call, which were a sixth of the adaptive method's time on the paper's
+ * pair (gd_model_rhs.h). */
+typedef struct {
+    const gd_model *m;
+    double v[GD_DOF];
+} generic_rhs_ctx;
+
+static int generic_rhs(double t, const double *y, double *dydt, void *params)
+{
+    const generic_rhs_ctx *c = params;
+    return gd_model_rhs_along(c->m, c->v, t, y, dydt);
+}
+
 static gd_status integrate_generic(const gd_model *m, size_t rows, gd_row_sink_fn sink,
                                    void *ctx, gd_solve_stats *stats, gd_error *err)
 {
     const gd_ode_method method = m->method == GD_METHOD_RK4 ? GD_ODE_RK4 : ADAPTIVE_STEPPER;
-    /* gd_model_rhs only reads the model through params. */
-    const gd_ode_system sys = {gd_model_rhs, GD_STATE_DIM, (void *)m};
+    /* The rhs only reads the model through params. */
+    generic_rhs_ctx rc = {m, {0.0}};
+    gd_model_mesh_direction(m, rc.v);
+    const gd_ode_system sys = {generic_rhs, GD_STATE_DIM, &rc};
     gd_ode_driver *d = gd_ode_driver_alloc(&sys, method, m->dt_s, err);
     if (d == NULL)
         return err != NULL ? err->status : GD_ERR_NOMEM;
