@@ -31,58 +31,12 @@ const char *gd_solve_method_name(gd_method method)
     return gd_ode_method_name(method == GD_METHOD_RK4 ? GD_ODE_RK4 : ADAPTIVE_STEPPER);
 }
 
-/* A row from the generic model functions (the hot path has its own). */
-static void make_row(const gd_model *m, size_t index, double t, const double *y, gd_row *row)
-{
-    const double tau = t / m->mesh_period_s;
-    const double k = gd_stiffness_eval(&m->stiffness, tau);
-    double e = 0.0, e_dot = 0.0;
-    if (gd_model_has_excitation(m))
-        gd_model_excitation(m, tau, &e, &e_dot);
-    const double delta = gd_model_delta(m, y);
-    const double fn = gd_model_mesh_force(m, k, delta - e, gd_model_delta(m, y + GD_DOF) - e_dot);
-    row->te_m = e;
-    row->index = index;
-    row->t_s = t;
-    for (int i = 0; i < GD_DOF; i++)
-        row->signal[GD_SIG_Y_P + i] = y[i];
-    row->signal[GD_SIG_DELTA] = delta;
-    row->signal[GD_SIG_K] = k;
-    row->signal[GD_SIG_F_N] = fn;
-    row->signal[GD_SIG_F_Y] = cos(m->helix_angle_rad) * fn;
-    row->signal[GD_SIG_F_Z] = sin(m->helix_angle_rad) * fn;
-    row->velocity = y + GD_DOF;
-}
-
-/* The generic path's per-step hook: the steady window's contact from every
- * accepted step, as gd_rk4.c adds it (x = delta - e at each step's end). */
-typedef struct {
-    const gd_model *m;
-    gd_contact_time *contact;
-    double t_prev, x_prev, t_from;
-} step_watch;
-
-static double relative_x(const gd_model *m, double t, const double *y)
-{
-    double e = 0.0, e_dot = 0.0;
-    gd_model_excitation(m, t / m->mesh_period_s, &e, &e_dot);
-    return gd_model_delta(m, y) - e;
-}
-
-static void watch_step(double t, const double *y, void *ctx)
-{
-    step_watch *w = ctx;
-    const double x = relative_x(w->m, t, y);
-    if (w->t_prev >= w->t_from)
-        gd_contact_time_add(w->contact, w->m->backlash_half_m, w->x_prev, x, t - w->t_prev);
-    w->t_prev = t;
-    w->x_prev = x;
-}
-
 /* gd_model_rhs with the mesh direction taken once per solve (it depends
  * on the helix angle alone): the same bits, without a sin and a cos per
  * call, which were a sixth of the adaptive method's time on the paper's
- * pair (gd_model_rhs.h). */
+ * pair (gd_model_rhs.h). The rows and the step hook take delta along the
+ * same v, the sum gd_model_delta forms, and F_y, F_z with its cos and
+ * sin of the helix angle (v[y_p], v[z_p]). */
 typedef struct {
     const gd_model *m;
     double v[GD_DOF];
@@ -92,6 +46,65 @@ static int generic_rhs(double t, const double *y, double *dydt, void *params)
 {
     const generic_rhs_ctx *c = params;
     return gd_model_rhs_along(c->m, c->v, t, y, dydt);
+}
+
+/* delta (or delta') along v: gd_model_delta's sum, in its order. */
+static double delta_along(const double v[GD_DOF], const double *state)
+{
+    double d = 0.0;
+    for (int i = 0; i < GD_DOF; i++)
+        d += v[i] * state[i];
+    return d;
+}
+
+/* A row from the generic model functions (the hot path has its own). */
+static void make_row(const generic_rhs_ctx *rc, size_t index, double t, const double *y,
+                     gd_row *row)
+{
+    const gd_model *m = rc->m;
+    const double tau = t / m->mesh_period_s;
+    const double k = gd_stiffness_eval(&m->stiffness, tau);
+    double e = 0.0, e_dot = 0.0;
+    if (gd_model_has_excitation(m))
+        gd_model_excitation(m, tau, &e, &e_dot);
+    const double delta = delta_along(rc->v, y);
+    const double fn = gd_model_mesh_force(m, k, delta - e, delta_along(rc->v, y + GD_DOF) - e_dot);
+    row->te_m = e;
+    row->index = index;
+    row->t_s = t;
+    for (int i = 0; i < GD_DOF; i++)
+        row->signal[GD_SIG_Y_P + i] = y[i];
+    row->signal[GD_SIG_DELTA] = delta;
+    row->signal[GD_SIG_K] = k;
+    row->signal[GD_SIG_F_N] = fn;
+    row->signal[GD_SIG_F_Y] = rc->v[GD_Q_YP] * fn;   /* cos(beta) */
+    row->signal[GD_SIG_F_Z] = rc->v[GD_Q_ZP] * fn;   /* sin(beta) */
+    row->velocity = y + GD_DOF;
+}
+
+/* The generic path's per-step hook: the steady window's contact from every
+ * accepted step, as gd_rk4.c adds it (x = delta - e at each step's end). */
+typedef struct {
+    const generic_rhs_ctx *rc;
+    gd_contact_time *contact;
+    double t_prev, x_prev, t_from;
+} step_watch;
+
+static double relative_x(const generic_rhs_ctx *rc, double t, const double *y)
+{
+    double e = 0.0, e_dot = 0.0;
+    gd_model_excitation(rc->m, t / rc->m->mesh_period_s, &e, &e_dot);
+    return delta_along(rc->v, y) - e;
+}
+
+static void watch_step(double t, const double *y, void *ctx)
+{
+    step_watch *w = ctx;
+    const double x = relative_x(w->rc, t, y);
+    if (w->t_prev >= w->t_from)
+        gd_contact_time_add(w->contact, w->rc->m->backlash_half_m, w->x_prev, x, t - w->t_prev);
+    w->t_prev = t;
+    w->x_prev = x;
 }
 
 static gd_status integrate_generic(const gd_model *m, size_t rows, gd_row_sink_fn sink,
@@ -121,7 +134,7 @@ static gd_status integrate_generic(const gd_model *m, size_t rows, gd_row_sink_f
     memset(&stats->contact, 0, sizeof stats->contact);
     const size_t s0 = gd_solve_steady_step(m);
     stats->contact.t_begin_s = (double)s0 * m->dt_s;
-    step_watch watch = {m, &stats->contact, 0.0, relative_x(m, 0.0, y),
+    step_watch watch = {&rc, &stats->contact, 0.0, relative_x(&rc, 0.0, y),
                         stats->contact.t_begin_s - 1e-6 * m->dt_s};
     gd_ode_driver_set_step_hook(d, watch_step, &watch);
     gd_row row;
@@ -129,7 +142,7 @@ static gd_status integrate_generic(const gd_model *m, size_t rows, gd_row_sink_f
     if (st == GD_OK && !gd_rk4_state_ok(m, bound, y))
         st = gd_rk4_diverged(m, t, y, bound, err);
     if (st == GD_OK) {
-        make_row(m, 0, t, y, &row);
+        make_row(&rc, 0, t, y, &row);
         st = sink(&row, ctx, err);
     }
     for (size_t r = 1; st == GD_OK && r < rows; r++) {
@@ -149,7 +162,7 @@ static gd_status integrate_generic(const gd_model *m, size_t rows, gd_row_sink_f
         }
         /* The hook saw the step end before t was set to the row time. */
         watch.t_prev = t;
-        make_row(m, r, t, y, &row);
+        make_row(&rc, r, t, y, &row);
         st = sink(&row, ctx, err);
     }
     stats->contact.valid = st == GD_OK;
