@@ -19,6 +19,14 @@
  * - The base value of every key is reported as case-file text.
  * - A variation that breaks the case is a row with an error, not a failed run.
  * - sensitivity.json carries the numbers (null for rel_change where base = 0).
+ * - The base case's figures from a summary of the case's own solve
+ *   (gd_sensitivity_run_case_solved, what a study hands over) are the bits
+ *   of the run that solves the base itself: the base, its round-off floors
+ *   and every row compared as bytes; and the summary handed over is the
+ *   one used (another case's summary gives that case's figures).
+ * - A study's sensitivity.json (gd_study_run, whose sensitivity takes its
+ *   base from the study's solve) is the bytes of the one written from
+ *   gd_sensitivity_run_case_lanes, which solves the base again.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -28,12 +36,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
 
 #include "gd_sensitivity.h"
 #include "geardyn/solve.h"
+#include "geardyn/study.h"
+#include "geardyn/summary.h"
 #include "paper_case.h"
 
 static gd_case_list paper;
@@ -307,6 +318,114 @@ static void test_streamed_figures_equal_summary(void **state)
     gd_sensitivity_result_fini(&out);
 }
 
+/* The summary of case id of list, solved as a study solves it. */
+static void summary_of(const gd_case_list *list, const char *id, gd_summary *out)
+{
+    const long c = gd_case_list_find(list, id);
+    assert_true(c >= 0);
+    gd_model m;
+    gd_error e = {0};
+    assert_int_equal(gd_model_resolve(&list->cases[c], &m, &e), GD_OK);
+    gd_response r;
+    assert_int_equal(gd_solve(&m, &r, &e), GD_OK);
+    gd_summary_compute(&m, &r, out);
+    gd_response_fini(&r);
+    gd_model_fini(&m);
+}
+
+static void assert_same_result(const gd_sensitivity_result *a, const gd_sensitivity_result *b)
+{
+    assert_string_equal(a->case_id, b->case_id);
+    assert_memory_equal(a->base, b->base, sizeof a->base);
+    assert_memory_equal(a->base_floor, b->base_floor, sizeof a->base_floor);
+    assert_int_equal(a->n_rows, b->n_rows);
+    for (size_t i = 0; i < a->n_rows; i++) {
+        const gd_sensitivity_row *x = &a->rows[i], *y = &b->rows[i];
+        assert_string_equal(x->variation.text, y->variation.text);
+        assert_int_equal(x->status, y->status);
+        assert_memory_equal(x->figures, y->figures, sizeof x->figures);
+        assert_memory_equal(x->change, y->change, sizeof x->change);
+        assert_memory_equal(x->rel_change, y->rel_change, sizeof x->rel_change);
+        assert_memory_equal(&x->max_abs_rel_change, &y->max_abs_rel_change,
+                            sizeof x->max_abs_rel_change);
+    }
+}
+
+static void test_base_from_solve_same_bits(void **state)
+{
+    (void)state;
+    gd_error e = {0};
+    gd_summary s18, s200;
+    summary_of(&paper, "helix-18", &s18);
+    summary_of(&paper, "torque-200", &s200);
+    gd_sensitivity_result solved, own;
+    assert_int_equal(gd_sensitivity_run_case_solved(&paper, "helix-18", 0, &s18, &solved, &e),
+                     GD_OK);
+    assert_int_equal(gd_sensitivity_run_case_lanes(&paper, "helix-18", 0, &own, &e), GD_OK);
+    assert_true(own.n_rows >= 7);
+    assert_same_result(&solved, &own);
+    /* NULL: solved here, the same run */
+    gd_sensitivity_result none;
+    assert_int_equal(gd_sensitivity_run_case_solved(&paper, "helix-18", 1, NULL, &none, &e),
+                     GD_OK);
+    assert_same_result(&none, &own);
+    gd_sensitivity_result_fini(&none);
+    /* The summary handed over is the one read: torque-200's figures as
+     * helix-18's base (they differ: 10 deg and 200 N m against 18 deg and
+     * 100 N m). */
+    gd_sensitivity_result other;
+    assert_int_equal(gd_sensitivity_run_case_solved(&paper, "helix-18", 0, &s200, &other, &e),
+                     GD_OK);
+    gd_assert_rel(other.base[GD_HL_P2P_F_N], s200.steady[GD_SIG_F_N].p2p, 0.0);
+    gd_assert_rel(other.base[GD_HL_AMP_DELTA], 0.5 * s200.steady[GD_SIG_DELTA].p2p, 0.0);
+    gd_assert_rel(other.base[GD_HL_DYNAMIC_FACTOR], s200.dynamic_factor, 0.0);
+    assert_true(other.base[GD_HL_MEAN_F_Z] != own.base[GD_HL_MEAN_F_Z]);
+    gd_sensitivity_result_fini(&other);
+    gd_sensitivity_result_fini(&solved);
+    gd_sensitivity_result_fini(&own);
+}
+
+static void test_study_sensitivity_same_bytes(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gd_sens_study_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char ini[300], out[300], ref[300];
+    snprintf(ini, sizeof ini, "%s/short.ini", dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(ref, sizeof ref, "%s/ref", dir);
+    FILE *f = fopen(ini, "w");
+    assert_non_null(f);
+    assert_int_equal(gd_test_write_short_case(f, GD_SOURCE_DIR "/examples/paper.ini", "0.2",
+                                              "0.1"), 0);
+    fputs("\n[study torque]\noperation.pinion_torque_N_m = 100, 200, 300\n"
+          "ids = torque-100, torque-200, torque-300\n"
+          "[sensitivity]\ndamping.mesh_ratio = 0.10\nsolver.start = zero\n"
+          "solver.t_end_s = 0.4 & solver.t_steady_s = 0.2\n", f);
+    assert_int_equal(fclose(f), 0);
+    gd_study_options opt;
+    gd_study_options_default(&opt);
+    opt.jobs = 1;
+    gd_study_outcome o;
+    gd_error e = {0};
+    assert_int_equal(gd_study_run(ini, &opt, out, NULL, NULL, &o, &e), GD_OK);
+    assert_true(o.side_ok);
+    gd_case_list list = {0};
+    assert_int_equal(gd_casefile_load(ini, &list, &e), GD_OK);
+    gd_sensitivity_result r;
+    assert_int_equal(gd_sensitivity_run_case_lanes(&list, "torque-200", 0, &r, &e), GD_OK);
+    assert_int_equal(r.n_rows, 3);
+    assert_int_equal(mkdir(ref, 0700), 0);
+    assert_int_equal(gd_sensitivity_write_json(ref, &r, 1, &e), GD_OK);
+    char a[320], b[320];
+    snprintf(a, sizeof a, "%s/sensitivity.json", out);
+    snprintf(b, sizeof b, "%s/sensitivity.json", ref);
+    gd_test_assert_same_file(a, b);
+    gd_sensitivity_result_fini(&r);
+    gd_case_list_fini(&list);
+    assert_int_equal(gd_test_remove_dir(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -315,6 +434,8 @@ int main(void)
         cmocka_unit_test(test_failing_variation),
         cmocka_unit_test(test_rest_case_round_off),
         cmocka_unit_test(test_streamed_figures_equal_summary),
+        cmocka_unit_test(test_base_from_solve_same_bits),
+        cmocka_unit_test(test_study_sensitivity_same_bytes),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

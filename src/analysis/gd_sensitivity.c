@@ -263,17 +263,24 @@ gd_status gd_sensitivity_run(const gd_case_spec *base, const gd_sensitivity_vari
     return gd_sensitivity_run_lanes(base, v, n, 1, out, err);
 }
 
-gd_status gd_sensitivity_run_lanes(const gd_case_spec *base, const gd_sensitivity_variation *v,
-                                   size_t n, int lanes, gd_sensitivity_result *out,
-                                   gd_error *err)
+/* The run, the base's figures from *solved (a summary of a solve of base)
+ * or, when NULL, from a solve of base here. */
+static gd_status run_from(const gd_case_spec *base, const gd_summary *solved,
+                          const gd_sensitivity_variation *v, size_t n, int lanes,
+                          gd_sensitivity_result *out, gd_error *err)
 {
     assert(base != NULL && out != NULL && (v != NULL || n == 0));
     const double t0 = gd_clock_seconds();
     memset(out, 0, sizeof *out);
     snprintf(out->case_id, sizeof out->case_id, "%s", base->id);
-    gd_status st = solve_figures(base, out->base, out->base_floor, err);
-    if (st != GD_OK)
-        return st;
+    if (solved != NULL) {
+        headline_of(solved, out->base);
+        headline_floor(solved, out->base_floor);
+    } else {
+        gd_status st = solve_figures(base, out->base, out->base_floor, err);
+        if (st != GD_OK)
+            return st;
+    }
     if (n > 0) {
         out->rows = calloc(n, sizeof *out->rows);
         if (out->rows == NULL)
@@ -288,6 +295,13 @@ gd_status gd_sensitivity_run_lanes(const gd_case_spec *base, const gd_sensitivit
     return GD_OK;
 }
 
+gd_status gd_sensitivity_run_lanes(const gd_case_spec *base, const gd_sensitivity_variation *v,
+                                   size_t n, int lanes, gd_sensitivity_result *out,
+                                   gd_error *err)
+{
+    return run_from(base, NULL, v, n, lanes, out, err);
+}
+
 gd_status gd_sensitivity_run_case(const gd_case_list *list, const char *case_id,
                                   gd_sensitivity_result *out, gd_error *err)
 {
@@ -296,6 +310,13 @@ gd_status gd_sensitivity_run_case(const gd_case_list *list, const char *case_id,
 
 gd_status gd_sensitivity_run_case_lanes(const gd_case_list *list, const char *case_id,
                                         int lanes, gd_sensitivity_result *out, gd_error *err)
+{
+    return gd_sensitivity_run_case_solved(list, case_id, lanes, NULL, out, err);
+}
+
+gd_status gd_sensitivity_run_case_solved(const gd_case_list *list, const char *case_id,
+                                         int lanes, const gd_summary *solved,
+                                         gd_sensitivity_result *out, gd_error *err)
 {
     assert(list != NULL && case_id != NULL && out != NULL);
     memset(out, 0, sizeof *out);
@@ -314,7 +335,7 @@ gd_status gd_sensitivity_run_case_lanes(const gd_case_list *list, const char *ca
             if (gd_sensitivity_variation_applies(&list->sensitivity[i], spec))
                 v[n++] = list->sensitivity[i];
     }
-    gd_status st = gd_sensitivity_run_lanes(spec, v, n, lanes, out, err);
+    gd_status st = run_from(spec, solved, v, n, lanes, out, err);
     free(v);
     return st;
 }

@@ -53,6 +53,7 @@
 #include "geardyn/model.h"
 #include "geardyn/response.h"
 #include "geardyn/status.h"
+#include "geardyn/summary.h"
 
 #define GD_SENSITIVITY_LEVEL_FLOOR 1e-6
 
@@ -121,6 +122,17 @@ gd_status gd_sensitivity_run_lanes(const gd_case_spec *base, const gd_sensitivit
                                    gd_error *err);
 gd_status gd_sensitivity_run_case_lanes(const gd_case_list *list, const char *case_id,
                                         int lanes, gd_sensitivity_result *out, gd_error *err);
+
+/* gd_sensitivity_run_case_lanes with the base case's figures taken from
+ * *solved instead of a solve of its own (NULL: solved here, which is
+ * gd_sensitivity_run_case_lanes): the summary of the case's spec as
+ * list holds it, solved and summarised as summary.json is (gd_summary_acc
+ * over a gd_solve_stream or gd_solve_batch solve: the bits of the base
+ * solve here), so that a study that has solved the case does not solve it
+ * again. The same result to the bit. */
+gd_status gd_sensitivity_run_case_solved(const gd_case_list *list, const char *case_id,
+                                         int lanes, const gd_summary *solved,
+                                         gd_sensitivity_result *out, gd_error *err);
 
 void gd_sensitivity_result_fini(gd_sensitivity_result *r);
 

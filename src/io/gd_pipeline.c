@@ -300,6 +300,9 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
     if (st == GD_OK && pc->extra != NULL)
         st = pc->extra(dir, m, pc->extra_ctx, err);
     timing->write_s = pc->t_write + (gd_clock_seconds() - t1);
+    timing->has_summary = st == GD_OK;
+    if (st == GD_OK)
+        timing->summary = s;
     return end_case(pc, st, err);
 }
 

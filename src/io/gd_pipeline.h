@@ -14,6 +14,7 @@
 #include "geardyn/spectrum.h"
 #include "geardyn/status.h"
 #include "geardyn/study.h"
+#include "geardyn/summary.h"
 
 /* What solving and writing one case cost (wall seconds; solve_s includes
  * formatting the rows of response.csv, which are written as they are
@@ -24,6 +25,11 @@ typedef struct {
     unsigned long steps;
     size_t kept_rows;      /* rows held for the analysis (not the whole response) */
     size_t held_bytes;     /* those rows, the CSV buffer and the spectrum workspace */
+    /* The case's summary (summary.json's figures), when it was written
+     * (has_summary): what the study's sensitivity takes as its base
+     * case's figures instead of solving the case again. */
+    bool has_summary;
+    gd_summary summary;
     /* Not empty when the commit replaced an old folder that something not
      * geardyn's entered meanwhile: where that old folder was kept. */
     char kept_path[4096];

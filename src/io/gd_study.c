@@ -571,6 +571,7 @@ typedef struct {
     const gd_case_list *list;
     const gd_model *models;
     const size_t *pick;      /* case index of each item */
+    const gd_summary **solved;   /* by item: the case's summary from its solve, or NULL */
     gd_sensitivity_result *res;
     gd_status *st;
     gd_error *err;
@@ -589,8 +590,8 @@ static void sensitivity_work(size_t j, int worker, void *ctx)
     (void)worker;
     sensitivity_loop *l = ctx;
     gd_error_init(&l->err[j]);
-    l->st[j] = gd_sensitivity_run_case_lanes(l->list, l->models[l->pick[j]].spec.id, l->lanes,
-                                             &l->res[j], &l->err[j]);
+    l->st[j] = gd_sensitivity_run_case_solved(l->list, l->models[l->pick[j]].spec.id, l->lanes,
+                                              l->solved[j], &l->res[j], &l->err[j]);
 }
 
 static void sensitivity_done(size_t j, void *ctx)
@@ -604,10 +605,16 @@ static void sensitivity_done(size_t j, void *ctx)
 
 /* Sensitivity of each study's middle case (the base case when the file
  * has no study), jobs cases at once. Nothing is written when the file has
- * no [sensitivity]. */
+ * no [sensitivity]. The base case's figures are those of the case's own
+ * solve (t[i].summary) when that solve is of the spec the sensitivity
+ * varies: the case solved (not a twin's copy) from the case file's spec as
+ * it stands, which load_models changes only by a stride override; else
+ * the sensitivity solves its base itself. The same figures either way
+ * (gd_sensitivity_run_case_solved). */
 static bool run_sensitivity(const reporter *rep, const char *dir, const char *casefile,
-                            const gd_model *models, size_t n, const bool *ok, int jobs,
-                            int lanes)
+                            const gd_model *models, size_t n, const bool *ok,
+                            const long *dup_of, const gd_pipeline_timing *t, int stride,
+                            int jobs, int lanes)
 {
     gd_case_list list = {0};
     gd_error err;
@@ -621,10 +628,11 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
         return true;
     }
     size_t *pick = calloc(n ? n : 1, sizeof *pick);
-    sensitivity_loop l = {rep, &list, models, pick, calloc(n ? n : 1, sizeof *l.res),
+    const gd_summary **solved = calloc(n ? n : 1, sizeof *solved);
+    sensitivity_loop l = {rep, &list, models, pick, solved, calloc(n ? n : 1, sizeof *l.res),
                           calloc(n ? n : 1, sizeof *l.st), calloc(n ? n : 1, sizeof *l.err),
                           lanes};
-    bool all = pick != NULL && l.res != NULL && l.st != NULL && l.err != NULL;
+    bool all = pick != NULL && solved != NULL && l.res != NULL && l.st != NULL && l.err != NULL;
     size_t picked = 0;
     for (size_t i = 0; i < n && all; i++) {
         /* only the middle case of each study (the base case has study "") */
@@ -636,8 +644,13 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
             pos += j < i;
             count++;
         }
-        if (pos == count / 2 && ok[i])
+        if (pos == count / 2 && ok[i]) {
+            const long c = gd_case_list_find(&list, models[i].spec.id);
+            const bool same_spec = c >= 0 && (stride <= 0 || stride == list.cases[c].output_stride);
+            solved[picked] = same_spec && dup_of[i] < 0 && t[i].has_summary ? &t[i].summary
+                                                                             : NULL;
             pick[picked++] = i;
+        }
     }
     const gd_parallel_loop loop = {sensitivity_start, sensitivity_work, sensitivity_done, &l};
     gd_error_init(&err);
@@ -660,6 +673,7 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
     free(l.st);
     free(l.err);
     free(pick);
+    free(solved);
     gd_case_list_fini(&list);
     return all;
 }
@@ -840,7 +854,8 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     double ta = gd_clock_seconds();
     bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs, lanes, group);
     double tb = gd_clock_seconds();
-    side = run_sensitivity(rep, dir, casefile, models, n, ok, jobs, lanes) && side;
+    side = run_sensitivity(rep, dir, casefile, models, n, ok, dup_of, t, opt->stride, jobs,
+                           lanes) && side;
     double tc = gd_clock_seconds();
     o->audit_s = tb - ta;
     o->sensitivity_s = tc - tb;
