@@ -13,3 +13,7 @@ add_dependencies(test_study_batch geardyn)
 gd_add_test(test_bench_idle)
 target_sources(test_bench_idle PRIVATE ${PROJECT_SOURCE_DIR}/bench/gd_bench_idle.c)
 target_include_directories(test_bench_idle PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+# A tapped case solve (gd_pipeline_run_group_tapped: the study's fused
+# audit energy solve) writes the untapped group's bytes, and a diverging
+# case's message.
+gd_add_test(test_pipeline_tap)

@@ -32,6 +32,12 @@
  *   in-memory one on the paper's helix-18, and the numbers the in-memory
  *   implementation wrote before the audit streamed; what it holds (rows,
  *   bytes) is the same at t_end = 2 s and 8 s.
+ * - The audit whose energy solve is fused into the caller's solve
+ *   (gd_audit_early_*, gd_audit_cases_stream_early: what the study does
+ *   with its case solves) writes audit.json's text of gd_audit_cases_stream
+ *   to the byte, for the rattle and two of the paper's cases, with the
+ *   fused set-up given for all of them and for some; the adaptive method
+ *   gets none.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -875,6 +881,100 @@ static void test_audit_impacts_every_step(void **state)
     free(a);
 }
 
+/* Every row of an every-step solve into a fused audit's sink, counted. */
+typedef struct {
+    gd_audit_early *a;
+    size_t rows;
+} early_feed;
+
+static gd_status feed_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    early_feed *f = ctx;
+    f->rows++;
+    return gd_audit_early_row(row, f->a, err);
+}
+
+static char *audit_text(const gd_audit_result *r, size_t n)
+{
+    cJSON *o = gd_audit_json(r, n);
+    assert_non_null(o);
+    char *t = cJSON_PrintUnformatted(o);
+    cJSON_Delete(o);
+    assert_non_null(t);
+    return t;
+}
+
+static void test_audit_early_same_bits(void **state)
+{
+    (void)state;
+    gd_case_spec s[3];
+    rattle_spec(&s[0]);
+    s[0].t_end_s = 0.7;
+    paper_case(&s[1], 18.0);
+    s[1].t_end_s = 0.7;
+    paper_case(&s[2], 25.0);
+    s[2].t_end_s = 0.6;
+    gd_model m[3];
+    const gd_model *mp[3];
+    for (int i = 0; i < 3; i++) {
+        resolve_or_fail(&s[i], &m[i]);
+        mp[i] = &m[i];
+    }
+    gd_audit_result *ref = calloc(3, sizeof *ref), *got = calloc(3, sizeof *got);
+    assert_non_null(ref);
+    assert_non_null(got);
+    gd_status st[3];
+    gd_error errs[3] = {{0}};
+    assert_int_equal(gd_audit_cases_stream(mp, 3, 4, ref, st, errs), GD_OK);
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(st[i], GD_OK);
+    char *want = audit_text(ref, 3);
+    for (int variant = 0; variant < 2; variant++) {
+        /* all three fused; then the paper's 18 deg left to its own solve */
+        gd_audit_early *early[3] = {NULL};
+        early_feed feed[3] = {{0}};
+        gd_batch_case bc[3];
+        size_t nb = 0;
+        for (int i = 0; i < 3; i++) {
+            if (variant == 1 && i == 1)
+                continue;
+            early[i] = gd_audit_early_begin(&m[i]);
+            assert_non_null(early[i]);
+            assert_true(gd_audit_early_held_bytes(early[i]) > 0);
+            feed[i].a = early[i];
+            bc[nb++] = (gd_batch_case){.model = gd_audit_early_model(early[i]),
+                                       .sink = feed_row, .ctx = &feed[i]};
+        }
+        gd_error e = {0};
+        assert_int_equal(gd_solve_batch(bc, nb, 4, &e), GD_OK);
+        for (size_t b = 0; b < nb; b++)
+            assert_int_equal(bc[b].status, GD_OK);
+        for (int i = 0; i < 3; i++)
+            if (early[i] != NULL)
+                assert_int_equal(feed[i].rows, m[i].n_steps + 1);
+        assert_int_equal(gd_audit_cases_stream_early(mp, early, 3, 4, got, st, errs), GD_OK);
+        for (int i = 0; i < 3; i++) {
+            assert_int_equal(st[i], GD_OK);
+            gd_audit_early_free(early[i]);
+        }
+        char *have = audit_text(got, 3);
+        assert_string_equal(have, want);
+        cJSON_free(have);
+    }
+    cJSON_free(want);
+    /* The adaptive method's steps depend on where its rows are: no fusion. */
+    gd_case_spec ad = s[2];
+    ad.method = GD_METHOD_ADAPTIVE;
+    gd_model ma;
+    resolve_or_fail(&ad, &ma);
+    assert_null(gd_audit_early_begin(&ma));
+    gd_model_fini(&ma);
+    for (int i = 0; i < 3; i++)
+        gd_model_fini(&m[i]);
+    free(ref);
+    free(got);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -888,6 +988,7 @@ int main(void)
         cmocka_unit_test(test_audit_stream_memory_flat),
         cmocka_unit_test(test_energy_impacts),
         cmocka_unit_test(test_audit_impacts_every_step),
+        cmocka_unit_test(test_audit_early_same_bits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -718,6 +718,62 @@ gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error
     return stream_finish(&j, st, false, err);
 }
 
+/* ---- the energy solve taken from the caller's solve (gd_audit.h) ------ */
+
+struct gd_audit_early {
+    stream_job j;            /* begun: its every-step sink fed by the caller */
+    gd_audit_result res;     /* result_begin's part, copied out when audited */
+    size_t rows_fed;         /* every-step rows the sink took */
+};
+
+gd_audit_early *gd_audit_early_begin(const gd_model *m)
+{
+    assert(m != NULL);
+    /* Only where the every-step solve's rows at m's stride are a solve of
+     * m (fixed-step RK4, stream_begin), in the lanes the caller solves in. */
+    if (m->method != GD_METHOD_RK4 || !gd_rk4_batch_supports(m))
+        return NULL;
+    gd_audit_early *a = calloc(1, sizeof *a);
+    if (a == NULL)
+        return NULL;
+    gd_error e;
+    gd_error_init(&e);
+    /* A set-up that fails is left to the audit, which meets it again and
+     * reports it where it did. */
+    if (stream_begin(m, &a->res, &a->j, &e) != GD_OK) {
+        free(a->j.block);
+        free(a);
+        return NULL;
+    }
+    return a;
+}
+
+const gd_model *gd_audit_early_model(const gd_audit_early *a)
+{
+    assert(a != NULL);
+    return &a->j.every;
+}
+
+gd_status gd_audit_early_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    gd_audit_early *a = ctx;
+    a->rows_fed++;
+    return step_row(row, &a->j.steps, err);
+}
+
+size_t gd_audit_early_held_bytes(const gd_audit_early *a)
+{
+    return a != NULL ? sizeof *a + a->res.held_bytes : 0;
+}
+
+void gd_audit_early_free(gd_audit_early *a)
+{
+    if (a == NULL)
+        return;
+    free(a->j.block);
+    free(a);
+}
+
 /* The half-step check's variant of an RK4 case (as half_step resolves
  * it), its sink and the check's start time. */
 typedef struct {
@@ -772,6 +828,13 @@ static gd_status half_done(const gd_model *m, half_job *h, gd_status st,
 gd_status gd_audit_cases_stream(const gd_model *const *models, size_t count, int lanes,
                                 gd_audit_result *out, gd_status *st, gd_error *err)
 {
+    return gd_audit_cases_stream_early(models, NULL, count, lanes, out, st, err);
+}
+
+gd_status gd_audit_cases_stream_early(const gd_model *const *models,
+                                      gd_audit_early *const *early, size_t count, int lanes,
+                                      gd_audit_result *out, gd_status *st, gd_error *err)
+{
     assert(count <= GROUP_MAX);
     stream_job *j = calloc(GROUP_MAX, sizeof *j);
     half_job *h = calloc(GROUP_MAX, sizeof *h);
@@ -785,29 +848,43 @@ gd_status gd_audit_cases_stream(const gd_model *const *models, size_t count, int
     gd_batch_case bc[2 * GROUP_MAX];
     size_t who[2 * GROUP_MAX], nb = 0;
     bool batched[GROUP_MAX] = {false};
+    gd_status es[GROUP_MAX], hs[GROUP_MAX];
     size_t can = 0;
     for (size_t i = 0; i < count; i++)
         can += gd_rk4_batch_supports(models[i]);
     for (size_t i = 0; i < count; i++) {
-        /* The adaptive method's solves, and a case alone on the lanes, as
-         * gd_audit_case_stream. */
-        if (lanes == 1 || can < 2 || !gd_rk4_batch_supports(models[i])) {
+        gd_audit_early *a = early != NULL ? early[i] : NULL;
+        if (a != NULL) {
+            /* Its energy solve is done: every step of m's grid went through
+             * a's sink (the rows a solve of a->j.every hands over). The job
+             * moves here, with its rows; the result begun in a is out[i]. */
+            assert(a->j.m == models[i] && a->rows_fed == a->j.every.n_steps + 1);
+            j[i] = a->j;
+            a->j.block = NULL;
+            out[i] = a->res;
+            j[i].out = &out[i];
+            j[i].steps.base = &j[i].k;
+            j[i].steps.energy = &j[i].e;
+            batched[i] = true;
+            es[i] = GD_OK;
+        } else if (lanes == 1 || can < 2 || !gd_rk4_batch_supports(models[i])) {
             st[i] = gd_audit_case_stream(models[i], &out[i], &err[i]);
             continue;
+        } else {
+            st[i] = stream_begin(models[i], &out[i], &j[i], &err[i]);
+            if (st[i] != GD_OK) {
+                free(j[i].block);
+                if (j[i].k.kept[0] != NULL)
+                    result_end(&out[i], st[i], j[i].t0);
+                continue;
+            }
+            batched[i] = true;
+            /* The energy solve at every step; its rows at the case's stride
+             * feed the base's range and kept rows (stream_begin). */
+            assert(gd_rk4_batch_supports(&j[i].every));   /* as models[i]: stride 1 divides */
+            bc[nb] = (gd_batch_case){.model = &j[i].every, .sink = step_row, .ctx = &j[i].steps};
+            who[nb++] = i;
         }
-        st[i] = stream_begin(models[i], &out[i], &j[i], &err[i]);
-        if (st[i] != GD_OK) {
-            free(j[i].block);
-            if (j[i].k.kept[0] != NULL)
-                result_end(&out[i], st[i], j[i].t0);
-            continue;
-        }
-        batched[i] = true;
-        /* The energy solve at every step; its rows at the case's stride
-         * feed the base's range and kept rows (stream_begin). */
-        assert(gd_rk4_batch_supports(&j[i].every));   /* as models[i]: stride 1 divides */
-        bc[nb] = (gd_batch_case){.model = &j[i].every, .sink = step_row, .ctx = &j[i].steps};
-        who[nb++] = i;
         /* A variant that does not resolve (or that the lanes refuse) is
          * left to stream_finish, whose half_step resolves and solves it
          * after the energy solve, so that its error comes where it came. */
@@ -823,7 +900,6 @@ gd_status gd_audit_cases_stream(const gd_model *const *models, size_t count, int
     const gd_status bst = nb > 0 ? gd_solve_batch(bc, nb, lanes == 0 ? GD_BATCH_LANES_DEFAULT
                                                                     : lanes, &berr)
                                  : GD_OK;
-    gd_status es[GROUP_MAX], hs[GROUP_MAX];
     gd_solve_stats hstats[GROUP_MAX];
     bool hsolved[GROUP_MAX] = {false};
     for (size_t b = 0; b < nb; b++) {

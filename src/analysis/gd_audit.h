@@ -170,6 +170,7 @@
 #include "geardyn/model.h"
 #include "gd_periodicity.h"
 #include "geardyn/response.h"
+#include "geardyn/solve.h"
 #include "geardyn/status.h"
 
 #define GD_AUDIT_HALF_STEP_MARK (15.0 / 16.0 * 1e-3)
@@ -324,6 +325,38 @@ gd_status gd_audit_case_stream(const gd_model *m, gd_audit_result *out, gd_error
  * its error in err[i]. Returns GD_OK. */
 gd_status gd_audit_cases_stream(const gd_model *const *models, size_t count, int lanes,
                                 gd_audit_result *out, gd_status *st, gd_error *err);
+
+/* ---- The energy solve fused into the caller's solve of the case. ----
+ * For RK4 the energy balance's solve (a row at every step) is, at m's
+ * stride, a solve of m (header, check 3): a caller that solves m anyway
+ * (the study's case solve, src/io) can solve gd_audit_early_model(a)
+ * instead, hand every row to gd_audit_early_row and every stride-th row,
+ * renumbered, to its own sink; the audit then starts after its energy
+ * solve, whose sums and kept rows a holds. The figures are the bits of
+ * gd_audit_cases_stream (the same rows in the same order). */
+typedef struct gd_audit_early gd_audit_early;
+
+/* The audit of m set up to take its every-step rows from the caller's
+ * solve, or NULL: m is not one the batched RK4 takes (the adaptive method,
+ * a step changed by hand), its set-up failed (the audit meets that again
+ * and reports it), or out of memory. Owned: gd_audit_early_free. m must
+ * outlive it. */
+gd_audit_early *gd_audit_early_begin(const gd_model *m);
+/* What to solve: m with a row at every step (shares m's tables). */
+const gd_model *gd_audit_early_model(const gd_audit_early *a);
+/* The sink of that solve's rows (gd_row_sink_fn; ctx is the gd_audit_early). */
+gd_status gd_audit_early_row(const gd_row *row, void *ctx, gd_error *err);
+/* The memory a holds until it is audited (its periodicity rows). */
+size_t gd_audit_early_held_bytes(const gd_audit_early *a);
+void gd_audit_early_free(gd_audit_early *a);
+
+/* gd_audit_cases_stream with early[i] (early NULL, or early[i] NULL: none)
+ * the set-up of case i whose every-step solve went wholly and without
+ * error through its sink: that case is not solved at every step again.
+ * The same results to the bit. early[i] is emptied of its rows, not freed. */
+gd_status gd_audit_cases_stream_early(const gd_model *const *models,
+                                      gd_audit_early *const *early, size_t count, int lanes,
+                                      gd_audit_result *out, gd_status *st, gd_error *err);
 
 /* audit.json as a cJSON tree (caller owns: cJSON_Delete), NULL when out of
  * memory; and the file DIR/audit.json written atomically. */

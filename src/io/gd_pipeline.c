@@ -357,13 +357,47 @@ void gd_pipeline_run_group_observed(const gd_model *const *models, size_t count,
                                     gd_pipeline_timing *const *timing, gd_status *st,
                                     gd_error *const *err)
 {
+    gd_pipeline_run_group_tapped(models, count, lanes, out_dir, window, ws, extra, extra_ctx,
+                                 obs, index, NULL, timing, st, err);
+}
+
+/* A tapped case's sink: every row to the tap, every stride-th to the
+ * case's pipeline sink as row index / stride. */
+typedef struct {
+    gd_pipeline_tap *tap;
+    gd_pipeline_case *pc;
+    size_t stride;
+} tapped_sink;
+
+static gd_status tapped_row(const gd_row *row, void *ctx, gd_error *err)
+{
+    tapped_sink *t = ctx;
+    gd_status st = t->tap->sink(row, t->tap->ctx, err);
+    if (st != GD_OK || row->index % t->stride != 0)
+        return st;
+    gd_row r = *row;
+    r.index = row->index / t->stride;
+    return gd_pipeline_case_row(&r, t->pc, err);
+}
+
+void gd_pipeline_run_group_tapped(const gd_model *const *models, size_t count, int lanes,
+                                  const char *out_dir, gd_window window, gd_spectrum **ws,
+                                  gd_pipeline_extra_fn extra, void *extra_ctx,
+                                  const gd_study_observer *obs, const size_t *index,
+                                  gd_pipeline_tap *tap, gd_pipeline_timing *const *timing,
+                                  gd_status *st, gd_error *const *err)
+{
     assert(count <= GD_PIPELINE_GROUP_MAX);
     gd_pipeline_case *pc[GD_PIPELINE_GROUP_MAX];
     gd_batch_case bc[GD_PIPELINE_GROUP_MAX];
+    tapped_sink ts[GD_PIPELINE_GROUP_MAX];
     size_t idx[GD_PIPELINE_GROUP_MAX], nb = 0, batched = 0;
     const int w = lanes == 0 ? GD_BATCH_LANES_DEFAULT : lanes;
-    for (size_t i = 0; i < count; i++)
+    for (size_t i = 0; i < count; i++) {
         batched += gd_rk4_batch_supports(models[i]);
+        if (tap != NULL)
+            tap[i].fed = false;
+    }
     for (size_t i = 0; i < count; i++) {
         /* Alone on the lanes, a case runs faster on the scalar path. */
         if (w <= 1 || batched < 2 || !gd_rk4_batch_supports(models[i])) {
@@ -378,6 +412,12 @@ void gd_pipeline_run_group_observed(const gd_model *const *models, size_t count,
             continue;
         bc[nb] = (gd_batch_case){.model = models[i], .sink = gd_pipeline_case_row,
                                  .ctx = pc[nb]};
+        gd_pipeline_tap *tp = tap != NULL && tap[i].model != NULL ? &tap[i] : NULL;
+        ts[nb] = (tapped_sink){tp, pc[nb], (size_t)models[i]->output_stride};
+        if (tp != NULL && gd_rk4_batch_supports(tp->model))
+            bc[nb] = (gd_batch_case){.model = tp->model, .sink = tapped_row, .ctx = &ts[nb]};
+        else
+            ts[nb].tap = NULL;
         idx[nb++] = i;
     }
     if (nb == 0)
@@ -391,12 +431,30 @@ void gd_pipeline_run_group_observed(const gd_model *const *models, size_t count,
     for (size_t j = 0; j < nb; j++) {
         const size_t i = idx[j];
         const gd_solve_stats zero = {0};
+        const gd_status solved = bst == GD_OK ? bc[j].status : bst;
+        if (ts[j].tap != NULL) {
+            if (solved == GD_OK) {
+                /* The case's statistics: its own row layout; the steps,
+                 * calls and contact are those of its steps, the same. */
+                (void)gd_solve_layout_of(models[i], &bc[j].stats.layout, NULL);
+                ts[j].tap->fed = true;
+            } else {
+                /* Dropped, and solved again untapped (gd_pipeline_tap). */
+                gd_error ignored;
+                gd_error_init(&ignored);
+                (void)gd_pipeline_case_finish(pc[j], solved, &zero, ws, &ignored);
+                st[i] = gd_pipeline_run_case_observed(models[i], out_dir, window, ws, extra,
+                                                      extra_ctx, obs, index ? index[i] : 0,
+                                                      timing[i], err[i]);
+                continue;
+            }
+        }
         if (bst != GD_OK)
             *err[i] = berr;
         else if (bc[j].status != GD_OK)
             *err[i] = bc[j].err;
-        st[i] = gd_pipeline_case_finish(pc[j], bst == GD_OK ? bc[j].status : bst,
-                                        bst == GD_OK ? &bc[j].stats : &zero, ws, err[i]);
+        st[i] = gd_pipeline_case_finish(pc[j], solved, bst == GD_OK ? &bc[j].stats : &zero, ws,
+                                        err[i]);
     }
 }
 

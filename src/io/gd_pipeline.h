@@ -118,6 +118,23 @@ void gd_pipeline_run_group(const gd_model *const *models, size_t count, int lane
                            gd_pipeline_extra_fn extra, void *extra_ctx,
                            gd_pipeline_timing *const *timing, gd_status *st,
                            gd_error *const *err);
+/* A second sink of a case's solve (gd_pipeline_run_group_tapped): the
+ * case is solved as `model`, the case with a row at every step (the case's
+ * own solve at its stride: fixed-step RK4, which counts time in steps),
+ * every row going to sink(row, ctx) and every stride-th one, renumbered,
+ * to the case's files, which are the bytes the untapped solve writes.
+ * fed (out) says the solve went wholly through both. It is false when the
+ * case was solved without the tap: alone on the lanes, or the tapped solve
+ * failed, after which the case is solved again untapped, so that its
+ * files, or its error, are those of the untapped solve (a divergence
+ * found at a step names the step, the untapped solve names its row). */
+typedef struct {
+    const gd_model *model;   /* NULL: no tap */
+    gd_row_sink_fn sink;
+    void *ctx;
+    bool fed;
+} gd_pipeline_tap;
+
 /* The same, telling obs what case i writes as case index[i] of the study
  * (obs NULL: run_group; index NULL: all 0). */
 void gd_pipeline_run_group_observed(const gd_model *const *models, size_t count, int lanes,
@@ -126,5 +143,13 @@ void gd_pipeline_run_group_observed(const gd_model *const *models, size_t count,
                                     const gd_study_observer *obs, const size_t *index,
                                     gd_pipeline_timing *const *timing, gd_status *st,
                                     gd_error *const *err);
+/* The same with tap[i] (tap NULL, or tap[i].model NULL: none) the tap of
+ * case i's solve. */
+void gd_pipeline_run_group_tapped(const gd_model *const *models, size_t count, int lanes,
+                                  const char *out_dir, gd_window window, gd_spectrum **ws,
+                                  gd_pipeline_extra_fn extra, void *extra_ctx,
+                                  const gd_study_observer *obs, const size_t *index,
+                                  gd_pipeline_tap *tap, gd_pipeline_timing *const *timing,
+                                  gd_status *st, gd_error *const *err);
 
 #endif

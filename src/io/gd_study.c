@@ -48,6 +48,7 @@
 #include "geardyn/study.h"
 
 #include <limits.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -426,6 +427,10 @@ static cJSON *provenance_json(const char *input, const gd_model *models, size_t 
 }
 
 #define GD_STUDY_LANES_MAX GD_PIPELINE_GROUP_MAX
+/* What the audits whose energy solve was fused into their case solves may
+ * hold between the two phases (their periodicity rows); the cases beyond
+ * it are audited with an energy solve of their own. */
+#define GD_STUDY_EARLY_BYTES ((size_t)64 << 20)
 
 /* The audit loop's items and results (gd_parallel.h: audited on the
  * workers, told and gathered in case order). */
@@ -441,6 +446,7 @@ typedef struct {
     gd_error *err;
     int lanes;              /* of the batched RK4 (1: the scalar path) */
     size_t group;           /* cases per item of the loop */
+    gd_audit_early *const *early;   /* n, by case: its energy solve done in its case solve, or NULL */
 } audit_loop;
 
 static void audit_start(size_t i, void *ctx)
@@ -487,6 +493,7 @@ static void audit_group_work(size_t g, int worker, void *ctx)
     (void)worker;
     audit_loop *a = ctx;
     const gd_model *m[GD_STUDY_LANES_MAX] = {NULL};
+    gd_audit_early *early[GD_STUDY_LANES_MAX] = {NULL};
     gd_audit_result res[GD_STUDY_LANES_MAX];
     gd_status st[GD_STUDY_LANES_MAX];
     gd_error err[GD_STUDY_LANES_MAX];
@@ -497,10 +504,11 @@ static void audit_group_work(size_t g, int worker, void *ctx)
             continue;
         gd_error_init(&err[k]);
         m[k] = &a->models[i];
+        early[k] = a->early != NULL ? a->early[i] : NULL;
         idx[k++] = i;
     }
     const double t0 = gd_clock_seconds();
-    (void)gd_audit_cases_stream(m, k, a->lanes, res, st, err);
+    (void)gd_audit_cases_stream_early(m, early, k, a->lanes, res, st, err);
     const double each = k > 0 ? (gd_clock_seconds() - t0) / (double)k : 0.0;
     for (size_t j = 0; j < k; j++) {
         const size_t i = idx[j];
@@ -519,11 +527,11 @@ static void audit_group_done(size_t g, void *ctx)
 /* Audits every written case into DIR/audit.json, jobs at once. */
 static bool run_audit(const reporter *rep, const char *dir, const gd_model *models, size_t n,
                       const bool *ok, const long *dup_of, double *audit_s, int jobs, int lanes,
-                      size_t group)
+                      size_t group, gd_audit_early *const *early)
 {
     audit_loop a = {rep, models, n, ok, dup_of, audit_s, calloc(n ? n : 1, sizeof *a.res),
                     calloc(n ? n : 1, sizeof *a.st), calloc(n ? n : 1, sizeof *a.err),
-                    lanes, group};
+                    lanes, group, early};
     gd_error err;
     gd_error_init(&err);
     const gd_parallel_loop loop = lanes == 1
@@ -701,6 +709,8 @@ typedef struct {
     const long *dup_of;        /* solved once: see the file's comment */
     int lanes;                 /* of the batched RK4 (1: the scalar path) */
     size_t group;              /* cases per item of the loop (<= lanes) */
+    gd_audit_early **early;    /* n, by case: its audit's energy solve fused into its solve */
+    _Atomic size_t early_bytes;   /* what they hold, against GD_STUDY_EARLY_BYTES */
 } case_loop;
 
 static void case_work(size_t i, int worker, void *ctx)
@@ -729,17 +739,38 @@ static void case_group_work(size_t g, int worker, void *ctx)
     gd_status st[GD_STUDY_LANES_MAX];
     gd_error *e[GD_STUDY_LANES_MAX] = {NULL};
     size_t idx[GD_STUDY_LANES_MAX] = {0}, k = 0;
+    gd_pipeline_tap tap[GD_STUDY_LANES_MAX];
     for (size_t i = lo; i < hi; i++) {
         gd_error_init(&c->case_err[i]);
         if (c->dup_of[i] >= 0)
             continue; /* copied from its twin after the loop */
         m[k] = &c->models[i], t[k] = &c->t[i], e[k] = &c->case_err[i];
+        tap[k] = (gd_pipeline_tap){0};
+        gd_audit_early *a = c->early != NULL ? gd_audit_early_begin(&c->models[i]) : NULL;
+        const size_t held = gd_audit_early_held_bytes(a);
+        if (a != NULL && atomic_fetch_add(&c->early_bytes, held) + held > GD_STUDY_EARLY_BYTES) {
+            atomic_fetch_sub(&c->early_bytes, held);
+            gd_audit_early_free(a);
+            a = NULL;
+        }
+        if (a != NULL)
+            tap[k] = (gd_pipeline_tap){gd_audit_early_model(a), gd_audit_early_row, a, false};
         idx[k++] = i;
     }
-    gd_pipeline_run_group_observed(m, k, c->lanes, c->dir, c->opt->window, &c->ws[worker],
-                                   write_derived, NULL, c->opt->observer, idx, t, st, e);
-    for (size_t j = 0; j < k; j++)
+    gd_pipeline_run_group_tapped(m, k, c->lanes, c->dir, c->opt->window, &c->ws[worker],
+                                 write_derived, NULL, c->opt->observer, idx, tap, t, st, e);
+    for (size_t j = 0; j < k; j++) {
         c->ok[idx[j]] = st[j] == GD_OK;
+        gd_audit_early *a = tap[j].ctx;
+        if (a == NULL)
+            continue;
+        if (tap[j].fed) {
+            c->early[idx[j]] = a;
+        } else {
+            atomic_fetch_sub(&c->early_bytes, gd_audit_early_held_bytes(a));
+            gd_audit_early_free(a);
+        }
+    }
 }
 
 static void case_done(size_t i, void *ctx)
@@ -816,13 +847,20 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     find_duplicates(models, n, dup_of);
     const int lanes = opt->batch_lanes == 0 ? GD_BATCH_LANES_DEFAULT : opt->batch_lanes;
     const size_t group = gd_pipeline_group_size(n, jobs, lanes);
-    case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o, dup_of, lanes, group};
+    /* The audit's energy solve fused into the case solve (batched groups
+     * only: gd_pipeline_tap), each case's set-up held until it is audited. */
+    gd_audit_early **early = lanes != 1 ? calloc(n ? n : 1, sizeof *early) : NULL;
+    case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o, dup_of, lanes, group,
+                   early, 0};
     const gd_parallel_loop loop = {NULL, lanes == 1 ? case_work : case_group_work,
                                    lanes == 1 ? case_done : case_group_done, &c};
     if (ws == NULL || gd_parallel_run((n + group - 1) / group, jobs, &loop, err) != GD_OK) {
         st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", dir);
         free(ws);
         free(dup_of);
+        for (size_t i = 0; early != NULL && i < n; i++)
+            gd_audit_early_free(early[i]);
+        free(early);
         goto done;
     }
     for (int w = 0; w < jobs; w++)
@@ -852,7 +890,10 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     }
 
     double ta = gd_clock_seconds();
-    bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs, lanes, group);
+    bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs, lanes, group, early);
+    for (size_t i = 0; early != NULL && i < n; i++)
+        gd_audit_early_free(early[i]);
+    free(early);
     double tb = gd_clock_seconds();
     side = run_sensitivity(rep, dir, casefile, models, n, ok, dup_of, t, opt->stride, jobs,
                            lanes) && side;
