@@ -38,7 +38,10 @@
  *    solve of the case (the same steps), and give checks 1, 2 and 4 their
  *    base; for the adaptive method, whose steps depend on where the rows
  *    are (every step of dt is reached exactly, which caps its step at dt),
- *    those come from a solve of the case of their own. With the potential V = 1/2 sum k_i q_i^2 + k(t) Phi(delta),
+ *    those come from a solve of the case of their own. A caller that
+ *    solves an RK4 case anyway may make its solve this one
+ *    (gd_audit_early_begin, below; the study does): the audit then does not
+ *    solve it again. With the potential V = 1/2 sum k_i q_i^2 + k(t) Phi(delta),
  *    T = 1/2 sum m_i q_i'^2 (vibratory coordinates; the nominal rotation's
  *    power T_p Omega_p - T_g Omega_g is 0 by the torque balance), the
  *    equations of README, The model, give, multiplied by q' and summed,

@@ -18,7 +18,10 @@
  * The steps before and after the solve are separate calls (begin, the
  * row sink, finish), so that a caller can solve several cases at once in
  * the lanes of gd_solve_batch, each into its own sink; run_case_ex is the
- * three with gd_solve_stream between them.
+ * three with gd_solve_stream between them. A group's case may carry a tap
+ * (gd_pipeline_tap: another sink of every step's row, the study's audit),
+ * for which it is solved with a row at every step and its sink takes
+ * every stride-th.
  *
  * An observer (gd_study_observer, geardyn/study.h) is told each row after
  * it is formatted for response.csv (one indirect call per row; without an

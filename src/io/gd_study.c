@@ -7,8 +7,10 @@
  * on. Each written case is audited (gd_audit_case_stream: solved once more
  * with velocities streamed into the energy balance, no row held) and each
  * study's middle case gets the one-at-a-time sensitivity of the file's
- * [sensitivity] sections; audit.json, sensitivity.json (only with a
- * [sensitivity] section) and provenance.json are written last.
+ * [sensitivity] sections, its base case's figures taken from the case's
+ * own solve where that is the spec it varies (run_sensitivity); audit.json,
+ * sensitivity.json (only with a [sensitivity] section) and provenance.json
+ * are written last.
  *
  * Identical operating points are solved once: a case whose resolved model
  * solves as another's (params.json without "case" and the solver settings
@@ -31,10 +33,15 @@
  * solved together in the opt->batch_lanes (4) lanes of gd_solve_batch, each
  * into its own pipeline sink (gd_pipeline_case_begin / _row / _finish):
  * the rows are the scalar path's bits, so the files are the same bytes
- * with batching on or off (jobs threads x 4 lanes). The audits go in the
- * same groups (gd_audit_cases_stream: the energy and half-step solves of
- * the group in the lanes), and a sensitivity case's variations go in the
- * lanes eight at a time (gd_sensitivity_run_case_lanes).
+ * with batching on or off (jobs threads x 4 lanes). A batched case's
+ * solve is also its audit's energy solve: it is solved with a row at every
+ * step (gd_pipeline_run_group_tapped), every row into the audit's set-up
+ * (gd_audit_early_begin) and every stride-th to its files, which are the
+ * bytes of its solve at its stride (RK4 counts time in steps). The audits
+ * go in the same groups (gd_audit_cases_stream_early: the half-step solves
+ * of the group in the lanes, and the energy solves of the cases whose
+ * solve did not carry it), and a sensitivity case's variations go in the
+ * lanes eight at a time (gd_sensitivity_run_case_solved).
  *
  * An observer (opt->observer, geardyn/study.h) is told each solved case's
  * rows and spectrum by the pipeline as they are written, and each twin
