@@ -7,8 +7,10 @@
  * on. Each written case is audited (gd_audit_case_stream: solved once more
  * with velocities streamed into the energy balance, no row held) and each
  * study's middle case gets the one-at-a-time sensitivity of the file's
- * [sensitivity] sections; audit.json, sensitivity.json (only with a
- * [sensitivity] section) and provenance.json are written last.
+ * [sensitivity] sections, its base case's figures taken from the case's
+ * own solve where that is the spec it varies (run_sensitivity); audit.json,
+ * sensitivity.json (only with a [sensitivity] section) and provenance.json
+ * are written last.
  *
  * Identical operating points are solved once: a case whose resolved model
  * solves as another's (params.json without "case" and the solver settings
@@ -31,10 +33,15 @@
  * solved together in the opt->batch_lanes (4) lanes of gd_solve_batch, each
  * into its own pipeline sink (gd_pipeline_case_begin / _row / _finish):
  * the rows are the scalar path's bits, so the files are the same bytes
- * with batching on or off (jobs threads x 4 lanes). The audits go in the
- * same groups (gd_audit_cases_stream: the energy and half-step solves of
- * the group in the lanes), and a sensitivity case's variations go in the
- * lanes eight at a time (gd_sensitivity_run_case_lanes).
+ * with batching on or off (jobs threads x 4 lanes). A batched case's
+ * solve is also its audit's energy solve: it is solved with a row at every
+ * step (gd_pipeline_run_group_tapped), every row into the audit's set-up
+ * (gd_audit_early_begin) and every stride-th to its files, which are the
+ * bytes of its solve at its stride (RK4 counts time in steps). The audits
+ * go in the same groups (gd_audit_cases_stream_early: the half-step solves
+ * of the group in the lanes, and the energy solves of the cases whose
+ * solve did not carry it), and a sensitivity case's variations go in the
+ * lanes eight at a time (gd_sensitivity_run_case_solved).
  *
  * An observer (opt->observer, geardyn/study.h) is told each solved case's
  * rows and spectrum by the pipeline as they are written, and each twin
@@ -48,6 +55,7 @@
 #include "geardyn/study.h"
 
 #include <limits.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -426,6 +434,10 @@ static cJSON *provenance_json(const char *input, const gd_model *models, size_t 
 }
 
 #define GD_STUDY_LANES_MAX GD_PIPELINE_GROUP_MAX
+/* What the audits whose energy solve was fused into their case solves may
+ * hold between the two phases (their periodicity rows); the cases beyond
+ * it are audited with an energy solve of their own. */
+#define GD_STUDY_EARLY_BYTES ((size_t)64 << 20)
 
 /* The audit loop's items and results (gd_parallel.h: audited on the
  * workers, told and gathered in case order). */
@@ -441,6 +453,7 @@ typedef struct {
     gd_error *err;
     int lanes;              /* of the batched RK4 (1: the scalar path) */
     size_t group;           /* cases per item of the loop */
+    gd_audit_early *const *early;   /* n, by case: its energy solve done in its case solve, or NULL */
 } audit_loop;
 
 static void audit_start(size_t i, void *ctx)
@@ -487,6 +500,7 @@ static void audit_group_work(size_t g, int worker, void *ctx)
     (void)worker;
     audit_loop *a = ctx;
     const gd_model *m[GD_STUDY_LANES_MAX] = {NULL};
+    gd_audit_early *early[GD_STUDY_LANES_MAX] = {NULL};
     gd_audit_result res[GD_STUDY_LANES_MAX];
     gd_status st[GD_STUDY_LANES_MAX];
     gd_error err[GD_STUDY_LANES_MAX];
@@ -497,10 +511,11 @@ static void audit_group_work(size_t g, int worker, void *ctx)
             continue;
         gd_error_init(&err[k]);
         m[k] = &a->models[i];
+        early[k] = a->early != NULL ? a->early[i] : NULL;
         idx[k++] = i;
     }
     const double t0 = gd_clock_seconds();
-    (void)gd_audit_cases_stream(m, k, a->lanes, res, st, err);
+    (void)gd_audit_cases_stream_early(m, early, k, a->lanes, res, st, err);
     const double each = k > 0 ? (gd_clock_seconds() - t0) / (double)k : 0.0;
     for (size_t j = 0; j < k; j++) {
         const size_t i = idx[j];
@@ -519,11 +534,11 @@ static void audit_group_done(size_t g, void *ctx)
 /* Audits every written case into DIR/audit.json, jobs at once. */
 static bool run_audit(const reporter *rep, const char *dir, const gd_model *models, size_t n,
                       const bool *ok, const long *dup_of, double *audit_s, int jobs, int lanes,
-                      size_t group)
+                      size_t group, gd_audit_early *const *early)
 {
     audit_loop a = {rep, models, n, ok, dup_of, audit_s, calloc(n ? n : 1, sizeof *a.res),
                     calloc(n ? n : 1, sizeof *a.st), calloc(n ? n : 1, sizeof *a.err),
-                    lanes, group};
+                    lanes, group, early};
     gd_error err;
     gd_error_init(&err);
     const gd_parallel_loop loop = lanes == 1
@@ -571,6 +586,7 @@ typedef struct {
     const gd_case_list *list;
     const gd_model *models;
     const size_t *pick;      /* case index of each item */
+    const gd_summary **solved;   /* by item: the case's summary from its solve, or NULL */
     gd_sensitivity_result *res;
     gd_status *st;
     gd_error *err;
@@ -589,8 +605,8 @@ static void sensitivity_work(size_t j, int worker, void *ctx)
     (void)worker;
     sensitivity_loop *l = ctx;
     gd_error_init(&l->err[j]);
-    l->st[j] = gd_sensitivity_run_case_lanes(l->list, l->models[l->pick[j]].spec.id, l->lanes,
-                                             &l->res[j], &l->err[j]);
+    l->st[j] = gd_sensitivity_run_case_solved(l->list, l->models[l->pick[j]].spec.id, l->lanes,
+                                              l->solved[j], &l->res[j], &l->err[j]);
 }
 
 static void sensitivity_done(size_t j, void *ctx)
@@ -604,10 +620,16 @@ static void sensitivity_done(size_t j, void *ctx)
 
 /* Sensitivity of each study's middle case (the base case when the file
  * has no study), jobs cases at once. Nothing is written when the file has
- * no [sensitivity]. */
+ * no [sensitivity]. The base case's figures are those of the case's own
+ * solve (t[i].summary) when that solve is of the spec the sensitivity
+ * varies: the case solved (not a twin's copy) from the case file's spec as
+ * it stands, which load_models changes only by a stride override; else
+ * the sensitivity solves its base itself. The same figures either way
+ * (gd_sensitivity_run_case_solved). */
 static bool run_sensitivity(const reporter *rep, const char *dir, const char *casefile,
-                            const gd_model *models, size_t n, const bool *ok, int jobs,
-                            int lanes)
+                            const gd_model *models, size_t n, const bool *ok,
+                            const long *dup_of, const gd_pipeline_timing *t, int stride,
+                            int jobs, int lanes)
 {
     gd_case_list list = {0};
     gd_error err;
@@ -621,10 +643,11 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
         return true;
     }
     size_t *pick = calloc(n ? n : 1, sizeof *pick);
-    sensitivity_loop l = {rep, &list, models, pick, calloc(n ? n : 1, sizeof *l.res),
+    const gd_summary **solved = calloc(n ? n : 1, sizeof *solved);
+    sensitivity_loop l = {rep, &list, models, pick, solved, calloc(n ? n : 1, sizeof *l.res),
                           calloc(n ? n : 1, sizeof *l.st), calloc(n ? n : 1, sizeof *l.err),
                           lanes};
-    bool all = pick != NULL && l.res != NULL && l.st != NULL && l.err != NULL;
+    bool all = pick != NULL && solved != NULL && l.res != NULL && l.st != NULL && l.err != NULL;
     size_t picked = 0;
     for (size_t i = 0; i < n && all; i++) {
         /* only the middle case of each study (the base case has study "") */
@@ -636,8 +659,13 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
             pos += j < i;
             count++;
         }
-        if (pos == count / 2 && ok[i])
+        if (pos == count / 2 && ok[i]) {
+            const long c = gd_case_list_find(&list, models[i].spec.id);
+            const bool same_spec = c >= 0 && (stride <= 0 || stride == list.cases[c].output_stride);
+            solved[picked] = same_spec && dup_of[i] < 0 && t[i].has_summary ? &t[i].summary
+                                                                             : NULL;
             pick[picked++] = i;
+        }
     }
     const gd_parallel_loop loop = {sensitivity_start, sensitivity_work, sensitivity_done, &l};
     gd_error_init(&err);
@@ -660,6 +688,7 @@ static bool run_sensitivity(const reporter *rep, const char *dir, const char *ca
     free(l.st);
     free(l.err);
     free(pick);
+    free(solved);
     gd_case_list_fini(&list);
     return all;
 }
@@ -687,6 +716,8 @@ typedef struct {
     const long *dup_of;        /* solved once: see the file's comment */
     int lanes;                 /* of the batched RK4 (1: the scalar path) */
     size_t group;              /* cases per item of the loop (<= lanes) */
+    gd_audit_early **early;    /* n, by case: its audit's energy solve fused into its solve */
+    _Atomic size_t early_bytes;   /* what they hold, against GD_STUDY_EARLY_BYTES */
 } case_loop;
 
 static void case_work(size_t i, int worker, void *ctx)
@@ -715,17 +746,38 @@ static void case_group_work(size_t g, int worker, void *ctx)
     gd_status st[GD_STUDY_LANES_MAX];
     gd_error *e[GD_STUDY_LANES_MAX] = {NULL};
     size_t idx[GD_STUDY_LANES_MAX] = {0}, k = 0;
+    gd_pipeline_tap tap[GD_STUDY_LANES_MAX];
     for (size_t i = lo; i < hi; i++) {
         gd_error_init(&c->case_err[i]);
         if (c->dup_of[i] >= 0)
             continue; /* copied from its twin after the loop */
         m[k] = &c->models[i], t[k] = &c->t[i], e[k] = &c->case_err[i];
+        tap[k] = (gd_pipeline_tap){0};
+        gd_audit_early *a = c->early != NULL ? gd_audit_early_begin(&c->models[i]) : NULL;
+        const size_t held = gd_audit_early_held_bytes(a);
+        if (a != NULL && atomic_fetch_add(&c->early_bytes, held) + held > GD_STUDY_EARLY_BYTES) {
+            atomic_fetch_sub(&c->early_bytes, held);
+            gd_audit_early_free(a);
+            a = NULL;
+        }
+        if (a != NULL)
+            tap[k] = (gd_pipeline_tap){gd_audit_early_model(a), gd_audit_early_row, a, false};
         idx[k++] = i;
     }
-    gd_pipeline_run_group_observed(m, k, c->lanes, c->dir, c->opt->window, &c->ws[worker],
-                                   write_derived, NULL, c->opt->observer, idx, t, st, e);
-    for (size_t j = 0; j < k; j++)
+    gd_pipeline_run_group_tapped(m, k, c->lanes, c->dir, c->opt->window, &c->ws[worker],
+                                 write_derived, NULL, c->opt->observer, idx, tap, t, st, e);
+    for (size_t j = 0; j < k; j++) {
         c->ok[idx[j]] = st[j] == GD_OK;
+        gd_audit_early *a = tap[j].ctx;
+        if (a == NULL)
+            continue;
+        if (tap[j].fed) {
+            c->early[idx[j]] = a;
+        } else {
+            atomic_fetch_sub(&c->early_bytes, gd_audit_early_held_bytes(a));
+            gd_audit_early_free(a);
+        }
+    }
 }
 
 static void case_done(size_t i, void *ctx)
@@ -802,13 +854,20 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     find_duplicates(models, n, dup_of);
     const int lanes = opt->batch_lanes == 0 ? GD_BATCH_LANES_DEFAULT : opt->batch_lanes;
     const size_t group = gd_pipeline_group_size(n, jobs, lanes);
-    case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o, dup_of, lanes, group};
+    /* The audit's energy solve fused into the case solve (batched groups
+     * only: gd_pipeline_tap), each case's set-up held until it is audited. */
+    gd_audit_early **early = lanes != 1 ? calloc(n ? n : 1, sizeof *early) : NULL;
+    case_loop c = {rep, opt, dir, models, n, ws, t, ok, case_err, o, dup_of, lanes, group,
+                   early, 0};
     const gd_parallel_loop loop = {NULL, lanes == 1 ? case_work : case_group_work,
                                    lanes == 1 ? case_done : case_group_done, &c};
     if (ws == NULL || gd_parallel_run((n + group - 1) / group, jobs, &loop, err) != GD_OK) {
         st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory", dir);
         free(ws);
         free(dup_of);
+        for (size_t i = 0; early != NULL && i < n; i++)
+            gd_audit_early_free(early[i]);
+        free(early);
         goto done;
     }
     for (int w = 0; w < jobs; w++)
@@ -838,9 +897,13 @@ static gd_status run_cases(const reporter *rep, const char *casefile,
     }
 
     double ta = gd_clock_seconds();
-    bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs, lanes, group);
+    bool side = run_audit(rep, dir, models, n, ok, dup_of, audit_s, jobs, lanes, group, early);
+    for (size_t i = 0; early != NULL && i < n; i++)
+        gd_audit_early_free(early[i]);
+    free(early);
     double tb = gd_clock_seconds();
-    side = run_sensitivity(rep, dir, casefile, models, n, ok, jobs, lanes) && side;
+    side = run_sensitivity(rep, dir, casefile, models, n, ok, dup_of, t, opt->stride, jobs,
+                           lanes) && side;
     double tc = gd_clock_seconds();
     o->audit_s = tb - ta;
     o->sensitivity_s = tc - tb;
