@@ -72,6 +72,11 @@ struct gdr_gl {
     char renderer[256];
 };
 
+/* The vertex stage hands on what is linear over a triangle, so that the
+ * fragment stage does less: the vector to the eye (u_eye - p interpolates
+ * to u_eye minus the interpolated p) and the squared colour (gamma 2 in),
+ * flat since every triangle has one colour (a mesh's uniform, a tube's
+ * vertices alike): 6 interpolated varyings instead of 9. */
 static const char *vs_src =
     "#version 330 core\n"
     "layout(location = 0) in vec3 a_pos;\n"
@@ -79,28 +84,39 @@ static const char *vs_src =
     "layout(location = 2) in vec3 a_col;\n"
     "uniform mat4 u_mvp, u_model;\n"
     "uniform mat3 u_nmat;\n"
-    "uniform vec3 u_color;\n"
+    "uniform vec3 u_color, u_eye;\n"
     "uniform int u_vcolor;\n"
     "uniform vec4 u_clip, u_clip2;\n"
-    "out vec3 v_pos, v_nrm, v_col;\n"
+    "out vec3 v_eye, v_nrm;\n"
+    "flat out vec3 v_base;\n"
     "void main() {\n"
-    "  v_pos = (u_model * vec4(a_pos, 1.0)).xyz;\n"
+    "  vec3 p = (u_model * vec4(a_pos, 1.0)).xyz;\n"
+    "  v_eye = u_eye - p;\n"
     "  v_nrm = u_nmat * a_nrm;\n"
-    "  v_col = u_vcolor != 0 ? a_col : u_color;\n"
-    "  gl_ClipDistance[0] = dot(u_clip, vec4(v_pos, 1.0));\n"
-    "  gl_ClipDistance[1] = dot(u_clip2, vec4(v_pos, 1.0));\n"
+    "  vec3 c = u_vcolor != 0 ? a_col : u_color;\n"
+    "  v_base = c * c;\n"
+    "  gl_ClipDistance[0] = dot(u_clip, vec4(p, 1.0));\n"
+    "  gl_ClipDistance[1] = dot(u_clip2, vec4(p, 1.0));\n"
     "  gl_Position = u_mvp * vec4(a_pos, 1.0);\n"
     "}\n";
 
 /* Blinn-Phong in linear light (gamma 2 in and out: squares and a square
  * root, cheaper than pow on llvmpipe; specular exponents 64 and 32 by
- * repeated squaring). */
+ * repeated squaring). Written for llvmpipe, which runs every operation
+ * for every fragment: the half vectors are never formed, since with unit
+ * l and v, n . normalize(l + v) = (n . l + n . v) / sqrt(2 + 2 l . v); the
+ * two-sided flip negates three dot products instead of the normal; the
+ * terms are never negative, so the gamma needs min(c, 1), not a clamp.
+ * The frames are those of the textbook form within 1 of 255 in a channel
+ * (48 overview frames, mean difference below 0.0001); the fragment stage
+ * costs about a third less (README, Speed: the animation). */
 static const char *fs_version = "#version 330 core\n";
 static const char *fs_plain = "#define GDR_PLAIN 1\n";
 static const char *fs_full = "";
 static const char *fs_src =
-    "in vec3 v_pos, v_nrm, v_col;\n"
-    "uniform vec3 u_eye, u_l1, u_l2;\n"
+    "in vec3 v_eye, v_nrm;\n"
+    "flat in vec3 v_base;\n"
+    "uniform vec3 u_l1, u_l2;\n"
     "uniform float u_alpha, u_emit;\n"
     "uniform int u_section, u_dash;\n"
     "out vec4 o_col;\n"
@@ -113,19 +129,20 @@ static const char *fs_src =
     "    return;\n"
     "  }\n"
     "#endif\n"
-    "  vec3 n = normalize(v_nrm);\n"
-    "  vec3 v = normalize(u_eye - v_pos);\n"
-    "  if (dot(n, v) < 0.0) n = -n;\n"
-    "  vec3 base = v_col * v_col;\n"
-    "  float d1 = max(dot(n, u_l1), 0.0), d2 = max(dot(n, u_l2), 0.0);\n"
-    "  float h1 = max(dot(n, normalize(u_l1 + v)), 0.0), h2 = max(dot(n, normalize(u_l2 + v)), 0.0);\n"
+    "  vec3 n = v_nrm * inversesqrt(dot(v_nrm, v_nrm));\n"
+    "  vec3 v = v_eye * inversesqrt(dot(v_eye, v_eye));\n"
+    "  float nv = dot(n, v), n1 = dot(n, u_l1), n2 = dot(n, u_l2);\n"
+    "  if (nv < 0.0) { nv = -nv; n1 = -n1; n2 = -n2; }\n"
+    "  float d1 = max(n1, 0.0), d2 = max(n2, 0.0);\n"
+    "  float h1 = max((n1 + nv) * inversesqrt(2.0 + 2.0 * dot(u_l1, v)), 0.0);\n"
+    "  float h2 = max((n2 + nv) * inversesqrt(2.0 + 2.0 * dot(u_l2, v)), 0.0);\n"
     "  h1 *= h1; h1 *= h1; h1 *= h1; h1 *= h1; h1 *= h1; h1 *= h1;\n"
     "  h2 *= h2; h2 *= h2; h2 *= h2; h2 *= h2; h2 *= h2;\n"
-    "  float rim = 1.0 - max(dot(n, v), 0.0);\n"
+    "  float rim = 1.0 - nv;\n"
     "  rim = rim * rim * rim;\n"
-    "  vec3 c = base * (0.10 + 0.80 * d1 + 0.30 * d2 + 0.10 * rim) + vec3(0.45 * h1 + 0.12 * h2);\n"
-    "  c = mix(c, base, u_emit);\n"
-    "  o_col = vec4(sqrt(clamp(c, 0.0, 1.0)), u_alpha);\n"
+    "  vec3 c = v_base * (0.10 + 0.80 * d1 + 0.30 * d2 + 0.10 * rim) + vec3(0.45 * h1 + 0.12 * h2);\n"
+    "  c = mix(c, v_base, u_emit);\n"
+    "  o_col = vec4(sqrt(min(c, 1.0)), u_alpha);\n"
     "}\n";
 
 static gd_status compile(GLenum kind, const char *const *src, int n_src, GLuint *out, gd_error *err)
