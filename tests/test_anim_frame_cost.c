@@ -3,8 +3,9 @@
  * at 18 deg, 800 x 600, 4x multisampling (the defaults):
  *   - the overview's lighter mesh (gdr_mesh_density_overview): 6 flank
  *     points and 4 face sections, the rest as gdr_mesh_density_default;
- *     the scene has 23 904 triangles in the overview and 51 344 in the
- *     close view (which keeps the default density);
+ *     the scene has 24 672 triangles in the overview and 52 112 in the
+ *     close view (which keeps the default density; both counts with the
+ *     end faces as a band and a disc, gdr_gear_mesh.c);
  *   - three overview frames of the lighter mesh against the same frames
  *     of the default mesh: a mean channel difference under 0.03 of 255
  *     and under 0.05 % of the channels more than 16 apart (measured:
@@ -119,11 +120,11 @@ static void test_triangles_by_view(void **state)
     opt.height = 240;
     gdr_scene *s = NULL;
     assert_int_equal(gdr_scene_alloc(&f->m, &opt, &s, &err), GD_OK);
-    assert_int_equal(gdr_scene_triangles(s), 23904);
+    assert_int_equal(gdr_scene_triangles(s), 24672);
     gdr_scene_free(s);
     opt.view = GDR_VIEW_MESH;
     assert_int_equal(gdr_scene_alloc(&f->m, &opt, &s, &err), GD_OK);
-    assert_int_equal(gdr_scene_triangles(s), 51344);
+    assert_int_equal(gdr_scene_triangles(s), 52112);
     gdr_scene_free(s);
 }
 

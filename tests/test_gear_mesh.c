@@ -358,6 +358,122 @@ static void test_winding(void **state)
     gdr_mesh_fini(&m);
 }
 
+/* The end faces (gdr_gear_mesh.c, top comment) at z = +b/2 of both gears,
+ * with the test's bore (20 mm) and the animation's display bore (0.45 of
+ * the root radius), at the overview's density:
+ *   - no crack: every point of a polar grid between the bore and the root
+ *     circle (40 radii across, 30 more within 1.5 % below the root circle,
+ *     where the band and the disc overlap; 1440 angles) lies in one of
+ *     the face's triangles;
+ *   - no triangle over a tooth space: the middle of every space, halfway
+ *     from the root to the tip circle, lies in none;
+ *   - no slivers: the face's triangles' edges add up to under 150 tip
+ *     circumferences (measured 56-81; the strips from the outline down to
+ *     the bore that the disc replaced: 191-743). */
+typedef struct { double x[3], y[3]; } tri2;
+
+static int in_tri(const tri2 *t, double x, double y, double eps)
+{
+    double d0 = (t->x[1] - t->x[0]) * (y - t->y[0]) - (t->y[1] - t->y[0]) * (x - t->x[0]);
+    double d1 = (t->x[2] - t->x[1]) * (y - t->y[1]) - (t->y[2] - t->y[1]) * (x - t->x[1]);
+    double d2 = (t->x[0] - t->x[2]) * (y - t->y[2]) - (t->y[0] - t->y[2]) * (x - t->x[2]);
+    return (d0 >= -eps && d1 >= -eps && d2 >= -eps) || (d0 <= eps && d1 <= eps && d2 <= eps);
+}
+
+#define END_BINS 720
+
+static void test_end_faces(void **state)
+{
+    (void)state;
+    gd_pair_teeth t;
+    gd_pair_geometry g;
+    paper_pair(&t, &g);
+    for (int w = 0; w < 2; w++)
+        for (int bore_kind = 0; bore_kind < 2; bore_kind++) {
+            const gd_gear_geometry *gg = w ? &g.gear : &g.pinion;
+            double bore = bore_kind ? 0.45 * gg->root_radius_m : 0.02;
+            gdr_gear_form f;
+            gd_error err = {0};
+            assert_int_equal(gdr_gear_form_init(&t, &g, (gdr_gear_which)w, 100e-6, bore, &f, &err), GD_OK);
+            gdr_mesh_density d;
+            gdr_mesh_density_overview(&d);
+            gdr_mesh m;
+            assert_int_equal(gdr_gear_mesh_build(&f, &d, &m, &err), GD_OK);
+            /* The +z face's triangles, binned by the polar angles they span. */
+            tri2 *tr = malloc(m.n_triangles * sizeof *tr);
+            size_t nt = 0;
+            double edges = 0;
+            for (size_t k = 0; k < m.n_triangles; k++) {
+                const uint32_t *ix = m.index + 3 * k;
+                int end = 1;
+                for (int j = 0; j < 3; j++)
+                    end = end && m.part[ix[j]] == GDR_PART_END && m.normal[3 * (size_t)ix[j] + 2] > 0.5f;
+                if (!end) continue;
+                for (int j = 0; j < 3; j++) {
+                    tr[nt].x[j] = m.position[3 * (size_t)ix[j]];
+                    tr[nt].y[j] = m.position[3 * (size_t)ix[j] + 1];
+                }
+                for (int j = 0; j < 3; j++)
+                    edges += hypot(tr[nt].x[(j + 1) % 3] - tr[nt].x[j], tr[nt].y[(j + 1) % 3] - tr[nt].y[j]);
+                nt++;
+            }
+            assert_true(nt > 0);
+            size_t *bin_n = calloc(END_BINS, sizeof *bin_n), **bin = calloc(END_BINS, sizeof *bin);
+            for (int pass = 0; pass < 2; pass++)
+                for (size_t k = 0; k < nt; k++) {
+                    double a[3];
+                    for (int j = 0; j < 3; j++) a[j] = atan2(tr[k].y[j], tr[k].x[j]);
+                    double lo = fmin(a[0], fmin(a[1], a[2])), hi = fmax(a[0], fmax(a[1], a[2]));
+                    int wrapped = hi - lo > PI;   /* spans the -x axis: two ranges */
+                    for (int b = 0; b < END_BINS; b++) {
+                        double b0 = -PI + 2 * PI * b / END_BINS, b1 = b0 + 2 * PI / END_BINS;
+                        int hit = wrapped ? (b0 <= lo + 1e-9 || b1 >= hi - 1e-9) : (b1 >= lo - 1e-9 && b0 <= hi + 1e-9);
+                        if (!hit) continue;
+                        if (pass) bin[b][bin_n[b]] = k;
+                        bin_n[b]++;
+                    }
+                    if (pass == 0 && k == nt - 1)
+                        for (int b = 0; b < END_BINS; b++) {
+                            bin[b] = malloc((bin_n[b] + 1) * sizeof **bin);
+                            bin_n[b] = 0;
+                        }
+                }
+            double rr = gg->root_radius_m, eps = 1e-12;
+            size_t holes = 0, points = 0;
+            for (int ia = 0; ia < 1440; ia++) {
+                double th = -PI + 2 * PI * (ia + 0.37) / 1440, c = cos(th), sn = sin(th);
+                int b = (int)((th + PI) / (2 * PI) * END_BINS);
+                if (b >= END_BINS) b = END_BINS - 1;
+                for (int ir = 0; ir < 70; ir++) {
+                    double r = ir < 40 ? bore + (rr - bore) * (ir + 0.5) / 40 : rr * (1 - 0.0005 * (ir - 39));
+                    int cov = 0;
+                    for (size_t q = 0; q < bin_n[b] && !cov; q++) cov = in_tri(&tr[bin[b][q]], r * c, r * sn, eps);
+                    holes += cov ? 0u : 1u;
+                    points++;
+                }
+            }
+            assert_int_equal(points, 1440 * 70);
+            assert_int_equal(holes, 0);
+            /* The spaces' middles: at +-pi/z of the tooth, turned by the helix at z = +b/2. */
+            size_t over_space = 0;
+            double tw = f.twist_rad_per_m * 0.5 * f.face_width_m, rs = 0.5 * (rr + gg->tip_radius_m);
+            for (int k = 0; k < f.teeth; k++) {
+                double th = (2 * k + 1) * PI / f.teeth + tw;
+                for (size_t q = 0; q < nt; q++) over_space += (size_t)in_tri(&tr[q], rs * cos(th), rs * sin(th), 0);
+            }
+            assert_int_equal(over_space, 0);
+            double ratio = edges / (2 * PI * gg->tip_radius_m);
+            print_message("%s, bore %.1f mm: %zu end triangles, edges %.0f tip circumferences\n",
+                          w ? "wheel" : "pinion", bore * 1e3, nt, ratio);
+            assert_true(ratio < 150);
+            for (int b = 0; b < END_BINS; b++) free(bin[b]);
+            free(bin);
+            free(bin_n);
+            free(tr);
+            gdr_mesh_fini(&m);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -365,6 +481,7 @@ int main(void)
         cmocka_unit_test(test_tooth_thickness),
         cmocka_unit_test(test_tooth_count),
         cmocka_unit_test(test_winding),
+        cmocka_unit_test(test_end_faces),
         cmocka_unit_test(test_backlash_at_working_centre_distance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -8,10 +8,20 @@
  * tip). Each patch of the outline is swept along the helix over
  * face_sections + 1 sections; the normal is the cross product of the swept
  * curve's tangent and d/dz of the helical sweep, both exact, so that the
- * flank shading is smooth. End faces are strips between the outline and
- * the bore circle matched by polar angle (the outline is star-shaped about
- * the axis, so the strip does not fold). Every triangle is counter-clockwise
- * seen from outside the material, so back faces can be culled.
+ * flank shading is smooth. End faces are two parts, so that none of
+ * their triangles is a sliver: a band of strips between the outline and a
+ * circle just inside the root circle matched by polar angle (the outline
+ * is star-shaped about the axis, so the strip does not fold), and a disc
+ * of bore_points quads between the bore and a polygon whose sides lie
+ * beyond that circle and whose corners lie inside the root circle: the
+ * two overlap in a thin ring of the same plane, so the face has no crack
+ * (a T-junction would let single samples of the background through).
+ * Strips from the outline down to the bore, as before, were triangles a
+ * pixel wide and half the gear's radius long: llvmpipe shades 4 x 4 pixel
+ * blocks, and such a triangle touched tens of blocks for a few pixels each;
+ * the end faces were half of a 3D frame's rasterising CPU (README, Speed:
+ * the animation). Every triangle is counter-clockwise seen from outside
+ * the material, so back faces can be culled.
  *
  * It does not model undercut, tip relief, crowning or the generated
  * trochoid; the fillet is the circular-arc approximation named in the header.
@@ -296,8 +306,8 @@ gd_status gdr_gear_mesh_build(const gdr_gear_form *f, const gdr_mesh_density *d,
      * corners and the shared space middle). */
     size_t per_tooth = o.n - 3;
     size_t n_end = z * per_tooth;
-    size_t nv = z * o.n * (S + 1) + 2 * 2 * n_end + 2 * (nb + 1) + 2;
-    size_t nt = z * (o.n - 3) * S * 2 + 2 * 2 * n_end + 2 * nb;
+    size_t nv = z * o.n * (S + 1) + 2 * 2 * n_end + 2 * 2 * nb + 2 * (nb + 1) + 2;
+    size_t nt = z * (o.n - 3) * S * 2 + 2 * 2 * n_end + 2 * 2 * nb + 2 * nb;
     if (nv > UINT32_MAX / 2 || nt > SIZE_MAX / (3 * sizeof(uint32_t))) {
         gdr_tooth_outline_fini(&o);
         return gd_error_set(err, GD_ERR_INPUT, "gear mesh: %zu vertices is too many", nv);
@@ -345,9 +355,15 @@ gd_status gdr_gear_mesh_build(const gdr_gear_form *f, const gdr_mesh_density *d,
                 }
         }
     }
-    /* End faces: strips between the outline and the bore circle (or a fan
-     * to the axis for a solid blank). */
+    /* End faces (the top comment): the band's inner circle r_band and the
+     * disc's polygon of nb corners at r_poly, its sides at r_poly cos(pi /
+     * nb) from the axis, overlapping the band by 0.4 % of the root radius
+     * (a pixel or two at frame scale, far more than the rasteriser's
+     * 1/256 pixel of rounding). The corners stay 0.4 % inside the lowest
+     * point of the outline (the root circle). A bore too near the root
+     * circle for that keeps the strips down to the bore. */
     size_t e = 0;
+    double r_low = f->root_radius_m;
     for (size_t k = 0; k < z; k++) {
         double rot0 = 2 * M_PI * (double)k / (double)z, ca = cos(rot0), sa = sin(rot0);
         for (size_t i = 0; i < o.n; i++) {
@@ -355,10 +371,14 @@ gd_status gdr_gear_mesh_build(const gdr_gear_form *f, const gdr_mesh_density *d,
             const gdr_outline_point *q = &o.pt[i];
             ex[2 * e] = ca * q->x - sa * q->y;
             ex[2 * e + 1] = sa * q->x + ca * q->y;
+            r_low = fmin(r_low, hypot(ex[2 * e], ex[2 * e + 1]));
             e++;
         }
     }
     double rbore = f->bore_radius_m;
+    double r_poly = (1 - 0.004) * r_low, r_band = r_poly * cos(M_PI / (double)nb) - 0.004 * r_low;
+    int disc = r_band > rbore * (1 + 1e-3);
+    double r_in = disc ? r_band : rbore;   /* the strips' inner circle */
     for (int side = 0; side < 2; side++) {
         double zz = side ? half_b : -half_b, a = tw * zz, ca = cos(a), sa = sin(a);
         double nz = side ? 1.0 : -1.0;
@@ -367,7 +387,7 @@ gd_status gdr_gear_mesh_build(const gdr_gear_form *f, const gdr_mesh_density *d,
             double x = ca * ex[2 * i] - sa * ex[2 * i + 1], y = sa * ex[2 * i] + ca * ex[2 * i + 1];
             vert(&b, x, y, zz, 0, 0, nz, GDR_PART_END, -1);
             double th = atan2(y, x);
-            vert(&b, rbore * cos(th), rbore * sin(th), zz, 0, 0, nz, GDR_PART_END, -1);
+            vert(&b, r_in * cos(th), r_in * sin(th), zz, 0, 0, nz, GDR_PART_END, -1);
         }
         for (size_t i = 0; i < n_end; i++) {
             size_t i1 = (i + 1) % n_end;
@@ -376,6 +396,24 @@ gd_status gdr_gear_mesh_build(const gdr_gear_form *f, const gdr_mesh_density *d,
             /* Counter-clockwise seen from outside (+z side), reversed on -z. */
             if (side) { tri(&b, o0, o1, b1); tri(&b, o0, b1, b0); }
             else { tri(&b, o0, b1, o1); tri(&b, o0, b0, b1); }
+        }
+        if (!disc) continue;
+        /* The disc: corner i and bore point i at the bore cylinder's
+         * angles (2 pi i / nb), so that the face meets the bore's rim. */
+        first = (uint32_t)b.nv;
+        for (size_t i = 0; i < nb; i++) {
+            double th = 2 * M_PI * (double)i / (double)nb, c = cos(th), s = sin(th);
+            vert(&b, r_poly * c, r_poly * s, zz, 0, 0, nz, GDR_PART_END, -1);
+            vert(&b, rbore * c, rbore * s, zz, 0, 0, nz, GDR_PART_END, -1);
+        }
+        for (size_t i = 0; i < nb; i++) {
+            size_t i1 = (i + 1) % nb;
+            uint32_t p0 = first + (uint32_t)(2 * i), q0 = p0 + 1;
+            uint32_t p1 = first + (uint32_t)(2 * i1), q1 = p1 + 1;
+            if (side) tri(&b, p0, p1, q1); else tri(&b, p0, q1, p1);
+            if (rbore > 0) {   /* a solid blank: a fan to the axis, one triangle a corner */
+                if (side) tri(&b, p0, q1, q0); else tri(&b, p0, q0, q1);
+            }
         }
     }
     /* Bore cylinder, normals towards the axis. */
