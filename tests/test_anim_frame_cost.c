@@ -3,7 +3,7 @@
  * at 18 deg, 800 x 600, 4x multisampling (the defaults):
  *   - the overview's lighter mesh (gdr_mesh_density_overview): 6 flank
  *     points and 4 face sections, the rest as gdr_mesh_density_default;
- *     the scene has 24 672 triangles in the overview and 52 112 in the
+ *     the scene has 20 948 triangles in the overview and 47 212 in the
  *     close view (which keeps the default density; both counts with the
  *     end faces as a band and a disc, gdr_gear_mesh.c);
  *   - three overview frames of the lighter mesh against the same frames
@@ -120,11 +120,11 @@ static void test_triangles_by_view(void **state)
     opt.height = 240;
     gdr_scene *s = NULL;
     assert_int_equal(gdr_scene_alloc(&f->m, &opt, &s, &err), GD_OK);
-    assert_int_equal(gdr_scene_triangles(s), 24672);
+    assert_int_equal(gdr_scene_triangles(s), 20948);
     gdr_scene_free(s);
     opt.view = GDR_VIEW_MESH;
     assert_int_equal(gdr_scene_alloc(&f->m, &opt, &s, &err), GD_OK);
-    assert_int_equal(gdr_scene_triangles(s), 52112);
+    assert_int_equal(gdr_scene_triangles(s), 47212);
     gdr_scene_free(s);
 }
 

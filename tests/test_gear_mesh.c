@@ -368,7 +368,7 @@ static void test_winding(void **state)
  *   - no triangle over a tooth space: the middle of every space, halfway
  *     from the root to the tip circle, lies in none;
  *   - no slivers: the face's triangles' edges add up to under 150 tip
- *     circumferences (measured 56-81; the strips from the outline down to
+ *     circumferences (measured 55-78; the strips from the outline down to
  *     the bore that the disc replaced: 191-743). */
 typedef struct { double x[3], y[3]; } tri2;
 
@@ -424,7 +424,15 @@ static void test_end_faces(void **state)
                     double a[3];
                     for (int j = 0; j < 3; j++) a[j] = atan2(tr[k].y[j], tr[k].x[j]);
                     double lo = fmin(a[0], fmin(a[1], a[2])), hi = fmax(a[0], fmax(a[1], a[2]));
-                    int wrapped = hi - lo > PI;   /* spans the -x axis: two ranges */
+                    int wrapped = hi - lo > PI;   /* spans the -x axis: [-pi, lo] and [hi, pi] */
+                    if (wrapped) {
+                        lo = -PI;
+                        hi = PI;
+                        for (int j = 0; j < 3; j++) {
+                            if (a[j] < 0) lo = fmax(lo, a[j]);
+                            else hi = fmin(hi, a[j]);
+                        }
+                    }
                     for (int b = 0; b < END_BINS; b++) {
                         double b0 = -PI + 2 * PI * b / END_BINS, b1 = b0 + 2 * PI / END_BINS;
                         int hit = wrapped ? (b0 <= lo + 1e-9 || b1 >= hi - 1e-9) : (b1 >= lo - 1e-9 && b0 <= hi + 1e-9);

@@ -9,18 +9,22 @@
  * face_sections + 1 sections; the normal is the cross product of the swept
  * curve's tangent and d/dz of the helical sweep, both exact, so that the
  * flank shading is smooth. End faces are two parts, so that none of
- * their triangles is a sliver: a band of strips between the outline and a
- * circle just inside the root circle matched by polar angle (the outline
- * is star-shaped about the axis, so the strip does not fold), and a disc
+ * their triangles is a sliver: a band, each tooth from the outline down
+ * to the chord between two points of a circle just inside the root circle
+ * (under the space middles on either side), zipped across the tooth
+ * (zip_band), and a disc
  * of bore_points quads between the bore and a polygon whose sides lie
  * beyond that circle and whose corners lie inside the root circle: the
  * two overlap in a thin ring of the same plane, so the face has no crack
  * (a T-junction would let single samples of the background through).
- * Strips from the outline down to the bore, as before, were triangles a
+ * (A bore too near the root circle for the disc keeps strips from each
+ * outline point down to the bore matched by polar angle: the outline is
+ * star-shaped about the axis, so the strip does not fold.) Strips from
+ * the outline down to the bore, as before, were triangles a
  * pixel wide and half the gear's radius long: llvmpipe shades 4 x 4 pixel
- * blocks, and such a triangle touched tens of blocks for a few pixels each;
- * the end faces were half of a 3D frame's rasterising CPU (README, Speed:
- * the animation). Every triangle is counter-clockwise seen from outside
+ * blocks, and such a triangle touched tens of blocks for a few pixels each
+ * (a frame without its end faces cost half as much; README, Speed: the
+ * animation). Every triangle is counter-clockwise seen from outside
  * the material, so back faces can be culled.
  *
  * It does not model undercut, tip relief, crowning or the generated
@@ -289,6 +293,66 @@ static void tri(builder *b, uint32_t i0, uint32_t i1, uint32_t i2)
     t[0] = i0; t[1] = i1; t[2] = i2;
 }
 
+/* The band of one end face (at z = zz, the outline turned by (ca, sa)):
+ * each tooth's polygon, from the ring point under the space middle before
+ * it (A, at r_band) up its clockwise side and tip land and down its
+ * counter-clockwise side to the next space middle and its ring point (B),
+ * zipped across the tooth from the bottom edge A B upwards: the side whose
+ * next point is lower advances, so every triangle spans the tooth at
+ * about one height (chords below the outline: the tooth is one interval
+ * of angle at every radius) instead of a wedge from one flank point down
+ * to the circle. ex: the outline points, per_tooth a tooth (the last one
+ * its space middle), patch counts as gdr_tooth_outline's. */
+#define ZIP_MAX 256   /* points of a chain; a denser outline keeps the strips */
+
+static void zip_band(builder *b, const double *ex, size_t z, size_t per_tooth, const size_t count[3],
+                     double r_band, double ca, double sa, double zz, double nz, int side)
+{
+    uint32_t first = (uint32_t)b->nv;
+    for (size_t i = 0; i < z * per_tooth; i++) {
+        double x = ca * ex[2 * i] - sa * ex[2 * i + 1], y = sa * ex[2 * i] + ca * ex[2 * i + 1];
+        vert(b, x, y, zz, 0, 0, nz, GDR_PART_END, -1);
+    }
+    uint32_t ring = (uint32_t)b->nv;   /* ring point k: under the space middle ending tooth k */
+    for (size_t k = 0; k < z; k++) {
+        size_t i = k * per_tooth + per_tooth - 1;
+        double x = ca * ex[2 * i] - sa * ex[2 * i + 1], y = sa * ex[2 * i] + ca * ex[2 * i + 1];
+        double th = atan2(y, x);
+        vert(b, r_band * cos(th), r_band * sin(th), zz, 0, 0, nz, GDR_PART_END, -1);
+    }
+    size_t c0 = count[0] - 1, c1 = count[1] - 1;   /* points up to TL; tip land after TL up to TR */
+    for (size_t k = 0; k < z; k++) {
+        size_t kp = (k + z - 1) % z;
+        uint32_t t0 = first + (uint32_t)(k * per_tooth);
+        /* left chain: A, S0, the clockwise side up to TL, the tip land before TR */
+        uint32_t L[ZIP_MAX], R[ZIP_MAX];
+        double hl[ZIP_MAX], hr[ZIP_MAX];
+        size_t nl = 0, nr = 0;
+        L[nl] = ring + (uint32_t)kp; hl[nl++] = r_band;
+        L[nl] = first + (uint32_t)(kp * per_tooth + per_tooth - 1); hl[nl++] = 0;
+        for (size_t i = 0; i + 1 < c0 + c1; i++) { L[nl] = t0 + (uint32_t)i; hl[nl++] = 0; }
+        /* right chain: B, S1, the counter-clockwise side up to TR */
+        R[nr] = ring + (uint32_t)k; hr[nr++] = r_band;
+        for (size_t i = per_tooth; i-- > c0 + c1 - 1;) { R[nr] = t0 + (uint32_t)i; hr[nr++] = 0; }
+        for (size_t i = 1; i < nl; i++) {
+            const float *p = b->m->position + 3 * (size_t)L[i];
+            hl[i] = hypot((double)p[0], (double)p[1]);
+        }
+        for (size_t j = 1; j < nr; j++) {
+            const float *p = b->m->position + 3 * (size_t)R[j];
+            hr[j] = hypot((double)p[0], (double)p[1]);
+        }
+        size_t i = 0, j = 0;
+        while (i + 1 < nl || j + 1 < nr) {
+            int left = j + 1 == nr || (i + 1 < nl && hl[i + 1] <= hr[j + 1]);
+            uint32_t a = L[i], c = R[j], d = left ? L[i + 1] : R[j + 1];
+            /* counter-clockwise seen from +z: (L_i, L_i+1, R_j), (L_i, R_j+1, R_j) */
+            if (left) { if (side) tri(b, a, d, c); else tri(b, a, c, d); i++; }
+            else { if (side) tri(b, a, d, c); else tri(b, a, c, d); j++; }
+        }
+    }
+}
+
 gd_status gdr_gear_mesh_build(const gdr_gear_form *f, const gdr_mesh_density *d,
                               gdr_mesh *out, gd_error *err)
 {
@@ -377,25 +441,28 @@ gd_status gdr_gear_mesh_build(const gdr_gear_form *f, const gdr_mesh_density *d,
     }
     double rbore = f->bore_radius_m;
     double r_poly = (1 - 0.004) * r_low, r_band = r_poly * cos(M_PI / (double)nb) - 0.004 * r_low;
-    int disc = r_band > rbore * (1 + 1e-3);
-    double r_in = disc ? r_band : rbore;   /* the strips' inner circle */
+    int disc = r_band > rbore * (1 + 1e-3) && per_tooth + 2 <= ZIP_MAX;
     for (int side = 0; side < 2; side++) {
         double zz = side ? half_b : -half_b, a = tw * zz, ca = cos(a), sa = sin(a);
         double nz = side ? 1.0 : -1.0;
         uint32_t first = (uint32_t)b.nv;
-        for (size_t i = 0; i < n_end; i++) {
-            double x = ca * ex[2 * i] - sa * ex[2 * i + 1], y = sa * ex[2 * i] + ca * ex[2 * i + 1];
-            vert(&b, x, y, zz, 0, 0, nz, GDR_PART_END, -1);
-            double th = atan2(y, x);
-            vert(&b, r_in * cos(th), r_in * sin(th), zz, 0, 0, nz, GDR_PART_END, -1);
-        }
-        for (size_t i = 0; i < n_end; i++) {
-            size_t i1 = (i + 1) % n_end;
-            uint32_t o0 = first + (uint32_t)(2 * i), b0 = o0 + 1;
-            uint32_t o1 = first + (uint32_t)(2 * i1), b1 = o1 + 1;
-            /* Counter-clockwise seen from outside (+z side), reversed on -z. */
-            if (side) { tri(&b, o0, o1, b1); tri(&b, o0, b1, b0); }
-            else { tri(&b, o0, b1, o1); tri(&b, o0, b0, b1); }
+        if (disc) {
+            zip_band(&b, ex, z, per_tooth, o.count, r_band, ca, sa, zz, nz, side);
+        } else {
+            for (size_t i = 0; i < n_end; i++) {
+                double x = ca * ex[2 * i] - sa * ex[2 * i + 1], y = sa * ex[2 * i] + ca * ex[2 * i + 1];
+                vert(&b, x, y, zz, 0, 0, nz, GDR_PART_END, -1);
+                double th = atan2(y, x);
+                vert(&b, rbore * cos(th), rbore * sin(th), zz, 0, 0, nz, GDR_PART_END, -1);
+            }
+            for (size_t i = 0; i < n_end; i++) {
+                size_t i1 = (i + 1) % n_end;
+                uint32_t o0 = first + (uint32_t)(2 * i), b0 = o0 + 1;
+                uint32_t o1 = first + (uint32_t)(2 * i1), b1 = o1 + 1;
+                /* Counter-clockwise seen from outside (+z side), reversed on -z. */
+                if (side) { tri(&b, o0, o1, b1); tri(&b, o0, b1, b0); }
+                else { tri(&b, o0, b1, o1); tri(&b, o0, b0, b1); }
+            }
         }
         if (!disc) continue;
         /* The disc: corner i and bore point i at the bore cylinder's

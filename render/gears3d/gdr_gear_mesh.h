@@ -82,7 +82,7 @@ void gdr_mesh_density_default(gdr_mesh_density *d);
  * channel, 0.017 % of the bytes by more than 16 (silhouette pixels of the
  * tooth tips). The close view keeps the default: its sections' outlines
  * would show the coarser flanks. (Since the end faces became a band and a
- * disc, gdr_gear_mesh.c, the counts are 24 672 and 52 112.) */
+ * disc, gdr_gear_mesh.c, the counts are 20 948 and 47 212.) */
 void gdr_mesh_density_overview(gdr_mesh_density *d);
 
 /* Fills *out for one gear of the pair. backlash_normal_m is j_bn (the
