@@ -61,7 +61,7 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)   # SHA-256 of the input file
 # The renderer's.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf pangocairo)
-pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng zlib)   # zlib: gdr_png_fast.c's checksums
 # fontconfig directly only for FcFini (gdr_plot_release_caches); pango and
 # cairo already depend on it.
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)

@@ -10,7 +10,7 @@
 #   report    index.html and report.css from a results folder
 
 gd_add_layer(plot
-  SOURCES plot/gdr_png.c plot/gdr_ticks.c plot/gdr_palette.c plot/gdr_plot.c
+  SOURCES plot/gdr_png.c plot/gdr_png_fast.c plot/gdr_ticks.c plot/gdr_palette.c plot/gdr_plot.c
           plot/gdr_plot_draw.c plot/gdr_plot_map.c
   LINKS geardyn_base PkgConfig::CAIRO PkgConfig::PNG PkgConfig::FONTCONFIG m)
 

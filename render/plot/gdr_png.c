@@ -5,12 +5,14 @@
  * any old file intact.
  *
  * An image whose every pixel is opaque (every figure: drawn on white;
- * every 3D frame) is written as 8-bit RGB, the alpha byte stripped by
- * libpng as it writes; any other as RGBA. Lossless either way: a reader
- * that asks for RGBA gets the same pixels back.
+ * every 3D frame) is written as 8-bit RGB by the hand-written encoder of
+ * gdr_png_fast.c (about a third of libpng's and zlib's CPU, smaller
+ * files); any other as RGBA through libpng. Lossless either way: a
+ * reader that asks for RGBA gets the same pixels back.
  *
- * Deterministic: no tIME chunk, fixed zlib level and filter (Up), so the
- * same pixels and texts give byte-identical files (the plot tests rely on it).
+ * Deterministic: no tIME chunk, fixed zlib level and filter (Up) on the
+ * libpng path, a deterministic encoder on the other, so the same pixels
+ * and texts give byte-identical files (the plot tests rely on it).
  *
  * ASCII values go into tEXt chunks; values with other (UTF-8) bytes into
  * uncompressed iTXt, since tEXt is Latin-1 only.
@@ -20,6 +22,7 @@
  */
 #define _POSIX_C_SOURCE 200809L /* getpid */
 #include "gdr_png.h"
+#include "gdr_png_fast.h"
 
 #include <assert.h>
 #include <errno.h>
@@ -148,6 +151,15 @@ static bool opaque(int width, int height, size_t stride, const uint8_t *px, int 
     return true;
 }
 
+/* Whether every key is one gdr_png_fast.c writes as libpng would. */
+static bool fast_keys(const gdr_png_text *texts, size_t n_texts)
+{
+    for (size_t i = 0; i < n_texts; ++i)
+        if (!gdr_png_fast_key_ok(texts[i].key))
+            return false;
+    return true;
+}
+
 static gd_status write_any(const char *path, int width, int height, size_t stride,
                            const uint8_t *rgba, pixel_layout layout,
                            const gdr_png_text *texts, size_t n_texts, gd_error *err)
@@ -184,15 +196,43 @@ static gd_status write_any(const char *path, int width, int height, size_t strid
         st = gd_error_set(err, GD_ERR_IO, "%s: cannot create: %s", tmp, strerror(errno));
         goto done;
     }
-    png_ctx ctx;
-    ctx.message[0] = '\0';
-    if (write_png_stream(fp, width, height, stride, rgba, layout, texts, n_texts, &ctx, rows,
-                         ptext) != 0) {
-        st = gd_error_set(err, GD_ERR_IO, "%s: libpng: %s", path, ctx.message);
-        fclose(fp);
-        fp = NULL;
-        remove(tmp);
-        goto done;
+    if (layout != LAYOUT_RGBA && fast_keys(texts, n_texts)) {
+        const uint32_t one = 1;
+        const bool little = *(const uint8_t *)&one == 1;
+        gdr_png_src src = layout == LAYOUT_RGB_FILLER ? GDR_PNG_SRC_RGBX
+                          : little                    ? GDR_PNG_SRC_BGRX
+                                                      : GDR_PNG_SRC_XRGB;
+        size_t n_file = 0;
+        uint8_t *file = gdr_png_fast_encode(width, height, stride, rgba, src, texts, n_texts,
+                                            &n_file);
+        if (file == NULL) {
+            st = gd_error_set(err, GD_ERR_NOMEM, "%s: out of memory for a %d x %d PNG",
+                              path, width, height);
+            fclose(fp);
+            fp = NULL;
+            remove(tmp);
+            goto done;
+        }
+        size_t put = fwrite(file, 1, n_file, fp);
+        free(file);
+        if (put != n_file) {
+            st = gd_error_set(err, GD_ERR_IO, "%s: write failed: %s", tmp, strerror(errno));
+            fclose(fp);
+            fp = NULL;
+            remove(tmp);
+            goto done;
+        }
+    } else {
+        png_ctx ctx;
+        ctx.message[0] = '\0';
+        if (write_png_stream(fp, width, height, stride, rgba, layout, texts, n_texts, &ctx, rows,
+                             ptext) != 0) {
+            st = gd_error_set(err, GD_ERR_IO, "%s: libpng: %s", path, ctx.message);
+            fclose(fp);
+            fp = NULL;
+            remove(tmp);
+            goto done;
+        }
     }
     int bad = fflush(fp) != 0 || ferror(fp);
     bad |= fclose(fp) != 0;
