@@ -20,6 +20,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "gdr_plot.h"
 #include "gdr_png.h"
 #include "gdr_png_fast.h"
 
@@ -35,6 +36,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
+    gdr_plot_release_caches(); /* cairo's and fontconfig's, for LeakSanitizer */
     return gd_test_remove_dir(dir);
 }
 
