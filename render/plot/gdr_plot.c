@@ -598,8 +598,9 @@ gd_status gdr_figure_write_png(gdr_figure *f, const char *path, gd_error *err)
     const unsigned char *argb = cairo_image_surface_get_data(s);
     size_t argb_stride = (size_t)cairo_image_surface_get_stride(s);
     bool opaque = gdr_png_argb32_opaque(f->width_px, f->height_px, argb_stride, argb);
-    /* A figure is drawn on white, so opaque: cairo's bytes go to libpng as
-     * they are. Otherwise they are unpremultiplied into RGBA first. */
+    /* A figure is drawn on white, so opaque: cairo's bytes go to the PNG
+     * writer as they are. Otherwise they are unpremultiplied into RGBA
+     * first. */
     size_t stride = (size_t)f->width_px * 4u;
     unsigned char *rgba = opaque ? NULL : malloc(stride * (size_t)f->height_px);
     if (!opaque && rgba == NULL) {

@@ -1,5 +1,5 @@
-/* gdr_png.c — RGBA8 (or cairo's ARGB32) -> PNG through libpng, with tEXt
- * chunks, written atomically: the image goes to "<path>.tmp.<pid>" in the
+/* gdr_png.c — RGBA8 (or cairo's ARGB32) -> PNG, with tEXt chunks, written
+ * atomically: the image goes to "<path>.tmp.<pid>" in the
  * same folder, is flushed and closed, and only then renamed over <path>,
  * so a reader never sees a half-written figure and a failed write leaves
  * any old file intact.

@@ -1,7 +1,8 @@
-/* gdr_png.h — writes an RGBA8 image as PNG through libpng, with tEXt chunks
- * (case id, geardyn version, input hash ...), atomically (temporary name,
- * then rename). Shared by the plots and the 3D frames. An opaque image
- * (every alpha 255) is stored as RGB, any other as RGBA: the same pixels.
+/* gdr_png.h — writes an RGBA8 image as PNG, with tEXt chunks (case id,
+ * geardyn version, input hash ...), atomically (temporary name, then
+ * rename). Shared by the plots and the 3D frames. An opaque image (every
+ * alpha 255) is stored as RGB by gdr_png_fast.c's encoder, any other as
+ * RGBA through libpng: the same pixels.
  */
 #ifndef GDR_PNG_H
 #define GDR_PNG_H

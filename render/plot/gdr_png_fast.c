@@ -15,13 +15,16 @@
  * position and follows hash chains, and libpng filters and copies row by
  * row; on these images (figures on white, 3D frames on a flat
  * background: Up filtered, long runs of zero bytes) a run scan finds most
- * of what the chains find. Re-encoding the same pixels (CPU time, load
- * average 2-5 on the 2 cores): an animation's 96 frames of 800x600, 5.1-7.0
- * -> 2.2-3.8 ms an image, 7.19 -> 6.67 MB; the report's 26 figures, 12-15
- * -> 4-6 ms, 2.64 -> 2.39 MB. zlib's own knobs did not help (Z_RLE: the
- * same CPU, 1.33-1.39x the bytes; Z_HUFFMAN_ONLY: 3.7x the CPU; memLevel
- * 9, a 1 MiB buffer, deflate called directly: within 10 %). README
- * "Speed" has the numbers in the program.
+ * of what the chains find. Re-encoding the same pixels (CPU time, best of
+ * 7, interleaved, load average 2-8 on the 2 cores), against libpng at
+ * zlib level 1 with the Up filter: an animation's 96 images of 800x600,
+ * 5.1-5.8 -> 2.3-2.4 ms an image and 7.19 -> 6.67 MB; the report's 26
+ * figures, 10.4-12.0 -> 4.1-4.7 ms and 2.64 -> 2.39 MB; the report's
+ * animation (640x480, more gear and less background), 4.5 -> 2.9 ms.
+ * zlib's own knobs did not help (Z_RLE: the same CPU, 1.33-1.39x the
+ * bytes; Z_HUFFMAN_ONLY: 3.7x the CPU; memLevel 9, a 1 MiB buffer,
+ * deflate called directly: within 10 %). README "Speed", "The report's
+ * figures".
  *
  * Deterministic: the same pixels and texts give the same bytes (no clock,
  * no tIME, ties in the Huffman construction broken by symbol number).
