@@ -6,8 +6,8 @@
  *
  * An image whose every pixel is opaque (every figure: drawn on white;
  * every 3D frame) is written as 8-bit RGB by the hand-written encoder of
- * gdr_png_fast.c (about a third of libpng's and zlib's CPU, smaller
- * files); any other as RGBA through libpng. Lossless either way: a
+ * gdr_png_fast.c (a third to two thirds of libpng's and zlib's CPU on
+ * these images, 6-9 % smaller files); any other as RGBA through libpng. Lossless either way: a
  * reader that asks for RGBA gets the same pixels back.
  *
  * Deterministic: no tIME chunk, fixed zlib level and filter (Up) on the
@@ -214,9 +214,11 @@ static gd_status write_any(const char *path, int width, int height, size_t strid
             goto done;
         }
         size_t put = fwrite(file, 1, n_file, fp);
+        int put_errno = errno;
         free(file);
         if (put != n_file) {
-            st = gd_error_set(err, GD_ERR_IO, "%s: write failed: %s", tmp, strerror(errno));
+            st = gd_error_set(err, GD_ERR_IO, "%s: write failed: %s", tmp,
+                              strerror(put_errno));
             fclose(fp);
             fp = NULL;
             remove(tmp);
