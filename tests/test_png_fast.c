@@ -2,7 +2,7 @@
  * (render/plot/gdr_png_fast.c, through gdr_png.c): libpng decodes what it
  * writes to exactly the pixels given, for noise (every block stored),
  * white, stripes, gradients, runs longer than deflate's 258, widths 1, 2,
- * 3, 5 and 4096 at heights 1..N, and a cairo-drawn figure; zlib's
+ * 3, 5, 4096 and 50000 at heights 1..N, and a cairo-drawn figure; zlib's
  * uncompress (which checks the adler32) takes the IDAT and every chunk's
  * CRC is right; the bytes are the same on two writes and from each of the
  * three pixel layouts; the sizes stay below set bounds (a white frame in
@@ -222,6 +222,14 @@ static void test_widths_and_heights(void **state)
         for (int x = 0; x < w; x += 97)
             px[((size_t)y * (size_t)w + (size_t)x) * 4] = (uint8_t)rnd();
     write_check("big.png", w, h, px, (size_t)w * 4);
+    free(px);
+    /* a row longer than a block (150 001 bytes) and than deflate's window:
+     * one row a block, no row matches */
+    const int ww = 50000, hh = 3;
+    px = make(LONG_RUNS, ww, hh);
+    for (int x = 0; x < ww; x += 5)
+        px[(size_t)x * 4 + 1] = (uint8_t)rnd();
+    write_check("wide.png", ww, hh, px, (size_t)ww * 4);
     free(px);
 }
 

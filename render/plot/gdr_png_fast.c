@@ -67,6 +67,8 @@ enum {
      * code to follow the image (background, then drawing), large enough
      * for the block header (some 60-90 bytes) not to matter. */
     BLOCK_BYTES = 1 << 17,
+    /* deflate's window: how far back a match may reach */
+    WINDOW = 32768,
     /* The hash table of earlier 4-byte strings: 2^14 entries (64 KiB). */
     HASH_BITS = 14,
     /* A run this long is taken as it is, without looking in the table. */
@@ -278,11 +280,17 @@ static void canonical_codes(const uint8_t *len, int n, uint16_t *code)
 /* ---- one block ---- */
 
 typedef struct {
-    const uint8_t *buf; /* the filtered image, padded by 8 bytes */
+    /* The filtered bytes: the last WINDOW bytes of the blocks before (all
+     * that deflate's matches may reach), then the block, then 8 bytes of
+     * padding; buf[0] is byte `base` of the image's filtered bytes. */
+    const uint8_t *buf;
+    size_t base;
     size_t row_bytes;   /* 1 + 3 * width */
     bool row_runs;      /* whether one row is within deflate's 32 KiB window */
-    uint32_t *tok;      /* BLOCK_BYTES tokens */
-    uint32_t *head;     /* 1 << HASH_BITS: the last position of a hash, or 0 */
+    uint32_t *tok;      /* a token for every byte of the largest block */
+    /* 1 << HASH_BITS: the last position (in the image, mod 2^32) whose 4
+     * bytes had the hash, or 0 */
+    uint32_t *head;
     uint8_t len_sym[256]; /* length - 3 -> length code - 257 */
     /* The adler32 of buf[0, adler_to), then adler_zeros zero bytes known
      * and not yet added: a run of zeros (most of a frame's background,
@@ -314,13 +322,12 @@ static void adler_zero_run(enc *e, size_t at, size_t n)
     e->adler_zeros += n;
 }
 
-/* the adler32 of the whole buffer, n bytes */
-static uLong adler_finish(enc *e, size_t n)
+/* the adler32 up to buf[n] */
+static void adler_upto(enc *e, size_t n)
 {
     adler_add_zeros(e);
     e->adler = adler32_z(e->adler, e->buf + e->adler_to, n - e->adler_to);
     e->adler_to = n;
-    return e->adler;
 }
 
 /* deflate's distance code for a distance 1..32768 */
@@ -375,13 +382,16 @@ static size_t tokenise(enc *e, size_t from, size_t to, uint32_t *lit, uint32_t *
             }
             if (best < HASH_BELOW) {
                 uint32_t h = hash4(b + i);
-                size_t c = head[h];
-                head[h] = (uint32_t)i;
-                if (c > 0 && i - c <= 32768) {
-                    size_t lh = run_length(b + i, b + c, lim);
+                uint32_t here = (uint32_t)(e->base + i), c = head[h];
+                head[h] = here;
+                /* an entry from more than 2^32 bytes back may look near:
+                 * the bytes compared below decide */
+                size_t dh = (uint32_t)(here - c);
+                if (c > 0 && dh >= 1 && dh <= 32768 && dh <= i) {
+                    size_t lh = run_length(b + i, b + i - dh, lim);
                     if (lh > best + 1) {
                         best = lh;
-                        d = i - c;
+                        d = dh;
                     }
                 }
             }
@@ -597,14 +607,15 @@ static void filter_row_words(const uint8_t *cur, const uint8_t *up, int width, b
 }
 #endif
 
-static void filter_image(int width, int height, size_t stride, const uint8_t *px,
-                         gdr_png_src src, uint8_t *buf)
+/* rows y0 .. y1 - 1, filtered, into buf */
+static void filter_rows(int width, int y0, int y1, size_t stride, const uint8_t *px,
+                        gdr_png_src src, uint8_t *buf)
 {
     const size_t row_bytes = 1 + 3 * (size_t)width;
-    for (int y = 0; y < height; ++y) {
+    for (int y = y0; y < y1; ++y) {
         const uint8_t *cur = px + (size_t)y * stride;
         const uint8_t *up = y > 0 ? cur - stride : NULL;
-        uint8_t *o = buf + (size_t)y * row_bytes;
+        uint8_t *o = buf + (size_t)(y - y0) * row_bytes;
         *o++ = y > 0 ? 2 : 0;
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
         if (src != GDR_PNG_SRC_XRGB) {
@@ -672,12 +683,18 @@ uint8_t *gdr_png_fast_encode(int width, int height, size_t stride, const uint8_t
         head += 12 + strlen(texts[i].key) + (ascii(texts[i].value) ? 1 : 5) +
                 strlen(texts[i].value);
     head += 8; /* IDAT's length and type */
-    size_t n_blocks = n / BLOCK_BYTES + 1;
+    /* whole rows a block, about BLOCK_BYTES, at least one row */
+    const int rows_per_block =
+        row_bytes >= BLOCK_BYTES ? 1 : (int)(BLOCK_BYTES / row_bytes);
+    const size_t block_max = (size_t)rows_per_block * row_bytes;
+    size_t n_blocks = (size_t)(height / rows_per_block) + 1;
     size_t z_cap = 2 + n + 6 * (n / 65535 + 2 * n_blocks) + 4 + 16;
     size_t cap = head + z_cap + 4 + 12;
 
-    uint8_t *buf = malloc(n + 8);
-    uint32_t *tok = malloc(BLOCK_BYTES * sizeof *tok);
+    /* a window and a block, not the whole image: it stays in the cache,
+     * and the pages are not taken fresh from the system for every image */
+    uint8_t *buf = malloc(WINDOW + block_max + 8);
+    uint32_t *tok = malloc(block_max * sizeof *tok);
     uint32_t *hash = calloc((size_t)1 << HASH_BITS, sizeof *hash);
     uint8_t *file = malloc(cap);
     if (buf == NULL || tok == NULL || hash == NULL || file == NULL) {
@@ -687,10 +704,6 @@ uint8_t *gdr_png_fast_encode(int width, int height, size_t stride, const uint8_t
         free(file);
         return NULL;
     }
-    memset(buf + n, 0, 8);
-    filter_image(width, height, stride, px, src, buf);
-    memset(buf + n, 0, 8); /* the padding after the last row's spill */
-
     enc e = {.buf = buf,
              .row_bytes = row_bytes,
              .row_runs = row_bytes <= 32768,
@@ -736,12 +749,23 @@ uint8_t *gdr_png_fast_encode(int width, int height, size_t stride, const uint8_t
     z[0] = 0x78; /* deflate, 32 KiB window */
     z[1] = 0x01; /* fastest; (0x78 * 256 + 1) % 31 == 0 */
     bits_w w = {.out = z + 2, .buf = 0, .n = 0};
-    for (size_t from = 0; from < n; from += BLOCK_BYTES) {
-        size_t to = n - from > BLOCK_BYTES ? from + BLOCK_BYTES : n;
-        put_block(&e, &w, from, to, to == n);
+    size_t kept = 0; /* bytes of the blocks before, at buf[0] */
+    for (int y0 = 0; y0 < height; y0 += rows_per_block) {
+        int y1 = height - y0 > rows_per_block ? y0 + rows_per_block : height;
+        size_t to = kept + (size_t)(y1 - y0) * row_bytes;
+        filter_rows(width, y0, y1, stride, px, src, buf + kept);
+        memset(buf + to, 0, 8); /* over the last row's spill */
+        put_block(&e, &w, kept, to, y1 == height);
+        adler_upto(&e, to);
+        /* the window slides: the last WINDOW bytes go to the front */
+        size_t keep = to < WINDOW ? to : WINDOW;
+        memmove(buf, buf + (to - keep), keep);
+        e.base += to - keep;
+        e.adler_to = keep;
+        kept = keep;
     }
     flush_bits(&w);
-    uLong adler = adler_finish(&e, n);
+    uLong adler = e.adler;
     put32be(w.out, (uint32_t)adler);
     w.out += 4;
     p = close_chunk(p, "IDAT", (size_t)(w.out - z));
