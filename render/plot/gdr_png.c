@@ -6,8 +6,8 @@
  *
  * An image whose every pixel is opaque (every figure: drawn on white;
  * every 3D frame) is written as 8-bit RGB by the hand-written encoder of
- * gdr_png_fast.c (a third to two thirds of libpng's and zlib's CPU on
- * these images, 6-9 % smaller files); any other as RGBA through libpng. Lossless either way: a
+ * gdr_png_fast.c (0.35-0.6 of libpng's and zlib's CPU on these images,
+ * 6-9 % smaller files); any other as RGBA through libpng. Lossless either way: a
  * reader that asks for RGBA gets the same pixels back.
  *
  * Deterministic: no tIME chunk, fixed zlib level and filter (Up) on the

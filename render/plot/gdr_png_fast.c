@@ -7,20 +7,24 @@
  * repeated glyphs of a figure's labels). Each block of 128 KiB has its
  * own dynamic Huffman code built from its token counts, length-limited
  * to 15 bits; a block that would come out bigger than its bytes is stored
- * instead. zlib's adler32 (and adler32_combine for the runs of zeros) and
- * crc32 make the checksums; the chunks are IHDR, one tEXt or iTXt per
- * text, one IDAT, IEND.
+ * instead. The rows are filtered a block at a time into a buffer that
+ * keeps deflate's 32 KiB window before the block (the whole image
+ * filtered first was a fresh 1-1.4 MB for every image: the report's
+ * 640x480 frames 3.6 -> 2.1 ms an image with the window). zlib's adler32
+ * (and adler32_combine for the runs of zeros) and crc32 make the
+ * checksums; the chunks are IHDR, one tEXt or iTXt per text, one IDAT,
+ * IEND.
  *
  * Why by hand: zlib's fastest level (1, deflate_fast) hashes every
  * position and follows hash chains, and libpng filters and copies row by
  * row; on these images (figures on white, 3D frames on a flat
  * background: Up filtered, long runs of zero bytes) a run scan finds most
  * of what the chains find. Re-encoding the same pixels (CPU time, best of
- * 7, interleaved, load average 2-8 on the 2 cores), against libpng at
- * zlib level 1 with the Up filter: an animation's 96 images of 800x600,
- * 5.1-5.8 -> 2.3-2.4 ms an image and 7.19 -> 6.67 MB; the report's 26
- * figures, 10.4-12.0 -> 4.1-4.7 ms and 2.64 -> 2.39 MB; the report's
- * animation (640x480, more gear and less background), 4.5 -> 2.9 ms.
+ * 7, interleaved, load average 3 on the 2 cores), against libpng at zlib
+ * level 1 with the Up filter: an animation's 96 images of 800x600,
+ * 5.5-6.1 -> 2.4-3.3 ms an image and 7.19 -> 6.67 MB; the report's 26
+ * figures, 10.1-10.7 -> 3.7-4.0 ms and 2.64 -> 2.40 MB; the report's
+ * animation's 48 (640x480), 4.2-5.0 -> 1.7-2.5 ms and 2.78 -> 2.61 MB.
  * zlib's own knobs did not help (Z_RLE: the same CPU, 1.33-1.39x the
  * bytes; Z_HUFFMAN_ONLY: 3.7x the CPU; memLevel 9, a 1 MiB buffer,
  * deflate called directly: within 10 %). README "Speed", "The report's
