@@ -502,6 +502,26 @@ static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
+/* The report, --from and animate rows: the best wall time of
+ * COMMAND_RUNS runs in a row, with that run's CPU time and peak RSS (one
+ * run alone is at the mercy of whatever else the host does in its
+ * second or two). */
+enum { COMMAND_RUNS = 3 };
+
+static int run_geardyn_best(const char *const *args, double *wall_s, double *cpu_s,
+                            double *rss_mib)
+{
+    *wall_s = 0.0;
+    for (int r = 0; r < COMMAND_RUNS; r++) {
+        double w, rss;
+        if (!run_geardyn(args, &w, &rss))
+            return 0;
+        if (r == 0 || w < *wall_s)
+            *wall_s = w, *cpu_s = child_cpu_s, *rss_mib = rss;
+    }
+    return 1;
+}
+
 /* The paper's case solved on a thread of its own, its thread CPU time out
  * (0 on failure): the unit of pair_slowdown. */
 typedef struct {
@@ -745,27 +765,27 @@ static int command_rows(const char *casefile)
     char rep_out[160];
     snprintf(rep_out, sizeof rep_out, "%s/report", dir);
     const char *rep[] = {"report", casefile, "--out", rep_out, NULL};
-    if (!run_geardyn(rep, &wall, &rss))
+    double cmd_cpu;
+    if (!run_geardyn_best(rep, &wall, &cmd_cpu, &rss))
         return 0;
-    const double rep_cpu = child_cpu_s;
-    printf("report %s: %.2f s wall, %.2f s CPU, peak RSS %.1f MiB\n", casefile, wall, rep_cpu,
-           rss);
-    add_verdict("report examples/paper.ini, wall / CPU / RSS", "", -1,
-                "%.2f s / %.2f s / %.0f MiB", wall, rep_cpu, rss);
+    printf("report %s: %.2f s wall, %.2f s CPU, peak RSS %.1f MiB (best of %d)\n", casefile,
+           wall, cmd_cpu, rss, COMMAND_RUNS);
+    add_verdict("report examples/paper.ini, wall / CPU / RSS", "< 2.0 s", wall < 2.0 ? 1 : 0,
+                "%.2f s / %.2f s / %.0f MiB", wall, cmd_cpu, rss);
     const char *from[] = {"report", "--from", rep_out, NULL};
-    if (!run_geardyn(from, &wall, &rss))
+    if (!run_geardyn_best(from, &wall, &cmd_cpu, &rss))
         return 0;
-    printf("report --from (same folder)    : %.2f s wall, %.2f s CPU, peak RSS %.1f MiB\n",
-           wall, child_cpu_s, rss);
-    add_verdict("report --from, wall / CPU / RSS", "", -1, "%.2f s / %.2f s / %.0f MiB", wall,
-                child_cpu_s, rss);
+    printf("report --from (same folder)    : %.2f s wall, %.2f s CPU, peak RSS %.1f MiB (best of "
+           "%d)\n", wall, cmd_cpu, rss, COMMAND_RUNS);
+    add_verdict("report --from, wall / CPU / RSS", "< 0.8 s", wall < 0.8 ? 1 : 0,
+                "%.2f s / %.2f s / %.0f MiB", wall, cmd_cpu, rss);
     const char *anim[] = {"animate", casefile, "--out", out, NULL};
-    if (!run_geardyn(anim, &wall, &rss))
+    if (!run_geardyn_best(anim, &wall, &cmd_cpu, &rss))
         return 0;
-    printf("animate (48 frames 800x600)    : %.2f s wall, %.2f s CPU, peak RSS %.1f MiB\n", wall,
-           child_cpu_s, rss);
-    add_verdict("animate (48 frames 800x600), wall / CPU / RSS", "", -1,
-                "%.2f s / %.2f s / %.0f MiB", wall, child_cpu_s, rss);
+    printf("animate (48 frames 800x600)    : %.2f s wall, %.2f s CPU, peak RSS %.1f MiB (best of "
+           "%d)\n", wall, cmd_cpu, rss, COMMAND_RUNS);
+    add_verdict("animate (48 frames 800x600), wall / CPU / RSS", "< 2.5 s", wall < 2.5 ? 1 : 0,
+                "%.2f s / %.2f s / %.0f MiB", wall, cmd_cpu, rss);
     char cmd[160];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     return system(cmd) == 0;
