@@ -9,21 +9,29 @@ add_executable(geardyn
   gd_cli_modes.c
   gd_cli_animate.c
   gd_cli_report.c gd_cli_report_anim.c
-  gd_cli_gl.c
+  gd_cli_module.c gd_cli_gl.c gd_cli_report_module.c
   gd_cli_shard.c
 )
 target_compile_options(geardyn PRIVATE ${GD_WARNINGS})
-# No OpenGL: the 3D renderer is the module geardyn_gl, loaded by
-# gd_cli_gl.c when frames are drawn; only its headers are used here.
-target_link_libraries(geardyn PRIVATE geardyn_core geardyn_report ${CMAKE_DL_LIBS})
+# No OpenGL, no cairo: the 3D renderer is the module geardyn_gl, loaded by
+# gd_cli_gl.c when frames are drawn, and the figures and the report the
+# module geardyn_report, loaded by gd_cli_report_module.c in `report`; only
+# their headers are used here.
+target_link_libraries(geardyn PRIVATE geardyn_core ${CMAKE_DL_LIBS})
 target_include_directories(geardyn PRIVATE
-  $<TARGET_PROPERTY:geardyn_gears3d,INTERFACE_INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:geardyn_gears3d,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:geardyn_report,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:geardyn_figures,INTERFACE_INCLUDE_DIRECTORIES>)
 file(RELATIVE_PATH GD_GL_MODULE_INSTALL_REL /prefix/${CMAKE_INSTALL_BINDIR}
      /prefix/${CMAKE_INSTALL_LIBDIR}/geardyn/geardyn_gl.so)
+file(RELATIVE_PATH GD_REPORT_MODULE_INSTALL_REL /prefix/${CMAKE_INSTALL_BINDIR}
+     /prefix/${CMAKE_INSTALL_LIBDIR}/geardyn/geardyn_report.so)
 target_compile_definitions(geardyn PRIVATE
   GD_GL_MODULE_INSTALL_REL="${GD_GL_MODULE_INSTALL_REL}"
-  GD_GL_MODULE_BUILD="$<TARGET_FILE:geardyn_gl>")
-add_dependencies(geardyn geardyn_gl)
+  GD_GL_MODULE_BUILD="$<TARGET_FILE:geardyn_gl>"
+  GD_REPORT_MODULE_INSTALL_REL="${GD_REPORT_MODULE_INSTALL_REL}"
+  GD_REPORT_MODULE_BUILD="$<TARGET_FILE:geardyn_report_module>")
+add_dependencies(geardyn geardyn_gl geardyn_report_module)
 # -DGD_MPI=ON: `mpirun -np N geardyn run` spreads the study over the ranks
 # (gd_cli_mpi.c); the default build needs no MPI.
 if(GD_MPI)

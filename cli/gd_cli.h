@@ -109,6 +109,17 @@ typedef struct gdr_gl_module gdr_gl_module;
 const gdr_gl_module *gd_cli_gl(gd_error *err);
 /* The module's font caches released, when it was loaded. */
 void gd_cli_gl_release_caches(void);
+/* The figures-and-report module (render/report/gdr_report_module.h),
+ * loaded by the first call (gd_cli_report_module.c); NULL with err set
+ * when it cannot be. */
+typedef struct gdr_report_module gdr_report_module;
+const gdr_report_module *gd_cli_report_module(gd_error *err);
+/* A renderer module's entry symbol (gd_cli_module.c): the file looked for
+ * beside the program, at install_rel from it, then at build_path; NULL
+ * with err naming `what` and where it looked. *handle: the dlopen handle. */
+void *gd_cli_module_entry(const char *what, const char *file, const char *install_rel,
+                          const char *build_path, const char *entry, void **handle,
+                          gd_error *err);
 
 int gd_cli_run(int argc, char **argv);
 

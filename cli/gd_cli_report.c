@@ -36,8 +36,7 @@
 #include "gd_case_size.h"
 #include "gd_cli.h"
 #include "gd_clock.h"
-#include "gdr_folder_check.h"
-#include "gdr_report.h"
+#include "gdr_report_module.h"
 #include "geardyn/study.h"
 
 static bool progress_on;
@@ -111,6 +110,9 @@ static void on_stage_track(gdr_build_stage s, const char *dir, void *user)
  * from the files). */
 /* The figures' choices of the command line (--spectrum-scale). */
 static gdr_figure_options figure_opt;
+/* The figures and the report, from the module loaded when the command
+ * starts (gd_cli_report_module.c): the other commands map no cairo. */
+static const gdr_report_module *rm;
 
 static bool build(const char *dir, gd_cli_anim *job, gdr_results_memory *mem,
                   gdr_build_outcome *bo, bool *bad_input)
@@ -120,7 +122,7 @@ static bool build(const char *dir, gd_cli_anim *job, gdr_results_memory *mem,
     gd_error err;
     gd_error_init(&err);
     reached = GDR_BUILD_READING;
-    gd_status st = gdr_report_build(dir, &bopt, bo, &err);
+    gd_status st = rm->report_build(dir, &bopt, bo, &err);
     progress(NULL, NULL);
     *bad_input = job == NULL && st != GD_OK && reached == GDR_BUILD_READING &&
                  st != GD_ERR_NOMEM;
@@ -253,7 +255,7 @@ static bool parts_readable(const char *dir, int *rc)
     gd_error err;
     gd_error_init(&err);
     gdr_folder_part part;
-    gd_status st = gdr_folder_check_parts(dir, &part, &err);
+    gd_status st = rm->folder_check_parts(dir, &part, &err);
     if (st == GD_OK)
         return true;
     if (st == GD_ERR_NOMEM) {
@@ -301,8 +303,14 @@ int gd_cli_report(int argc, char **argv)
     gd_cli_options opt;
     if (!gd_cli_parse(argc, argv, 2, "ofsqwmrjPRD", "report", &opt))
         return GD_EXIT_USAGE;
+    gd_error load_err;
+    gd_error_init(&load_err);
+    if ((rm = gd_cli_report_module(&load_err)) == NULL) {
+        fprintf(stderr, "geardyn report: %s\n", load_err.message);
+        return GD_EXIT_FAILED;
+    }
     if (opt.spectrum_scale != NULL && /* checked by gd_cli_parse: cannot fail */
-        gdr_spectrum_scale_parse(opt.spectrum_scale, &figure_opt.spectrum_scale, NULL) != GD_OK)
+        rm->spectrum_scale_parse(opt.spectrum_scale, &figure_opt.spectrum_scale, NULL) != GD_OK)
         return GD_EXIT_USAGE;
     char chromium[PATH_MAX] = "";
     if (opt.pdf && !find_chromium(chromium, sizeof chromium)) {
@@ -361,10 +369,10 @@ int gd_cli_report(int argc, char **argv)
      * hands over as it writes them, not from parsing response.csv and
      * spectrum.csv again (README, Commands: report); without the store
      * (out of memory) every file is read. */
-    gdr_results_memory *mem = gdr_results_memory_new();
+    gdr_results_memory *mem = rm->results_memory_new();
     gd_study_observer observer;
     if (mem != NULL) {
-        gdr_results_memory_observer(mem, &observer);
+        rm->results_memory_observer(mem, &observer);
         so.observer = &observer;
     }
     gd_study_outcome o;
@@ -384,7 +392,7 @@ int gd_cli_report(int argc, char **argv)
         fprintf(stderr, st == GD_ERR_INPUT ? "%s\n" : "geardyn report: %s\n", err.message);
     bool unused = false;
     bool report_ok = st == GD_OK && build(dir, &anim, mem, &bo, &unused);
-    gdr_results_memory_free(mem);
+    rm->results_memory_free(mem);
     if (st == GD_OK && o.failed == n)
         fprintf(stderr, "geardyn report: every case (%zu) failed; the report names them\n", n);
     else if (st == GD_OK && o.failed > 0)

@@ -71,6 +71,19 @@ gd_add_layer(report
           report/gdr_report.c report/gdr_report_build.c ${GDR_TEMPLATES_C}
   LINKS geardyn_figures geardyn_plot m)
 
+# The figures and the report as a run-time module (report/
+# gdr_report_module.h): the command line links no cairo or pango and loads
+# geardyn_report.so with dlopen only in `geardyn report`. Beside
+# build/geardyn, in lib/geardyn/ when installed (cli/gd_cli_module.c looks
+# in both), as geardyn_gl.so above.
+add_library(geardyn_report_module MODULE report/gdr_report_module.c)
+target_compile_options(geardyn_report_module PRIVATE ${GD_WARNINGS})
+target_link_libraries(geardyn_report_module PRIVATE geardyn_report)
+target_link_options(geardyn_report_module PRIVATE -Wl,--no-undefined -Wl,--exclude-libs,ALL)
+set_target_properties(geardyn_report_module PROPERTIES PREFIX "" OUTPUT_NAME geardyn_report
+                      SUFFIX ".so" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS geardyn_report_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/geardyn)
+
 # Demonstrations a person looks at (not tests): a two-panel figure into
 # /tmp/plotdemo.{png,svg,pdf,csv}, and every figure of a results folder.
 add_executable(gdr_plot_demo plot/gdr_plot_demo.c)

@@ -2,9 +2,12 @@
 # check_install.sh CMAKE BUILD_DIR SOURCE_DIR CC "EXTRA_FLAGS" — what
 # `cmake --install` puts under a prefix is a library a program can use
 # (README.md, "Using geardyn as a library"):
-#   1. the install tree holds bin/geardyn, libgeardyn.so -> .so.0 ->
-#      .so.VERSION, the public headers and nothing else under
-#      include/geardyn/, geardyn.pc and the CMake package files;
+#   1. the install tree holds bin/geardyn, its renderer modules
+#      lib/geardyn/geardyn_gl.so and geardyn_report.so, libgeardyn.so ->
+#      .so.0 -> .so.VERSION, the public headers and nothing else under
+#      include/geardyn/, geardyn.pc and the CMake package files; the
+#      installed `geardyn report` finds its module (a folder that is not a
+#      results folder is then bad input, exit 2, not a missing module, 1);
 #   2. examples/embed.c compiled with `pkg-config --cflags --libs geardyn`
 #      prints the dynamic factor of the first case of examples/paper.ini,
 #      and it equals the dynamic_factor of that case's summary.json written
@@ -31,7 +34,8 @@ fail() { echo "FAIL: $*"; exit 1; }
 # 1. The tree.
 version=$(sed -n 's/^#define GD_VERSION "\(.*\)"$/\1/p' "$build/generated/geardyn/version.h")
 [ -n "$version" ] || fail "no GD_VERSION in the generated version.h"
-for f in bin/geardyn lib/libgeardyn.so.$version lib/pkgconfig/geardyn.pc \
+for f in bin/geardyn lib/geardyn/geardyn_gl.so lib/geardyn/geardyn_report.so \
+         lib/libgeardyn.so.$version lib/pkgconfig/geardyn.pc \
          lib/cmake/geardyn/geardynConfig.cmake lib/cmake/geardyn/geardynConfigVersion.cmake \
          lib/cmake/geardyn/geardynTargets.cmake include/geardyn/geardyn.h \
          include/geardyn/version.h; do
@@ -64,6 +68,11 @@ json=$(sed -n 's/^[[:space:]]*"dynamic_factor":[[:space:]]*\([^,]*\),*$/\1/p' "$
 awk -v a="$value" -v b="$json" 'BEGIN { exit !(a + 0 == b + 0 && a + 0 > 1) }' ||
     fail "embed says $value, summary.json says $json"
 echo "embed: $id dynamic_factor $value; summary.json: $json"
+set +e
+"$p/bin/geardyn" report --from "$tmp/out/$id" > /dev/null 2> "$tmp/report.err"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "installed geardyn report --from a case folder exited $rc, expected 2: $(cat "$tmp/report.err")"
 
 # 3. An error is the library's message and exit status 2.
 set +e

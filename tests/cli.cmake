@@ -10,7 +10,8 @@ set_tests_properties(test_bad_inputs PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTP
 # The README's error examples against the files of examples/bad/.
 gd_add_test(test_examples_bad)
 set_tests_properties(test_examples_bad PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT")
-# The program links no OpenGL (the 3D renderer is the dlopen'd geardyn_gl
-# module; test_cli's animate tests check that frames are still drawn).
+# The program links no OpenGL and no cairo (the 3D renderer and the report
+# are the dlopen'd geardyn_gl and geardyn_report modules; test_cli's
+# animate and report tests check that frames and pages are still drawn).
 add_test(NAME cli_no_gl COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_no_gl.sh
-         $<TARGET_FILE:geardyn> $<TARGET_FILE:geardyn_gl>)
+         $<TARGET_FILE:geardyn> $<TARGET_FILE:geardyn_gl> $<TARGET_FILE:geardyn_report_module>)

@@ -8,15 +8,17 @@ get_target_property(GD_CLI_DIR geardyn SOURCE_DIR)
 list(TRANSFORM GD_CLI_SOURCES PREPEND ${GD_CLI_DIR}/)
 add_executable(geardyn_faulty ${GD_CLI_SOURCES} fault/gd_fault.c)
 target_include_directories(geardyn_faulty PRIVATE ${GD_CLI_DIR}
-  $<TARGET_PROPERTY:geardyn_gears3d,INTERFACE_INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:geardyn_gears3d,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:geardyn_report,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:geardyn_figures,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_options(geardyn_faulty PRIVATE ${GD_WARNINGS})
-# As geardyn: the 3D renderer is the module geardyn_gl, loaded at run time
-# (cli/gd_cli_gl.c); its calls are not wrapped.
+# As geardyn: the 3D renderer and the report are the modules geardyn_gl
+# and geardyn_report, loaded at run time (cli/gd_cli_module.c); their
+# calls are not wrapped (test_faults runs `run`, which loads neither).
 get_target_property(GD_CLI_DEFINITIONS geardyn COMPILE_DEFINITIONS)
 target_compile_definitions(geardyn_faulty PRIVATE ${GD_CLI_DEFINITIONS})
-target_link_libraries(geardyn_faulty PRIVATE geardyn_core geardyn_report ${CMAKE_DL_LIBS}
-                      PkgConfig::CJSON)
-add_dependencies(geardyn_faulty geardyn_gl)
+target_link_libraries(geardyn_faulty PRIVATE geardyn_core ${CMAKE_DL_LIBS} PkgConfig::CJSON)
+add_dependencies(geardyn_faulty geardyn_gl geardyn_report_module)
 set(GD_FAULT_WRAPPED malloc calloc realloc posix_memalign strdup
     fopen fdopen open fwrite fputs fputc fprintf fflush fclose rename mkdir write)
 list(TRANSFORM GD_FAULT_WRAPPED PREPEND "-Wl,--wrap=")
