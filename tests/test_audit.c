@@ -612,28 +612,34 @@ static void test_audit_stream_equals_memory(void **state)
      * energy balance integrates every step since (gd_audit.h, check 3):
      * its rows, D and W_param moved (D by 2.5e-11 relative; rel_residual
      * from 1.3312e-8 to 1.3322e-8: on this smooth periodic case it is
-     * RK4's own error, not the quadrature's), the rest kept its bits. */
+     * RK4's own error, not the quadrature's), the rest kept its bits. They
+     * moved again with the order of the mesh sums (src/model/gd_mesh_sum.h):
+     * F_n's p2p by 1.4e-12 relative, the half-step change by 1.4e-6 of
+     * itself (a difference of two solves), the energies in their last
+     * digits, the adaptive solve one step fewer (33182). */
     const gd_audit_result *s = &a[1];
-    assert_true(s->half_step.max_rel_change == 8.226307356433241e-07);
-    assert_int_equal(s->half_step.worst, GD_SIG_F_Y);   /* F_Z before: 1e-13 apart */
-    assert_true(s->half_step.base_p2p[GD_SIG_F_N] == 4.8802175991370405);
-    assert_true(s->half_step.other_p2p[GD_SIG_DELTA] == 1.910444376296428e-06);
+    assert_true(s->half_step.max_rel_change == 8.2262960639606128e-07);
+    /* F_Y and F_Z change by the same ratio to 1e-13: which one is the
+     * worst moves with the last bits (F_Z, F_Y, and F_Z again). */
+    assert_int_equal(s->half_step.worst, GD_SIG_F_Z);
+    assert_true(s->half_step.base_p2p[GD_SIG_F_N] == 4.8802175991304466);
+    assert_true(s->half_step.other_p2p[GD_SIG_DELTA] == 1.9104443762964348e-06);
     assert_int_equal(s->half_step.steps, 286720);
-    assert_true(s->adaptive.max_rel_change == 8.818757907849237e-07);
-    assert_true(s->adaptive.other_p2p[GD_SIG_DELTA] == 1.9104443756447074e-06);
-    assert_int_equal(s->adaptive.steps, 33183);
+    assert_true(s->adaptive.max_rel_change == 8.8187348251294804e-07);
+    assert_true(s->adaptive.other_p2p[GD_SIG_DELTA] == 1.9104443756446193e-06);
+    assert_int_equal(s->adaptive.steps, 33182);
     assert_int_equal(y->rows, 71681);   /* every step: 8960 rows of 8 steps, and the first */
-    assert_true(y->w_in_J == -3.607169215221243e-18);
-    assert_true(y->w_param_J == 0.0006448039774756386);
-    assert_true(y->dissipated_J == 0.0006448039860656626);
-    assert_true(y->delta_e_J == -2.0816681711721685e-17);
-    assert_true(y->e_begin_J == 0.006514114251900497);
-    assert_true(y->e_end_J == 0.006514114251900476);
-    assert_true(y->residual_J == -8.590006744108036e-12);
-    assert_true(y->scale_J == 0.0006448039860656834);
-    assert_true(y->rel_residual == 1.3321888402893666e-08);
+    assert_true(y->w_in_J == -3.4841260991039802e-17);
+    assert_true(y->w_param_J == 0.00064480397747566616);
+    assert_true(y->dissipated_J == 0.00064480398606565513);
+    assert_true(y->delta_e_J == -3.2959746043559335e-17);
+    assert_true(y->e_begin_J == 0.0065141142519004654);
+    assert_true(y->e_end_J == 0.0065141142519004325);
+    assert_true(y->residual_J == -8.5899908063361008e-12);
+    assert_true(y->scale_J == 0.00064480398606568809);
+    assert_true(y->rel_residual == 1.332186368565813e-08);
     assert_string_equal(q->class_name, "period-1");
-    assert_true(q->spread == 5.377809308981796e-12);
+    assert_true(q->spread == 9.4930729943598635e-12);
     free(a);
 }
 
@@ -741,7 +747,9 @@ static void rattle_balance(int steps_per_period, int stride, gd_audit_energy *e,
  * step: the trapezoid over it and RK4's stages across it each leave an
  * error of order h c_m x'^2 with a sign set by where in the step the
  * impact falls. Order 1 per impact, random in sign: over the rows (9 steps
- * apart) the balance misses by about 10 times the mark, over every step
+ * apart) the balance misses by several times the mark (13 times, and 3.2
+ * times since the mesh sums' order changed the last bits of this irregular
+ * motion, src/model/gd_mesh_sum.h), over every step
  * (what the audit integrates, gd_audit.h check 3) it closes below it. The
  * total, a sum of ~370 such errors, is a random walk that need not shrink
  * with h from one step to another (measured 3.4e-4, 3.2e-6, 2.4e-4 at N,
@@ -774,9 +782,8 @@ static void test_energy_impacts(void **state)
     assert_int_equal(S, 9);
     assert_int_equal(steps.rows, (size_t)S * (rows.rows - 1) + 1);
     assert_true(steps.t_begin_s == rows.t_begin_s && steps.t_end_s == rows.t_end_s);
-    /* The row quadrature fails by an order of magnitude (1.3e-2); every
-     * step passes (3.4e-4). */
-    assert_true(rows.rel_residual > 5.0 * GD_AUDIT_ENERGY_MARK);
+    /* The row quadrature fails (3.2e-3); every step passes (2.4e-4). */
+    assert_true(rows.rel_residual > 2.0 * GD_AUDIT_ENERGY_MARK);
     assert_true(rows.rel_residual < 1e2 * GD_AUDIT_ENERGY_MARK);
     assert_false(rows.pass);
     assert_true(steps.rel_residual < GD_AUDIT_ENERGY_MARK);

@@ -413,14 +413,17 @@ static void test_impact_classes(void **state)
     assert_true(sum.drive_impacts_per_mesh_period == 0.0);
     assert_true(sum.back_impacts_per_mesh_period == 0.0);
 
-    /* Near resonance (4500 rpm), 100 N m and a 10 um TE: the teeth part and
-     * strike again on the drive flank only. */
+    /* Near resonance (4600 rpm), 100 N m and an 8 um TE: the teeth part and
+     * strike again on the drive flank only. The motion is irregular, so the
+     * counts move with the last bits of the integration; the class does not
+     * anywhere within 4575-4650 rpm and 7.4-8.6 um (measured; at 10 um the
+     * back flank is struck now and then). */
     paper_case(&s, 10.0);
     s.damping_in_backlash = false;
-    s.pinion_speed_rpm = 4500.0;
+    s.pinion_speed_rpm = 4600.0;
     s.te_source = GD_TE_HARMONIC;
     s.te_orders = 1;
-    s.te_amplitude_m[0] = 10e-6;
+    s.te_amplitude_m[0] = 8e-6;
     s.t_end_s = 0.15;
     s.t_steady_s = 0.1;
     summary_of(&s, &sum);

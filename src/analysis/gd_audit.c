@@ -10,6 +10,7 @@
 
 #include "gd_clock.h"
 #include "gd_audit.h"
+#include "gd_mesh_sum.h"
 
 #include <assert.h>
 #include <float.h>
@@ -227,12 +228,10 @@ static void energy_add(energy_acc *e, double t, const double *signal, const doub
     const double D = m->backlash_half_m;
     e->th_p_max = fmax(e->th_p_max, fabs(signal[GD_SIG_TH_P]));
     e->th_g_max = fmax(e->th_g_max, fabs(signal[GD_SIG_TH_G]));
-    double diss = 0.0, ddot = 0.0;
-    for (int j = 0; j < GD_DOF; j++) {
-        const double u = velocity[j];
-        diss += e->damper[j] * u * u;
-        ddot += e->v[j] * u;
-    }
+    double diss = 0.0;
+    for (int j = 0; j < GD_DOF; j++)
+        diss += e->damper[j] * velocity[j] * velocity[j];
+    double ddot = 0.0 + GD_MESH_DOT_ARRAY(e->v, velocity);
     /* The mesh works on x = delta - e (README, The model): its spring
      * stores k Phi(x), its damper takes c_m x'^2, and the excitation puts
      * in -F_n e' (d/dt k Phi(x) = k' Phi + k f(x) (delta' - e')). Without

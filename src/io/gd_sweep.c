@@ -45,6 +45,7 @@
 #include <string.h>
 
 #include "gd_atomic_file.h"
+#include "gd_mesh_sum.h"
 #include "gd_output.h"
 #include "gd_periodicity.h"
 #include "gd_rating_output.h"
@@ -150,9 +151,7 @@ static gd_status sink_row(const gd_row *row, void *ctx, gd_error *err)
     k->cnt[h]++;
     if (j % k->R == 0 && k->poincare != NULL) {
         const size_t p = j / k->R;
-        double dd = 0.0;
-        for (int c = 0; c < GD_DOF; c++)
-            dd += k->v[c] * row->velocity[c];
+        const double dd = 0.0 + GD_MESH_DOT_ARRAY(k->v, row->velocity);
         k->poincare[2 * p] = d;
         k->poincare[2 * p + 1] = dd;
     }

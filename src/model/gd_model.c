@@ -19,6 +19,7 @@
 #include "geardyn/model.h"
 
 #include "gd_excitation.h"
+#include "gd_mesh_sum.h"
 #include "gd_model_rhs.h"
 
 #include <assert.h>
@@ -51,10 +52,7 @@ double gd_model_delta(const gd_model *m, const double *state)
 {
     double v[GD_DOF];
     gd_model_mesh_direction(m, v);
-    double d = 0.0;
-    for (int i = 0; i < GD_DOF; i++)
-        d += v[i] * state[i];
-    return d;
+    return 0.0 + GD_MESH_DOT_ARRAY(v, state);
 }
 
 double gd_model_backlash(double delta, double D)
@@ -94,11 +92,8 @@ int gd_model_rhs(double t, const double *y, double *dydt, void *params)
 int gd_model_rhs_along(const gd_model *m, const double v[GD_DOF], double t, const double *y,
                        double *dydt)
 {
-    double delta = 0.0, delta_dot = 0.0;
-    for (int i = 0; i < GD_DOF; i++) {
-        delta += v[i] * y[i];
-        delta_dot += v[i] * y[GD_DOF + i];
-    }
+    const double delta = 0.0 + GD_MESH_DOT_ARRAY(v, y);
+    const double delta_dot = 0.0 + GD_MESH_DOT_ARRAY(v, y + GD_DOF);
     const double tau = t / m->mesh_period_s;
     const double k = gd_stiffness_eval(&m->stiffness, tau);
     double e = 0.0, e_dot = 0.0;
@@ -111,15 +106,15 @@ int gd_model_rhs_along(const gd_model *m, const double v[GD_DOF], double t, cons
     double *a = dydt + GD_DOF;
     for (int i = 0; i < GD_DOF; i++)
         dydt[i] = u[i];
-    a[GD_Q_YP] = (-Fn * v[GD_Q_YP] - p->c_y_N_s_per_m * u[GD_Q_YP] -
-                  p->k_y_N_per_m * q[GD_Q_YP]) / p->mass_kg;
-    a[GD_Q_ZP] = (-Fn * v[GD_Q_ZP] - p->c_z_N_s_per_m * u[GD_Q_ZP] -
-                  p->k_z_N_per_m * q[GD_Q_ZP]) / p->mass_kg;
+    a[GD_Q_YP] = GD_MESH_SUPPORTED_FORCE(Fn, v[GD_Q_YP], p->c_y_N_s_per_m, u[GD_Q_YP],
+                                         p->k_y_N_per_m, q[GD_Q_YP]) / p->mass_kg;
+    a[GD_Q_ZP] = GD_MESH_SUPPORTED_FORCE(Fn, v[GD_Q_ZP], p->c_z_N_s_per_m, u[GD_Q_ZP],
+                                         p->k_z_N_per_m, q[GD_Q_ZP]) / p->mass_kg;
     a[GD_Q_THP] = (gd_model_pinion_torque(m, t) - Fn * v[GD_Q_THP]) / p->inertia_kg_m2;
-    a[GD_Q_YG] = (-Fn * v[GD_Q_YG] - g->c_y_N_s_per_m * u[GD_Q_YG] -
-                  g->k_y_N_per_m * q[GD_Q_YG]) / g->mass_kg;
-    a[GD_Q_ZG] = (-Fn * v[GD_Q_ZG] - g->c_z_N_s_per_m * u[GD_Q_ZG] -
-                  g->k_z_N_per_m * q[GD_Q_ZG]) / g->mass_kg;
+    a[GD_Q_YG] = GD_MESH_SUPPORTED_FORCE(Fn, v[GD_Q_YG], g->c_y_N_s_per_m, u[GD_Q_YG],
+                                         g->k_y_N_per_m, q[GD_Q_YG]) / g->mass_kg;
+    a[GD_Q_ZG] = GD_MESH_SUPPORTED_FORCE(Fn, v[GD_Q_ZG], g->c_z_N_s_per_m, u[GD_Q_ZG],
+                                         g->k_z_N_per_m, q[GD_Q_ZG]) / g->mass_kg;
     a[GD_Q_THG] = (-g->torque_N_m - Fn * v[GD_Q_THG]) / g->inertia_kg_m2;
     return 0;
 }

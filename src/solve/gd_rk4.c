@@ -34,6 +34,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gd_mesh_sum.h"
+
 /* Everything the right-hand side needs, precomputed once. The mesh
  * direction v = d(delta)/dq and the products -F_n v_i are formed as
  * gd_model_rhs forms them: the rotational rows subtract F_n R cos b from a
@@ -72,13 +74,11 @@ static void pair_init(const gd_model *m, pair *p)
     p->tg = m->gear.torque_N_m;
 }
 
-/* delta = v . q (README, The model), summed in index order. */
+/* delta = v . q (README, The model), summed as gd_model_delta sums it:
+ * 0.0 plus GD_MESH_DOT (the 0.0 makes an all-zero sum +0.0). */
 static inline double mesh_delta(const pair *p, const double *q)
 {
-    double d = 0.0;
-    for (int i = 0; i < GD_DOF; i++)
-        d += p->v[i] * q[i];
-    return d;
+    return 0.0 + GD_MESH_DOT_ARRAY(p->v, q);
 }
 
 /* F_n = k f(x) + c x', x = delta - e; c depends on contact only when
@@ -96,31 +96,32 @@ typedef struct {
     double k, e, ed, tp;
 } stage;
 
-/* The sum v . x over the six coordinates in index order, as mesh_delta
- * sums it but without its start from 0.0: one add less on the chain every
- * stage waits for. The two differ only in the sign of an all-zero sum
- * (0.0 + -0.0 = +0.0), and that sign reaches nothing: F_n is the same for
- * either sign of a zero x = delta - e and x' (k (x - clamp(x)) is +0.0 and
- * +0.0 + -0.0 = +0.0), and 0.0 + (this sum) is mesh_delta's value to the
- * bit (the first nonzero product decides every later partial sum), which
- * is how the contact's x is formed from it. */
-#define GD_RK4_DOT(p, x0, x1, x2, x3, x4, x5)                                         \
-    ((((((p)->v[0] * (x0) + (p)->v[1] * (x1)) + (p)->v[2] * (x2)) + (p)->v[3] * (x3)) \
-      + (p)->v[4] * (x4)) + (p)->v[5] * (x5))
+/* The sum v . x over the six coordinates in GD_MESH_DOT's order, as
+ * mesh_delta sums it but without its start from 0.0: one add less on the
+ * chain every stage waits for. The two differ only in the sign of an
+ * all-zero sum (0.0 + -0.0 = +0.0), and that sign reaches nothing: F_n is
+ * the same for either sign of a zero x = delta - e and x' (k (x -
+ * clamp(x)) is +0.0 and +0.0 + -0.0 = +0.0), and 0.0 + (this sum) is
+ * mesh_delta's value to the bit, which is how the contact's x is formed
+ * from it. */
+#define GD_RK4_DOT(p, x0, x1, x2, x3, x4, x5)                                                \
+    GD_MESH_DOT((p)->v[0], (p)->v[1], (p)->v[2], (p)->v[3], (p)->v[4], (p)->v[5], x0, x1, x2, \
+                x3, x4, x5)
 
 /* The accelerations a0..a5 of the stage (q0..q5, u0..u5) with the stage
  * values K, E, ED, TP, given DQ = v . q and DU = v . u: the lower half of
  * the right-hand side (the upper half is u itself), term by term as
- * gd_model_rhs forms it. */
+ * gd_model_rhs forms it (the supported coordinates' forces in
+ * GD_MESH_SUPPORTED_FORCE's order), times the inverse masses. */
 #define GD_RK4_ACCEL(p, K, E, ED, TP, DQ, DU, q0, q1, q2, q3, q4, q5, u0, u1, u2, u3, u4, \
                      u5, a0, a1, a2, a3, a4, a5)                                           \
     do {                                                                                   \
         const double fn_ = mesh_force((p), (K), (DQ) - (E), (DU) - (ED));                  \
-        a0 = (-fn_ * (p)->v[0] - (p)->cpy * (u0) - (p)->kpy * (q0)) * (p)->inv_mp;         \
-        a1 = (-fn_ * (p)->v[1] - (p)->cpz * (u1) - (p)->kpz * (q1)) * (p)->inv_mp;         \
-        a2 = ((TP) - fn_ * (p)->v[2]) * (p)->inv_ip;                                       \
-        a3 = (-fn_ * (p)->v[3] - (p)->cgy * (u3) - (p)->kgy * (q3)) * (p)->inv_mg;         \
-        a4 = (-fn_ * (p)->v[4] - (p)->cgz * (u4) - (p)->kgz * (q4)) * (p)->inv_mg;         \
+        a0 = GD_MESH_SUPPORTED_FORCE(fn_, (p)->v[0], (p)->cpy, u0, (p)->kpy, q0) * (p)->inv_mp; \
+        a1 = GD_MESH_SUPPORTED_FORCE(fn_, (p)->v[1], (p)->cpz, u1, (p)->kpz, q1) * (p)->inv_mp; \
+        a2 = ((TP) - fn_ * (p)->v[2]) * (p)->inv_ip;                                         \
+        a3 = GD_MESH_SUPPORTED_FORCE(fn_, (p)->v[3], (p)->cgy, u3, (p)->kgy, q3) * (p)->inv_mg; \
+        a4 = GD_MESH_SUPPORTED_FORCE(fn_, (p)->v[4], (p)->cgz, u4, (p)->kgz, q4) * (p)->inv_mg; \
         a5 = (-(p)->tg - fn_ * (p)->v[5]) * (p)->inv_ig;                                   \
     } while (0)
 

@@ -49,6 +49,7 @@
 #include <string.h>
 
 #include "gd_clock.h"
+#include "gd_mesh_sum.h"
 #include "gd_rk4.h"
 
 #define MAX_W 8
@@ -258,7 +259,7 @@ static void clear_lane(batch_lanes *b, int l)
 }
 
 /* The row of lane l at its current state, as gd_rk4.c's make_row: delta
- * summed from 0.0 in index order, F_n from the stage table's k, e, e' at
+ * summed as mesh_delta sums it (0.0 + GD_MESH_DOT), F_n from the stage table's k, e, e' at
  * the step's end, te_m = e at the row time itself. */
 static void lane_row(const batch_lanes *b, int l, const lane_case *lc, double *vel,
                      gd_row *row)
@@ -267,11 +268,11 @@ static void lane_row(const batch_lanes *b, int l, const lane_case *lc, double *v
     double y[GD_STATE_DIM];
     for (int i = 0; i < GD_STATE_DIM; i++)
         y[i] = b->y[i][l];
-    double delta = 0.0, delta_dot = 0.0;
+    double v[GD_DOF];
     for (int i = 0; i < GD_DOF; i++)
-        delta += b->p[P_V0 + i][l] * y[i];
-    for (int i = 0; i < GD_DOF; i++)
-        delta_dot += b->p[P_V0 + i][l] * y[GD_DOF + i];
+        v[i] = b->p[P_V0 + i][l];
+    const double delta = 0.0 + GD_MESH_DOT_ARRAY(v, y);
+    const double delta_dot = 0.0 + GD_MESH_DOT_ARRAY(v, y + GD_DOF);
     const size_t j = 2 * b->phase[l];
     const double k = b->table[l][j], e = b->table[l][b->toff[l] + j];
     const double ed = b->table[l][2 * b->toff[l] + j];
@@ -400,10 +401,7 @@ static void start_lane(batch_lanes *b, int l, lane_case *lc, gd_batch_case *c,
     b->tperiod[l] = tperiod;
     b->model[l] = m;
     /* x at t = 0 and the window's start, as gd_rk4_integrate sets them. */
-    double delta = 0.0;
-    for (int i = 0; i < GD_DOF; i++)
-        delta += b->p[P_V0 + i][l] * m->initial_state[i];
-    b->x[l] = delta - lc->table[b->toff[l]];
+    b->x[l] = gd_model_delta(m, m->initial_state) - lc->table[b->toff[l]];
     b->n[l] = 0;
     b->s0[l] = (long long)gd_solve_steady_step(m);
     lc->stride = (size_t)m->output_stride;

@@ -72,8 +72,7 @@ typedef long long VIU __attribute__((vector_size(8 * GD_BATCH_W), aligned(8), ma
 #endif
 
 /* delta of a stage as GD_RK4_DOT sums it. */
-#define BDELTA(x0, x1, x2, x3, x4, x5)                                             \
-    (((((v0 * (x0) + v1 * (x1)) + v2 * (x2)) + v3 * (x3)) + v4 * (x4)) + v5 * (x5))
+#define BDELTA(x0, x1, x2, x3, x4, x5) GD_MESH_DOT(v0, v1, v2, v3, v4, v5, x0, x1, x2, x3, x4, x5)
 
 /* F_n = k f(x) + c x' with f the dead zone (x - clamp) and c the contact
  * or gap damping, as gd_rk4.c's mesh_force. */
@@ -93,11 +92,11 @@ typedef long long VIU __attribute__((vector_size(8 * GD_BATCH_W), aligned(8), ma
         VD fn_;                                                                    \
         BFORCE(K, SUBE(BDELTA(Q0, Q1, Q2, Q3, Q4, Q5), E),                         \
                SUBE(BDELTA(U0, U1, U2, U3, U4, U5), ED), fn_);                     \
-        A0 = (-fn_ * v0 - cpy * (U0) - kpy * (Q0)) * imp;                          \
-        A1 = (-fn_ * v1 - cpz * (U1) - kpz * (Q1)) * imp;                          \
+        A0 = GD_MESH_SUPPORTED_FORCE(fn_, v0, cpy, U0, kpy, Q0) * imp;             \
+        A1 = GD_MESH_SUPPORTED_FORCE(fn_, v1, cpz, U1, kpz, Q1) * imp;             \
         A2 = ((TP) - fn_ * v2) * iip;                                              \
-        A3 = (-fn_ * v3 - cgy * (U3) - kgy * (Q3)) * img;                          \
-        A4 = (-fn_ * v4 - cgz * (U4) - kgz * (Q4)) * img;                          \
+        A3 = GD_MESH_SUPPORTED_FORCE(fn_, v3, cgy, U3, kgy, Q3) * img;             \
+        A4 = GD_MESH_SUPPORTED_FORCE(fn_, v4, cgz, U4, kgz, Q4) * img;             \
         A5 = (mtg - fn_ * v5) * iig;                                               \
     } while (0)
 

@@ -18,6 +18,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "gd_mesh_sum.h"
 #include "gd_model_rhs.h"
 #include "gd_ode.h"
 #include "gd_rk4.h"
@@ -51,10 +52,7 @@ static int generic_rhs(double t, const double *y, double *dydt, void *params)
 /* delta (or delta') along v: gd_model_delta's sum, in its order. */
 static double delta_along(const double v[GD_DOF], const double *state)
 {
-    double d = 0.0;
-    for (int i = 0; i < GD_DOF; i++)
-        d += v[i] * state[i];
-    return d;
+    return 0.0 + GD_MESH_DOT_ARRAY(v, state);
 }
 
 /* A row from the generic model functions (the hot path has its own). */
