@@ -17,6 +17,7 @@
 
 #include <assert.h>
 #include <math.h>
+#include <stdbool.h>
 #include <string.h>
 
 #include <lapacke.h>
@@ -27,11 +28,26 @@
 #define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
 #endif
 
+/* R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24 by Horner:
+ * 1 + z (1 + z/2 (1 + z/3 (1 + z/4))). */
+static double complex rk4_factor(double complex z)
+{
+    return 1.0 + z * (1.0 + z / 2.0 * (1.0 + z / 3.0 * (1.0 + z / 4.0)));
+}
+
 double gd_step_rk4_amplification(double complex z)
 {
-    /* Horner: 1 + z (1 + z/2 (1 + z/3 (1 + z/4))) */
-    const double complex r = 1.0 + z * (1.0 + z / 2.0 * (1.0 + z / 3.0 * (1.0 + z / 4.0)));
-    return cabs(r);
+    return cabs(rk4_factor(z));
+}
+
+/* |R(z)| > 1 as |R(z)|^2 > 1: the boundary's scan and bisection below ask
+ * this some 300 times a direction, 36 directions a case, and cabs (a
+ * hypot each) was a third of resolving a case. The two tests differ only
+ * within a few ulps of |R| = 1, far inside the bisection's 1e-12. */
+static bool rk4_outside(double complex z)
+{
+    const double complex r = rk4_factor(z);
+    return creal(r) * creal(r) + cimag(r) * cimag(r) > 1.0;
 }
 
 double gd_step_rk4_boundary(double complex d)
@@ -53,7 +69,7 @@ double gd_step_rk4_boundary(double complex d)
     const double h = 0.01;
     double lo = h, hi = 0.0;
     for (double r = h; r <= 4.0; r += h) {
-        if (gd_step_rk4_amplification(r * u) > 1.0) {
+        if (rk4_outside(r * u)) {
             hi = r;
             break;
         }
@@ -63,7 +79,7 @@ double gd_step_rk4_boundary(double complex d)
         return lo;   /* not reached: no ray of the left half-plane stays inside to 4 */
     for (int i = 0; i < 60 && hi - lo > 1e-12 * hi; i++) {
         const double mid = 0.5 * (lo + hi);
-        if (gd_step_rk4_amplification(mid * u) > 1.0)
+        if (rk4_outside(mid * u))
             hi = mid;
         else
             lo = mid;
