@@ -7,10 +7,11 @@
  * against the free space) is checked with the case file
  * (gd_cli_load_models).
  *
- * Each worker takes a group of consecutive cases (its share of them, up
- * to GD_PIPELINE_GROUP_MAX: gd_pipeline_group_size), solved together
- * in the lanes of the batched RK4 (gd_pipeline_run_group; the same bytes:
- * GD_BATCH_LANES=1 solves each alone, README "Speed").
+ * The cases go through the lanes of the batched RK4, each thread's fed
+ * from one shared list (gd_pipeline_shared.h: a thread starts on its even
+ * share of consecutive cases and, once that is taken, takes from one that
+ * is behind); the same bytes: GD_BATCH_LANES=1 solves each alone, a case
+ * at a time on each worker (README "Speed").
  *
  * The per-case lines are printed in case order, each when every earlier
  * case has printed, so stderr reads the same whatever --jobs is (only the
@@ -29,6 +30,7 @@
 
 #include "gd_cli.h"
 #include "gd_parallel.h"
+#include "gd_pipeline_shared.h"
 #include "geardyn/study.h"
 
 typedef struct {
@@ -45,6 +47,7 @@ typedef struct {
     size_t failed;
     size_t n, group;         /* cases, and cases per item of the loop */
     int lanes;
+    gd_status *st;           /* the shared list's statuses (solve_shared) */
 } run_state;
 
 /* Item g: cases g group .. (g + 1) group - 1. */
@@ -87,6 +90,50 @@ static void print_one(size_t i, void *ctx)
                 !m->spec.omit_response ? "response.csv, " : "",
                 m->spec.rating.enabled ? ", rating.json" : "", r->t.rows, r->t.steps,
                 r->t.solve_s, r->t.analysis_s, r->t.write_s);
+}
+
+/* The cases of models[0..n-1] the lanes take. Fewer than two: each alone
+ * on the scalar path, which is faster for a case without company. */
+static size_t batched_cases(const gd_model *models, size_t n)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        k += gd_rk4_batch_supports(&models[i]);
+    return k;
+}
+
+/* Case i of the shared list, final: its line, in case order. */
+static void print_shared(size_t i, void *ctx)
+{
+    run_state *s = ctx;
+    s->res[i].st = s->st[i];
+    print_one(i, ctx);
+}
+
+/* The cases through the shared list of the lanes (gd_pipeline_shared.h). */
+static gd_status solve_shared(run_state *s, int jobs, gd_error *err)
+{
+    const gd_model **m = calloc(s->n, sizeof *m);
+    gd_cli_case_timing **t = calloc(s->n, sizeof *t);
+    gd_error **e = calloc(s->n, sizeof *e);
+    gd_status *st = calloc(s->n, sizeof *st);
+    gd_status rc = GD_OK;
+    if (m == NULL || t == NULL || e == NULL || st == NULL) {
+        rc = gd_error_set(err, GD_ERR_NOMEM, "out of memory for %zu cases", s->n);
+    } else {
+        for (size_t i = 0; i < s->n; i++) {
+            gd_error_init(&s->res[i].err);
+            m[i] = &s->models[i], t[i] = &s->res[i].t, e[i] = &s->res[i].err;
+        }
+        s->st = st;
+        rc = gd_pipeline_run_shared(m, s->n, jobs, s->lanes, s->opt->out_dir, s->opt->window,
+                                    s->ws, t, st, e, print_shared, s, err);
+    }
+    free(m);
+    free(t);
+    free(e);
+    free(st);
+    return rc;
 }
 
 static void print_group(size_t g, void *ctx)
@@ -142,7 +189,7 @@ int gd_cli_run(int argc, char **argv)
         lanes = GD_BATCH_LANES_DEFAULT;
     const size_t group = gd_pipeline_group_size(n, jobs, lanes);
     run_state s = {&opt, models, calloc((size_t)jobs, sizeof(gd_spectrum *)),
-                   calloc(n ? n : 1, sizeof(case_result)), 0, n, group, lanes};
+                   calloc(n ? n : 1, sizeof(case_result)), 0, n, group, lanes, NULL};
     gd_error err;
     gd_error_init(&err);
     int rc = GD_EXIT_OK;
@@ -152,7 +199,9 @@ int gd_cli_run(int argc, char **argv)
     if (s.ws == NULL || s.res == NULL) {
         fprintf(stderr, "geardyn run: out of memory for %zu cases: nothing solved\n", n);
         rc = GD_EXIT_FAILED;
-    } else if (gd_parallel_run((n + group - 1) / group, jobs, &loop, &err) != GD_OK) {
+    } else if (lanes > 1 && batched_cases(models, n) >= 2
+                   ? solve_shared(&s, jobs, &err) != GD_OK
+                   : gd_parallel_run((n + group - 1) / group, jobs, &loop, &err) != GD_OK) {
         fprintf(stderr, "geardyn run: %s: nothing solved\n", err.message);
         rc = GD_EXIT_FAILED;
     } else if (s.failed > 0) {

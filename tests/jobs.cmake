@@ -17,3 +17,7 @@ target_include_directories(test_bench_idle PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 # audit energy solve) writes the untapped group's bytes, and a diverging
 # case's message.
 gd_add_test(test_pipeline_tap)
+# The shared list of a run's cases (src/io/gd_pipeline_shared.c): its
+# stealing rule on shares made by hand, and seven cases on 1, 2 and 3
+# threads writing the bytes of each alone.
+gd_add_test(test_pipeline_shared)

@@ -1,0 +1,252 @@
+/* gd_pipeline_shared.c — the shared list of cases of gd_pipeline_shared.h.
+ *
+ * Each thread runs one gd_solve_batch_fed whose feed takes the next case
+ * of the thread's own share (begin: the case folder, params.json, the
+ * open response.csv) and, when the share is empty, asks
+ * gd_pipeline_steal_from; a case is finished (analysis, files, commit) in
+ * the feed's done, on the thread that solved it. So a thread holds at most
+ * its lanes' cases in flight, and each case's files are those of
+ * gd_pipeline_run_case_ex: the lanes give the scalar path's bits in any
+ * lane of any thread.
+ */
+#include "gd_pipeline_shared.h"
+
+#include <assert.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "gd_clock.h"
+#include "gd_parallel.h"
+#include "geardyn/solve.h"
+
+int gd_pipeline_steal_from(const gd_pipeline_share *shares, int count, int thief, double now_s)
+{
+    const gd_pipeline_share *t = &shares[thief];
+    int best = -1;
+    double best_ahead = 0.0;
+    for (int v = 0; v < count; v++) {
+        const gd_pipeline_share *s = &shares[v];
+        if (v == thief || s->next >= s->end)
+            continue;
+        if (s->in_flight == 0) {
+            /* Between rounds (its lanes about to refill) unless it never
+             * took a case: a thread not yet running, whose share the idle
+             * thief starts from the end. */
+            if (t->in_flight == 0 && s->solve_s == 0.0 && best < 0)
+                best = v;
+            continue;
+        }
+        const bool own = s->solve_s > 0.0;
+        const double solve = own ? s->solve_s : t->solve_s;
+        const double finish = own ? s->finish_s : t->finish_s;
+        if (!(solve > 0.0))
+            continue;
+        double first = INFINITY;
+        for (int l = 0; l < GD_PIPELINE_SHARED_LANES; l++)
+            if (s->busy[l] && s->began_s[l] < first)
+                first = s->began_s[l];
+        const double round = solve + s->in_flight * finish;
+        const double ahead = first + round - now_s;
+        if (ahead >= GD_PIPELINE_STEAL_AHEAD * round && ahead > best_ahead) {
+            best = v;
+            best_ahead = ahead;
+        }
+    }
+    return best;
+}
+
+typedef struct {
+    const gd_model *const *models;
+    size_t n;
+    int jobs, lanes;
+    const char *out_dir;
+    gd_window window;
+    gd_spectrum **ws;
+    gd_pipeline_timing *const *timing;
+    gd_status *st;
+    gd_error *const *err;
+    gd_pipeline_done_fn done;
+    void *ctx;
+    pthread_mutex_t lock;
+    gd_pipeline_share *shares;
+    atomic_size_t untaken;      /* read without the lock: nothing to take */
+    bool *finished;
+    size_t next_done;
+} shared_list;
+
+/* One thread's feed: its lanes' cases in flight. */
+typedef struct {
+    shared_list *s;
+    int share, worker;
+    gd_batch_case bc[GD_PIPELINE_SHARED_LANES];
+    gd_pipeline_case *pc[GD_PIPELINE_SHARED_LANES];
+    size_t idx[GD_PIPELINE_SHARED_LANES];
+    bool used[GD_PIPELINE_SHARED_LANES];
+} share_feed;
+
+/* Case i is final: done() for every case in order up to the first not. */
+static void mark_finished(shared_list *s, size_t i)
+{
+    s->finished[i] = true;
+    while (s->next_done < s->n && s->finished[s->next_done]) {
+        if (s->done != NULL)
+            s->done(s->next_done, s->ctx);
+        s->next_done++;
+    }
+}
+
+/* The next case for this thread, taken under the lock: its own share's
+ * next, or a steal; SIZE_MAX: none now. */
+static size_t take(share_feed *f)
+{
+    shared_list *s = f->s;
+    if (atomic_load_explicit(&s->untaken, memory_order_relaxed) == 0)
+        return SIZE_MAX;
+    pthread_mutex_lock(&s->lock);
+    gd_pipeline_share *own = &s->shares[f->share];
+    size_t i = SIZE_MAX;
+    if (own->next < own->end) {
+        i = own->next++;
+    } else {
+        const int v = gd_pipeline_steal_from(s->shares, s->jobs, f->share, gd_clock_seconds());
+        if (v >= 0)
+            i = --s->shares[v].end;
+    }
+    if (i != SIZE_MAX)
+        atomic_fetch_sub_explicit(&s->untaken, 1, memory_order_relaxed);
+    pthread_mutex_unlock(&s->lock);
+    return i;
+}
+
+static gd_batch_case *feed_next(void *ctx)
+{
+    share_feed *f = ctx;
+    shared_list *s = f->s;
+    int lane = 0;
+    while (lane < GD_PIPELINE_SHARED_LANES && f->used[lane])
+        lane++;
+    assert(lane < s->lanes);
+    for (;;) {
+        const size_t i = take(f);
+        if (i == SIZE_MAX)
+            return NULL;
+        const gd_model *m = s->models[i];
+        if (!gd_rk4_batch_supports(m)) {
+            /* The scalar path, here and now (between the lanes' steps). */
+            s->st[i] = gd_pipeline_run_case_ex(m, s->out_dir, s->window, &s->ws[f->worker], NULL,
+                                               NULL, s->timing[i], s->err[i]);
+            pthread_mutex_lock(&s->lock);
+            mark_finished(s, i);
+            pthread_mutex_unlock(&s->lock);
+            continue;
+        }
+        const double t0 = gd_clock_seconds();
+        s->st[i] = gd_pipeline_case_begin(m, s->out_dir, s->window, NULL, NULL, s->timing[i],
+                                          &f->pc[lane], s->err[i]);
+        if (s->st[i] != GD_OK) {
+            pthread_mutex_lock(&s->lock);
+            mark_finished(s, i);
+            pthread_mutex_unlock(&s->lock);
+            continue;
+        }
+        f->bc[lane] = (gd_batch_case){.model = m, .sink = gd_pipeline_case_row,
+                                      .ctx = f->pc[lane]};
+        f->idx[lane] = i;
+        f->used[lane] = true;
+        pthread_mutex_lock(&s->lock);
+        gd_pipeline_share *own = &s->shares[f->share];
+        own->in_flight++;
+        own->busy[lane] = true;
+        own->began_s[lane] = t0;
+        pthread_mutex_unlock(&s->lock);
+        return &f->bc[lane];
+    }
+}
+
+static void feed_done(gd_batch_case *c, void *ctx)
+{
+    share_feed *f = ctx;
+    shared_list *s = f->s;
+    const int lane = (int)(c - f->bc);
+    assert(lane >= 0 && lane < s->lanes && f->used[lane]);
+    const size_t i = f->idx[lane];
+    const double t0 = gd_clock_seconds();
+    if (c->status != GD_OK)
+        *s->err[i] = c->err;
+    s->st[i] = gd_pipeline_case_finish(f->pc[lane], c->status, &c->stats, &s->ws[f->worker],
+                                       s->err[i]);
+    f->used[lane] = false;
+    const double t1 = gd_clock_seconds();
+    pthread_mutex_lock(&s->lock);
+    gd_pipeline_share *own = &s->shares[f->share];
+    own->in_flight--;
+    own->busy[lane] = false;
+    own->solve_s = t0 - own->began_s[lane];
+    own->finish_s = t1 - t0;
+    mark_finished(s, i);
+    pthread_mutex_unlock(&s->lock);
+}
+
+/* Share `share` on worker `worker`: its lanes until nothing is left to
+ * take. Without the lanes' block (out of memory) its cases go one at a
+ * time on the scalar path, so that none is left untaken. */
+static void run_share(size_t share, int worker, void *ctx)
+{
+    shared_list *s = ctx;
+    share_feed f = {.s = s, .share = (int)share, .worker = worker};
+    const gd_batch_feed feed = {feed_next, feed_done, &f};
+    gd_error berr;
+    gd_error_init(&berr);
+    if (gd_solve_batch_fed(&feed, s->lanes, &berr) == GD_OK)
+        return;
+    for (size_t i; (i = take(&f)) != SIZE_MAX;) {
+        s->st[i] = gd_pipeline_run_case_ex(s->models[i], s->out_dir, s->window,
+                                           &s->ws[worker], NULL, NULL, s->timing[i],
+                                           s->err[i]);
+        pthread_mutex_lock(&s->lock);
+        mark_finished(s, i);
+        pthread_mutex_unlock(&s->lock);
+    }
+}
+
+gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jobs, int lanes,
+                                 const char *out_dir, gd_window window, gd_spectrum **ws,
+                                 gd_pipeline_timing *const *timing, gd_status *st,
+                                 gd_error *const *err, gd_pipeline_done_fn done, void *ctx,
+                                 gd_error *e)
+{
+    assert(lanes == 2 || lanes == 4 || lanes == 8);
+    if (jobs < 1)
+        jobs = 1;
+    if ((size_t)jobs > n)
+        jobs = n > 0 ? (int)n : 1;
+    shared_list s = {.models = models, .n = n, .jobs = jobs, .lanes = lanes,
+                     .out_dir = out_dir, .window = window, .ws = ws, .timing = timing,
+                     .st = st, .err = err, .done = done, .ctx = ctx};
+    s.shares = calloc((size_t)jobs, sizeof *s.shares);
+    s.finished = calloc(n ? n : 1, sizeof *s.finished);
+    if (s.shares == NULL || s.finished == NULL) {
+        free(s.shares);
+        free(s.finished);
+        return gd_error_set(e, GD_ERR_NOMEM, "%zu cases on %d threads: out of memory", n, jobs);
+    }
+    /* Even shares in case order: share w is cases w n / jobs .. */
+    for (int w = 0; w < jobs; w++) {
+        s.shares[w].next = (size_t)w * n / (size_t)jobs;
+        s.shares[w].end = (size_t)(w + 1) * n / (size_t)jobs;
+    }
+    atomic_init(&s.untaken, n);
+    pthread_mutex_init(&s.lock, NULL);
+    const gd_parallel_loop loop = {NULL, run_share, NULL, &s};
+    gd_status rc = gd_parallel_run((size_t)jobs, jobs, &loop, e);
+    if (rc != GD_OK) /* its bookkeeping only: every share on this thread */
+        for (int w = 0; w < jobs; w++)
+            run_share((size_t)w, 0, &s);
+    pthread_mutex_destroy(&s.lock);
+    free(s.shares);
+    free(s.finished);
+    return GD_OK;
+}
