@@ -40,14 +40,40 @@ double gd_step_rk4_amplification(double complex z)
     return cabs(rk4_factor(z));
 }
 
-/* |R(z)| > 1 as |R(z)|^2 > 1: the boundary's scan and bisection below ask
- * this some 300 times a direction, 36 directions a case, and cabs (a
- * hypot each) was a third of resolving a case. The two tests differ only
- * within a few ulps of |R| = 1, far inside the bisection's 1e-12. */
-static bool rk4_outside(double complex z)
+/* |R(r u)|^2 along the ray of the unit direction u, as the real
+ * polynomial sum_m c[m] r^m, m = 0..8: with a_k = u^k / k!, R(r u) =
+ * sum_k a_k r^k and c[m] = sum_{j+k=m} Re(a_j conj(a_k)). Why: the scan
+ * and bisection below ask |R| > 1 some 300 times a direction and 36
+ * directions a case; cabs of the complex Horner form (a hypot, three
+ * complex divisions) was a third of resolving a case, the polynomial is
+ * eight products and sums. Its rounding moves the boundary by about 1e-14,
+ * far inside the bisection's 1e-12. */
+typedef struct {
+    double c[9];
+} ray_poly;
+
+static ray_poly ray_poly_of(double complex u)
 {
-    const double complex r = rk4_factor(z);
-    return creal(r) * creal(r) + cimag(r) * cimag(r) > 1.0;
+    static const double inv_fact[5] = {1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0};
+    double complex a[5];
+    double complex p = 1.0;
+    for (int k = 0; k < 5; k++) {
+        a[k] = p * inv_fact[k];
+        p *= u;
+    }
+    ray_poly q = {{0.0}};
+    for (int j = 0; j < 5; j++)
+        for (int k = 0; k < 5; k++)
+            q.c[j + k] += creal(a[j] * conj(a[k]));
+    return q;
+}
+
+static bool ray_outside(const ray_poly *q, double r)
+{
+    double s = q->c[8];
+    for (int m = 7; m >= 0; m--)
+        s = s * r + q->c[m];
+    return s > 1.0;
 }
 
 double gd_step_rk4_boundary(double complex d)
@@ -61,7 +87,7 @@ double gd_step_rk4_boundary(double complex d)
     const double n = hypot(re, im);
     if (n == 0.0)
         return 2.0 * sqrt(2.0);   /* a round-off eigenvalue +eps: the imaginary axis */
-    const double complex u = CMPLX(re / n, im / n);
+    const ray_poly q = ray_poly_of(CMPLX(re / n, im / n));
     /* Scan outward for the first point outside, then bisect. The scan starts
      * at 0.01: close to the origin |R| is 1 - O(r^6) on the imaginary axis,
      * which round-off could not tell from 1. Every ray of the closed left
@@ -69,7 +95,7 @@ double gd_step_rk4_boundary(double complex d)
     const double h = 0.01;
     double lo = h, hi = 0.0;
     for (double r = h; r <= 4.0; r += h) {
-        if (rk4_outside(r * u)) {
+        if (ray_outside(&q, r)) {
             hi = r;
             break;
         }
@@ -79,7 +105,7 @@ double gd_step_rk4_boundary(double complex d)
         return lo;   /* not reached: no ray of the left half-plane stays inside to 4 */
     for (int i = 0; i < 60 && hi - lo > 1e-12 * hi; i++) {
         const double mid = 0.5 * (lo + hi);
-        if (rk4_outside(mid * u))
+        if (ray_outside(&q, mid))
             hi = mid;
         else
             lo = mid;
