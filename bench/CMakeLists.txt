@@ -7,8 +7,15 @@ add_executable(gd_bench gd_bench.c gd_bench_batch.c gd_bench_idle.c)
 target_compile_options(gd_bench PRIVATE ${GD_WARNINGS})
 target_link_libraries(gd_bench PRIVATE geardyn_core Threads::Threads)
 target_compile_definitions(gd_bench PRIVATE GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GD_GEARDYN_EXE="$<TARGET_FILE:geardyn>")
-add_dependencies(gd_bench geardyn)
+  GD_GEARDYN_EXE="$<TARGET_FILE:geardyn>"
+  GD_BENCH_SPAWN_EXE="$<TARGET_FILE:gd_bench_spawn>")
+add_dependencies(gd_bench geardyn gd_bench_spawn)
+
+# What gd_bench runs each command through: a process that is small when it
+# forks, so that the command's peak RSS is its own (Linux keeps the peak
+# across exec, and a fork starts with its parent's pages).
+add_executable(gd_bench_spawn gd_bench_spawn.c)
+target_compile_options(gd_bench_spawn PRIVATE ${GD_WARNINGS})
 
 # The batched RK4's rows alone (gd_bench_batch.c): case-steps/s per core
 # at 1/2/4/8 lanes against the scalar path, and a 20-case study batched

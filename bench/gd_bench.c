@@ -455,11 +455,10 @@ static int whole_paper_run(const char *casefile)
     return ok;
 }
 
-/* Runs the geardyn program with args (NULL-terminated, after argv[0]) in
- * a child, its output to /dev/null; wall seconds and peak RSS (MiB) out.
- * 0 when it could not be run or failed. */
-/* The child's CPU seconds (user + system) of the last run_geardyn. */
-static double child_cpu_s;
+/* The child's CPU seconds (user + system) of the last run_geardyn; and
+ * the wall and CPU seconds of the whole spawn (gd_bench_spawn with the
+ * command: what the machine's accounting of gd_bench_idle.h sees). */
+static double child_cpu_s, spawn_wall_s, spawn_cpu_s;
 
 /* This process's CPU seconds (user + system, every thread). */
 static double self_cpu_seconds(void)
@@ -471,34 +470,57 @@ static double self_cpu_seconds(void)
            + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
+/* Runs the geardyn program with args (NULL-terminated, after argv[0])
+ * through gd_bench_spawn (bench/gd_bench_spawn.c: a small process between
+ * this one and the command, so that the command's peak RSS is its own,
+ * not this process's), its output to /dev/null; the command's wall
+ * seconds and peak RSS (MiB) out, its CPU in child_cpu_s. 0 when it could
+ * not be run or failed. */
 static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
 {
-    const char *argv[16] = {GD_GEARDYN_EXE};
-    int n = 1;
-    while (args[n - 1] != NULL && n < 15) {
-        argv[n] = args[n - 1];
+    int fd[2];
+    if (pipe(fd) != 0)
+        return 0;
+    char fdarg[16];
+    snprintf(fdarg, sizeof fdarg, "%d", fd[1]);
+    const char *argv[20] = {GD_BENCH_SPAWN_EXE, fdarg, GD_GEARDYN_EXE};
+    int n = 3;
+    while (args[n - 3] != NULL && n < 19) {
+        argv[n] = args[n - 3];
         n++;
     }
     argv[n] = NULL;
     fflush(NULL);
     const double t0 = gd_clock_seconds();
     const pid_t pid = fork();
-    if (pid < 0)
+    if (pid < 0) {
+        close(fd[0]);
+        close(fd[1]);
         return 0;
+    }
     if (pid == 0) {
-        if (freopen("/dev/null", "w", stdout) == NULL || freopen("/dev/null", "w", stderr) == NULL)
-            _exit(127);
-        execv(GD_GEARDYN_EXE, (char *const *)argv);
+        close(fd[0]);
+        execv(GD_BENCH_SPAWN_EXE, (char *const *)argv);
         _exit(127);
     }
+    close(fd[1]);
+    char line[128] = {0};
+    size_t got = 0;
+    for (ssize_t r; got + 1 < sizeof line; got += (size_t)r)
+        if ((r = read(fd[0], line + got, sizeof line - 1 - got)) <= 0)
+            break;
+    close(fd[0]);
     int status = 0;
     struct rusage ru;
     if (wait4(pid, &status, 0, &ru) != pid)
         return 0;
-    *wall_s = gd_clock_seconds() - t0;
-    *rss_mib = (double)ru.ru_maxrss / 1024.0;
-    child_cpu_s = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
+    spawn_wall_s = gd_clock_seconds() - t0;
+    spawn_cpu_s = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
                   + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+    long maxrss_kib = 0;
+    if (sscanf(line, "%lf %lf %ld", wall_s, &child_cpu_s, &maxrss_kib) != 3)
+        return 0;
+    *rss_mib = (double)maxrss_kib / 1024.0;
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
@@ -698,8 +720,8 @@ static int command_rows(const char *casefile)
             if (!run_geardyn(args, &wall, &rss))
                 return 0;
             const int ok1 = gd_bench_ticks_read(&t1);
-            gd_bench_idle_add(&idle, ok0, &t0, ok1, &t1, tick_s, wall,
-                              child_cpu_s + self_cpu_seconds() - self0);
+            gd_bench_idle_add(&idle, ok0, &t0, ok1, &t1, tick_s, spawn_wall_s,
+                              spawn_cpu_s + self_cpu_seconds() - self0);
             walls[rep][j] = wall;
             cpus[rep][j] = child_cpu_s;
             if (best[j] == 0.0 || wall < best[j])

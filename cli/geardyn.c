@@ -2,7 +2,6 @@
  * global text, or one command's with examples), --version. What the subcommands share is in gd_cli_options.c and
  * gd_cli_cases.c.
  */
-#include <malloc.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -242,14 +241,6 @@ int main(int argc, char **argv)
             return GD_EXIT_USAGE;
         }
     }
-    /* Every case frees what it allocated (response.csv's 1 MiB buffer, the
-     * analysis window's rows) and the next allocates the same again. By
-     * default glibc hands such blocks back to the kernel (munmap above its
-     * mmap threshold, a trim of the heap's top) and the next case faults
-     * them in again, zeroed: 10 000 page faults in a 20-case run, 2 600
-     * with them kept (README "Speed"). */
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);
     if (strcmp(cmd, "run") == 0)
         return gd_cli_run(argc, argv);
     if (strcmp(cmd, "animate") == 0)
