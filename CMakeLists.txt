@@ -62,9 +62,6 @@ pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)   # SHA-256 of the inp
 # The renderer's.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf pangocairo)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng zlib)   # zlib: gdr_png_fast.c's checksums
-# fontconfig directly only for FcFini (gdr_plot_release_caches); pango and
-# cairo already depend on it.
-pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
 pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebpmux libwebp)

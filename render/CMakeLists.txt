@@ -12,7 +12,7 @@
 gd_add_layer(plot
   SOURCES plot/gdr_png.c plot/gdr_png_fast.c plot/gdr_ticks.c plot/gdr_palette.c plot/gdr_plot.c
           plot/gdr_plot_draw.c plot/gdr_plot_map.c
-  LINKS geardyn_base PkgConfig::CAIRO PkgConfig::PNG PkgConfig::FONTCONFIG m)
+  LINKS geardyn_base PkgConfig::CAIRO PkgConfig::PNG m)
 
 gd_add_layer(gears3d
   SOURCES gears3d/gdr_gear_mesh.c gears3d/gdr_gl_frame.c

@@ -1,8 +1,8 @@
 gd_add_test(test_cli)
 # `geardyn animate` runs OSMesa, whose framebuffer list Mesa never frees
-# (tests/gears3d_lsan.supp): the sanitizer build must not call that ours.
+# (tests/lsan.supp): the sanitizer build must not call that ours.
 set_tests_properties(test_cli PROPERTIES ENVIRONMENT
-  "CMOCKA_MESSAGE_OUTPUT=STDOUT;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/gears3d_lsan.supp")
+  "CMOCKA_MESSAGE_OUTPUT=STDOUT;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 # The table of bad inputs (tests/data/bad_inputs.txt): about 150 runs of the
 # program, some 3-5 s.
 gd_add_test(test_bad_inputs SLOW)

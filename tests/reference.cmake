@@ -6,6 +6,6 @@
 gd_add_test(test_reference LIBS geardyn_gears3d geardyn_figures geardyn_plot PkgConfig::PNG)
 target_compile_definitions(test_reference PRIVATE
   GDR_ARTEFACT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-# OSMesa's framebuffer list is never freed (tests/gears3d_lsan.supp).
+# OSMesa's framebuffer list is never freed (tests/lsan.supp).
 set_tests_properties(test_reference PROPERTIES ENVIRONMENT
-  "CMOCKA_MESSAGE_OUTPUT=STDOUT;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/gears3d_lsan.supp")
+  "CMOCKA_MESSAGE_OUTPUT=STDOUT;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

@@ -22,7 +22,6 @@
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <errno.h>
-#include <fontconfig/fontconfig.h>
 #include <math.h>
 #include <pango/pangocairo.h>
 #include <stdint.h>
@@ -272,11 +271,14 @@ void gdr_figure_size(const gdr_figure *f, int *width_px, int *height_px)
 }
 
 /* Only in a build with AddressSanitizer (GCC's __SANITIZE_ADDRESS__,
- * clang's __has_feature), whose leak checker would otherwise report
- * fontconfig's caches. Elsewhere the process's exit frees them, and it
- * must: cairo_debug_reset_static_data() asserts (aborting the program at
- * its very end) when a font face is still referenced, which pango 1.50's
- * font-matching worker threads can still do on a busy machine. */
+ * clang's __has_feature): the default font map of this thread let go, so
+ * that its fonts are freed before the leak checker looks. Not
+ * cairo_debug_reset_static_data() nor FcFini(): each asserts (aborting the
+ * program at its very end) when a font is still referenced, which pango
+ * 1.50's font-matching worker threads can still do on a busy machine
+ * (seen once in the sanitizer build's test_plot). What fontconfig keeps
+ * of its configuration is left to the process's exit, and the sanitizer
+ * build's leak checker is told so (tests/lsan.supp). */
 #if defined(__SANITIZE_ADDRESS__)
 #define GDR_RELEASE_FONT_CACHES 1
 #elif defined(__has_feature)
@@ -289,8 +291,6 @@ void gdr_plot_release_caches(void)
 {
 #ifdef GDR_RELEASE_FONT_CACHES
     pango_cairo_font_map_set_default(NULL);
-    cairo_debug_reset_static_data();
-    FcFini();
 #endif
 }
 
