@@ -107,6 +107,18 @@ void gd_test_assert_same_file(const char *a, const char *b)
     free(y);
 }
 
+void gd_test_assert_same_case_files(const char *dir_a, const char *dir_b, const char *id)
+{
+    static const char *const files[] = {"params.json", "response.csv", "summary.json",
+                                        "spectrum.csv", "modes.json"};
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+        char a[4200], b[4200];
+        snprintf(a, sizeof a, "%s/%s/%s", dir_a, id, files[f]);
+        snprintf(b, sizeof b, "%s/%s/%s", dir_b, id, files[f]);
+        gd_test_assert_same_file(a, b);
+    }
+}
+
 int gd_test_write_short_case(FILE *out, const char *src, const char *t_end_s,
                              const char *t_steady_s)
 {

@@ -55,6 +55,11 @@ bool gd_test_same_file(const char *a, const char *b);
  * (cmocka's memory comparison, which prints the first difference). */
 void gd_test_assert_same_file(const char *a, const char *b);
 
+/* gd_test_assert_same_file on each of the five files a case folder of
+ * the pipeline holds (params.json, response.csv, summary.json,
+ * spectrum.csv, modes.json): dir_a/id/ against dir_b/id/. */
+void gd_test_assert_same_case_files(const char *dir_a, const char *dir_b, const char *id);
+
 /* Copies the case file src (examples/paper.ini) to out up to its first
  * [study ...] section, with the values of its t_end_s and t_steady_s lines
  * replaced by t_end_s and t_steady_s: the paper's one case, run shorter.

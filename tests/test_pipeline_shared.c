@@ -30,8 +30,7 @@
 static gd_pipeline_share share(size_t untaken, int in_flight, const double *began,
                                double solve_s, double finish_s)
 {
-    gd_pipeline_share s = {.next = 0, .end = untaken, .in_flight = in_flight,
-                           .solve_s = solve_s, .finish_s = finish_s};
+    gd_pipeline_share s = {.next = 0, .end = untaken, .solve_s = solve_s, .finish_s = finish_s};
     for (int l = 0; l < in_flight; l++) {
         s.busy[l] = true;
         s.began_s[l] = began[l];
@@ -100,9 +99,6 @@ static void test_steal_rule(void **state)
 }
 
 #define NCASES 7
-
-static const char *const files[] = {"params.json", "response.csv", "summary.json",
-                                    "spectrum.csv", "modes.json"};
 
 typedef struct {
     size_t calls, next;
@@ -181,14 +177,8 @@ static void test_shared_same_bytes(void **state)
         for (int i = 0; i < NCASES; i++) {
             assert_int_equal(st[i], st0[i]);
             assert_string_equal(err[i].message, err0[i].message);
-            if (st[i] != GD_OK)
-                continue;
-            for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
-                char a[400], b[400];
-                snprintf(a, sizeof a, "%s/%s/%s", ref, ids[i], files[f]);
-                snprintf(b, sizeof b, "%s/%s/%s", out, ids[i], files[f]);
-                gd_test_assert_same_file(a, b);
-            }
+            if (st[i] == GD_OK)
+                gd_test_assert_same_case_files(ref, out, ids[i]);
         }
         assert_int_equal(st[5], GD_ERR_DIVERGED);
         assert_int_equal(st[6], GD_OK);

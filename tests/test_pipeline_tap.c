@@ -40,9 +40,6 @@ static gd_status count_row(const gd_row *row, void *ctx, gd_error *err)
     return GD_OK;
 }
 
-static const char *const files[] = {"params.json", "response.csv", "summary.json",
-                                    "spectrum.csv", "modes.json"};
-
 static void test_tapped_group_same_bytes(void **state)
 {
     (void)state;
@@ -109,12 +106,7 @@ static void test_tapped_group_same_bytes(void **state)
         assert_true(tap[i].fed);
         assert_int_equal(count[i].rows, m[i].n_steps + 1);
         assert_true(count[i].in_order);
-        for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
-            char a[400], b[400];
-            snprintf(a, sizeof a, "%s/%s/%s", out[0], ids[i], files[f]);
-            snprintf(b, sizeof b, "%s/%s/%s", out[1], ids[i], files[f]);
-            gd_test_assert_same_file(a, b);
-        }
+        gd_test_assert_same_case_files(out[0], out[1], ids[i]);
     }
     assert_int_equal(st[1][3], GD_ERR_DIVERGED);
     assert_false(tap[3].fed);

@@ -22,20 +22,30 @@
 #include "gd_parallel.h"
 #include "geardyn/solve.h"
 
+static int busy_lanes(const gd_pipeline_share *s)
+{
+    int k = 0;
+    for (int l = 0; l < GD_PIPELINE_SHARED_LANES; l++)
+        k += s->busy[l];
+    return k;
+}
+
 int gd_pipeline_steal_from(const gd_pipeline_share *shares, int count, int thief, double now_s)
 {
     const gd_pipeline_share *t = &shares[thief];
     int best = -1;
     double best_ahead = 0.0;
+    const int thief_busy = busy_lanes(t);
     for (int v = 0; v < count; v++) {
         const gd_pipeline_share *s = &shares[v];
         if (v == thief || s->next >= s->end)
             continue;
-        if (s->in_flight == 0) {
+        const int in_flight = busy_lanes(s);
+        if (in_flight == 0) {
             /* Between rounds (its lanes about to refill) unless it never
              * took a case: a thread not yet running, whose share the idle
              * thief starts from the end. */
-            if (t->in_flight == 0 && s->solve_s == 0.0 && best < 0)
+            if (thief_busy == 0 && s->solve_s == 0.0 && best < 0)
                 best = v;
             continue;
         }
@@ -48,7 +58,7 @@ int gd_pipeline_steal_from(const gd_pipeline_share *shares, int count, int thief
         for (int l = 0; l < GD_PIPELINE_SHARED_LANES; l++)
             if (s->busy[l] && s->began_s[l] < first)
                 first = s->began_s[l];
-        const double round = solve + s->in_flight * finish;
+        const double round = solve + in_flight * finish;
         const double ahead = first + round - now_s;
         if (ahead >= GD_PIPELINE_STEAL_AHEAD * round && ahead > best_ahead) {
             best = v;
@@ -77,14 +87,14 @@ typedef struct {
     size_t next_done;
 } shared_list;
 
-/* One thread's feed: its lanes' cases in flight. */
+/* One thread's feed: its lanes' cases in flight (which lanes hold one:
+ * its share's busy[], written by this thread alone, under the lock). */
 typedef struct {
     shared_list *s;
     int share, worker;
     gd_batch_case bc[GD_PIPELINE_SHARED_LANES];
     gd_pipeline_case *pc[GD_PIPELINE_SHARED_LANES];
     size_t idx[GD_PIPELINE_SHARED_LANES];
-    bool used[GD_PIPELINE_SHARED_LANES];
 } share_feed;
 
 /* Case i is final: done() for every case in order up to the first not. */
@@ -96,6 +106,24 @@ static void mark_finished(shared_list *s, size_t i)
             s->done(s->next_done, s->ctx);
         s->next_done++;
     }
+}
+
+/* Case i is final, under the lock. */
+static void publish(shared_list *s, size_t i)
+{
+    pthread_mutex_lock(&s->lock);
+    mark_finished(s, i);
+    pthread_mutex_unlock(&s->lock);
+}
+
+/* Case i alone on the scalar path (gd_pipeline_run_case_ex), on this
+ * thread's worker. */
+static void run_alone(share_feed *f, size_t i)
+{
+    shared_list *s = f->s;
+    s->st[i] = gd_pipeline_run_case_ex(s->models[i], s->out_dir, s->window, &s->ws[f->worker],
+                                       NULL, NULL, s->timing[i], s->err[i]);
+    publish(s, i);
 }
 
 /* The next case for this thread, taken under the lock: its own share's
@@ -125,8 +153,9 @@ static gd_batch_case *feed_next(void *ctx)
 {
     share_feed *f = ctx;
     shared_list *s = f->s;
+    gd_pipeline_share *own = &s->shares[f->share];
     int lane = 0;
-    while (lane < GD_PIPELINE_SHARED_LANES && f->used[lane])
+    while (lane < GD_PIPELINE_SHARED_LANES && own->busy[lane])
         lane++;
     assert(lane < s->lanes);
     for (;;) {
@@ -135,30 +164,20 @@ static gd_batch_case *feed_next(void *ctx)
             return NULL;
         const gd_model *m = s->models[i];
         if (!gd_rk4_batch_supports(m)) {
-            /* The scalar path, here and now (between the lanes' steps). */
-            s->st[i] = gd_pipeline_run_case_ex(m, s->out_dir, s->window, &s->ws[f->worker], NULL,
-                                               NULL, s->timing[i], s->err[i]);
-            pthread_mutex_lock(&s->lock);
-            mark_finished(s, i);
-            pthread_mutex_unlock(&s->lock);
+            run_alone(f, i);   /* here and now, between the lanes' steps */
             continue;
         }
         const double t0 = gd_clock_seconds();
         s->st[i] = gd_pipeline_case_begin(m, s->out_dir, s->window, NULL, NULL, s->timing[i],
                                           &f->pc[lane], s->err[i]);
         if (s->st[i] != GD_OK) {
-            pthread_mutex_lock(&s->lock);
-            mark_finished(s, i);
-            pthread_mutex_unlock(&s->lock);
+            publish(s, i);
             continue;
         }
         f->bc[lane] = (gd_batch_case){.model = m, .sink = gd_pipeline_case_row,
                                       .ctx = f->pc[lane]};
         f->idx[lane] = i;
-        f->used[lane] = true;
         pthread_mutex_lock(&s->lock);
-        gd_pipeline_share *own = &s->shares[f->share];
-        own->in_flight++;
         own->busy[lane] = true;
         own->began_s[lane] = t0;
         pthread_mutex_unlock(&s->lock);
@@ -170,19 +189,17 @@ static void feed_done(gd_batch_case *c, void *ctx)
 {
     share_feed *f = ctx;
     shared_list *s = f->s;
+    gd_pipeline_share *own = &s->shares[f->share];
     const int lane = (int)(c - f->bc);
-    assert(lane >= 0 && lane < s->lanes && f->used[lane]);
+    assert(lane >= 0 && lane < s->lanes && own->busy[lane]);
     const size_t i = f->idx[lane];
     const double t0 = gd_clock_seconds();
     if (c->status != GD_OK)
         *s->err[i] = c->err;
     s->st[i] = gd_pipeline_case_finish(f->pc[lane], c->status, &c->stats, &s->ws[f->worker],
                                        s->err[i]);
-    f->used[lane] = false;
     const double t1 = gd_clock_seconds();
     pthread_mutex_lock(&s->lock);
-    gd_pipeline_share *own = &s->shares[f->share];
-    own->in_flight--;
     own->busy[lane] = false;
     own->solve_s = t0 - own->began_s[lane];
     own->finish_s = t1 - t0;
@@ -202,14 +219,8 @@ static void run_share(size_t share, int worker, void *ctx)
     gd_error_init(&berr);
     if (gd_solve_batch_fed(&feed, s->lanes, &berr) == GD_OK)
         return;
-    for (size_t i; (i = take(&f)) != SIZE_MAX;) {
-        s->st[i] = gd_pipeline_run_case_ex(s->models[i], s->out_dir, s->window,
-                                           &s->ws[worker], NULL, NULL, s->timing[i],
-                                           s->err[i]);
-        pthread_mutex_lock(&s->lock);
-        mark_finished(s, i);
-        pthread_mutex_unlock(&s->lock);
-    }
+    for (size_t i; (i = take(&f)) != SIZE_MAX;)
+        run_alone(&f, i);
 }
 
 gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jobs, int lanes,

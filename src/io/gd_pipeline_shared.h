@@ -26,13 +26,12 @@
 
 /* What the stealing rule reads of one thread's share, under the list's
  * lock: its untaken cases are next .. end-1 (it takes from next, a thief
- * from end), the times its cases in flight took their lanes, and of its
+ * from end), which lanes hold a case and when they took it, and of its
  * last finished case how long it was solved (take to last row) and
  * finished (analysis, files, commit: on the same thread, one case after
  * another, before the lanes take new cases). */
 typedef struct {
     size_t next, end;
-    int in_flight;
     double began_s[GD_PIPELINE_SHARED_LANES];
     bool busy[GD_PIPELINE_SHARED_LANES];
     double solve_s, finish_s;   /* 0 until a case of this thread is done */
