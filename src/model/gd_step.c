@@ -28,18 +28,6 @@
 #define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
 #endif
 
-/* R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24 by Horner:
- * 1 + z (1 + z/2 (1 + z/3 (1 + z/4))). */
-static double complex rk4_factor(double complex z)
-{
-    return 1.0 + z * (1.0 + z / 2.0 * (1.0 + z / 3.0 * (1.0 + z / 4.0)));
-}
-
-double gd_step_rk4_amplification(double complex z)
-{
-    return cabs(rk4_factor(z));
-}
-
 /* |R(r u)|^2 along the ray of the unit direction u, as the real
  * polynomial sum_m c[m] r^m, m = 0..8: with a_k = u^k / k!, R(r u) =
  * sum_k a_k r^k and c[m] = sum_{j+k=m} Re(a_j conj(a_k)). Why: the scan

@@ -21,9 +21,6 @@
  * distance from the origin to the boundary of RK4's region along its ray. */
 #define GD_STEP_RK4_MARGIN 0.8
 
-/* |R(z)| of classical RK4. */
-double gd_step_rk4_amplification(double complex z);
-
 /* The distance r from the origin along the ray of direction d (any nonzero
  * complex; a direction in the right half-plane is taken on the imaginary
  * axis) to the first point where |R(r d)| = 1, to 1e-12 relative. Along the
