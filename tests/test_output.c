@@ -758,9 +758,10 @@ static void test_atomic_file_abort_and_replace(void **state)
 }
 
 /* Writes of GD_ATOMIC_RESERVE_MIN bytes and more allocate their blocks
- * first (fallocate, mode 0), so the temporary's size is the bytes written
- * so far even while stdio still holds the tail of the write; the file is
- * the bytes written, of exactly their length, whatever the block sizes. */
+ * first (fallocate, mode 0), and no write is held back in a stdio buffer:
+ * after every call the temporary's size is the bytes written so far. The
+ * file is the bytes written, of exactly their length, whatever the block
+ * sizes. */
 static void test_atomic_file_reserves_blocks(void **state)
 {
     (void)state;
@@ -792,10 +793,7 @@ static void test_atomic_file_reserves_blocks(void **state)
         at += sizes[i];
         struct stat sb;
         assert_int_equal(stat(tmp, &sb), 0);
-        if (ahead && sizes[i] >= GD_ATOMIC_RESERVE_MIN)
-            assert_int_equal((size_t)sb.st_size, at);   /* the tail is still in stdio */
-        else
-            assert_true((size_t)sb.st_size <= at);
+        assert_int_equal((size_t)sb.st_size, at);
     }
     print_message("reserve: the file system %s allocate ahead\n", ahead ? "does" : "does not");
     assert_int_equal(gd_atomic_file_commit(&f, &e), GD_OK);
@@ -806,6 +804,53 @@ static void test_atomic_file_reserves_blocks(void **state)
     assert_memory_equal(back, data, total);
     free(back);
     free(data);
+}
+
+/* gd_atomic_blocks writes only whole blocks until finish: after each line
+ * the temporary holds exactly the completed GD_ATOMIC_BLOCKs, and what it
+ * writes at the end is the lines in order, whatever their lengths (the
+ * lines here run from 1 to line_max bytes, so blocks end inside lines). */
+static void test_atomic_blocks_whole_blocks(void **state)
+{
+    (void)state;
+    char dir[512], path[600], tmp[GD_ATOMIC_PATH_MAX + 32];
+    path_in(dir, sizeof dir, "blocks/");
+    gd_error e = {0};
+    assert_int_equal(gd_atomic_file_mkdirs(dir, &e), GD_OK);
+    snprintf(path, sizeof path, "%slines.txt", dir);
+    const size_t line_max = 701, total_max = 3 * GD_ATOMIC_BLOCK + 5 * line_max;
+    char *want = malloc(total_max);
+    assert_non_null(want);
+    gd_atomic_blocks b;
+    assert_int_equal(gd_atomic_blocks_open(&b, path, line_max, &e), GD_OK);
+    snprintf(tmp, sizeof tmp, "%s", b.file.tmp_path);
+    size_t total = 0, lines = 0;
+    while (total + line_max <= total_max - line_max) {
+        const size_t n = 1 + (lines * 2654435761u >> 7) % line_max;
+        char *at = gd_atomic_blocks_end(&b);
+        for (size_t i = 0; i < n; i++)
+            at[i] = (char)('a' + (lines + i) % 26);
+        at[n - 1] = '\n';
+        memcpy(want + total, at, n);
+        assert_int_equal(gd_atomic_blocks_add(&b, n, &e), GD_OK);
+        total += n;
+        lines++;
+        struct stat sb;
+        assert_int_equal(stat(tmp, &sb), 0);
+        assert_int_equal((size_t)sb.st_size, total / GD_ATOMIC_BLOCK * GD_ATOMIC_BLOCK);
+    }
+    assert_true(total > 3 * GD_ATOMIC_BLOCK);
+    assert_int_equal(gd_atomic_blocks_finish(&b, &e), GD_OK);
+    assert_null(b.buf);
+    assert_int_equal(gd_atomic_file_commit(&b.file, &e), GD_OK);
+    gd_atomic_blocks_abort(&b);                   /* after commit: does nothing */
+    size_t len = 0;
+    char *back = gd_test_read_file(path, &len);
+    assert_non_null(back);
+    assert_int_equal(len, total);
+    assert_memory_equal(back, want, total);
+    free(back);
+    free(want);
 }
 
 int main(void)
@@ -824,6 +869,7 @@ int main(void)
         cmocka_unit_test(test_folder_cannot_be_created),
         cmocka_unit_test(test_atomic_file_abort_and_replace),
         cmocka_unit_test(test_atomic_file_reserves_blocks),
+        cmocka_unit_test(test_atomic_blocks_whole_blocks),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

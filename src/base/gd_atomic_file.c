@@ -13,6 +13,7 @@
 #include <assert.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -41,6 +42,10 @@ gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err
         int e = errno;
         return gd_error_set(err, GD_ERR_IO, "cannot create '%s': %s", f->tmp_path, strerror(e));
     }
+    /* Before any I/O on the stream, as C17 7.21.5.6 requires; it cannot
+     * fail for _IONBF in glibc, and a stream left buffered would only be
+     * slower. */
+    (void)setvbuf(f->fp, NULL, _IONBF, 0);
     f->state = GD_ATOMIC_OPEN;
     return GD_OK;
 }
@@ -142,6 +147,57 @@ gd_status gd_atomic_file_write_all(const char *path, const void *data, size_t n,
     if (st == GD_OK)
         st = gd_atomic_file_commit(&f, err);
     return st;
+}
+
+gd_status gd_atomic_blocks_open(gd_atomic_blocks *b, const char *path, size_t line_max,
+                                gd_error *err)
+{
+    assert(b != NULL && path != NULL && line_max > 0);
+    b->used = 0;
+    b->line_max = line_max;
+    b->file.state = GD_ATOMIC_IDLE;
+    b->buf = malloc(GD_ATOMIC_BLOCK + line_max);
+    if (b->buf == NULL)
+        return gd_error_set(err, GD_ERR_NOMEM, "'%s': out of memory for the write buffer", path);
+    gd_status st = gd_atomic_file_open(&b->file, path, err);
+    if (st != GD_OK)
+        gd_atomic_blocks_abort(b);
+    return st;
+}
+
+gd_status gd_atomic_blocks_add(gd_atomic_blocks *b, size_t n, gd_error *err)
+{
+    assert(b != NULL && b->buf != NULL && n <= b->line_max);
+    b->used += n;
+    if (b->used < GD_ATOMIC_BLOCK)
+        return GD_OK;
+    gd_status st = gd_atomic_file_write(&b->file, b->buf, GD_ATOMIC_BLOCK, err);
+    if (st != GD_OK) {
+        gd_atomic_blocks_abort(b);
+        return st;
+    }
+    b->used -= GD_ATOMIC_BLOCK;
+    memmove(b->buf, b->buf + GD_ATOMIC_BLOCK, b->used);
+    return GD_OK;
+}
+
+gd_status gd_atomic_blocks_finish(gd_atomic_blocks *b, gd_error *err)
+{
+    assert(b != NULL && b->buf != NULL);
+    gd_status st = gd_atomic_file_write(&b->file, b->buf, b->used, err);
+    if (st == GD_OK)
+        st = gd_atomic_file_finish(&b->file, err);   /* aborts f itself on failure */
+    free(b->buf);
+    b->buf = NULL;
+    return st;
+}
+
+void gd_atomic_blocks_abort(gd_atomic_blocks *b)
+{
+    assert(b != NULL);
+    free(b->buf);
+    b->buf = NULL;
+    gd_atomic_file_abort(&b->file);
 }
 
 /* One level: 0 if dir exists as a folder afterwards, else an errno value. */

@@ -13,11 +13,15 @@
  * milliseconds per file on ordinary disks and buys nothing for results that
  * are re-computable.
  *
- * Use: open -> write (or fprintf on f->fp) ... -> finish (the temporary is
- * complete on disk, still under its temporary name) -> commit (rename).
- * abort removes the temporary in any state and may always be called. A
- * caller writing several files stages them all (finish) and commits only
- * when every one succeeded.
+ * Use: open -> write ... -> finish (the temporary is complete on disk,
+ * still under its temporary name) -> commit (rename). abort removes the
+ * temporary in any state and may always be called. A caller writing
+ * several files stages them all (finish) and commits only when every one
+ * succeeded.
+ *
+ * Writes are unbuffered: each gd_atomic_file_write is one write(2) of what
+ * it is given, so a writer of many lines hands it whole blocks
+ * (gd_atomic_blocks below), not a line at a time.
  */
 #ifndef GD_ATOMIC_FILE_H
 #define GD_ATOMIC_FILE_H
@@ -44,7 +48,9 @@ typedef struct {
     char tmp_path[GD_ATOMIC_PATH_MAX + 32];
 } gd_atomic_file;
 
-/* Creates "<path>.tmp.<pid>" for writing (binary). */
+/* Creates "<path>.tmp.<pid>" for writing (binary, no stdio buffer: stdio
+ * would first top up its 4 KiB buffer from each block and write it apart,
+ * and every block after the first would begin off a page boundary). */
 gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err);
 /* fwrite of n bytes to the temporary; on failure aborts f. From
  * GD_ATOMIC_RESERVE_MIN bytes on, the blocks are allocated first, in one
@@ -63,6 +69,45 @@ void gd_atomic_file_abort(gd_atomic_file *f);
 /* open + write + commit of one buffer. */
 gd_status gd_atomic_file_write_all(const char *path, const void *data, size_t n,
                                    gd_error *err);
+
+/* A file of lines written in blocks of exactly GD_ATOMIC_BLOCK bytes, so
+ * that every write but the last begins and ends on a GD_ATOMIC_BLOCK
+ * boundary of the file. Why: the page cache (Linux 6.x; ext4 among others)
+ * sizes the folios of a write by its length and the alignment of its
+ * offset. Blocks of about 1 MiB, each starting where the last line ended,
+ * each began with a single page and went on in folios of growing size,
+ * and lines written through stdio went in 4 KiB writes, a page each;
+ * every folio costs its allocation and block reservation in write(2).
+ * Exact blocks make one folio each (README, Speed, Writing, third round:
+ * the six cases of examples/paper.ini, 2 093 folios before, 114 after).
+ * The buffer holds a block and one line more: a line is made in
+ * place at gd_atomic_blocks_end, and when the block is full it is written
+ * whole and the part of the line past it moves to the front.
+ *
+ * Use: open -> (make a line of at most line_max bytes at end(); add(n))
+ * ... -> finish (writes the rest; f is STAGED: commit b.file to rename it)
+ * or abort. Any failure aborts: the temporary is removed. */
+#define GD_ATOMIC_BLOCK ((size_t)1 << 20)
+typedef struct {
+    gd_atomic_file file;
+    char *buf;                           /* GD_ATOMIC_BLOCK + line_max bytes */
+    size_t used, line_max;
+} gd_atomic_blocks;
+
+gd_status gd_atomic_blocks_open(gd_atomic_blocks *b, const char *path, size_t line_max,
+                                gd_error *err);
+/* Where the next line goes, with line_max bytes of room. */
+static inline char *gd_atomic_blocks_end(const gd_atomic_blocks *b)
+{
+    return b->buf + b->used;
+}
+/* The n <= line_max bytes made at gd_atomic_blocks_end belong to the file;
+ * a full block is written. */
+gd_status gd_atomic_blocks_add(gd_atomic_blocks *b, size_t n, gd_error *err);
+/* The bytes yet unwritten, then gd_atomic_file_finish; frees the buffer. */
+gd_status gd_atomic_blocks_finish(gd_atomic_blocks *b, gd_error *err);
+/* gd_atomic_file_abort, and frees the buffer. Idempotent. */
+void gd_atomic_blocks_abort(gd_atomic_blocks *b);
 
 /* mkdir -p: creates the folder and any missing parents (mode 0777 & umask).
  * An existing folder is success; an existing non-folder or a failed mkdir is

@@ -248,36 +248,45 @@ gd_status gd_analysis_write_spectrum_rows_seen(const char *path, const gd_analys
     for (int s = 0; st == GD_OK && s < GD_SIGNAL_COUNT; s++)
         st = gd_spectrum_amplitude(ws, rows->signal[s] + (win.begin - rows->row0), win.rows, w,
                                    amp + (size_t)s * bins, NULL, err);
-    gd_atomic_file f = {0};
+    /* A line is two columns and GD_SIGNAL_COUNT amplitudes of at most
+     * 24 characters and a separator each; the header is shorter. */
+    const size_t line_max = 32 * (GD_SIGNAL_COUNT + 2);
+    gd_atomic_blocks b = {0};
     if (st == GD_OK)
-        st = gd_atomic_file_open(&f, path, err);
+        st = gd_atomic_blocks_open(&b, path, line_max, err);
     if (st == GD_OK) {
-        fputs("frequency_Hz,order", f.fp);
+        char *line = gd_atomic_blocks_end(&b);
+        size_t len = (size_t)snprintf(line, line_max, "frequency_Hz,order");
         for (int s = 0; s < GD_SIGNAL_COUNT; s++)
-            fprintf(f.fp, ",%s", gd_signal_name((gd_signal)s));
-        fputc('\n', f.fp);
+            len += (size_t)snprintf(line + len, line_max - len, ",%s",
+                                    gd_signal_name((gd_signal)s));
+        line[len++] = '\n';
+        st = gd_atomic_blocks_add(&b, len, err);
         double df = 1.0 / ((double)win.rows * win.dt_s);
-        char line[32 * (GD_SIGNAL_COUNT + 2)];
-        for (size_t k = 0; k < bins; k++) {
-            size_t len = 0;
+        for (size_t k = 0; st == GD_OK && k < bins; k++) {
+            line = gd_atomic_blocks_end(&b);
+            len = 0;
             const double fk = (double)k * df;
             const double order = win.rows_per_period * (double)k / (double)win.rows;
             if (seen != NULL)
                 freq[k] = fk, ord[k] = order;
-            len += (size_t)format_double(line + len, sizeof line - len, fk);
+            len += (size_t)format_double(line + len, line_max - len, fk);
             line[len++] = ',';
-            len += (size_t)format_double(line + len, sizeof line - len, order);
+            len += (size_t)format_double(line + len, line_max - len, order);
             for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
                 line[len++] = ',';
-                len += (size_t)format_double(line + len, sizeof line - len,
+                len += (size_t)format_double(line + len, line_max - len,
                                              amp[(size_t)s * bins + k]);
             }
             line[len++] = '\n';
-            fwrite(line, 1, len, f.fp);
+            st = gd_atomic_blocks_add(&b, len, err);
         }
-        st = gd_atomic_file_commit(&f, err);
+        if (st == GD_OK)
+            st = gd_atomic_blocks_finish(&b, err);
+        if (st == GD_OK)
+            st = gd_atomic_file_commit(&b.file, err);
     }
-    gd_atomic_file_abort(&f);
+    gd_atomic_blocks_abort(&b);
     if (st == GD_OK && seen != NULL) {
         const double *a[GD_SIGNAL_COUNT];
         for (int s = 0; s < GD_SIGNAL_COUNT; s++)

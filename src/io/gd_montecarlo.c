@@ -375,7 +375,7 @@ static gd_status finish(sample_job *j, gd_status st, const gd_solve_stats *stats
             else
                 gd_output_csv_abort(&j->csv);
             if (st == GD_OK)
-                st = gd_atomic_file_commit(&j->csv.file, e);
+                st = gd_atomic_file_commit(&j->csv.blocks.file, e);
         }
         gd_periodicity per;
         if (st == GD_OK) {

@@ -106,7 +106,6 @@ static size_t header_of(const gd_mc_plan *p, char *buf, size_t cap)
 }
 
 #define LINE_MAX_BYTES 2048
-#define CHUNK_BYTES (1u << 20)
 
 /* One row as a line of samples.csv into buf (LINE_MAX_BYTES); its length. */
 static size_t line_of(const gd_mc_plan *p, const gd_mc_row *r, char *buf)
@@ -135,30 +134,18 @@ gd_status gd_mc_write_samples(const gd_mc_plan *p, const gd_mc_row *rows, size_t
     gd_status st = sorted_rows(p, rows, n, &v, err);
     if (st != GD_OK)
         return st;
-    char *chunk = malloc(CHUNK_BYTES + LINE_MAX_BYTES);
-    if (chunk == NULL) {
-        free(v);
-        return gd_error_set(err, GD_ERR_NOMEM, "'%s': out of memory", path);
-    }
-    gd_atomic_file f = {0};
-    st = gd_atomic_file_open(&f, path, err);
-    size_t used = st == GD_OK ? header_of(p, chunk, LINE_MAX_BYTES) : 0;
-    for (size_t i = 0; i < n && st == GD_OK; i++) {
-        used += line_of(p, v[i], chunk + used);
-        if (used >= CHUNK_BYTES) {
-            st = gd_atomic_file_write(&f, chunk, used, err);
-            used = 0;
-        }
-    }
-    if (st == GD_OK && used > 0)
-        st = gd_atomic_file_write(&f, chunk, used, err);
+    gd_atomic_blocks b = {0};
+    st = gd_atomic_blocks_open(&b, path, LINE_MAX_BYTES, err);
     if (st == GD_OK)
-        st = gd_atomic_file_finish(&f, err);
+        st = gd_atomic_blocks_add(&b, header_of(p, gd_atomic_blocks_end(&b), LINE_MAX_BYTES),
+                                  err);
+    for (size_t i = 0; i < n && st == GD_OK; i++)
+        st = gd_atomic_blocks_add(&b, line_of(p, v[i], gd_atomic_blocks_end(&b)), err);
     if (st == GD_OK)
-        st = gd_atomic_file_commit(&f, err);
-    else
-        gd_atomic_file_abort(&f);   /* idempotent; the failed call already did */
-    free(chunk);
+        st = gd_atomic_blocks_finish(&b, err);
+    if (st == GD_OK)
+        st = gd_atomic_file_commit(&b.file, err);
+    gd_atomic_blocks_abort(&b);   /* idempotent; after commit it does nothing */
     free(v);
     return st;
 }

@@ -10,10 +10,11 @@
  * '.' for the point. glibc's printf is correctly rounded, so both are
  * deterministic.
  *
- * Speed. response.csv is formatted into one 1 MiB buffer, a row at a time
- * with one gd_format_doubles17_room call (which overlaps the row's numbers,
- * gd_format.c), and written with fwrite in blocks of about that size;
- * there is no stdio call per number. The same writer takes rows one at a
+ * Speed. response.csv is formatted a row at a time with one
+ * gd_format_doubles17_room call (which overlaps the row's numbers,
+ * gd_format.c) straight into the buffer of a gd_atomic_blocks, which
+ * writes it in aligned 1 MiB blocks (gd_atomic_file.h says why); there is
+ * no stdio call per number. The same writer takes rows one at a
  * time (gd_output_csv_*), so the pipeline streams them as they are solved
  * and never holds more than the buffer.
  *
@@ -38,7 +39,6 @@
 #define SAMPLES_N 512          /* mesh.stiffness.samples_N_per_m (contract: N >= 256) */
 #define NUM_MAX 48             /* longest %.17g of a double is 24 characters;
                                   GD_FORMAT_DOUBLE17_ROOM of room for each */
-#define CSV_BUFFER (1u << 20)
 
 static const char *const column_names[GD_SIGNAL_COUNT] = {
 #define GD_SIGNAL_NAME(name, column) column,
@@ -309,24 +309,17 @@ gd_status gd_output_csv_open_te(gd_output_csv *w, const char *path, bool te, gd_
     memset(w, 0, sizeof *w);
     w->te = te;
     snprintf(w->path, sizeof w->path, "%s", path);
-    w->buf = malloc(CSV_BUFFER);
-    if (w->buf == NULL)
-        return gd_error_set(err, GD_ERR_NOMEM, "'%s': out of memory for the write buffer",
-                            path);
-    gd_status st = gd_atomic_file_open(&w->file, path, err);
-    if (st != GD_OK) {
-        free(w->buf);
-        w->buf = NULL;
+    gd_status st = gd_atomic_blocks_open(&w->blocks, path, ROW_MAX, err);
+    if (st != GD_OK)
         return st;
-    }
-    size_t used = (size_t)snprintf(w->buf, CSV_BUFFER, "%s", "t_s");
+    char *at = gd_atomic_blocks_end(&w->blocks);
+    size_t used = (size_t)snprintf(at, ROW_MAX, "%s", "t_s");
     for (int c = 0; c < GD_SIGNAL_COUNT; c++)
-        used += (size_t)snprintf(w->buf + used, CSV_BUFFER - used, ",%s", column_names[c]);
+        used += (size_t)snprintf(at + used, ROW_MAX - used, ",%s", column_names[c]);
     if (te)
-        used += (size_t)snprintf(w->buf + used, CSV_BUFFER - used, ",te_m");
-    w->buf[used++] = '\n';
-    w->used = used;
-    return GD_OK;
+        used += (size_t)snprintf(at + used, ROW_MAX - used, ",te_m");
+    at[used++] = '\n';
+    return gd_atomic_blocks_add(&w->blocks, used, err);
 }
 
 gd_status gd_output_csv_row(gd_output_csv *w, size_t row, double t, const double *signal,
@@ -338,15 +331,7 @@ gd_status gd_output_csv_row(gd_output_csv *w, size_t row, double t, const double
 gd_status gd_output_csv_row_te(gd_output_csv *w, size_t row, double t, const double *signal,
                                double te_m, gd_error *err)
 {
-    assert(w != NULL && w->buf != NULL && signal != NULL);
-    if (CSV_BUFFER - w->used < ROW_MAX) {
-        gd_status st = gd_atomic_file_write(&w->file, w->buf, w->used, err);
-        w->used = 0;
-        if (st != GD_OK) {
-            gd_output_csv_abort(w);
-            return st;
-        }
-    }
+    assert(w != NULL && w->blocks.buf != NULL && signal != NULL);
     /* Check the whole row before formatting any of it: a refused row leaves
      * nothing behind in the buffer. */
     if (!isfinite(t))
@@ -362,34 +347,23 @@ gd_status gd_output_csv_row_te(gd_output_csv *w, size_t row, double t, const dou
     cells[0] = t;
     memcpy(cells + 1, signal, sizeof(double) * GD_SIGNAL_COUNT);
     cells[GD_SIGNAL_COUNT + 1] = te_m;
-    char *buf = w->buf;
-    size_t used = w->used;
-    used += gd_format_doubles17_room(cells, (size_t)GD_SIGNAL_COUNT + 1 + (w->te ? 1 : 0),
-                                     buf + used);
-    buf[used++] = '\n';
-    w->used = used;
-    return GD_OK;
+    char *at = gd_atomic_blocks_end(&w->blocks);
+    size_t len = gd_format_doubles17_room(cells, (size_t)GD_SIGNAL_COUNT + 1 + (w->te ? 1 : 0),
+                                          at);
+    at[len++] = '\n';
+    return gd_atomic_blocks_add(&w->blocks, len, err);
 }
 
 gd_status gd_output_csv_finish(gd_output_csv *w, gd_error *err)
 {
-    assert(w != NULL && w->buf != NULL);
-    gd_status st = gd_atomic_file_write(&w->file, w->buf, w->used, err);
-    if (st == GD_OK)
-        st = gd_atomic_file_finish(&w->file, err);
-    free(w->buf);
-    w->buf = NULL;
-    if (st != GD_OK)
-        gd_atomic_file_abort(&w->file);
-    return st;
+    assert(w != NULL && w->blocks.buf != NULL);
+    return gd_atomic_blocks_finish(&w->blocks, err);
 }
 
 void gd_output_csv_abort(gd_output_csv *w)
 {
     assert(w != NULL);
-    free(w->buf);
-    w->buf = NULL;
-    gd_atomic_file_abort(&w->file);
+    gd_atomic_blocks_abort(&w->blocks);
 }
 
 /* m: the model the response was solved from, for te_m (e at the row
@@ -416,7 +390,7 @@ static gd_status stage_response(const char *path, const gd_model *m, const gd_re
     else
         gd_output_csv_abort(&w);
     if (st == GD_OK)
-        *f = w.file;
+        *f = w.blocks.file;
     return st;
 }
 

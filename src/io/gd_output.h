@@ -53,16 +53,15 @@ gd_status gd_output_write_summary(const char *path, const gd_model *m, const gd_
 
 /* response.csv row by row: the header at open, one row per call (%.17g,
  * checked finite first: GD_ERR_INPUT naming the row, time and column, the
- * file left open for abort), formatted into a 1 MiB buffer written as it
- * fills. finish flushes and closes the temporary (gd_atomic_file STAGED:
- * commit w.file to rename it); on a write error the temporary is removed.
+ * file left open for abort), formatted into the buffer of a
+ * gd_atomic_blocks, written in 1 MiB blocks as it fills. finish writes the
+ * rest and closes the temporary (gd_atomic_file STAGED: commit
+ * w.blocks.file to rename it); on a write error the temporary is removed.
  * abort removes it in any state. Holds the buffer only, whatever the row
  * count. */
 typedef struct {
-    gd_atomic_file file;
+    gd_atomic_blocks blocks;
     char path[GD_ATOMIC_PATH_MAX];   /* for messages */
-    char *buf;
-    size_t used;
     bool te;                         /* a te_m column after F_z_N */
 } gd_output_csv;
 

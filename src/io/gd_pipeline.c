@@ -258,7 +258,7 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
         else
             gd_output_csv_abort(&pc->csv);
         if (st == GD_OK)
-            st = gd_atomic_file_commit(&pc->csv.file, err);
+            st = gd_atomic_file_commit(&pc->csv.blocks.file, err);
     }
     pc->t_write += gd_clock_seconds() - t0;
 

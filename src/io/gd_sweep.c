@@ -464,7 +464,7 @@ static gd_status chain_end(sweep_chain *ch, gd_status st)
         else
             gd_output_csv_abort(&ch->csv);
         if (st == GD_OK)
-            st = gd_atomic_file_commit(&ch->csv.file, err);
+            st = gd_atomic_file_commit(&ch->csv.blocks.file, err);
         ch->has_csv = false;
     }
     if (st == GD_OK) {
