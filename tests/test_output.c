@@ -809,7 +809,8 @@ static void test_atomic_file_reserves_blocks(void **state)
 /* gd_atomic_blocks writes only whole blocks until finish: after each line
  * the temporary holds exactly the completed GD_ATOMIC_BLOCKs, and what it
  * writes at the end is the lines in order, whatever their lengths (the
- * lines here run from 1 to line_max bytes, so blocks end inside lines). */
+ * lines here run from 1 to line_max bytes, so blocks end inside lines).
+ * Its buffer is used again by the next file. */
 static void test_atomic_blocks_whole_blocks(void **state)
 {
     (void)state;
@@ -840,10 +841,21 @@ static void test_atomic_blocks_whole_blocks(void **state)
         assert_int_equal((size_t)sb.st_size, total / GD_ATOMIC_BLOCK * GD_ATOMIC_BLOCK);
     }
     assert_true(total > 3 * GD_ATOMIC_BLOCK);
+    char *const first = b.buf;
     assert_int_equal(gd_atomic_blocks_finish(&b, &e), GD_OK);
     assert_null(b.buf);
     assert_int_equal(gd_atomic_file_commit(&b.file, &e), GD_OK);
     gd_atomic_blocks_abort(&b);                   /* after commit: does nothing */
+    /* The next file takes the buffer the last one gave back (its pages
+     * already mapped), not a fresh one; an abort gives it back too. */
+    gd_atomic_blocks b2;
+    snprintf(tmp, sizeof tmp, "%slines2.txt", dir);
+    assert_int_equal(gd_atomic_blocks_open(&b2, tmp, line_max, &e), GD_OK);
+    assert_ptr_equal(b2.buf, first);
+    gd_atomic_blocks_abort(&b2);
+    assert_int_equal(gd_atomic_blocks_open(&b2, tmp, 1, &e), GD_OK);
+    assert_ptr_equal(b2.buf, first);
+    gd_atomic_blocks_abort(&b2);
     size_t len = 0;
     char *back = gd_test_read_file(path, &len);
     assert_non_null(back);

@@ -13,6 +13,7 @@
 #include <assert.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -149,14 +150,55 @@ gd_status gd_atomic_file_write_all(const char *path, const void *data, size_t n,
     return st;
 }
 
+/* Block buffers kept for the next file. Why: a buffer of a block is above
+ * malloc's mmap threshold, which glibc moves to the size of the last
+ * mapped block freed; buffers of different sizes (a line_max each)
+ * therefore kept crossing it, and each crossing was fresh pages, a page
+ * fault for each of its 257 pages (about 4.4 us apiece on this host's
+ * virtual machine), their zeroing and their unmapping at free.
+ * gd_bench --writing took 36 036 page faults so, 2 300 with the pool
+ * (README, Speed, Writing, third round). All buffers are one size, and a
+ * pipeline has at most a few files open at once (one response.csv per
+ * case in flight, a spectrum.csv at a time per thread); more than
+ * POOL_MAX idle buffers are freed. The pool's buffers live to the end of
+ * the process (reachable, so no leak to LeakSanitizer). */
+#define POOL_MAX 8
+#define POOL_BYTES (GD_ATOMIC_BLOCK + GD_ATOMIC_LINE_MAX)
+static pthread_mutex_t pool_lock = PTHREAD_MUTEX_INITIALIZER;
+static char *pool[POOL_MAX];
+static int pool_n;
+
+static char *buffer_take(void)
+{
+    char *buf = NULL;
+    pthread_mutex_lock(&pool_lock);
+    if (pool_n > 0)
+        buf = pool[--pool_n];
+    pthread_mutex_unlock(&pool_lock);
+    return buf != NULL ? buf : malloc(POOL_BYTES);
+}
+
+static void buffer_give(char *buf)
+{
+    if (buf == NULL)
+        return;
+    pthread_mutex_lock(&pool_lock);
+    if (pool_n < POOL_MAX) {
+        pool[pool_n++] = buf;
+        buf = NULL;
+    }
+    pthread_mutex_unlock(&pool_lock);
+    free(buf);
+}
+
 gd_status gd_atomic_blocks_open(gd_atomic_blocks *b, const char *path, size_t line_max,
                                 gd_error *err)
 {
-    assert(b != NULL && path != NULL && line_max > 0);
+    assert(b != NULL && path != NULL && line_max > 0 && line_max <= GD_ATOMIC_LINE_MAX);
     b->used = 0;
     b->line_max = line_max;
     b->file.state = GD_ATOMIC_IDLE;
-    b->buf = malloc(GD_ATOMIC_BLOCK + line_max);
+    b->buf = buffer_take();
     if (b->buf == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "'%s': out of memory for the write buffer", path);
     gd_status st = gd_atomic_file_open(&b->file, path, err);
@@ -187,7 +229,7 @@ gd_status gd_atomic_blocks_finish(gd_atomic_blocks *b, gd_error *err)
     gd_status st = gd_atomic_file_write(&b->file, b->buf, b->used, err);
     if (st == GD_OK)
         st = gd_atomic_file_finish(&b->file, err);   /* aborts f itself on failure */
-    free(b->buf);
+    buffer_give(b->buf);
     b->buf = NULL;
     return st;
 }
@@ -195,7 +237,7 @@ gd_status gd_atomic_blocks_finish(gd_atomic_blocks *b, gd_error *err)
 void gd_atomic_blocks_abort(gd_atomic_blocks *b)
 {
     assert(b != NULL);
-    free(b->buf);
+    buffer_give(b->buf);
     b->buf = NULL;
     gd_atomic_file_abort(&b->file);
 }

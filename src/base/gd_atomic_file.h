@@ -88,12 +88,16 @@ gd_status gd_atomic_file_write_all(const char *path, const void *data, size_t n,
  * ... -> finish (writes the rest; f is STAGED: commit b.file to rename it)
  * or abort. Any failure aborts: the temporary is removed. */
 #define GD_ATOMIC_BLOCK ((size_t)1 << 20)
+#define GD_ATOMIC_LINE_MAX ((size_t)4096)  /* the largest line_max */
 typedef struct {
     gd_atomic_file file;
-    char *buf;                           /* GD_ATOMIC_BLOCK + line_max bytes */
+    char *buf;                           /* GD_ATOMIC_BLOCK + line_max bytes at least */
     size_t used, line_max;
 } gd_atomic_blocks;
 
+/* line_max <= GD_ATOMIC_LINE_MAX. The buffer comes from a small pool of
+ * the process (gd_atomic_file.c says why) and goes back to it at finish
+ * or abort. */
 gd_status gd_atomic_blocks_open(gd_atomic_blocks *b, const char *path, size_t line_max,
                                 gd_error *err);
 /* Where the next line goes, with line_max bytes of room. */
