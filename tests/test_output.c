@@ -71,6 +71,28 @@ static void path_in(char *out, size_t n, const char *sub)
     snprintf(out, n, "%s/%s", tmp_root, sub);
 }
 
+/* path: the file `name` in the made folder `sub` (a '/' at its end) of the
+ * tests' root. */
+static void file_in_new_folder(const char *sub, const char *name, char *path, size_t n)
+{
+    char dir[512];
+    path_in(dir, sizeof dir, sub);
+    gd_error e = {0};
+    assert_int_equal(gd_atomic_file_mkdirs(dir, &e), GD_OK);
+    snprintf(path, n, "%s%s", dir, name);
+}
+
+/* The file at path is exactly the n bytes at want. */
+static void assert_file_bytes(const char *path, const void *want, size_t n)
+{
+    size_t len = 0;
+    char *back = gd_test_read_file(path, &len);
+    assert_non_null(back);
+    assert_int_equal(len, n);
+    assert_memory_equal(back, want, n);
+    free(back);
+}
+
 /* Names in a folder (not . and ..), sorted into one comma-joined string. */
 static int cmp_str(const void *a, const void *b)
 {
@@ -765,11 +787,9 @@ static void test_atomic_file_abort_and_replace(void **state)
 static void test_atomic_file_reserves_blocks(void **state)
 {
     (void)state;
-    char dir[512], path[600], tmp[GD_ATOMIC_PATH_MAX + 32];
-    path_in(dir, sizeof dir, "reserve/");
+    char path[600], tmp[GD_ATOMIC_PATH_MAX + 32];
+    file_in_new_folder("reserve/", "blocks.bin", path, sizeof path);
     gd_error e = {0};
-    assert_int_equal(gd_atomic_file_mkdirs(dir, &e), GD_OK);
-    snprintf(path, sizeof path, "%sblocks.bin", dir);
     static const size_t sizes[] = {(300u << 10) + 100u, 1u, (1u << 20) + 7u, 256u << 10,
                                    (256u << 10) - 1u, 4096u, (512u << 10) + 3u};
     size_t total = 0;
@@ -797,12 +817,7 @@ static void test_atomic_file_reserves_blocks(void **state)
     }
     print_message("reserve: the file system %s allocate ahead\n", ahead ? "does" : "does not");
     assert_int_equal(gd_atomic_file_commit(&f, &e), GD_OK);
-    size_t len = 0;
-    char *back = gd_test_read_file(path, &len);
-    assert_non_null(back);
-    assert_int_equal(len, total);
-    assert_memory_equal(back, data, total);
-    free(back);
+    assert_file_bytes(path, data, total);
     free(data);
 }
 
@@ -814,11 +829,9 @@ static void test_atomic_file_reserves_blocks(void **state)
 static void test_atomic_blocks_whole_blocks(void **state)
 {
     (void)state;
-    char dir[512], path[600], tmp[GD_ATOMIC_PATH_MAX + 32];
-    path_in(dir, sizeof dir, "blocks/");
+    char path[600], tmp[GD_ATOMIC_PATH_MAX + 32];
+    file_in_new_folder("blocks/", "lines.txt", path, sizeof path);
     gd_error e = {0};
-    assert_int_equal(gd_atomic_file_mkdirs(dir, &e), GD_OK);
-    snprintf(path, sizeof path, "%slines.txt", dir);
     const size_t line_max = 701, total_max = 3 * GD_ATOMIC_BLOCK + 5 * line_max;
     char *want = malloc(total_max);
     assert_non_null(want);
@@ -849,19 +862,14 @@ static void test_atomic_blocks_whole_blocks(void **state)
     /* The next file takes the buffer the last one gave back (its pages
      * already mapped), not a fresh one; an abort gives it back too. */
     gd_atomic_blocks b2;
-    snprintf(tmp, sizeof tmp, "%slines2.txt", dir);
+    snprintf(tmp, sizeof tmp, "%s2", path);
     assert_int_equal(gd_atomic_blocks_open(&b2, tmp, line_max, &e), GD_OK);
     assert_ptr_equal(b2.buf, first);
     gd_atomic_blocks_abort(&b2);
     assert_int_equal(gd_atomic_blocks_open(&b2, tmp, 1, &e), GD_OK);
     assert_ptr_equal(b2.buf, first);
     gd_atomic_blocks_abort(&b2);
-    size_t len = 0;
-    char *back = gd_test_read_file(path, &len);
-    assert_non_null(back);
-    assert_int_equal(len, total);
-    assert_memory_equal(back, want, total);
-    free(back);
+    assert_file_bytes(path, want, total);
     free(want);
 }
 
