@@ -205,6 +205,58 @@ static void test_paper_case(void **state)
     fclose(f);
     assert_true(checked);
     assert_int_equal(rows, gd_spectrum_bins(n));
+
+    /* The pipeline's way: the spectra kept from the analysis and written
+     * without a second transform give the same harmonics and the same
+     * file, byte for byte. */
+    gd_analysis_plan aplan;
+    assert_int_equal(gd_analysis_plan_make(&m, r.rows, r.steady_begin, r.dt_row_s, &aplan, &err),
+                     GD_OK);
+    aplan.spectrum.t_begin_s = r.t_s[aplan.spectrum.begin];
+    gd_analysis_rows ar = {0, r.t_s, {NULL}};
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++)
+        ar.signal[s] = r.signal[s];
+    const size_t bins = gd_spectrum_bins(aplan.spectrum.rows);
+    double *all = malloc(GD_ANALYSIS_SPECTRUM_COLUMNS * bins * sizeof *all);
+    assert_non_null(all);
+    gd_analysis kept;
+    assert_int_equal(gd_analysis_compute_rows_keep(&m, &aplan, &ar, GD_WINDOW_RECT, ws, all, &kept,
+                                                   &err),
+                     GD_OK);
+    assert_memory_equal(&kept.harmonics, &an.harmonics, sizeof kept.harmonics);
+    char kept_path[512];
+    snprintf(kept_path, sizeof kept_path, "%s/spectrum_kept.csv", dir);
+    assert_int_equal(gd_analysis_write_spectrum_amps(kept_path, &aplan, all, NULL, NULL, &err),
+                     GD_OK);
+    size_t len_a = 0, len_b = 0;
+    char *a = gd_test_read_file(path, &len_a), *b = gd_test_read_file(kept_path, &len_b);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_int_equal(len_a, len_b);
+    assert_memory_equal(a, b, len_a);
+    free(b);
+    /* A bin that is not finite (a transform that overflowed) is printed as
+     * %.17g prints it, its line's other numbers as before. */
+    all[(size_t)GD_SIG_K * bins + 1] = INFINITY;
+    assert_int_equal(gd_analysis_write_spectrum_amps(kept_path, &aplan, all, NULL, NULL, &err),
+                     GD_OK);
+    b = gd_test_read_file(kept_path, &len_b);
+    assert_non_null(b);
+    const char *l1a = strchr(strchr(a, '\n') + 1, '\n') + 1;  /* bin 1 */
+    const char *l1b = strchr(strchr(b, '\n') + 1, '\n') + 1;
+    char want[1024], got[1024];
+    snprintf(want, sizeof want, "%.*s", (int)(strchr(l1a, '\n') - l1a), l1a);
+    snprintf(got, sizeof got, "%.*s", (int)(strchr(l1b, '\n') - l1b), l1b);
+    char *cell = want;
+    for (int c = 0; c < 2 + GD_SIG_K; c++)
+        cell = strchr(cell, ',') + 1;
+    char expect[1024];
+    snprintf(expect, sizeof expect, "%.*sinf%s", (int)(cell - want), want, strchr(cell, ','));
+    assert_string_equal(got, expect);
+    free(a);
+    free(b);
+    free(all);
+    unlink(kept_path);
     unlink(path);
 
     snprintf(path, sizeof path, "%s/modes.json", dir);

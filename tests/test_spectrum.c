@@ -284,6 +284,35 @@ static void test_harmonics_table(void **state)
                 gd_assert_abs(wrap(h.phase_rad[s][o] - (phi[o] + 0.1 * s)), 0.0, 1e-9);
             }
     }
+    /* Keeping every signal's spectrum: the same table bit for bit, and each
+     * signal's amplitudes those gd_spectrum_amplitude gives alone. */
+    gd_spectrum_window win;
+    assert_int_equal(gd_spectrum_steady_window(&r, T, 40, &win, &err), GD_OK);
+    const double *sig[GD_SIGNAL_COUNT];
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++)
+        sig[s] = r.signal[s] + win.begin;
+    double *all = malloc(GD_SIGNAL_COUNT * 501 * sizeof *all);
+    assert_non_null(all);
+    gd_harmonics at, kept;
+    assert_int_equal(gd_spectrum_harmonics_at(ws, sig, &win, GD_WINDOW_HANN, amp, NULL, &at,
+                                              &err),
+                     GD_OK);
+    assert_int_equal(gd_spectrum_harmonics_keep(ws, sig, &win, GD_WINDOW_HANN, all, &kept, &err),
+                     GD_OK);
+    assert_memory_equal(at.amplitude, kept.amplitude, sizeof at.amplitude);
+    assert_memory_equal(at.phase_rad, kept.phase_rad, sizeof at.phase_rad);
+    for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
+        assert_int_equal(gd_spectrum_amplitude(ws, sig[s], win.rows, GD_WINDOW_HANN, amp, phase,
+                                               &err),
+                         GD_OK);
+        assert_memory_equal(all + (size_t)s * 501, amp, 501 * sizeof *amp);
+        /* The phases read at the harmonics' bins are this call's there. */
+        for (int o = 0; o < 6; o++)
+            gd_assert_abs(wrap(kept.phase_rad[s][o] - phase[(size_t)(o + 1) * win.periods] +
+                               2.0 * M_PI * (o + 1) * 17e-4 / T),
+                          0.0, 1e-12);
+    }
+    free(all);
     gd_response_fini(&r);
 
     /* A period that is not a whole number of rows (37.3): the window is

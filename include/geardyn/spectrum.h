@@ -135,9 +135,11 @@ typedef struct {
     double phase_rad[GD_SIGNAL_COUNT][GD_HARMONIC_ORDERS];  /* in (-pi, pi] */
 } gd_harmonics;
 
-/* Needs ws with max_n >= the window's N; amp_scratch and phase_scratch of
- * gd_spectrum_bins(N) doubles each (caller storage, so nothing allocates).
- * Fills caller storage *out; fails as gd_spectrum_steady_window and
+/* Needs ws with max_n >= the window's N; amp_scratch of
+ * gd_spectrum_bins(N) doubles (caller storage, so nothing allocates).
+ * phase_scratch is not written: the phases are read at the harmonics' bins
+ * alone (it may be NULL; it stays for the callers that pass one). Fills
+ * caller storage *out; fails as gd_spectrum_steady_window and
  * gd_spectrum_amplitude do. */
 GD_API gd_status gd_spectrum_harmonics(gd_spectrum *ws, const gd_response *r, double mesh_period_s,
                                        int rows_per_mesh_period, gd_window w, double *amp_scratch,
@@ -152,5 +154,15 @@ GD_API gd_status gd_spectrum_harmonics_at(gd_spectrum *ws,
                                           const gd_spectrum_window *win, gd_window w,
                                           double *amp_scratch, double *phase_scratch,
                                           gd_harmonics *out, gd_error *err);
+
+/* gd_spectrum_harmonics_at keeping every signal's amplitude spectrum:
+ * amp_all[s * gd_spectrum_bins(N) + k] is gd_spectrum_amplitude's bin k of
+ * signal s over the window (GD_SIGNAL_COUNT x bins doubles, caller
+ * storage), for a writer of the spectra (spectrum.csv) that would
+ * otherwise transform every signal again. */
+GD_API gd_status gd_spectrum_harmonics_keep(gd_spectrum *ws,
+                                            const double *const signal[GD_SIGNAL_COUNT],
+                                            const gd_spectrum_window *win, gd_window w,
+                                            double *amp_all, gd_harmonics *out, gd_error *err);
 
 #endif

@@ -393,13 +393,18 @@ static double wrap_phase(double p)
     return p;
 }
 
-gd_status gd_spectrum_harmonics_at(gd_spectrum *ws, const double *const signal[GD_SIGNAL_COUNT],
-                                   const gd_spectrum_window *win, gd_window w,
-                                   double *amp_scratch, double *phase_scratch,
-                                   gd_harmonics *out, gd_error *err)
+/* The table over win from each signal's amplitudes, made into amp +
+ * s * stride (stride 0: the same bins doubles for every signal). The
+ * phase is atan2 of the bin's transform, which ws->out still holds after
+ * the signal's gd_spectrum_amplitude, at the harmonics' bins only: the
+ * same value gd_spectrum_amplitude's phase_rad gives there (the cosine
+ * phase where the amplitude is not 0), without an atan2 for each of the
+ * other bins, which were never read (a twentieth of a case's analysis and
+ * writing, README, Speed). */
+static gd_status harmonics_over(gd_spectrum *ws, const double *const signal[GD_SIGNAL_COUNT],
+                                const gd_spectrum_window *win, gd_window w, double *amp,
+                                size_t stride, gd_harmonics *out, gd_error *err)
 {
-    assert(ws != NULL && signal != NULL && win != NULL && amp_scratch != NULL &&
-           phase_scratch != NULL && out != NULL);
     memset(out, 0, sizeof *out);
     out->window = *win;
     out->window_kind = w;
@@ -409,30 +414,48 @@ gd_status gd_spectrum_harmonics_at(gd_spectrum *ws, const double *const signal[G
      * first: h t_begin / T_m can be hundreds of cycles. */
     double cycles0 = fmod(win->t_begin_s / win->mesh_period_s, 1.0);
     for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
-        gd_status st = gd_spectrum_amplitude(ws, signal[s], win->rows, w, amp_scratch,
-                                             phase_scratch, err);
+        double *a = amp + (size_t)s * stride;
+        gd_status st = gd_spectrum_amplitude(ws, signal[s], win->rows, w, a, NULL, err);
         if (st != GD_OK)
             return st;
         for (int h = 1; h <= GD_HARMONIC_ORDERS; h++) {
             size_t k = (size_t)h * win->periods;
             if (k >= bins)
                 continue;
-            out->amplitude[s][h - 1] = amp_scratch[k];
-            out->phase_rad[s][h - 1] =
-                amp_scratch[k] > 0.0
-                    ? wrap_phase(phase_scratch[k] - 2.0 * M_PI * fmod((double)h * cycles0, 1.0))
-                    : 0.0;
+            out->amplitude[s][h - 1] = a[k];
+            if (a[k] > 0.0) {
+                const double phase = atan2(ws->out[k][1], ws->out[k][0]);
+                out->phase_rad[s][h - 1] =
+                    wrap_phase(phase - 2.0 * M_PI * fmod((double)h * cycles0, 1.0));
+            }
         }
     }
     return GD_OK;
+}
+
+gd_status gd_spectrum_harmonics_at(gd_spectrum *ws, const double *const signal[GD_SIGNAL_COUNT],
+                                   const gd_spectrum_window *win, gd_window w,
+                                   double *amp_scratch, double *phase_scratch,
+                                   gd_harmonics *out, gd_error *err)
+{
+    assert(ws != NULL && signal != NULL && win != NULL && amp_scratch != NULL && out != NULL);
+    (void)phase_scratch;
+    return harmonics_over(ws, signal, win, w, amp_scratch, 0, out, err);
+}
+
+gd_status gd_spectrum_harmonics_keep(gd_spectrum *ws, const double *const signal[GD_SIGNAL_COUNT],
+                                     const gd_spectrum_window *win, gd_window w, double *amp_all,
+                                     gd_harmonics *out, gd_error *err)
+{
+    assert(ws != NULL && signal != NULL && win != NULL && amp_all != NULL && out != NULL);
+    return harmonics_over(ws, signal, win, w, amp_all, gd_spectrum_bins(win->rows), out, err);
 }
 
 gd_status gd_spectrum_harmonics(gd_spectrum *ws, const gd_response *r, double mesh_period_s,
                                 int rows_per_mesh_period, gd_window w, double *amp_scratch,
                                 double *phase_scratch, gd_harmonics *out, gd_error *err)
 {
-    assert(ws != NULL && r != NULL && amp_scratch != NULL && phase_scratch != NULL &&
-           out != NULL);
+    assert(ws != NULL && r != NULL && amp_scratch != NULL && out != NULL);
     memset(out, 0, sizeof *out);
     gd_spectrum_window win;
     gd_status st = gd_spectrum_steady_window(r, mesh_period_s, rows_per_mesh_period, &win, err);

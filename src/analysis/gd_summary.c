@@ -34,6 +34,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdbool.h>
+#include <stdint.h>
 #include <string.h>
 
 /* Neumaier summation: s + c is the sum to about one rounding of the result. */
@@ -231,6 +232,16 @@ void gd_summary_acc_init(gd_summary_acc *acc, const gd_model *m)
     acc->backlash_half_m = m->backlash_half_m;
 }
 
+/* 2^k for |k| < POW2_PLAIN from its bits: normal, and exact. */
+#define POW2_PLAIN 1000
+static inline double pow2i(int k)
+{
+    const uint64_t bits = (uint64_t)(k + 1023) << 52;
+    double d;
+    memcpy(&d, &bits, sizeof d);
+    return d;
+}
+
 /* The running sums of one signal (the fields of gd_summary_acc). */
 typedef struct {
     double *sum_s, *sum_c, *sq_s, *sq_c, *lo, *hi;
@@ -249,7 +260,15 @@ static void track_add(const track *k, bool first, double x)
 
     const double amax = fmax(fabs(*k->lo), fabs(*k->hi));
     int e = *k->sq_exp;
-    if (amax > 0.0 && isfinite(amax)) {
+    /* Why the two shortcuts: frexp and ldexp on every row of every signal
+     * were an eighth of `run`'s instructions (callgrind; README, Speed).
+     * frexp's ea exceeds e exactly when amax >= 2^e (amax lies in
+     * [2^(ea-1), 2^ea)), so below 2^e nothing changes and frexp is not
+     * needed; x 2^-e by a multiplication is ldexp's value, both being the
+     * correctly rounded x 2^-e. Outside |e| < POW2_PLAIN (and for the two
+     * markers, which lie there) the library does both, as before. */
+    const bool plain = e > -POW2_PLAIN && e < POW2_PLAIN;
+    if (amax > 0.0 && isfinite(amax) && !(plain && amax < pow2i(e))) {
         int ea;
         frexp(amax, &ea);
         if (e == EXP_UNSET) {
@@ -265,7 +284,7 @@ static void track_add(const track *k, bool first, double x)
     }
     if (e != EXP_UNSET && e != NAN_SEEN) {
         csum sq = {*k->sq_s, *k->sq_c};
-        const double u = ldexp(x, -e);
+        const double u = e > -POW2_PLAIN && e < POW2_PLAIN ? x * pow2i(-e) : ldexp(x, -e);
         csum_add(&sq, u * u);
         *k->sq_s = sq.s, *k->sq_c = sq.c;
     } else if (isnan(x)) {

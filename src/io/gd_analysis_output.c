@@ -81,6 +81,14 @@ gd_status gd_analysis_compute_rows(const gd_model *m, const gd_analysis_plan *pl
                                    const gd_analysis_rows *rows, gd_window w, gd_spectrum *ws,
                                    gd_analysis *out, gd_error *err)
 {
+    return gd_analysis_compute_rows_keep(m, plan, rows, w, ws, NULL, out, err);
+}
+
+gd_status gd_analysis_compute_rows_keep(const gd_model *m, const gd_analysis_plan *plan,
+                                        const gd_analysis_rows *rows, gd_window w,
+                                        gd_spectrum *ws, double *amp_all, gd_analysis *out,
+                                        gd_error *err)
+{
     assert(m != NULL && plan != NULL && rows != NULL && ws != NULL && out != NULL);
     assert(rows->row0 <= plan->keep_begin);
     memset(out, 0, sizeof *out);
@@ -88,14 +96,17 @@ gd_status gd_analysis_compute_rows(const gd_model *m, const gd_analysis_plan *pl
     const gd_spectrum_window *win = &plan->spectrum;
     size_t bins = gd_spectrum_bins(win->rows);
     size_t pscratch = GD_PERIODICITY_SIGNALS * plan->periodicity.samples;
-    double *scratch = malloc((2 * bins + pscratch + 1) * sizeof *scratch);
+    double *scratch = malloc((bins + pscratch + 1) * sizeof *scratch);
     if (scratch == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "analysis: out of memory for %zu bins", bins);
     const double *sig[GD_SIGNAL_COUNT];
     for (int s = 0; s < GD_SIGNAL_COUNT; s++)
         sig[s] = rows->signal[s] + (win->begin - rows->row0);
-    gd_status st = gd_spectrum_harmonics_at(ws, sig, win, w, scratch, scratch + bins,
-                                            &out->harmonics, err);
+    gd_status st = amp_all != NULL
+                       ? gd_spectrum_harmonics_keep(ws, sig, win, w, amp_all, &out->harmonics,
+                                                    err)
+                       : gd_spectrum_harmonics_at(ws, sig, win, w, scratch, NULL,
+                                                  &out->harmonics, err);
     if (st == GD_OK) {
         const gd_periodicity_plan *pp = &plan->periodicity;
         const gd_signal *which = gd_periodicity_signals();
@@ -105,7 +116,7 @@ gd_status gd_analysis_compute_rows(const gd_model *m, const gd_analysis_plan *pl
         double t_first = (double)pp->first_row * pp->dt_row_s;
         if (rows->t_s != NULL && pp->first_row < pp->rows)
             t_first = rows->t_s[pp->first_row - rows->row0];
-        st = gd_periodicity_classify_rows(pp, x, rows->row0, t_first, scratch + 2 * bins,
+        st = gd_periodicity_classify_rows(pp, x, rows->row0, t_first, scratch + bins,
                                           &out->periodicity, err);
     }
     free(scratch);
@@ -237,49 +248,72 @@ gd_status gd_analysis_write_spectrum_rows_seen(const char *path, const gd_analys
     const gd_spectrum_window win = plan->spectrum;
     gd_status st = GD_OK;
     size_t bins = gd_spectrum_bins(win.rows);
-    /* the amplitudes, then (only for seen) the frequencies and orders as
-     * printed: each computed once, printed and kept */
-    const size_t cols = GD_SIGNAL_COUNT + (seen != NULL ? 2 : 0);
-    double *amp = malloc(cols * bins * sizeof *amp);
+    double *amp = malloc(GD_ANALYSIS_SPECTRUM_COLUMNS * bins * sizeof *amp);
     if (amp == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "spectrum.csv: out of memory for %zu bins", bins);
-    double *freq = seen != NULL ? amp + (size_t)GD_SIGNAL_COUNT * bins : NULL;
-    double *ord = seen != NULL ? freq + bins : NULL;
     for (int s = 0; st == GD_OK && s < GD_SIGNAL_COUNT; s++)
         st = gd_spectrum_amplitude(ws, rows->signal[s] + (win.begin - rows->row0), win.rows, w,
                                    amp + (size_t)s * bins, NULL, err);
-    /* A line is two columns and GD_SIGNAL_COUNT amplitudes of at most
-     * 24 characters and a separator each; the header is shorter. */
-    const size_t line_max = 32 * (GD_SIGNAL_COUNT + 2);
-    gd_atomic_blocks b = {0};
     if (st == GD_OK)
-        st = gd_atomic_blocks_open(&b, path, line_max, err);
+        st = gd_analysis_write_spectrum_amps(path, plan, amp, seen, ctx, err);
+    free(amp);
+    return st;
+}
+
+/* A line of spectrum.csv: the two columns and the amplitudes, each at most
+ * 24 characters and a separator; the header is shorter. */
+#define SPECTRUM_LINE_MAX ((size_t)(GD_FORMAT_DOUBLE17_MAX + 1) * (GD_SIGNAL_COUNT + 2) + \
+                           GD_FORMAT_DOUBLE17_ROOM + 1)
+
+/* One bin's line at line (SPECTRUM_LINE_MAX of room); its length. The
+ * numbers in one gd_format_doubles17_room call, as response.csv's rows,
+ * when all are finite (a spectrum of finite samples is); otherwise each by
+ * format_double. */
+static size_t spectrum_line(char *line, const double *cells)
+{
+    bool finite = true;
+    for (int c = 0; c < GD_SIGNAL_COUNT + 2; c++)
+        finite = finite && isfinite(cells[c]);
+    size_t len = 0;
+    if (finite) {
+        len = gd_format_doubles17_room(cells, GD_SIGNAL_COUNT + 2, line);
+    } else {
+        for (int c = 0; c < GD_SIGNAL_COUNT + 2; c++) {
+            if (c > 0)
+                line[len++] = ',';
+            len += (size_t)format_double(line + len, SPECTRUM_LINE_MAX - len, cells[c]);
+        }
+    }
+    line[len++] = '\n';
+    return len;
+}
+
+gd_status gd_analysis_write_spectrum_amps(const char *path, const gd_analysis_plan *plan,
+                                          double *amp_all, gd_analysis_spectrum_seen_fn seen,
+                                          void *ctx, gd_error *err)
+{
+    assert(path != NULL && plan != NULL && amp_all != NULL);
+    const gd_spectrum_window win = plan->spectrum;
+    const size_t bins = gd_spectrum_bins(win.rows);
+    double *freq = amp_all + (size_t)GD_SIGNAL_COUNT * bins, *ord = freq + bins;
+    gd_atomic_blocks b = {0};
+    gd_status st = gd_atomic_blocks_open(&b, path, SPECTRUM_LINE_MAX, err);
     if (st == GD_OK) {
         char *line = gd_atomic_blocks_end(&b);
-        size_t len = (size_t)snprintf(line, line_max, "frequency_Hz,order");
+        size_t len = (size_t)snprintf(line, SPECTRUM_LINE_MAX, "frequency_Hz,order");
         for (int s = 0; s < GD_SIGNAL_COUNT; s++)
-            len += (size_t)snprintf(line + len, line_max - len, ",%s",
+            len += (size_t)snprintf(line + len, SPECTRUM_LINE_MAX - len, ",%s",
                                     gd_signal_name((gd_signal)s));
         line[len++] = '\n';
         st = gd_atomic_blocks_add(&b, len, err);
         double df = 1.0 / ((double)win.rows * win.dt_s);
         for (size_t k = 0; st == GD_OK && k < bins; k++) {
-            line = gd_atomic_blocks_end(&b);
-            len = 0;
-            const double fk = (double)k * df;
-            const double order = win.rows_per_period * (double)k / (double)win.rows;
-            if (seen != NULL)
-                freq[k] = fk, ord[k] = order;
-            len += (size_t)format_double(line + len, line_max - len, fk);
-            line[len++] = ',';
-            len += (size_t)format_double(line + len, line_max - len, order);
-            for (int s = 0; s < GD_SIGNAL_COUNT; s++) {
-                line[len++] = ',';
-                len += (size_t)format_double(line + len, line_max - len,
-                                             amp[(size_t)s * bins + k]);
-            }
-            line[len++] = '\n';
-            st = gd_atomic_blocks_add(&b, len, err);
+            double cells[GD_SIGNAL_COUNT + 2];
+            cells[0] = freq[k] = (double)k * df;
+            cells[1] = ord[k] = win.rows_per_period * (double)k / (double)win.rows;
+            for (int s = 0; s < GD_SIGNAL_COUNT; s++)
+                cells[s + 2] = amp_all[(size_t)s * bins + k];
+            st = gd_atomic_blocks_add(&b, spectrum_line(gd_atomic_blocks_end(&b), cells), err);
         }
         if (st == GD_OK)
             st = gd_atomic_blocks_finish(&b, err);
@@ -290,10 +324,9 @@ gd_status gd_analysis_write_spectrum_rows_seen(const char *path, const gd_analys
     if (st == GD_OK && seen != NULL) {
         const double *a[GD_SIGNAL_COUNT];
         for (int s = 0; s < GD_SIGNAL_COUNT; s++)
-            a[s] = amp + (size_t)s * bins;
+            a[s] = amp_all + (size_t)s * bins;
         seen(ctx, bins, freq, ord, a);
     }
-    free(amp);
     return st;
 }
 

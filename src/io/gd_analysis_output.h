@@ -104,6 +104,21 @@ gd_status gd_analysis_compute_rows(const gd_model *m, const gd_analysis_plan *pl
                                    const gd_analysis_rows *rows, gd_window w, gd_spectrum *ws,
                                    gd_analysis *out, gd_error *err);
 
+/* spectrum.csv's columns of doubles: the frequency, the order and every
+ * signal's amplitude. */
+#define GD_ANALYSIS_SPECTRUM_COLUMNS ((size_t)GD_SIGNAL_COUNT + 2)
+
+/* The same, keeping every signal's amplitude spectrum over the window in
+ * amp_all (GD_ANALYSIS_SPECTRUM_COLUMNS x gd_spectrum_bins(N) doubles;
+ * signal s's bin k at s * bins + k, the last two rows of bins room for
+ * gd_analysis_write_spectrum_amps), so that spectrum.csv is written
+ * without transforming the signals again; amp_all NULL is
+ * gd_analysis_compute_rows. */
+gd_status gd_analysis_compute_rows_keep(const gd_model *m, const gd_analysis_plan *plan,
+                                        const gd_analysis_rows *rows, gd_window w,
+                                        gd_spectrum *ws, double *amp_all, gd_analysis *out,
+                                        gd_error *err);
+
 /* spectrum.csv from those rows, written atomically to path. */
 gd_status gd_analysis_write_spectrum_rows(const char *path, const gd_analysis_plan *plan,
                                           const gd_analysis_rows *rows, gd_window w,
@@ -121,6 +136,14 @@ gd_status gd_analysis_write_spectrum_rows_seen(const char *path, const gd_analys
                                                const gd_analysis_rows *rows, gd_window w,
                                                gd_spectrum *ws, gd_analysis_spectrum_seen_fn seen,
                                                void *ctx, gd_error *err);
+
+/* spectrum.csv from the amplitudes gd_analysis_compute_rows_keep kept in
+ * amp_all (which this fills with the frequencies and orders it prints),
+ * then seen as above. The same bytes as gd_analysis_write_spectrum_rows_seen
+ * over the same window. */
+gd_status gd_analysis_write_spectrum_amps(const char *path, const gd_analysis_plan *plan,
+                                          double *amp_all, gd_analysis_spectrum_seen_fn seen,
+                                          void *ctx, gd_error *err);
 
 /* modes.json of m into case_dir (which must exist). */
 gd_status gd_analysis_write_modes_case(const char *case_dir, const gd_model *m, gd_error *err);

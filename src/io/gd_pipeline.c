@@ -199,7 +199,7 @@ gd_status gd_pipeline_case_begin_observed(const gd_model *m, const char *out_dir
                                          "analysis: out of memory for %zu rows", k->keep_rows),
                         err);
     timing->kept_rows = k->keep_rows;
-    timing->held_bytes = kept_bytes + (size_t)(1u << 20);   /* + the CSV buffer */
+    timing->held_bytes = kept_bytes + GD_ATOMIC_BLOCK + GD_ATOMIC_LINE_MAX; /* + the CSV buffer */
 
     /* solver.write_response = false: no response.csv (README, Output
      * files); the folder is new, so no earlier one survives beside it. */
@@ -277,12 +277,20 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
         plan.spectrum.t_begin_s = k->kept[plan.spectrum.begin - k->keep_begin];
     if (st == GD_OK)
         st = ensure_workspace(ws, plan.spectrum.rows, err);
+    /* The amplitudes the harmonics are read from are spectrum.csv's: kept
+     * from the analysis, so that the writer transforms nothing again. */
+    const size_t amp_bytes =
+        GD_ANALYSIS_SPECTRUM_COLUMNS * gd_spectrum_bins(plan.spectrum.rows) * sizeof(double);
+    double *amp_all = st == GD_OK ? malloc(amp_bytes) : NULL;
+    if (st == GD_OK && amp_all == NULL)
+        st = gd_error_set(err, GD_ERR_NOMEM, "analysis: out of memory for the spectra");
     if (st == GD_OK)
-        st = gd_analysis_compute_rows(m, &plan, &rows, pc->window, *ws, &analysis, err);
+        st = gd_analysis_compute_rows_keep(m, &plan, &rows, pc->window, *ws, amp_all, &analysis,
+                                           err);
     double t1 = gd_clock_seconds();
     timing->analysis_s = t1 - t0;
     if (st == GD_OK)
-        timing->held_bytes += gd_spectrum_max_n(*ws) * 3 * sizeof(double);
+        timing->held_bytes += gd_spectrum_max_n(*ws) * 3 * sizeof(double) + amp_bytes;
 
     if (st == GD_OK)
         st = path_in(path, sizeof path, dir, "summary.json", err);
@@ -293,9 +301,10 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
     if (st == GD_OK)
         st = path_in(path, sizeof path, dir, "spectrum.csv", err);
     if (st == GD_OK)
-        st = gd_analysis_write_spectrum_rows_seen(
-            path, &plan, &rows, pc->window, *ws,
-            pc->obs_ctx != NULL ? pc->obs->spectrum : NULL, pc->obs_ctx, err);
+        st = gd_analysis_write_spectrum_amps(path, &plan, amp_all,
+                                             pc->obs_ctx != NULL ? pc->obs->spectrum : NULL,
+                                             pc->obs_ctx, err);
+    free(amp_all);
     if (st == GD_OK)
         st = gd_analysis_write_modes_case(dir, m, err);
     if (st == GD_OK)   /* potential_energy only: mesh_stiffness.csv, transmission_error.csv */

@@ -24,7 +24,7 @@ typedef struct {
     size_t rows;
     unsigned long steps;
     size_t kept_rows;      /* rows held for the analysis (not the whole response) */
-    size_t held_bytes;     /* those rows, the CSV buffer and the spectrum workspace */
+    size_t held_bytes;     /* those rows, the CSV buffer, the spectrum workspace and spectra */
     /* The case's summary (summary.json's figures), when it was written
      * (has_summary): what the study's sensitivity takes as its base
      * case's figures instead of solving the case again. */
