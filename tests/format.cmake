@@ -5,3 +5,6 @@ gd_add_test(test_format)
 add_test(NAME test_format_10M COMMAND test_format 10000000)
 set_tests_properties(test_format_10M PROPERTIES LABELS slow
                      ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT")
+# The JSON numbers' shortest of %.15g..%.17g (gd_format_double_shortest)
+# against snprintf and strtod.
+gd_add_test(test_format_shortest)

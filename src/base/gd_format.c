@@ -485,8 +485,10 @@ static void layout_init(void)
     }
 }
 
-/* Writes sign, R's 17 digits at exponent E in the %.17g layout into buf,
- * which has GD_FORMAT_DOUBLE17_ROOM bytes of room; returns the length.
+/* Writes sign, R's 17 digits at exponent E in the %.<precision>g layout
+ * (precision 15..17; for 15 and 16 the digits past the precision's are
+ * zeros, and fixed notation ends at E = precision - 1) into buf, which has
+ * GD_FORMAT_DOUBLE17_ROOM bytes of room; returns the length.
  * Why this way: every byte is stored by a fixed-size store from registers,
  * some past the text (at most 27 bytes from buf are written), whatever the
  * point's place and the trailing zeros; the length is arithmetic. The only
@@ -496,13 +498,14 @@ static void layout_init(void)
  * and copied it out, and that copy's 16-byte load of bytes just written by
  * narrower stores could not be served from the store buffer (perf put a
  * sixth of the time on that load): nothing stored here is loaded back. */
-static inline size_t place(char *buf, int negative, char c0, const digits16 *gp, int e)
+static inline size_t place_p(char *buf, int negative, char c0, const digits16 *gp, int e,
+                             int precision)
 {
     const digits16 g = *gp;
     char *p = buf;
     *p = '-';
     p += negative;
-    if ((unsigned)e <= 16u) {
+    if ((unsigned)e < (unsigned)precision) {
         p[0] = c0;
         store16_point(p, &g, e);
         p += g.nd > e ? g.nd + 2 : e + 1;         /* no point in an integer */
@@ -534,6 +537,20 @@ static inline char split_digits(uint64_t r, digits16 *g)
     const uint32_t d0 = (uint32_t)q / 100000000u;
     *g = make_digits16((uint32_t)q - d0 * 100000000u, b);
     return (char)('0' + d0);
+}
+
+/* The %.17g layout. */
+static inline size_t place(char *buf, int negative, char c0, const digits16 *gp, int e)
+{
+    return place_p(buf, negative, c0, gp, e, 17);
+}
+
+/* R's text in the %.<precision>g layout (place_p). */
+static inline size_t layout_p(char *buf, int negative, uint64_t r, int e, int precision)
+{
+    digits16 g;
+    const char c0 = split_digits(r, &g);
+    return place_p(buf, negative, c0, &g, e, precision);
 }
 
 static inline size_t layout(char *buf, int negative, uint64_t r, int e)
@@ -680,9 +697,14 @@ static void ensure_tables(void)
  * The tables must exist (ensure_tables). */
 enum { DECIDED, ZERO, UNDECIDED };
 
-static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t *r_out,
-                                                        int *e_out)
+/* As decide, with *side the sign of D - R (D = |x| 10^(16-E), R the
+ * rounded 17 digits): 1 above, -1 below, 0 where this does not know
+ * (D = R exactly, or D within 2^-6 of R on the fast branch). decide is
+ * this with *side unused, which the compiler drops. */
+static inline __attribute__((always_inline)) int decide_side(uint64_t bits, uint64_t *r_out,
+                                                             int *e_out, int *side)
 {
+    *side = 0;
     const uint64_t frac = bits & ((UINT64_C(1) << 52) - 1);
     const int biased = (int)((bits >> 52) & 0x7ff);
     uint64_t mn;                                  /* M in [2^63, 2^64) */
@@ -717,6 +739,10 @@ static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t 
      * than the product, its carries and the tests after it). */
     const uint64_t fs1 = ((uint64_t)(h1 >> 64) + 32u) & 63u;
     if (fs1 - 1u < 61u) {
+        /* D 2^6 lies in [h1 / 2^64, h1 / 2^64 + 1 + 2^-63) and h1 / 2^64 in
+         * [T, T + 1) (T = h1 >> 64 = 64 R + fs1 - 32), so D 2^6 - R 2^6 in
+         * [fs1 - 32, fs1 - 30 + 2^-63). */
+        *side = fs1 >= 33u ? 1 : fs1 <= 29u ? -1 : 0;
         const uint64_t r = ((uint64_t)(h1 >> 64) + 32u) >> 6;
         const int carry = r == TEN17;
         *r_out = carry ? TEN16 : r;
@@ -728,10 +754,16 @@ static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t 
     const uint64_t hh = (uint64_t)(h >> 64), hl = (uint64_t)h;
     uint64_t r = (hh + 32u) >> 6;
     const uint64_t fs = (hh + 32u) & 63u;
+    /* D 2^70 - R 2^70 = fs 2^64 + hl - 2^69 + (what the products left out,
+     * in [0, 2)): this branch runs for fs near 0 or 63, far from 32. */
+    *side = fs >= 33u ? 1 : fs <= 30u ? -1 : 0;
     if (pe->exact) {
         /* theta = 0: D 2^70 = H + L/2^64 exactly; F = 2^69, L = 0 is an
          * exact tie, and R = N + 1 then goes to even. */
-        r &= ~(uint64_t)((fs | hl | (uint64_t)lo) == 0 ? 1u : 0u);
+        const uint64_t tie_down = (fs | hl | (uint64_t)lo) == 0 ? r & 1u : 0u;
+        r -= tie_down;
+        if (tie_down)
+            *side = 1;                            /* D = R + 1/2, R the even one below */
     } else if ((fs | hl) == 0 || ((fs ^ 63u) | ~hl) == 0) {
         *r_out = TEN16;
         *e_out = 0;
@@ -741,6 +773,13 @@ static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t 
     *r_out = carry ? TEN16 : r;
     *e_out = pe->e + carry;
     return DECIDED;
+}
+
+static inline __attribute__((always_inline)) int decide(uint64_t bits, uint64_t *r_out,
+                                                        int *e_out)
+{
+    int side;
+    return decide_side(bits, r_out, e_out, &side);
 }
 
 /* The fast path into buf of GD_FORMAT_DOUBLE17_ROOM bytes; 0 when undecided. */
@@ -764,13 +803,11 @@ static inline size_t fast_room(double x, char *buf)
 
 
 
-/* snprintf decides; it writes the locale's decimal point, the contract '.'.
- * buf has GD_FORMAT_DOUBLE17_MAX + 1 bytes of room at least. */
-static size_t by_snprintf(double x, char *buf)
+/* snprintf's text tmp (NUL-terminated) with the locale's decimal point
+ * made '.', into out of GD_FORMAT_DOUBLE17_MAX + 1 bytes at least; its
+ * length. */
+static size_t point_to_dot(char *tmp, char *out)
 {
-    char tmp[64];
-    int n = snprintf(tmp, sizeof tmp, "%.17g", x);
-    assert(n > 0 && (size_t)n < sizeof tmp);
     const struct lconv *lc = localeconv();
     const char *point = lc != NULL && lc->decimal_point != NULL ? lc->decimal_point : ".";
     char *at = strcmp(point, ".") != 0 && point[0] != '\0' ? strstr(tmp, point) : NULL;
@@ -781,8 +818,18 @@ static size_t by_snprintf(double x, char *buf)
     }
     const size_t len = strlen(tmp);
     assert(len <= GD_FORMAT_DOUBLE17_MAX);
-    memcpy(buf, tmp, len + 1);             /* the fallback writes only len + 1 bytes */
+    memcpy(out, tmp, len + 1);             /* the fallback writes only len + 1 bytes */
     return len;
+}
+
+/* snprintf decides; it writes the locale's decimal point, the contract '.'.
+ * buf has GD_FORMAT_DOUBLE17_MAX + 1 bytes of room at least. */
+static size_t by_snprintf(double x, char *buf)
+{
+    char tmp[64];
+    int n = snprintf(tmp, sizeof tmp, "%.17g", x);
+    assert(n > 0 && (size_t)n < sizeof tmp);
+    return point_to_dot(tmp, buf);
 }
 
 size_t gd_format_double17_fallback(double x, char *buf)
@@ -872,4 +919,141 @@ size_t gd_format_doubles17_room(const double *x, size_t n, char *buf)
     }
     *--p = '\0';
     return (size_t)(p - buf);
+}
+
+/* ------------------------------------- the shortest of %.15g .. %.17g */
+
+/* 10^0 .. 10^22: every one an exact double (5^22 < 2^53). */
+static const double exact_pow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                       1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                       1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+/* Whether q 10^j (q < 2^53, |j| <= 22) reads back as the positive double
+ * with bits `want`. Clinger's fast path (W. D. Clinger, "How to read
+ * floating point numbers accurately", PLDI 1990): q and 10^|j| are exact
+ * doubles, so the one correctly rounded product or quotient is the double
+ * nearest q 10^j, which is what strtod returns. */
+static inline bool reads_back(uint64_t q, int j, uint64_t want)
+{
+    const double v = j >= 0 ? (double)q * exact_pow10[j] : (double)q / exact_pow10[-j];
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    return bits == want;
+}
+
+/* The same for an even q below 2^54 (q / 2 is exact), as (q / 2)(2 10^j)
+ * or (q / 2) / (10^|j| / 2): 2 10^j = 5^j 2^(j+1) and 10^|j| / 2 are
+ * exact doubles for |j| <= 22 (5^22 < 2^53). */
+static inline bool reads_back_even(uint64_t q, int j, uint64_t want)
+{
+    const double h = (double)(q / 2u);
+    const double v = j >= 0 ? h * (2.0 * exact_pow10[j]) : h / (0.5 * exact_pow10[-j]);
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    return bits == want;
+}
+
+#define TWO53 (UINT64_C(1) << 53)
+
+/* The fast path of gd_format_double_shortest: its text and length, or 0
+ * where it cannot decide (then the caller asks snprintf and strtod).
+ * R (17 digits) and E are %.17g's, exact (decide). Then:
+ * - %.15g reads back iff one of the 15-digit decimals next to R / 100
+ *   does: their spacing, 10^(E-14), is more than four times the width of
+ *   the interval of reals that round to x (ulp(x) < 2.3e-16 x), so at most
+ *   one decimal of 15 digits lies in it, and the nearest to x, %.15g's,
+ *   does when any does. Which are next: round(D / 100) (D = |x| 10^(16-E),
+ *   within 1/2 of R) is round(R / 100) unless R ends in 50, and then it is
+ *   R / 100 or the one above; both are tried (one at most reads back).
+ * - %.16g: the spacing 10^(E-15) may be narrower than the interval, so
+ *   two decimals may read back and %.16g's must be found: round(D / 10) is
+ *   round(R / 10) unless R ends in 5, where D's side of R (decide_side)
+ *   decides. An odd decimal of 2^53 or more is not a double, so not one
+ *   for Clinger's path either: snprintf's.
+ * - %.17g: always reads back (17 digits separate the doubles).
+ * The exponent must keep Clinger's |j| <= 22, otherwise 0. */
+static size_t shortest_fast(double x, char *buf, int *tried16)
+{
+    uint64_t bits, r;
+    int e, side;
+    memcpy(&bits, &x, sizeof bits);
+    const int negative = (int)(bits >> 63);
+    const uint64_t want = bits & ~(UINT64_C(1) << 63);
+    *tried16 = 0;
+    const int st = decide_side(bits, &r, &e, &side);
+    if (st == ZERO) {
+        char *p = buf;
+        *p = '-';
+        p += negative;
+        memcpy(p, "0", 2);
+        return (size_t)(p + 1 - buf);
+    }
+    if (st != DECIDED)
+        return 0;
+    /* 15 digits: the candidates next to R / 100, q 10^(E15 - 14) each. */
+    const uint64_t q15 = r / 100u, rem15 = r - q15 * 100u;
+    const uint64_t cand[2] = {rem15 == 50u ? q15 : q15 + (rem15 > 50u), q15 + 1u};
+    for (int i = 0; i < (rem15 == 50u ? 2 : 1); i++) {
+        uint64_t c = cand[i];
+        int e15 = e;
+        if (c == UINT64_C(1000000000000000)) {   /* R of 99999999999999950 and up */
+            c /= 10u;
+            e15++;
+        }
+        if (e15 - 14 < -22 || e15 - 14 > 22)
+            return 0;
+        if (reads_back(c, e15 - 14, want))
+            return layout_p(buf, negative, c * 100u, e15, 15);
+    }
+    /* 16 digits: round(D / 10), which is round(R / 10) unless R ends in 5;
+     * then D's side of R decides (a tie, D = R, or a side decide_side does
+     * not know, is snprintf's). */
+    *tried16 = 1;
+    const uint64_t q16 = r / 10u, rem16 = r - q16 * 10u;
+    if (rem16 == 5u && side == 0)
+        return 0;
+    uint64_t c16 = q16 + (rem16 == 5u ? side > 0 : rem16 > 5u);
+    int e16 = e;
+    if (c16 == TEN16) {                            /* R of 99999999999999995 and up */
+        c16 /= 10u;
+        e16++;
+    }
+    if (e16 - 15 < -22 || e16 - 15 > 22 || (c16 >= TWO53 && (c16 & 1u)))
+        return 0;
+    if (c16 < TWO53 ? reads_back(c16, e16 - 15, want) : reads_back_even(c16, e16 - 15, want))
+        return layout_p(buf, negative, c16 * 10u, e16, 16);
+    return layout(buf, negative, r, e);            /* %.17g, which always reads back */
+}
+
+size_t gd_format_double_shortest_fast(double x, char *buf)
+{
+    assert(isfinite(x) && buf != NULL);
+    ensure_tables();
+    char out[GD_FORMAT_DOUBLE17_ROOM];
+    int tried16;
+    const size_t len = shortest_fast(x, out, &tried16);
+    if (len > 0)
+        memcpy(buf, out, len + 1);
+    return len;
+}
+
+size_t gd_format_double_shortest(double x, char *buf)
+{
+    assert(isfinite(x) && buf != NULL);
+    ensure_tables();
+    char out[GD_FORMAT_DOUBLE17_ROOM];
+    int tried16;
+    size_t len = shortest_fast(x, out, &tried16);
+    /* Otherwise snprintf and strtod decide (in the locale's notation, which
+     * reads back its own), from the first precision not yet ruled out. */
+    for (int digits = tried16 ? 16 : 15; len == 0 && digits <= 17; digits++) {
+        char tmp[64];
+        const int n = snprintf(tmp, sizeof tmp, "%.*g", digits, x);
+        assert(n > 0 && (size_t)n < sizeof tmp);
+        const double back = strtod(tmp, NULL);
+        if (digits == 17 || memcmp(&back, &x, sizeof x) == 0)
+            len = point_to_dot(tmp, out);
+    }
+    memcpy(buf, out, len + 1);
+    return len;
 }

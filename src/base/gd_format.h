@@ -43,6 +43,19 @@ size_t gd_format_double17_room(double x, char *buf);
 #define GD_FORMAT_DOUBLES17_ROOM(n) ((size_t)(n) * (GD_FORMAT_DOUBLE17_MAX + 1) + GD_FORMAT_DOUBLE17_ROOM)
 size_t gd_format_doubles17_room(const double *x, size_t n, char *buf);
 
+/* The shortest of %.15g, %.16g and %.17g of finite x that reads back
+ * (strtod) as x's bits, '.' for the point: the JSON files' numbers
+ * (gd_json.h). buf as gd_format_double17's. Most numbers take no snprintf
+ * or strtod: %.17g's digits are exact (as above), and whether a 15- or
+ * 16-digit rounding of them reads back is one multiplication or division
+ * (Clinger's fast path); gd_format.c says why that is exact and when
+ * snprintf and strtod still decide. Thread-safe. */
+size_t gd_format_double_shortest(double x, char *buf);
+
+/* Its fast path alone: the same text, or 0 where snprintf and strtod would
+ * decide. For test_format_shortest, which counts how often. */
+size_t gd_format_double_shortest_fast(double x, char *buf);
+
 /* The fast path alone: as gd_format_double17, but returns 0 and leaves buf
  * unspecified where the 128-bit product cannot decide the rounding (ties,
  * and values within the error bound of a rounding boundary); those are the

@@ -3,8 +3,10 @@
  *
  * The numbers are printed by turning every number node into a raw node
  * holding our text just before cJSON_Print, which copies raw nodes
- * verbatim; the rest of the layout is cJSON's. glibc's printf is correctly
- * rounded, so the text is deterministic.
+ * verbatim; the rest of the layout is cJSON's. The text is
+ * gd_format_double_shortest's, the first of %.15g, %.16g and %.17g that
+ * reads back, exactly as glibc's correctly rounded printf and strtod
+ * decide it, so it is deterministic.
  *
  * Why not a library's printer: cJSON (the project's JSON library, reader
  * and writer) lays the tree out; only its print_number is bypassed. In
@@ -19,42 +21,25 @@
 #include <assert.h>
 #include <errno.h>
 #include <cjson/cJSON.h>
-#include <locale.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "gd_format.h"
+
 #define KEY_PATH_MAX 512       /* "a.b[3].c" of a node, for messages */
-
-/* The printf decimal point of the current locale; the files always use '.'. */
-static char locale_point(void)
-{
-    const struct lconv *lc = localeconv();
-    return (lc != NULL && lc->decimal_point != NULL && lc->decimal_point[0] != '\0')
-               ? lc->decimal_point[0]
-               : '.';
-}
-
-static void fix_point(char *s, char point)
-{
-    if (point == '.')
-        return;
-    for (; *s != '\0'; s++)
-        if (*s == point)
-            *s = '.';
-}
 
 void gd_json_format_number(char out[GD_JSON_NUMBER_MAX], double v)
 {
-    char point = locale_point();
-    for (int digits = 15; digits <= 17; digits++) {
-        snprintf(out, GD_JSON_NUMBER_MAX, "%.*g", digits, v);
-        double back = strtod(out, NULL);
-        if (digits == 17 || memcmp(&back, &v, sizeof v) == 0)
-            break;
-    }
-    fix_point(out, point);
+    /* The first of %.15g, %.16g, %.17g that reads back, mostly without
+     * snprintf or strtod (gd_format.h); a snprintf loop took some 9 000
+     * instructions a number, a ninth of `run` (README, Speed). */
+    _Static_assert(GD_JSON_NUMBER_MAX >= GD_FORMAT_DOUBLE17_MAX + 1, "room for the text");
+    if (isfinite(v))
+        gd_format_double_shortest(v, out);
+    else
+        snprintf(out, GD_JSON_NUMBER_MAX, "%.17g", v);   /* inf, nan: as %.15g has them */
 }
 
 bool gd_json_add(cJSON *obj, const char *key, cJSON *item)
