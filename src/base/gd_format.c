@@ -81,12 +81,12 @@
  * The tables. 10^k for k in [K_MIN, K_MAX] (every k = 16 - E, and the
  * powers of ten of every binade), computed once, at first use, with a small
  * schoolbook bignum: 5^k exactly, its top 128 bits for k >= 0, and
- * floor(2^(127+L) / 5^n) by binary long division for k = -n < 0 (L the bit
- * length of 5^n); ten_above of each binade from the entry of 10^(E0+1);
- * the point's masks and the exponents' texts for the layout. About 1 ms
- * once a process (gd_bench prints the figure);
- * generating the table at build time would need a generator program and a
- * custom command in CMake for a cost nobody sees.
+ * floor(2^(127+L) / 5^n) for k = -n < 0 (L the bit length of 5^n) as bits
+ * of floor(2^880 / 5^n), itself divided by 5 from one n to the next;
+ * ten_above of each binade from the entry of 10^(E0+1); the point's masks
+ * and the exponents' texts for the layout. About 0.2 ms once a process
+ * (gd_bench prints the figure); generating the table at build time would
+ * need a generator program and a custom command in CMake for that.
  *
  * Not done here: NaN and Inf (assertions: the callers refuse them first),
  * other precisions, locales (the point is always '.', as the contract says).
@@ -171,8 +171,12 @@ static atomic_int digits_path = GD_FORMAT_PATH_BASE;
 /* ------------------------------------------------------------ the table */
 
 /* A non-negative integer of up to 32 * BIG_LIMBS bits, little-endian limbs.
- * 5^350 has 813 bits and the long division's remainder at most 698. */
+ * 5^350 has 813 bits, 2^QUOT_W 881. */
 #define BIG_LIMBS 28
+/* 2^QUOT_W / 5^n keeps the 128 bits below 2^(QUOT_W - len + 1) that the
+ * entry of 10^-n needs for every n <= -K_MIN: QUOT_W >= 127 + len with len
+ * = 753 bits of 5^324, and 2^QUOT_W fits in the limbs. */
+#define QUOT_W 880
 typedef struct {
     uint32_t w[BIG_LIMBS];
 } big;
@@ -196,48 +200,30 @@ static int big_bitlen(const big *a)
     return 0;
 }
 
-/* The 32 bits of a starting at bit `at` (bits below 0 read as zero). */
+/* The 32 bits of a starting at bit `at` (bits below 0 and above the top
+ * read as zero), from the one or two limbs they lie in. */
 static uint32_t big_bits32(const big *a, int at)
 {
-    uint32_t v = 0;
-    for (int j = 0; j < 32; j++) {
-        int bit = at + j;
-        if (bit >= 0 && bit < 32 * BIG_LIMBS && ((a->w[bit / 32] >> (bit % 32)) & 1u))
-            v |= 1u << j;
-    }
-    return v;
+    if (at <= -32 || at >= 32 * BIG_LIMBS)
+        return 0;
+    if (at < 0)
+        return a->w[0] << -at;
+    const int i = at / 32, sh = at % 32;
+    const uint32_t low = a->w[i] >> sh;
+    if (sh == 0 || i + 1 >= BIG_LIMBS)
+        return low;
+    return low | a->w[i + 1] << (32 - sh);
 }
 
-/* The long division's helpers work on the low `n` limbs, all that the
- * remainder and 5^n occupy (it halves the table's one-time cost). */
-static void big_shl1(big *a, int n)
+/* a = floor(a / 5), limb by limb from the top. */
+static void big_div5(big *a)
 {
-    uint32_t carry = 0;
-    for (int i = 0; i < n; i++) {
-        uint32_t next = a->w[i] >> 31;
-        a->w[i] = (a->w[i] << 1) | carry;
-        carry = next;
+    uint64_t rem = 0;
+    for (int i = BIG_LIMBS - 1; i >= 0; i--) {
+        const uint64_t cur = rem << 32 | a->w[i];
+        a->w[i] = (uint32_t)(cur / 5u);
+        rem = cur % 5u;
     }
-    assert(carry == 0);
-}
-
-static int big_cmp(const big *a, const big *b, int n)
-{
-    for (int i = n - 1; i >= 0; i--)
-        if (a->w[i] != b->w[i])
-            return a->w[i] < b->w[i] ? -1 : 1;
-    return 0;
-}
-
-static void big_sub(big *a, const big *b, int n)
-{
-    uint64_t borrow = 0;
-    for (int i = 0; i < n; i++) {
-        uint64_t v = (uint64_t)a->w[i] - b->w[i] - borrow;
-        a->w[i] = (uint32_t)v;
-        borrow = (v >> 32) & 1u;
-    }
-    assert(borrow == 0);
 }
 
 static void layout_init(void);
@@ -247,6 +233,8 @@ static void ensure_tables(void);
 static void pow10_init(void)
 {
     big five = {{1}};                       /* 5^n, n = 0, 1, ... */
+    big quot = {{0}};                       /* floor(2^QUOT_W / 5^n) */
+    quot.w[QUOT_W / 32] = 1u << (QUOT_W % 32);
     for (int n = 0; n <= (K_MAX > -K_MIN ? K_MAX : -K_MIN); n++) {
         if (n > 0)
             big_mul5(&five);
@@ -259,27 +247,19 @@ static void pow10_init(void)
             e->q = n + len - 128;
         }
         if (n >= 1 && n <= -K_MIN) {
-            /* 10^-n = 2^-n / 5^n = floor(2^(127+len) / 5^n) 2^(-127-len-n):
-             * the quotient's bits above 2^127 are zero (2^(len-1) < 5^n),
-             * so the remainder starts at 2^(len-1) and 128 steps remain. */
-            big r = {{0}};
-            r.w[(len - 1) / 32] = 1u << ((len - 1) % 32);
-            const int limbs = len / 32 + 1;        /* room for 2r < 2^(len+1) */
-            uint64_t hi = 0, lo = 0;
-            for (int i = 127; i >= 0; i--) {
-                big_shl1(&r, limbs);
-                if (big_cmp(&r, &five, limbs) >= 0) {
-                    big_sub(&r, &five, limbs);
-                    if (i >= 64)
-                        hi |= UINT64_C(1) << (i - 64);
-                    else
-                        lo |= UINT64_C(1) << i;
-                }
-            }
-            assert(hi >> 63 == 1);
+            /* 10^-n = 2^-n / 5^n = floor(2^(127+len) / 5^n) 2^(-127-len-n),
+             * the floor being the bits of quot = floor(2^QUOT_W / 5^n) from
+             * QUOT_W - 127 - len up: floors compose exactly (floor(floor(a
+             * / b) / c) = floor(a / (b c)) for positive integers), so quot
+             * is its predecessor divided by 5, and the entry a shift of it.
+             * (A long division of 2^(127+len) by 5^n for each n, bit by
+             * bit, made the table cost about 10^7 instructions.) */
+            big_div5(&quot);
+            const int at = QUOT_W - 127 - len;
             pow10_entry *e = &pow10_table[-n - K_MIN];
-            e->hi = hi;
-            e->lo = lo;
+            e->hi = (uint64_t)big_bits32(&quot, at + 96) << 32 | big_bits32(&quot, at + 64);
+            e->lo = (uint64_t)big_bits32(&quot, at + 32) << 32 | big_bits32(&quot, at);
+            assert(e->hi >> 63 == 1);
             e->q = -127 - len - n;
         }
     }
