@@ -38,6 +38,25 @@
 #include <string.h>
 
 /* Neumaier summation: s + c is the sum to about one rounding of the result. */
+/* fmin and fmax as glibc's x86-64 ones give them (minsd / maxsd after a
+ * NaN test: the second argument when equal, so fmin(-0, +0) = +0, and the
+ * other argument when one is NaN), inline. Why: GCC calls them (their NaN
+ * rule is not minsd's), and the calls on every row of every signal were
+ * a fiftieth of `run` (callgrind; README, Speed). The same bits as the
+ * library for every pair of finite, infinite, signed-zero or NaN
+ * arguments, a NaN result being a NaN (checked on all pairs of 0, -0,
+ * +-1, +-inf, +-NaN, a subnormal and 5 by a throwaway program, not in the
+ * suite; test_stream compares the two summaries that use them). */
+static inline double min_of(double a, double b)
+{
+    return isnan(b) ? a : (a < b ? a : b);
+}
+
+static inline double max_of(double a, double b)
+{
+    return isnan(b) ? a : (a > b ? a : b);
+}
+
 typedef struct {
     double s, c;
 } csum;
@@ -61,12 +80,12 @@ static void stats_of(const double *x, size_t n, gd_stats *out)
     double lo = x[0], hi = x[0];
     csum sum = {0.0, 0.0};
     for (size_t i = 0; i < n; i++) {
-        lo = fmin(lo, x[i]);
-        hi = fmax(hi, x[i]);
+        lo = min_of(lo, x[i]);
+        hi = max_of(hi, x[i]);
         csum_add(&sum, x[i]);
     }
     double dn = (double)n;
-    double amax = fmax(fabs(lo), fabs(hi));
+    double amax = max_of(fabs(lo), fabs(hi));
     double rms = 0.0;
     if (amax > 0.0 && isfinite(amax)) {
         int e;
@@ -252,13 +271,13 @@ static void track_add(const track *k, bool first, double x)
 {
     if (first)
         *k->lo = *k->hi = x;
-    *k->lo = fmin(*k->lo, x);
-    *k->hi = fmax(*k->hi, x);
+    *k->lo = min_of(*k->lo, x);
+    *k->hi = max_of(*k->hi, x);
     csum sum = {*k->sum_s, *k->sum_c};
     csum_add(&sum, x);
     *k->sum_s = sum.s, *k->sum_c = sum.c;
 
-    const double amax = fmax(fabs(*k->lo), fabs(*k->hi));
+    const double amax = max_of(fabs(*k->lo), fabs(*k->hi));
     int e = *k->sq_exp;
     /* Why the two shortcuts: frexp and ldexp on every row of every signal
      * were an eighth of `run`'s instructions (callgrind; README, Speed).
@@ -301,7 +320,7 @@ static void track_finish(double sum_s, double sum_c, double sq_s, double sq_c, i
         return;
     }
     const double dn = (double)n;
-    const double amax = fmax(fabs(lo), fabs(hi));
+    const double amax = max_of(fabs(lo), fabs(hi));
     double rms = 0.0;
     if (amax > 0.0 && isfinite(amax))
         rms = ldexp(sqrt((sq_s + sq_c) / dn), sq_exp);
