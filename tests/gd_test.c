@@ -178,3 +178,18 @@ void gd_test_replace(char **text, const char *from, const char *to)
     free(*text);
     *text = r;
 }
+
+uint64_t gd_test_rng_next(uint64_t *state)
+{
+    uint64_t x = *state;
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    *state = x;
+    return x * UINT64_C(0x2545F4914F6CDD1D);
+}
+
+double gd_test_rng_unit(uint64_t *state)
+{
+    return (double)(gd_test_rng_next(state) >> 11) * 0x1p-53;
+}

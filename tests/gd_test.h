@@ -79,4 +79,10 @@ void gd_test_write_edited_case(const char *base, const char *dir, const char *na
  * (reallocates *text); fails the test (cmocka) when `from` is not there. */
 void gd_test_replace(char **text, const char *from, const char *to);
 
+/* xorshift64* (Vigna): enough for test inputs, and the same on every run
+ * from the same *state (not 0). The next 64 bits, and a double in [0, 1)
+ * from their top 53. */
+uint64_t gd_test_rng_next(uint64_t *state);
+double gd_test_rng_unit(uint64_t *state);
+
 #endif

@@ -228,19 +228,14 @@ static void test_paper_case(void **state)
     snprintf(kept_path, sizeof kept_path, "%s/spectrum_kept.csv", dir);
     assert_int_equal(gd_analysis_write_spectrum_amps(kept_path, &aplan, all, NULL, NULL, &err),
                      GD_OK);
-    size_t len_a = 0, len_b = 0;
-    char *a = gd_test_read_file(path, &len_a), *b = gd_test_read_file(kept_path, &len_b);
-    assert_non_null(a);
-    assert_non_null(b);
-    assert_int_equal(len_a, len_b);
-    assert_memory_equal(a, b, len_a);
-    free(b);
+    gd_test_assert_same_file(path, kept_path);
     /* A bin that is not finite (a transform that overflowed) is printed as
      * %.17g prints it, its line's other numbers as before. */
     all[(size_t)GD_SIG_K * bins + 1] = INFINITY;
     assert_int_equal(gd_analysis_write_spectrum_amps(kept_path, &aplan, all, NULL, NULL, &err),
                      GD_OK);
-    b = gd_test_read_file(kept_path, &len_b);
+    char *a = gd_test_read_file(path, NULL), *b = gd_test_read_file(kept_path, NULL);
+    assert_non_null(a);
     assert_non_null(b);
     const char *l1a = strchr(strchr(a, '\n') + 1, '\n') + 1;  /* bin 1 */
     const char *l1b = strchr(strchr(b, '\n') + 1, '\n') + 1;

@@ -38,18 +38,14 @@ typedef struct {
 
 static uint64_t rng_state = UINT64_C(0x2545F4914F6CDD1D);
 
-/* xorshift64*, the same on every run. */
 static uint64_t rng_next(void)
 {
-    rng_state ^= rng_state >> 12;
-    rng_state ^= rng_state << 25;
-    rng_state ^= rng_state >> 27;
-    return rng_state * UINT64_C(0x2545F4914F6CDD1D);
+    return gd_test_rng_next(&rng_state);
 }
 
 static double rng_unit(void)
 {
-    return (double)(rng_next() >> 11) * 0x1p-53;
+    return gd_test_rng_unit(&rng_state);
 }
 
 /* The definition: the first precision of 15, 16, 17 that reads back. */

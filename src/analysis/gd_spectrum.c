@@ -399,8 +399,8 @@ static double wrap_phase(double p)
  * the signal's gd_spectrum_amplitude, at the harmonics' bins only: the
  * same value gd_spectrum_amplitude's phase_rad gives there (the cosine
  * phase where the amplitude is not 0), without an atan2 for each of the
- * other bins, which were never read (a twentieth of a case's analysis and
- * writing, README, Speed). */
+ * other bins, which were never read (their atan2 was 3 % of `run`'s
+ * instructions; README, Speed). */
 static gd_status harmonics_over(gd_spectrum *ws, const double *const signal[GD_SIGNAL_COUNT],
                                 const gd_spectrum_window *win, gd_window w, double *amp,
                                 size_t stride, gd_harmonics *out, gd_error *err)

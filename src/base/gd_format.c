@@ -679,8 +679,8 @@ enum { DECIDED, ZERO, UNDECIDED };
 
 /* As decide, with *side the sign of D - R (D = |x| 10^(16-E), R the
  * rounded 17 digits): 1 above, -1 below, 0 where this does not know
- * (D = R exactly, or D within 2^-6 of R on the fast branch). decide is
- * this with *side unused, which the compiler drops. */
+ * (D within 1/32 of R, D = R included). decide is this with *side unused,
+ * which the compiler drops. */
 static inline __attribute__((always_inline)) int decide_side(uint64_t bits, uint64_t *r_out,
                                                              int *e_out, int *side)
 {
