@@ -4,10 +4,20 @@
  * of the thread's own share (begin: the case folder, params.json, the
  * open response.csv) and, when the share is empty, asks
  * gd_pipeline_steal_from; a case is finished (analysis, files, commit) in
- * the feed's done, on the thread that solved it. So a thread holds at most
- * its lanes' cases in flight, and each case's files are those of
+ * the feed's done, on the thread that solved it, or handed to a thread
+ * that has run out of cases (below). So a thread holds at most its lanes'
+ * cases in flight, and each case's files are those of
  * gd_pipeline_run_case_ex: the lanes give the scalar path's bits in any
- * lane of any thread.
+ * lane of any thread, and a case's finish does not depend on the thread.
+ *
+ * The hand-off. At the end of a run one thread's lanes empty while
+ * another's still hold cases, which cannot move; each of those then
+ * finishes on its owner one after the other (about 8 ms a case of the
+ * paper's pair for 1 s), while the first thread waits: perf sched showed
+ * the main thread idle for 41 ms at the end of a 250 ms `run --jobs 2`.
+ * So a thread whose batch is over helps: it waits for finishes, and a
+ * lane's done hands its case's finish over when a helper is waiting and
+ * not yet given one, and finishes it itself otherwise.
  */
 #include "gd_pipeline_shared.h"
 
@@ -85,7 +95,22 @@ typedef struct {
     atomic_size_t untaken;      /* read without the lock: nothing to take */
     bool *finished;
     size_t next_done;
+    /* The hand-off, under the lock: finishes waiting for a helper (a ring
+     * of jobs * lanes, more than can be in flight), the helpers waiting,
+     * the threads still in their batches. */
+    pthread_cond_t wake;
+    struct handoff *ring;
+    size_t ring_cap, ring_head, pending;
+    int idle, solvers;
 } shared_list;
+
+/* A case's finish handed to a helper: what feed_done would pass. */
+struct handoff {
+    size_t i;
+    gd_pipeline_case *pc;
+    gd_status status;
+    gd_solve_stats stats;
+};
 
 /* One thread's feed: its lanes' cases in flight (which lanes hold one:
  * its share's busy[], written by this thread alone, under the lock). */
@@ -196,6 +221,19 @@ static void feed_done(gd_batch_case *c, void *ctx)
     const double t0 = gd_clock_seconds();
     if (c->status != GD_OK)
         *s->err[i] = c->err;
+    pthread_mutex_lock(&s->lock);
+    if (s->idle > (int)s->pending) {
+        /* A helper is free: the finish is its, the lane refills now. */
+        assert(s->pending < s->ring_cap);
+        s->ring[(s->ring_head + s->pending++) % s->ring_cap] =
+            (struct handoff){i, f->pc[lane], c->status, c->stats};
+        pthread_cond_signal(&s->wake);
+        own->busy[lane] = false;
+        own->solve_s = t0 - own->began_s[lane];
+        pthread_mutex_unlock(&s->lock);
+        return;
+    }
+    pthread_mutex_unlock(&s->lock);
     s->st[i] = gd_pipeline_case_finish(f->pc[lane], c->status, &c->stats, &s->ws[f->worker],
                                        s->err[i]);
     const double t1 = gd_clock_seconds();
@@ -204,6 +242,35 @@ static void feed_done(gd_batch_case *c, void *ctx)
     own->solve_s = t0 - own->began_s[lane];
     own->finish_s = t1 - t0;
     mark_finished(s, i);
+    pthread_mutex_unlock(&s->lock);
+}
+
+/* After this thread's batch: the finishes handed over, until no thread
+ * is in its batch and none is left. A thread counts as in its batch from
+ * its start (a thread not started yet finishes its own cases). */
+static void help(shared_list *s, int worker)
+{
+    pthread_mutex_lock(&s->lock);
+    if (--s->solvers == 0)
+        pthread_cond_broadcast(&s->wake);
+    for (;;) {
+        if (s->pending > 0) {
+            const struct handoff h = s->ring[s->ring_head];
+            s->ring_head = (s->ring_head + 1) % s->ring_cap;
+            s->pending--;
+            pthread_mutex_unlock(&s->lock);
+            s->st[h.i] = gd_pipeline_case_finish(h.pc, h.status, &h.stats, &s->ws[worker],
+                                                 s->err[h.i]);
+            pthread_mutex_lock(&s->lock);
+            mark_finished(s, h.i);
+            continue;
+        }
+        if (s->solvers == 0)
+            break;
+        s->idle++;
+        pthread_cond_wait(&s->wake, &s->lock);
+        s->idle--;
+    }
     pthread_mutex_unlock(&s->lock);
 }
 
@@ -217,10 +284,13 @@ static void run_share(size_t share, int worker, void *ctx)
     const gd_batch_feed feed = {feed_next, feed_done, &f};
     gd_error berr;
     gd_error_init(&berr);
-    if (gd_solve_batch_fed(&feed, s->lanes, &berr) == GD_OK)
-        return;
-    for (size_t i; (i = take(&f)) != SIZE_MAX;)
-        run_alone(&f, i);
+    pthread_mutex_lock(&s->lock);
+    s->solvers++;
+    pthread_mutex_unlock(&s->lock);
+    if (gd_solve_batch_fed(&feed, s->lanes, &berr) != GD_OK)
+        for (size_t i; (i = take(&f)) != SIZE_MAX;)
+            run_alone(&f, i);
+    help(s, worker);
 }
 
 gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jobs, int lanes,
@@ -239,9 +309,12 @@ gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jo
                      .st = st, .err = err, .done = done, .ctx = ctx};
     s.shares = calloc((size_t)jobs, sizeof *s.shares);
     s.finished = calloc(n ? n : 1, sizeof *s.finished);
-    if (s.shares == NULL || s.finished == NULL) {
+    s.ring_cap = (size_t)jobs * GD_PIPELINE_SHARED_LANES;
+    s.ring = calloc(s.ring_cap, sizeof *s.ring);
+    if (s.shares == NULL || s.finished == NULL || s.ring == NULL) {
         free(s.shares);
         free(s.finished);
+        free(s.ring);
         return gd_error_set(e, GD_ERR_NOMEM, "%zu cases on %d threads: out of memory", n, jobs);
     }
     /* Even shares in case order: share w is cases w n / jobs .. */
@@ -251,13 +324,17 @@ gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jo
     }
     atomic_init(&s.untaken, n);
     pthread_mutex_init(&s.lock, NULL);
+    pthread_cond_init(&s.wake, NULL);
     const gd_parallel_loop loop = {NULL, run_share, NULL, &s};
     gd_status rc = gd_parallel_run((size_t)jobs, jobs, &loop, e);
     if (rc != GD_OK) /* its bookkeeping only: every share on this thread */
         for (int w = 0; w < jobs; w++)
             run_share((size_t)w, 0, &s);
+    assert(s.pending == 0 && s.solvers == 0);
+    pthread_cond_destroy(&s.wake);
     pthread_mutex_destroy(&s.lock);
     free(s.shares);
     free(s.finished);
+    free(s.ring);
     return GD_OK;
 }
