@@ -37,7 +37,6 @@
 #include <stdint.h>
 #include <string.h>
 
-/* Neumaier summation: s + c is the sum to about one rounding of the result. */
 /* fmin and fmax as glibc's x86-64 ones give them (minsd / maxsd after a
  * NaN test: the second argument when equal, so fmin(-0, +0) = +0, and the
  * other argument when one is NaN), inline. Why: GCC calls them (their NaN
@@ -57,6 +56,7 @@ static inline double max_of(double a, double b)
     return isnan(b) ? a : (a > b ? a : b);
 }
 
+/* Neumaier summation: s + c is the sum to about one rounding of the result. */
 typedef struct {
     double s, c;
 } csum;
@@ -251,8 +251,14 @@ void gd_summary_acc_init(gd_summary_acc *acc, const gd_model *m)
     acc->backlash_half_m = m->backlash_half_m;
 }
 
-/* 2^k for |k| < POW2_PLAIN from its bits: normal, and exact. */
+/* 2^k for |k| < POW2_PLAIN from its bits (pow2_plain(k)): normal, and
+ * exact. */
 #define POW2_PLAIN 1000
+static inline bool pow2_plain(int k)
+{
+    return k > -POW2_PLAIN && k < POW2_PLAIN;
+}
+
 static inline double pow2i(int k)
 {
     const uint64_t bits = (uint64_t)(k + 1023) << 52;
@@ -286,8 +292,7 @@ static void track_add(const track *k, bool first, double x)
      * needed; x 2^-e by a multiplication is ldexp's value, both being the
      * correctly rounded x 2^-e. Outside |e| < POW2_PLAIN (and for the two
      * markers, which lie there) the library does both, as before. */
-    const bool plain = e > -POW2_PLAIN && e < POW2_PLAIN;
-    if (amax > 0.0 && isfinite(amax) && !(plain && amax < pow2i(e))) {
+    if (amax > 0.0 && isfinite(amax) && !(pow2_plain(e) && amax < pow2i(e))) {
         int ea;
         frexp(amax, &ea);
         if (e == EXP_UNSET) {
@@ -303,7 +308,7 @@ static void track_add(const track *k, bool first, double x)
     }
     if (e != EXP_UNSET && e != NAN_SEEN) {
         csum sq = {*k->sq_s, *k->sq_c};
-        const double u = e > -POW2_PLAIN && e < POW2_PLAIN ? x * pow2i(-e) : ldexp(x, -e);
+        const double u = pow2_plain(e) ? x * pow2i(-e) : ldexp(x, -e);
         csum_add(&sq, u * u);
         *k->sq_s = sq.s, *k->sq_c = sq.c;
     } else if (isnan(x)) {
