@@ -132,7 +132,14 @@ typedef struct {
  * t_n + h/2 (stages 2 and 3), C at t_n + h, each as K, E, ED, TP. The
  * slopes of q at a stage are that stage's velocities, those of u the
  * accelerations; the update is gd_ode.c's y + h/6 (((k1 + 2 k2) + 2 k3)
- * + k4) term by term.
+ * + k4) term by term. Its sums are formed as soon as their terms exist
+ * (sq = u + 2 w_b after stage 1, then + 2 w_c, then + w_d; sa likewise
+ * from the accelerations), the same operations in the same order, so that
+ * a stage's velocities w and accelerations f die with the next stage
+ * instead of all four stages' living to the end of the step: 42 doubles
+ * live at once on 16 registers, spilled. Measured: 0.94 of the time of
+ * the form that summed at the end (the batched lanes, the same change in
+ * gd_rk4_batch_lanes.h: 0.88).
  * Why named scalars and a macro rather than 12-vectors and loops: the loop
  * form (a slope vector per stage copied into an accumulator) keeps the
  * stages in memory and ran at 0.85 of the hand-written kernel
@@ -142,43 +149,49 @@ typedef struct {
 #define GD_RK4_STEP(p, KA, EA, EDA, TPA, KB, EB, EDB, TPB, KC, EC, EDC, TPC, h)             \
     do {                                                                                    \
         const double h2_ = 0.5 * (h), h6_ = (h) / 6.0;                                      \
-        double a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4, b5;                              \
-        double c0, c1, c2, c3, c4, c5, d0, d1, d2, d3, d4, d5;                              \
+        double sa0, sa1, sa2, sa3, sa4, sa5, sq0, sq1, sq2, sq3, sq4, sq5;                  \
+        double w0, w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5;                              \
         GD_RK4_ACCEL(p, KA, EA, EDA, TPA, dq, du, q0, q1, q2, q3, q4, q5, u0, u1, u2, u3,   \
-                     u4, u5, a0, a1, a2, a3, a4, a5);                                       \
-        const double qb0 = q0 + h2_ * u0, qb1 = q1 + h2_ * u1, qb2 = q2 + h2_ * u2;         \
-        const double qb3 = q3 + h2_ * u3, qb4 = q4 + h2_ * u4, qb5 = q5 + h2_ * u5;         \
-        const double ub0 = u0 + h2_ * a0, ub1 = u1 + h2_ * a1, ub2 = u2 + h2_ * a2;         \
-        const double ub3 = u3 + h2_ * a3, ub4 = u4 + h2_ * a4, ub5 = u5 + h2_ * a5;         \
-        GD_RK4_ACCEL(p, KB, EB, EDB, TPB, GD_RK4_DOT(p, qb0, qb1, qb2, qb3, qb4, qb5),      \
-                     GD_RK4_DOT(p, ub0, ub1, ub2, ub3, ub4, ub5), qb0, qb1, qb2, qb3, qb4,  \
-                     qb5, ub0, ub1, ub2, ub3, ub4, ub5, b0, b1, b2, b3, b4, b5);            \
-        const double qc0 = q0 + h2_ * ub0, qc1 = q1 + h2_ * ub1, qc2 = q2 + h2_ * ub2;      \
-        const double qc3 = q3 + h2_ * ub3, qc4 = q4 + h2_ * ub4, qc5 = q5 + h2_ * ub5;      \
-        const double uc0 = u0 + h2_ * b0, uc1 = u1 + h2_ * b1, uc2 = u2 + h2_ * b2;         \
-        const double uc3 = u3 + h2_ * b3, uc4 = u4 + h2_ * b4, uc5 = u5 + h2_ * b5;         \
-        GD_RK4_ACCEL(p, KB, EB, EDB, TPB, GD_RK4_DOT(p, qc0, qc1, qc2, qc3, qc4, qc5),      \
-                     GD_RK4_DOT(p, uc0, uc1, uc2, uc3, uc4, uc5), qc0, qc1, qc2, qc3, qc4,  \
-                     qc5, uc0, uc1, uc2, uc3, uc4, uc5, c0, c1, c2, c3, c4, c5);            \
-        const double qd0 = q0 + (h) * uc0, qd1 = q1 + (h) * uc1, qd2 = q2 + (h) * uc2;      \
-        const double qd3 = q3 + (h) * uc3, qd4 = q4 + (h) * uc4, qd5 = q5 + (h) * uc5;      \
-        const double ud0 = u0 + (h) * c0, ud1 = u1 + (h) * c1, ud2 = u2 + (h) * c2;         \
-        const double ud3 = u3 + (h) * c3, ud4 = u4 + (h) * c4, ud5 = u5 + (h) * c5;         \
-        GD_RK4_ACCEL(p, KC, EC, EDC, TPC, GD_RK4_DOT(p, qd0, qd1, qd2, qd3, qd4, qd5),      \
-                     GD_RK4_DOT(p, ud0, ud1, ud2, ud3, ud4, ud5), qd0, qd1, qd2, qd3, qd4,  \
-                     qd5, ud0, ud1, ud2, ud3, ud4, ud5, d0, d1, d2, d3, d4, d5);            \
-        q0 += h6_ * (((u0 + 2.0 * ub0) + 2.0 * uc0) + ud0);                                 \
-        q1 += h6_ * (((u1 + 2.0 * ub1) + 2.0 * uc1) + ud1);                                 \
-        q2 += h6_ * (((u2 + 2.0 * ub2) + 2.0 * uc2) + ud2);                                 \
-        q3 += h6_ * (((u3 + 2.0 * ub3) + 2.0 * uc3) + ud3);                                 \
-        q4 += h6_ * (((u4 + 2.0 * ub4) + 2.0 * uc4) + ud4);                                 \
-        q5 += h6_ * (((u5 + 2.0 * ub5) + 2.0 * uc5) + ud5);                                 \
-        u0 += h6_ * (((a0 + 2.0 * b0) + 2.0 * c0) + d0);                                    \
-        u1 += h6_ * (((a1 + 2.0 * b1) + 2.0 * c1) + d1);                                    \
-        u2 += h6_ * (((a2 + 2.0 * b2) + 2.0 * c2) + d2);                                    \
-        u3 += h6_ * (((a3 + 2.0 * b3) + 2.0 * c3) + d3);                                    \
-        u4 += h6_ * (((a4 + 2.0 * b4) + 2.0 * c4) + d4);                                    \
-        u5 += h6_ * (((a5 + 2.0 * b5) + 2.0 * c5) + d5);                                    \
+                     u4, u5, sa0, sa1, sa2, sa3, sa4, sa5);                                 \
+        {                                                                                   \
+            const double p0 = q0 + h2_ * u0, p1 = q1 + h2_ * u1, p2 = q2 + h2_ * u2;        \
+            const double p3 = q3 + h2_ * u3, p4 = q4 + h2_ * u4, p5 = q5 + h2_ * u5;        \
+            w0 = u0 + h2_ * sa0, w1 = u1 + h2_ * sa1, w2 = u2 + h2_ * sa2;                  \
+            w3 = u3 + h2_ * sa3, w4 = u4 + h2_ * sa4, w5 = u5 + h2_ * sa5;                  \
+            sq0 = u0 + 2.0 * w0, sq1 = u1 + 2.0 * w1, sq2 = u2 + 2.0 * w2;                  \
+            sq3 = u3 + 2.0 * w3, sq4 = u4 + 2.0 * w4, sq5 = u5 + 2.0 * w5;                  \
+            GD_RK4_ACCEL(p, KB, EB, EDB, TPB, GD_RK4_DOT(p, p0, p1, p2, p3, p4, p5),        \
+                         GD_RK4_DOT(p, w0, w1, w2, w3, w4, w5), p0, p1, p2, p3, p4, p5, w0, \
+                         w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5);                       \
+        }                                                                                   \
+        sa0 += 2.0 * f0, sa1 += 2.0 * f1, sa2 += 2.0 * f2;                                  \
+        sa3 += 2.0 * f3, sa4 += 2.0 * f4, sa5 += 2.0 * f5;                                  \
+        {                                                                                   \
+            const double p0 = q0 + h2_ * w0, p1 = q1 + h2_ * w1, p2 = q2 + h2_ * w2;        \
+            const double p3 = q3 + h2_ * w3, p4 = q4 + h2_ * w4, p5 = q5 + h2_ * w5;        \
+            w0 = u0 + h2_ * f0, w1 = u1 + h2_ * f1, w2 = u2 + h2_ * f2;                     \
+            w3 = u3 + h2_ * f3, w4 = u4 + h2_ * f4, w5 = u5 + h2_ * f5;                     \
+            GD_RK4_ACCEL(p, KB, EB, EDB, TPB, GD_RK4_DOT(p, p0, p1, p2, p3, p4, p5),        \
+                         GD_RK4_DOT(p, w0, w1, w2, w3, w4, w5), p0, p1, p2, p3, p4, p5, w0, \
+                         w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5);                       \
+        }                                                                                   \
+        sq0 += 2.0 * w0, sq1 += 2.0 * w1, sq2 += 2.0 * w2;                                  \
+        sq3 += 2.0 * w3, sq4 += 2.0 * w4, sq5 += 2.0 * w5;                                  \
+        sa0 += 2.0 * f0, sa1 += 2.0 * f1, sa2 += 2.0 * f2;                                  \
+        sa3 += 2.0 * f3, sa4 += 2.0 * f4, sa5 += 2.0 * f5;                                  \
+        {                                                                                   \
+            const double p0 = q0 + (h) * w0, p1 = q1 + (h) * w1, p2 = q2 + (h) * w2;        \
+            const double p3 = q3 + (h) * w3, p4 = q4 + (h) * w4, p5 = q5 + (h) * w5;        \
+            w0 = u0 + (h) * f0, w1 = u1 + (h) * f1, w2 = u2 + (h) * f2;                     \
+            w3 = u3 + (h) * f3, w4 = u4 + (h) * f4, w5 = u5 + (h) * f5;                     \
+            GD_RK4_ACCEL(p, KC, EC, EDC, TPC, GD_RK4_DOT(p, p0, p1, p2, p3, p4, p5),        \
+                         GD_RK4_DOT(p, w0, w1, w2, w3, w4, w5), p0, p1, p2, p3, p4, p5, w0, \
+                         w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5);                       \
+        }                                                                                   \
+        q0 += h6_ * (sq0 + w0), q1 += h6_ * (sq1 + w1), q2 += h6_ * (sq2 + w2);             \
+        q3 += h6_ * (sq3 + w3), q4 += h6_ * (sq4 + w4), q5 += h6_ * (sq5 + w5);             \
+        u0 += h6_ * (sa0 + f0), u1 += h6_ * (sa1 + f1), u2 += h6_ * (sa2 + f2);             \
+        u3 += h6_ * (sa3 + f3), u4 += h6_ * (sa4 + f4), u5 += h6_ * (sa5 + f5);             \
         dq = GD_RK4_DOT(p, q0, q1, q2, q3, q4, q5);                                         \
         du = GD_RK4_DOT(p, u0, u1, u2, u3, u4, u5);                                         \
     } while (0)

@@ -205,37 +205,50 @@ static void GD_BATCH_CAT3(batch_steps_, GD_BATCH_MODE, GD_BATCH_W)(batch_lanes *
 #define TB tb
 #define TC tc
 #endif
-        VD a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4, b5;
-        VD c0, c1, c2, c3, c4, c5, e0, e1, e2, e3, e4, e5;
+        /* The stages as GD_RK4_STEP forms them: the update's sums sq =
+         * ((u + 2 w_b) + 2 w_c) + w_d and sa = ((a + 2 b) + 2 c) + e built
+         * as their terms appear, so that a stage's values die with the
+         * next stage (gd_rk4.c says why). w: the stage's velocities, f:
+         * its accelerations. */
+        VD sq0, sq1, sq2, sq3, sq4, sq5, sa0, sa1, sa2, sa3, sa4, sa5;
+        VD w0, w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5;
         BACCEL(ka, EA, EDA, TA, q0, q1, q2, q3, q4, q5, u0, u1, u2, u3, u4, u5,
-               a0, a1, a2, a3, a4, a5);
-        const VD u0b = u0 + h2 * a0, u1b = u1 + h2 * a1, u2b = u2 + h2 * a2;
-        const VD u3b = u3 + h2 * a3, u4b = u4 + h2 * a4, u5b = u5 + h2 * a5;
+               sa0, sa1, sa2, sa3, sa4, sa5);
+        /* stage b: velocities u + h/2 a (w), positions q + h/2 u */
+        w0 = u0 + h2 * sa0, w1 = u1 + h2 * sa1, w2 = u2 + h2 * sa2;
+        w3 = u3 + h2 * sa3, w4 = u4 + h2 * sa4, w5 = u5 + h2 * sa5;
+        sq0 = u0 + 2.0 * w0, sq1 = u1 + 2.0 * w1, sq2 = u2 + 2.0 * w2;
+        sq3 = u3 + 2.0 * w3, sq4 = u4 + 2.0 * w4, sq5 = u5 + 2.0 * w5;
         BACCEL(kb, EB, EDB, TB, q0 + h2 * u0, q1 + h2 * u1, q2 + h2 * u2, q3 + h2 * u3,
-               q4 + h2 * u4, q5 + h2 * u5, u0b, u1b, u2b, u3b, u4b, u5b,
-               b0, b1, b2, b3, b4, b5);
-        const VD u0c = u0 + h2 * b0, u1c = u1 + h2 * b1, u2c = u2 + h2 * b2;
-        const VD u3c = u3 + h2 * b3, u4c = u4 + h2 * b4, u5c = u5 + h2 * b5;
-        BACCEL(kb, EB, EDB, TB, q0 + h2 * u0b, q1 + h2 * u1b, q2 + h2 * u2b, q3 + h2 * u3b,
-               q4 + h2 * u4b, q5 + h2 * u5b, u0c, u1c, u2c, u3c, u4c, u5c,
-               c0, c1, c2, c3, c4, c5);
-        const VD u0d = u0 + h * c0, u1d = u1 + h * c1, u2d = u2 + h * c2;
-        const VD u3d = u3 + h * c3, u4d = u4 + h * c4, u5d = u5 + h * c5;
-        BACCEL(kc, EC, EDC, TC, q0 + h * u0c, q1 + h * u1c, q2 + h * u2c, q3 + h * u3c,
-               q4 + h * u4c, q5 + h * u5c, u0d, u1d, u2d, u3d, u4d, u5d,
-               e0, e1, e2, e3, e4, e5);
-        q0 += h6 * (((u0 + 2.0 * u0b) + 2.0 * u0c) + u0d);
-        q1 += h6 * (((u1 + 2.0 * u1b) + 2.0 * u1c) + u1d);
-        q2 += h6 * (((u2 + 2.0 * u2b) + 2.0 * u2c) + u2d);
-        q3 += h6 * (((u3 + 2.0 * u3b) + 2.0 * u3c) + u3d);
-        q4 += h6 * (((u4 + 2.0 * u4b) + 2.0 * u4c) + u4d);
-        q5 += h6 * (((u5 + 2.0 * u5b) + 2.0 * u5c) + u5d);
-        u0 += h6 * (((a0 + 2.0 * b0) + 2.0 * c0) + e0);
-        u1 += h6 * (((a1 + 2.0 * b1) + 2.0 * c1) + e1);
-        u2 += h6 * (((a2 + 2.0 * b2) + 2.0 * c2) + e2);
-        u3 += h6 * (((a3 + 2.0 * b3) + 2.0 * c3) + e3);
-        u4 += h6 * (((a4 + 2.0 * b4) + 2.0 * c4) + e4);
-        u5 += h6 * (((a5 + 2.0 * b5) + 2.0 * c5) + e5);
+               q4 + h2 * u4, q5 + h2 * u5, w0, w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5);
+        sa0 = sa0 + 2.0 * f0, sa1 = sa1 + 2.0 * f1, sa2 = sa2 + 2.0 * f2;
+        sa3 = sa3 + 2.0 * f3, sa4 = sa4 + 2.0 * f4, sa5 = sa5 + 2.0 * f5;
+        /* stage c: u + h/2 b, positions q + h/2 u_b (w still u_b here) */
+        {
+            const VD p0 = q0 + h2 * w0, p1 = q1 + h2 * w1, p2 = q2 + h2 * w2;
+            const VD p3 = q3 + h2 * w3, p4 = q4 + h2 * w4, p5 = q5 + h2 * w5;
+            w0 = u0 + h2 * f0, w1 = u1 + h2 * f1, w2 = u2 + h2 * f2;
+            w3 = u3 + h2 * f3, w4 = u4 + h2 * f4, w5 = u5 + h2 * f5;
+            BACCEL(kb, EB, EDB, TB, p0, p1, p2, p3, p4, p5, w0, w1, w2, w3, w4, w5,
+                   f0, f1, f2, f3, f4, f5);
+        }
+        sq0 = sq0 + 2.0 * w0, sq1 = sq1 + 2.0 * w1, sq2 = sq2 + 2.0 * w2;
+        sq3 = sq3 + 2.0 * w3, sq4 = sq4 + 2.0 * w4, sq5 = sq5 + 2.0 * w5;
+        sa0 = sa0 + 2.0 * f0, sa1 = sa1 + 2.0 * f1, sa2 = sa2 + 2.0 * f2;
+        sa3 = sa3 + 2.0 * f3, sa4 = sa4 + 2.0 * f4, sa5 = sa5 + 2.0 * f5;
+        /* stage d: u + h c, positions q + h u_c */
+        {
+            const VD p0 = q0 + h * w0, p1 = q1 + h * w1, p2 = q2 + h * w2;
+            const VD p3 = q3 + h * w3, p4 = q4 + h * w4, p5 = q5 + h * w5;
+            w0 = u0 + h * f0, w1 = u1 + h * f1, w2 = u2 + h * f2;
+            w3 = u3 + h * f3, w4 = u4 + h * f4, w5 = u5 + h * f5;
+            BACCEL(kc, EC, EDC, TC, p0, p1, p2, p3, p4, p5, w0, w1, w2, w3, w4, w5,
+                   f0, f1, f2, f3, f4, f5);
+        }
+        q0 += h6 * (sq0 + w0), q1 += h6 * (sq1 + w1), q2 += h6 * (sq2 + w2);
+        q3 += h6 * (sq3 + w3), q4 += h6 * (sq4 + w4), q5 += h6 * (sq5 + w5);
+        u0 += h6 * (sa0 + f0), u1 += h6 * (sa1 + f1), u2 += h6 * (sa2 + f2);
+        u3 += h6 * (sa3 + f3), u4 += h6 * (sa4 + f4), u5 += h6 * (sa5 + f5);
         /* The contact of the step (GD_RK4_CONTACT): x1 = (0.0 + v . q) - e
          * at the step's end, added only from the lane's steady step s0 on. */
         {
