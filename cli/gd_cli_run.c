@@ -28,6 +28,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include "gd_casedir_reaper.h"
 #include "gd_cli.h"
 #include "gd_parallel.h"
 #include "gd_pipeline_shared.h"
@@ -195,6 +196,9 @@ int gd_cli_run(int argc, char **argv)
     int rc = GD_EXIT_OK;
     /* print_one per case, in case order, after the group that holds it. */
     const gd_parallel_loop loop = {NULL, solve_group, print_group, &s};
+    /* Replaced folders go to the reaper (gd_casedir_reaper.h) until every
+     * case, sweep and Monte Carlo section below is written. */
+    gd_casedir_reaper_begin();
     /* Either failure comes before any case runs: nothing is written. */
     if (s.ws == NULL || s.res == NULL) {
         fprintf(stderr, "geardyn run: out of memory for %zu cases: nothing solved\n", n);
@@ -215,6 +219,7 @@ int gd_cli_run(int argc, char **argv)
     gd_cli_models_free(models, n);
     const int sweep_rc = gd_cli_sweeps_run(&opt, &sweeps);
     const int mc_rc = gd_cli_montecarlo_run(&opt, &sweeps);
+    gd_casedir_reaper_end();
     gd_case_list_fini(&sweeps);
     return rc != GD_EXIT_OK ? rc : sweep_rc != GD_EXIT_OK ? sweep_rc : mc_rc;
 }

@@ -57,7 +57,7 @@ gd_add_layer(analysis
   LINKS geardyn_solve PkgConfig::FFTW)
 
 gd_add_layer(io
-  SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_casedir.c io/gd_pipeline.c io/gd_pipeline_shared.c io/gd_study.c
+  SOURCES io/gd_output.c io/gd_analysis_output.c io/gd_casedir.c io/gd_casedir_reaper.c io/gd_pipeline.c io/gd_pipeline_shared.c io/gd_study.c
           io/gd_case_size.c io/gd_sweep_size.c
           io/gd_study_derived.c io/gd_sweep.c io/gd_sweep_output.c io/gd_pe_output.c
           io/gd_shard.c io/gd_shard_merge.c

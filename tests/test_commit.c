@@ -27,6 +27,7 @@
 
 #include "../tests/paper_case.h"
 #include "gd_casedir.h"
+#include "gd_casedir_reaper.h"
 #include "gd_pipeline.h"
 #include "geardyn/casefile.h"
 #include "geardyn/model.h"
@@ -278,6 +279,54 @@ static void make_temporary(const char *dir, const char *name, const char *file)
     assert_int_equal(mkdir(path, 0777), 0);
     snprintf(path, sizeof path, "%s/%s/%s", dir, name, file);
     write_text(path, "{}\n");
+}
+
+/* The reaper (gd_casedir_reaper.h): outside a begin/end pair it takes
+ * nothing; inside, what it takes is gone by the end: a replaced folder of
+ * geardyn files removed, one that holds a file geardyn did not write
+ * kept whole as <id>.kept-<pid>; and a case rerun in the pair leaves its
+ * folder as the synchronous removal does. */
+static void reaper_removes_replaced(void **state)
+{
+    (void)state;
+    char *dir = make_dir();
+    char old[512], final_path[512], path[600], list[2048], expect[512];
+    snprintf(old, sizeof old, "%s/.a.old-%ld-0", dir, (long)getpid());
+    snprintf(final_path, sizeof final_path, "%s/a", dir);
+    make_temporary(dir, strrchr(old, '/') + 1, "params.json");
+    assert_false(gd_casedir_reaper_take(old, final_path));
+
+    gd_casedir_reaper_begin();
+    gd_casedir_reaper_begin();   /* nested: the inner end leaves it running */
+    assert_true(gd_casedir_reaper_take(old, final_path));
+    gd_casedir_reaper_end();
+    struct stat sb;
+    assert_int_equal(lstat(old, &sb), -1);
+    make_temporary(dir, strrchr(old, '/') + 1, "summary.json");
+    snprintf(path, sizeof path, "%s/notes.txt", old);
+    write_text(path, "mine\n");
+    assert_true(gd_casedir_reaper_take(old, final_path));
+    gd_model m;
+    short_model(&m, "c");
+    gd_error err;
+    assert_int_equal(run_case(&m, dir, NULL, &err), GD_OK);
+    snprintf(path, sizeof path, "%s/c/derived.json", dir);
+    write_text(path, "{\"case\": \"c\"}\n");
+    assert_int_equal(run_case(&m, dir, NULL, &err), GD_OK);
+    gd_casedir_reaper_end();
+
+    snprintf(path, sizeof path, "%s/c", dir);
+    list_dir(path, list, sizeof list);
+    assert_string_equal(list, five);
+    list_dir(dir, list, sizeof list);
+    snprintf(expect, sizeof expect, "a.kept-%ld c", (long)getpid());
+    assert_string_equal(list, expect);
+    snprintf(path, sizeof path, "%s/a.kept-%ld", dir, (long)getpid());
+    list_dir(path, list, sizeof list);
+    assert_string_equal(list, "notes.txt");   /* geardyn's file went, the user's stayed */
+    gd_model_fini(&m);
+    assert_int_equal(gd_test_remove_dir(dir), 0);
+    free(dir);
 }
 
 static void stale_temporaries(void **state)
@@ -591,6 +640,7 @@ int main(void)
         cmocka_unit_test(rerun_replaces_stale_files),
         cmocka_unit_test(foreign_file_refused),
         cmocka_unit_test(stale_temporaries),
+        cmocka_unit_test(reaper_removes_replaced),
         cmocka_unit_test(response_csv_folder_survives),
         cmocka_unit_test(full_disk),
     };

@@ -15,6 +15,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "gd_casedir.h"
+#include "gd_casedir_reaper.h"
 
 #include <assert.h>
 #include <ctype.h>
@@ -400,16 +401,30 @@ gd_status gd_casedir_commit(gd_casedir *cd, gd_error *err)
                             cd->final_path, strerror(e));
     }
     cd->open = false;
-    if (!remove_known(old, false)) {
-        /* Something not geardyn's appeared after the check: keep it all,
-         * under a name that says whose it was. */
-        char kept[GD_ATOMIC_PATH_MAX];
-        if ((size_t)snprintf(kept, sizeof kept, "%s.kept-%ld", cd->final_path, (long)getpid())
-                < sizeof kept
-            && rename(old, kept) == 0)
-            snprintf(cd->kept_path, sizeof cd->kept_path, "%s", kept);
-        else
-            snprintf(cd->kept_path, sizeof cd->kept_path, "%s", old);
-    }
+    /* The old folder checked again (something not geardyn's may have
+     * appeared since the check above): only a clean one goes to the reaper
+     * (gd_casedir_reaper.h), so that what is kept is reported here. */
+    char bad[GD_ATOMIC_PATH_MAX + 96];
+    find_foreign(old, false, bad, sizeof bad);
+    if (bad[0] == '\0' && gd_casedir_reaper_take(old, cd->final_path))
+        return GD_OK;
+    (void)gd_casedir_remove_replaced(old, cd->final_path, cd->kept_path, sizeof cd->kept_path);
     return GD_OK;
+}
+
+bool gd_casedir_remove_replaced(const char *old, const char *final_path, char *kept_path,
+                                size_t kept_cap)
+{
+    if (remove_known(old, false))
+        return true;
+    /* Something not geardyn's is in it: keep it all, under a name that
+     * says whose it was. */
+    char kept[GD_ATOMIC_PATH_MAX];
+    const bool renamed =
+        (size_t)snprintf(kept, sizeof kept, "%s.kept-%ld", final_path, (long)getpid())
+            < sizeof kept
+        && rename(old, kept) == 0;
+    if (kept_path != NULL)
+        snprintf(kept_path, kept_cap, "%s", renamed ? kept : old);
+    return false;
 }

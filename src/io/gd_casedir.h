@@ -27,6 +27,7 @@
 #define GD_CASEDIR_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "gd_atomic_file.h"
 #include "geardyn/status.h"
@@ -52,8 +53,18 @@ gd_status gd_casedir_begin(gd_casedir *cd, const char *out_dir, const char *id, 
 
 /* Renames the temporary folder onto OUT/<id> as described above; checks
  * the old folder again first. On failure the temporary is removed
- * (gd_casedir_abort) and OUT/<id> is as it was. */
+ * (gd_casedir_abort) and OUT/<id> is as it was. The replaced folder is
+ * removed before the return, or by the reaper when one runs
+ * (gd_casedir_reaper.h). */
 gd_status gd_casedir_commit(gd_casedir *cd, gd_error *err);
+
+/* Removes old, a folder that final_path replaced (renamed aside by
+ * gd_casedir_commit): its geardyn files, then the folder. True when it is
+ * gone; false when something not geardyn's is in it, and then old is
+ * renamed to final_path.kept-<pid> (kept there, or at old if that rename
+ * fails: the place into kept_path when not NULL). */
+bool gd_casedir_remove_replaced(const char *old, const char *final_path, char *kept_path,
+                                size_t kept_cap);
 
 /* Removes the temporary folder's geardyn files and the folder. Idempotent. */
 void gd_casedir_abort(gd_casedir *cd);

@@ -28,6 +28,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "gd_casedir_reaper.h"
 #include "gd_clock.h"
 #include "gd_parallel.h"
 #include "geardyn/solve.h"
@@ -326,10 +327,12 @@ gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jo
     pthread_mutex_init(&s.lock, NULL);
     pthread_cond_init(&s.wake, NULL);
     const gd_parallel_loop loop = {NULL, run_share, NULL, &s};
+    gd_casedir_reaper_begin();
     gd_status rc = gd_parallel_run((size_t)jobs, jobs, &loop, e);
     if (rc != GD_OK) /* its bookkeeping only: every share on this thread */
         for (int w = 0; w < jobs; w++)
             run_share((size_t)w, 0, &s);
+    gd_casedir_reaper_end();
     assert(s.pending == 0 && s.solvers == 0);
     pthread_cond_destroy(&s.wake);
     pthread_mutex_destroy(&s.lock);

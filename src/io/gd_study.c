@@ -66,6 +66,7 @@
 #include "gd_atomic_file.h"
 #include "gd_audit.h"
 #include "gd_casedir.h"
+#include "gd_casedir_reaper.h"
 #include "gd_clock.h"
 #include "gd_json.h"
 #include "gd_output.h"
@@ -958,6 +959,7 @@ gd_status gd_study_run(const char *casefile, const gd_study_options *opt,
     st = gd_atomic_file_mkdirs(results_dir, err);
     if (st == GD_OK)
         st = copy_file(casefile, path, err);
+    gd_casedir_reaper_begin();
     if (st == GD_OK) {
         gd_error cerr;
         gd_error_init(&cerr);
@@ -972,6 +974,7 @@ gd_status gd_study_run(const char *casefile, const gd_study_options *opt,
         }
         st = run_cases(&rep, casefile, opt, results_dir, models, n, out, err);
     }
+    gd_casedir_reaper_end();
     for (size_t i = 0; i < n; i++)
         gd_model_fini(&models[i]);
     free(models);

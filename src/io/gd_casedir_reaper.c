@@ -1,0 +1,123 @@
+/* gd_casedir_reaper.c — the thread of gd_casedir_reaper.h: a queue of
+ * replaced folders under one mutex, taken in order by one thread that
+ * removes each with gd_casedir_remove_replaced (gd_casedir.c).
+ *
+ * The queue is a ring of REAPER_QUEUE paths. When it is full the
+ * committing thread removes its folder itself: the disk is then the
+ * bottleneck, and waiting is what the caller would do anyway.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "gd_casedir_reaper.h"
+
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gd_casedir.h"
+
+#define REAPER_QUEUE 64
+
+typedef struct {
+    char *old, *final_path;
+} reaper_item;
+
+/* scope: held through each begin and end, so that a begin cannot start a
+ * thread while the last end still joins the one before (the thread never
+ * takes it). lock: the queue and the flags. */
+static pthread_mutex_t scope = PTHREAD_MUTEX_INITIALIZER;
+
+static struct {
+    pthread_mutex_t lock;
+    pthread_cond_t wake;   /* the thread: an item or the stop */
+    pthread_cond_t idle;   /* gd_casedir_reaper_end: the queue emptied */
+    int users;             /* begins without their end */
+    bool running, stop, busy;
+    pthread_t thread;
+    reaper_item ring[REAPER_QUEUE];
+    size_t head, count;
+} reaper = {.lock = PTHREAD_MUTEX_INITIALIZER,
+            .wake = PTHREAD_COND_INITIALIZER,
+            .idle = PTHREAD_COND_INITIALIZER};
+
+static void *reaper_main(void *arg)
+{
+    (void)arg;
+    pthread_mutex_lock(&reaper.lock);
+    for (;;) {
+        if (reaper.count == 0) {
+            reaper.busy = false;
+            pthread_cond_broadcast(&reaper.idle);
+            if (reaper.stop)
+                break;
+            pthread_cond_wait(&reaper.wake, &reaper.lock);
+            continue;
+        }
+        const reaper_item it = reaper.ring[reaper.head];
+        reaper.head = (reaper.head + 1) % REAPER_QUEUE;
+        reaper.count--;
+        reaper.busy = true;
+        pthread_mutex_unlock(&reaper.lock);
+        (void)gd_casedir_remove_replaced(it.old, it.final_path, NULL, 0);
+        free(it.old);
+        free(it.final_path);
+        pthread_mutex_lock(&reaper.lock);
+    }
+    pthread_mutex_unlock(&reaper.lock);
+    return NULL;
+}
+
+void gd_casedir_reaper_begin(void)
+{
+    pthread_mutex_lock(&scope);
+    pthread_mutex_lock(&reaper.lock);
+    if (reaper.users++ == 0) {
+        reaper.stop = false;
+        reaper.busy = false;
+        /* No thread (EAGAIN): the commits remove their folders themselves. */
+        reaper.running = pthread_create(&reaper.thread, NULL, reaper_main, NULL) == 0;
+    }
+    pthread_mutex_unlock(&reaper.lock);
+    pthread_mutex_unlock(&scope);
+}
+
+void gd_casedir_reaper_end(void)
+{
+    pthread_mutex_lock(&scope);
+    pthread_mutex_lock(&reaper.lock);
+    while (reaper.running && (reaper.count > 0 || reaper.busy))
+        pthread_cond_wait(&reaper.idle, &reaper.lock);
+    const bool last = --reaper.users == 0 && reaper.running;
+    if (last) {
+        reaper.stop = true;
+        pthread_cond_signal(&reaper.wake);
+    }
+    pthread_mutex_unlock(&reaper.lock);
+    if (last) {
+        pthread_join(reaper.thread, NULL);
+        pthread_mutex_lock(&reaper.lock);
+        reaper.running = false;
+        pthread_mutex_unlock(&reaper.lock);
+    }
+    pthread_mutex_unlock(&scope);
+}
+
+bool gd_casedir_reaper_take(const char *old, const char *final_path)
+{
+    pthread_mutex_lock(&reaper.lock);
+    bool taken = false;
+    if (reaper.running && !reaper.stop && reaper.count < REAPER_QUEUE) {
+        reaper_item it = {strdup(old), strdup(final_path)};
+        if (it.old != NULL && it.final_path != NULL) {
+            reaper.ring[(reaper.head + reaper.count++) % REAPER_QUEUE] = it;
+            reaper.busy = true;
+            pthread_cond_signal(&reaper.wake);
+            taken = true;
+        } else {
+            free(it.old);
+            free(it.final_path);
+        }
+    }
+    pthread_mutex_unlock(&reaper.lock);
+    return taken;
+}

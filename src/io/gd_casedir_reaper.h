@@ -1,0 +1,43 @@
+/* gd_casedir_reaper.h — replaced case folders removed on a thread of their
+ * own (README, Output files, "How a case folder is replaced").
+ *
+ * Why: removing a replaced folder's files waits on the disk where the file
+ * system is mounted with online discard (ext4's `discard`, as on the
+ * machines the README's figures are from): each unlink that frees blocks
+ * waits for their discard to complete, about 0.3 ms a file. A run that
+ * rewrites a 20-case study spent about 20 ms of its 270 ms waiting so,
+ * on the path of the next case. A thread that only waits costs no CPU.
+ *
+ * Between gd_casedir_reaper_begin and gd_casedir_reaper_end (nested
+ * pairs count), gd_casedir_commit hands the old folder to the reaper
+ * instead of removing it itself; gd_casedir_reaper_end returns once every
+ * folder handed over is gone, so a library call that begins and ends
+ * around its cases leaves the results folder as the synchronous removal
+ * would. Without a pair (or if the thread cannot be started, or its queue
+ * is full) the committing thread removes the folder as before.
+ *
+ * What the reaper removes is what gd_casedir_commit would: the old
+ * folder's geardyn files, checked after it was renamed aside (foreign
+ * entries there are reported by the commit and the folder kept). Should
+ * a foreign entry appear in the hidden old folder after that check, the
+ * reaper keeps the folder as <id>.kept-<pid> as the commit would, without
+ * a report.
+ *
+ * Deliberately not here: fsync, more than one thread (the waits are the
+ * disk's, and one thread at a time keeps the removals in commit order).
+ */
+#ifndef GD_CASEDIR_REAPER_H
+#define GD_CASEDIR_REAPER_H
+
+#include <stdbool.h>
+
+void gd_casedir_reaper_begin(void);
+void gd_casedir_reaper_end(void);
+
+/* Whether the reaper took old (a replaced folder, renamed aside) to
+ * remove, keeping it as final_path.kept-<pid> if that fails; false: no
+ * reaper runs or its queue is full, and the caller removes old itself.
+ * The strings are copied. */
+bool gd_casedir_reaper_take(const char *old, const char *final_path);
+
+#endif
