@@ -1,6 +1,7 @@
 /* gd_casedir_reaper.c — the thread of gd_casedir_reaper.h: a queue of
- * replaced folders under one mutex, taken in order by one thread that
- * removes each with gd_casedir_remove_replaced (gd_casedir.c).
+ * replaced folders under one mutex, taken in order by one thread (and by
+ * any thread that calls gd_casedir_reaper_help) that removes each with
+ * gd_casedir_remove_replaced (gd_casedir.c).
  *
  * The queue is a ring of REAPER_QUEUE paths. When it is full the
  * committing thread removes its folder itself: the disk is then the
@@ -24,15 +25,16 @@ typedef struct {
 
 /* scope: held through each begin and end, so that a begin cannot start a
  * thread while the last end still joins the one before (the thread never
- * takes it). lock: the queue and the flags. */
+ * takes it). lock: the queue and the counts. */
 static pthread_mutex_t scope = PTHREAD_MUTEX_INITIALIZER;
 
 static struct {
     pthread_mutex_t lock;
     pthread_cond_t wake;   /* the thread: an item or the stop */
-    pthread_cond_t idle;   /* gd_casedir_reaper_end: the queue emptied */
+    pthread_cond_t idle;   /* gd_casedir_reaper_end: queue empty, nothing in hand */
     int users;             /* begins without their end */
-    bool running, stop, busy;
+    int working;           /* folders taken from the queue and not yet removed */
+    bool running, stop;
     pthread_t thread;
     reaper_item ring[REAPER_QUEUE];
     size_t head, count;
@@ -40,28 +42,46 @@ static struct {
             .wake = PTHREAD_COND_INITIALIZER,
             .idle = PTHREAD_COND_INITIALIZER};
 
+/* The oldest queued folder into *it, counted as in hand; under the lock.
+ * False: none. */
+static bool pop(reaper_item *it)
+{
+    if (reaper.count == 0)
+        return false;
+    *it = reaper.ring[reaper.head];
+    reaper.head = (reaper.head + 1) % REAPER_QUEUE;
+    reaper.count--;
+    reaper.working++;
+    return true;
+}
+
+/* Removes a popped folder outside the lock, then counts it done. */
+static void remove_item(reaper_item it)
+{
+    (void)gd_casedir_remove_replaced(it.old, it.final_path, NULL, 0);
+    free(it.old);
+    free(it.final_path);
+    pthread_mutex_lock(&reaper.lock);
+    if (--reaper.working == 0 && reaper.count == 0)
+        pthread_cond_broadcast(&reaper.idle);
+    pthread_mutex_unlock(&reaper.lock);
+}
+
 static void *reaper_main(void *arg)
 {
     (void)arg;
     pthread_mutex_lock(&reaper.lock);
     for (;;) {
-        if (reaper.count == 0) {
-            reaper.busy = false;
-            pthread_cond_broadcast(&reaper.idle);
-            if (reaper.stop)
-                break;
+        reaper_item it;
+        if (pop(&it)) {
+            pthread_mutex_unlock(&reaper.lock);
+            remove_item(it);
+            pthread_mutex_lock(&reaper.lock);
+        } else if (reaper.stop) {
+            break;
+        } else {
             pthread_cond_wait(&reaper.wake, &reaper.lock);
-            continue;
         }
-        const reaper_item it = reaper.ring[reaper.head];
-        reaper.head = (reaper.head + 1) % REAPER_QUEUE;
-        reaper.count--;
-        reaper.busy = true;
-        pthread_mutex_unlock(&reaper.lock);
-        (void)gd_casedir_remove_replaced(it.old, it.final_path, NULL, 0);
-        free(it.old);
-        free(it.final_path);
-        pthread_mutex_lock(&reaper.lock);
     }
     pthread_mutex_unlock(&reaper.lock);
     return NULL;
@@ -73,7 +93,6 @@ void gd_casedir_reaper_begin(void)
     pthread_mutex_lock(&reaper.lock);
     if (reaper.users++ == 0) {
         reaper.stop = false;
-        reaper.busy = false;
         /* No thread (EAGAIN): the commits remove their folders themselves. */
         reaper.running = pthread_create(&reaper.thread, NULL, reaper_main, NULL) == 0;
     }
@@ -81,11 +100,27 @@ void gd_casedir_reaper_begin(void)
     pthread_mutex_unlock(&scope);
 }
 
+bool gd_casedir_reaper_help(void)
+{
+    reaper_item it;
+    pthread_mutex_lock(&reaper.lock);
+    const bool got = pop(&it);
+    pthread_mutex_unlock(&reaper.lock);
+    if (got)
+        remove_item(it);
+    return got;
+}
+
 void gd_casedir_reaper_end(void)
 {
     pthread_mutex_lock(&scope);
+    /* The queue emptied by this thread too: at the end of a run the last
+     * cases' folders are queued together, and two threads waiting on the
+     * disk at once wait about half as long. */
+    while (gd_casedir_reaper_help())
+        ;
     pthread_mutex_lock(&reaper.lock);
-    while (reaper.running && (reaper.count > 0 || reaper.busy))
+    while (reaper.count > 0 || reaper.working > 0)
         pthread_cond_wait(&reaper.idle, &reaper.lock);
     const bool last = --reaper.users == 0 && reaper.running;
     if (last) {
@@ -110,7 +145,6 @@ bool gd_casedir_reaper_take(const char *old, const char *final_path)
         reaper_item it = {strdup(old), strdup(final_path)};
         if (it.old != NULL && it.final_path != NULL) {
             reaper.ring[(reaper.head + reaper.count++) % REAPER_QUEUE] = it;
-            reaper.busy = true;
             pthread_cond_signal(&reaper.wake);
             taken = true;
         } else {

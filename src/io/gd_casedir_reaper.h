@@ -34,6 +34,11 @@
 void gd_casedir_reaper_begin(void);
 void gd_casedir_reaper_end(void);
 
+/* Removes the oldest folder queued for the reaper on the calling thread,
+ * so that a thread with nothing else to do shortens the queue; false when
+ * the queue was empty. */
+bool gd_casedir_reaper_help(void);
+
 /* Whether the reaper took old (a replaced folder, renamed aside) to
  * remove, keeping it as final_path.kept-<pid> if that fails; false: no
  * reaper runs or its queue is full, and the caller removes old itself.

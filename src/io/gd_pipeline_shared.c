@@ -17,7 +17,9 @@
  * the main thread idle for 41 ms at the end of a 250 ms `run --jobs 2`.
  * So a thread whose batch is over helps: it waits for finishes, and a
  * lane's done hands its case's finish over when a helper is waiting and
- * not yet given one, and finishes it itself otherwise.
+ * not yet given one, and finishes it itself otherwise. While no finish is
+ * handed over, the helper removes replaced folders queued for the reaper
+ * (gd_casedir_reaper_help).
  */
 #include "gd_pipeline_shared.h"
 
@@ -268,6 +270,13 @@ static void help(shared_list *s, int worker)
         }
         if (s->solvers == 0)
             break;
+        /* Nothing handed over yet: remove a replaced folder meanwhile
+         * (gd_casedir_reaper.h), the end of a run queues several at once. */
+        pthread_mutex_unlock(&s->lock);
+        const bool helped = gd_casedir_reaper_help();
+        pthread_mutex_lock(&s->lock);
+        if (helped)
+            continue;
         s->idle++;
         pthread_cond_wait(&s->wake, &s->lock);
         s->idle--;
