@@ -96,6 +96,9 @@ typedef struct {
     pthread_mutex_t lock;
     gd_pipeline_share *shares;
     atomic_size_t untaken;      /* read without the lock: nothing to take */
+    /* Counts the changes of any share (what gd_pipeline_steal_from reads),
+     * under the lock; read without it (take). */
+    atomic_ulong changes;
     bool *finished;
     size_t next_done;
     /* The hand-off, under the lock: finishes waiting for a helper (a ring
@@ -120,10 +123,23 @@ struct handoff {
 typedef struct {
     shared_list *s;
     int share, worker;
+    /* changes when this thread's last steal was refused: the engine asks
+     * for a case at every stored row of any lane while one is free, and a
+     * refusal holds until a share changes (steal_from's "ahead" only
+     * shrinks as time passes), so until then take asks nothing. A run of
+     * `--jobs 2` asked 4 000 to 19 000 times so, each time under the lock. */
+    unsigned long refused_at;
+    bool refused;
     gd_batch_case bc[GD_PIPELINE_SHARED_LANES];
     gd_pipeline_case *pc[GD_PIPELINE_SHARED_LANES];
     size_t idx[GD_PIPELINE_SHARED_LANES];
 } share_feed;
+
+/* A share changed (under the lock). */
+static void changed(shared_list *s)
+{
+    atomic_fetch_add_explicit(&s->changes, 1, memory_order_relaxed);
+}
 
 /* Case i is final: done() for every case in order up to the first not. */
 static void mark_finished(shared_list *s, size_t i)
@@ -161,18 +177,25 @@ static size_t take(share_feed *f)
     shared_list *s = f->s;
     if (atomic_load_explicit(&s->untaken, memory_order_relaxed) == 0)
         return SIZE_MAX;
+    if (f->refused && atomic_load_explicit(&s->changes, memory_order_relaxed) == f->refused_at)
+        return SIZE_MAX;
     pthread_mutex_lock(&s->lock);
     gd_pipeline_share *own = &s->shares[f->share];
     size_t i = SIZE_MAX;
+    f->refused = false;
     if (own->next < own->end) {
         i = own->next++;
     } else {
         const int v = gd_pipeline_steal_from(s->shares, s->jobs, f->share, gd_clock_seconds());
         if (v >= 0)
             i = --s->shares[v].end;
+        f->refused = v < 0;
+        f->refused_at = atomic_load_explicit(&s->changes, memory_order_relaxed);
     }
-    if (i != SIZE_MAX)
+    if (i != SIZE_MAX) {
         atomic_fetch_sub_explicit(&s->untaken, 1, memory_order_relaxed);
+        changed(s);
+    }
     pthread_mutex_unlock(&s->lock);
     return i;
 }
@@ -208,6 +231,7 @@ static gd_batch_case *feed_next(void *ctx)
         pthread_mutex_lock(&s->lock);
         own->busy[lane] = true;
         own->began_s[lane] = t0;
+        changed(s);
         pthread_mutex_unlock(&s->lock);
         return &f->bc[lane];
     }
@@ -233,6 +257,7 @@ static void feed_done(gd_batch_case *c, void *ctx)
         pthread_cond_signal(&s->wake);
         own->busy[lane] = false;
         own->solve_s = t0 - own->began_s[lane];
+        changed(s);
         pthread_mutex_unlock(&s->lock);
         return;
     }
@@ -244,6 +269,7 @@ static void feed_done(gd_batch_case *c, void *ctx)
     own->busy[lane] = false;
     own->solve_s = t0 - own->began_s[lane];
     own->finish_s = t1 - t0;
+    changed(s);
     mark_finished(s, i);
     pthread_mutex_unlock(&s->lock);
 }
@@ -333,6 +359,7 @@ gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jo
         s.shares[w].end = (size_t)(w + 1) * n / (size_t)jobs;
     }
     atomic_init(&s.untaken, n);
+    atomic_init(&s.changes, 0);
     pthread_mutex_init(&s.lock, NULL);
     pthread_cond_init(&s.wake, NULL);
     const gd_parallel_loop loop = {NULL, run_share, NULL, &s};
