@@ -282,6 +282,7 @@ static void help(shared_list *s, int worker)
     pthread_mutex_lock(&s->lock);
     if (--s->solvers == 0)
         pthread_cond_broadcast(&s->wake);
+    bool reaper_tried = false;
     for (;;) {
         if (s->pending > 0) {
             const struct handoff h = s->ring[s->ring_head];
@@ -297,12 +298,17 @@ static void help(shared_list *s, int worker)
         if (s->solvers == 0)
             break;
         /* Nothing handed over yet: remove a replaced folder meanwhile
-         * (gd_casedir_reaper.h), the end of a run queues several at once. */
-        pthread_mutex_unlock(&s->lock);
-        const bool helped = gd_casedir_reaper_help();
-        pthread_mutex_lock(&s->lock);
-        if (helped)
+         * (gd_casedir_reaper.h), the end of a run queues several at once.
+         * Outside the lock, so the tests above are made again before the
+         * wait: a broadcast sent meanwhile (the last solver's) would be
+         * missed by a wait that did not look first. */
+        if (!reaper_tried) {
+            pthread_mutex_unlock(&s->lock);
+            reaper_tried = !gd_casedir_reaper_help();
+            pthread_mutex_lock(&s->lock);
             continue;
+        }
+        reaper_tried = false;
         s->idle++;
         pthread_cond_wait(&s->wake, &s->lock);
         s->idle--;
