@@ -146,48 +146,43 @@ typedef struct {
  * (bench/gd_ref_kernel.c) at -O3, this form at 0.98 on the same case;
  * named locals whose address never escapes stay in registers (README
  * "Speed"). */
+/* One stage of GD_RK4_STEP: positions q + C w and velocities u + C f from
+ * the previous stage's velocities w and accelerations f, then this
+ * stage's accelerations at them with the stage values K, E, ED, TP; the
+ * new velocities and accelerations in w and f. */
+#define GD_RK4_STAGE(p, C, K, E, ED, TP)                                                    \
+    do {                                                                                    \
+        const double p0 = q0 + (C) * w0, p1 = q1 + (C) * w1, p2 = q2 + (C) * w2;            \
+        const double p3 = q3 + (C) * w3, p4 = q4 + (C) * w4, p5 = q5 + (C) * w5;            \
+        w0 = u0 + (C) * f0, w1 = u1 + (C) * f1, w2 = u2 + (C) * f2;                         \
+        w3 = u3 + (C) * f3, w4 = u4 + (C) * f4, w5 = u5 + (C) * f5;                         \
+        GD_RK4_ACCEL(p, K, E, ED, TP, GD_RK4_DOT(p, p0, p1, p2, p3, p4, p5),                \
+                     GD_RK4_DOT(p, w0, w1, w2, w3, w4, w5), p0, p1, p2, p3, p4, p5, w0, w1, \
+                     w2, w3, w4, w5, f0, f1, f2, f3, f4, f5);                               \
+    } while (0)
+
+/* s_i + 2 x_i into s_i for i = 0..5: a stage's term joins a sum. */
+#define GD_RK4_ADD2(s0, s1, s2, s3, s4, s5, x0, x1, x2, x3, x4, x5)                         \
+    (s0 += 2.0 * (x0), s1 += 2.0 * (x1), s2 += 2.0 * (x2), s3 += 2.0 * (x3),                \
+     s4 += 2.0 * (x4), s5 += 2.0 * (x5))
+
 #define GD_RK4_STEP(p, KA, EA, EDA, TPA, KB, EB, EDB, TPB, KC, EC, EDC, TPC, h)             \
     do {                                                                                    \
         const double h2_ = 0.5 * (h), h6_ = (h) / 6.0;                                      \
         double sa0, sa1, sa2, sa3, sa4, sa5, sq0, sq1, sq2, sq3, sq4, sq5;                  \
-        double w0, w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5;                              \
+        double w0 = u0, w1 = u1, w2 = u2, w3 = u3, w4 = u4, w5 = u5;                        \
+        double f0, f1, f2, f3, f4, f5;                                                      \
         GD_RK4_ACCEL(p, KA, EA, EDA, TPA, dq, du, q0, q1, q2, q3, q4, q5, u0, u1, u2, u3,   \
-                     u4, u5, sa0, sa1, sa2, sa3, sa4, sa5);                                 \
-        {                                                                                   \
-            const double p0 = q0 + h2_ * u0, p1 = q1 + h2_ * u1, p2 = q2 + h2_ * u2;        \
-            const double p3 = q3 + h2_ * u3, p4 = q4 + h2_ * u4, p5 = q5 + h2_ * u5;        \
-            w0 = u0 + h2_ * sa0, w1 = u1 + h2_ * sa1, w2 = u2 + h2_ * sa2;                  \
-            w3 = u3 + h2_ * sa3, w4 = u4 + h2_ * sa4, w5 = u5 + h2_ * sa5;                  \
-            sq0 = u0 + 2.0 * w0, sq1 = u1 + 2.0 * w1, sq2 = u2 + 2.0 * w2;                  \
-            sq3 = u3 + 2.0 * w3, sq4 = u4 + 2.0 * w4, sq5 = u5 + 2.0 * w5;                  \
-            GD_RK4_ACCEL(p, KB, EB, EDB, TPB, GD_RK4_DOT(p, p0, p1, p2, p3, p4, p5),        \
-                         GD_RK4_DOT(p, w0, w1, w2, w3, w4, w5), p0, p1, p2, p3, p4, p5, w0, \
-                         w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5);                       \
-        }                                                                                   \
-        sa0 += 2.0 * f0, sa1 += 2.0 * f1, sa2 += 2.0 * f2;                                  \
-        sa3 += 2.0 * f3, sa4 += 2.0 * f4, sa5 += 2.0 * f5;                                  \
-        {                                                                                   \
-            const double p0 = q0 + h2_ * w0, p1 = q1 + h2_ * w1, p2 = q2 + h2_ * w2;        \
-            const double p3 = q3 + h2_ * w3, p4 = q4 + h2_ * w4, p5 = q5 + h2_ * w5;        \
-            w0 = u0 + h2_ * f0, w1 = u1 + h2_ * f1, w2 = u2 + h2_ * f2;                     \
-            w3 = u3 + h2_ * f3, w4 = u4 + h2_ * f4, w5 = u5 + h2_ * f5;                     \
-            GD_RK4_ACCEL(p, KB, EB, EDB, TPB, GD_RK4_DOT(p, p0, p1, p2, p3, p4, p5),        \
-                         GD_RK4_DOT(p, w0, w1, w2, w3, w4, w5), p0, p1, p2, p3, p4, p5, w0, \
-                         w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5);                       \
-        }                                                                                   \
-        sq0 += 2.0 * w0, sq1 += 2.0 * w1, sq2 += 2.0 * w2;                                  \
-        sq3 += 2.0 * w3, sq4 += 2.0 * w4, sq5 += 2.0 * w5;                                  \
-        sa0 += 2.0 * f0, sa1 += 2.0 * f1, sa2 += 2.0 * f2;                                  \
-        sa3 += 2.0 * f3, sa4 += 2.0 * f4, sa5 += 2.0 * f5;                                  \
-        {                                                                                   \
-            const double p0 = q0 + (h) * w0, p1 = q1 + (h) * w1, p2 = q2 + (h) * w2;        \
-            const double p3 = q3 + (h) * w3, p4 = q4 + (h) * w4, p5 = q5 + (h) * w5;        \
-            w0 = u0 + (h) * f0, w1 = u1 + (h) * f1, w2 = u2 + (h) * f2;                     \
-            w3 = u3 + (h) * f3, w4 = u4 + (h) * f4, w5 = u5 + (h) * f5;                     \
-            GD_RK4_ACCEL(p, KC, EC, EDC, TPC, GD_RK4_DOT(p, p0, p1, p2, p3, p4, p5),        \
-                         GD_RK4_DOT(p, w0, w1, w2, w3, w4, w5), p0, p1, p2, p3, p4, p5, w0, \
-                         w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5);                       \
-        }                                                                                   \
+                     u4, u5, f0, f1, f2, f3, f4, f5);                                       \
+        sa0 = f0, sa1 = f1, sa2 = f2, sa3 = f3, sa4 = f4, sa5 = f5;                         \
+        GD_RK4_STAGE(p, h2_, KB, EB, EDB, TPB);              /* at q + h/2 u, u + h/2 a */  \
+        sq0 = u0 + 2.0 * w0, sq1 = u1 + 2.0 * w1, sq2 = u2 + 2.0 * w2;                      \
+        sq3 = u3 + 2.0 * w3, sq4 = u4 + 2.0 * w4, sq5 = u5 + 2.0 * w5;                      \
+        GD_RK4_ADD2(sa0, sa1, sa2, sa3, sa4, sa5, f0, f1, f2, f3, f4, f5);                  \
+        GD_RK4_STAGE(p, h2_, KB, EB, EDB, TPB);                                             \
+        GD_RK4_ADD2(sq0, sq1, sq2, sq3, sq4, sq5, w0, w1, w2, w3, w4, w5);                  \
+        GD_RK4_ADD2(sa0, sa1, sa2, sa3, sa4, sa5, f0, f1, f2, f3, f4, f5);                  \
+        GD_RK4_STAGE(p, (h), KC, EC, EDC, TPC);                                             \
         q0 += h6_ * (sq0 + w0), q1 += h6_ * (sq1 + w1), q2 += h6_ * (sq2 + w2);             \
         q3 += h6_ * (sq3 + w3), q4 += h6_ * (sq4 + w4), q5 += h6_ * (sq5 + w5);             \
         u0 += h6_ * (sa0 + f0), u1 += h6_ * (sa1 + f1), u2 += h6_ * (sa2 + f2);             \

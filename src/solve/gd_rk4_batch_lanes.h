@@ -110,6 +110,24 @@ typedef long long VIU __attribute__((vector_size(8 * GD_BATCH_W), aligned(8), ma
         OUT = SEL(b0_ == b1_, same_, cross_);                                      \
     } while (0)
 
+/* One stage (GD_RK4_STAGE lane by lane): positions q + C w, velocities
+ * u + C f, and the stage's accelerations at them into f, the velocities
+ * into w. */
+#define BSTAGE(C, K, E, ED, T)                                                     \
+    do {                                                                           \
+        const VD p0_ = q0 + (C) * w0, p1_ = q1 + (C) * w1, p2_ = q2 + (C) * w2;    \
+        const VD p3_ = q3 + (C) * w3, p4_ = q4 + (C) * w4, p5_ = q5 + (C) * w5;    \
+        w0 = u0 + (C) * f0, w1 = u1 + (C) * f1, w2 = u2 + (C) * f2;                \
+        w3 = u3 + (C) * f3, w4 = u4 + (C) * f4, w5 = u5 + (C) * f5;                \
+        BACCEL(K, E, ED, T, p0_, p1_, p2_, p3_, p4_, p5_, w0, w1, w2, w3, w4, w5,  \
+               f0, f1, f2, f3, f4, f5);                                            \
+    } while (0)
+
+/* s_i + 2 x_i into s_i, i = 0..5 (GD_RK4_ADD2). */
+#define BADD2(s, x)                                                                \
+    (s##0 = s##0 + 2.0 * x##0, s##1 = s##1 + 2.0 * x##1, s##2 = s##2 + 2.0 * x##2, \
+     s##3 = s##3 + 2.0 * x##3, s##4 = s##4 + 2.0 * x##4, s##5 = s##5 + 2.0 * x##5)
+
 /* n steps of every lane of b (the first GD_BATCH_W lanes). */
 #if GD_BATCH_W > 1 && defined(GD_BATCH_CLONES)
 __attribute__((target_clones("avx2", "default")))
@@ -205,46 +223,25 @@ static void GD_BATCH_CAT3(batch_steps_, GD_BATCH_MODE, GD_BATCH_W)(batch_lanes *
 #define TB tb
 #define TC tc
 #endif
-        /* The stages as GD_RK4_STEP forms them: the update's sums sq =
-         * ((u + 2 w_b) + 2 w_c) + w_d and sa = ((a + 2 b) + 2 c) + e built
-         * as their terms appear, so that a stage's values die with the
-         * next stage (gd_rk4.c says why). w: the stage's velocities, f:
-         * its accelerations. */
+        /* The stages as GD_RK4_STEP forms them (BSTAGE, BADD2): the
+         * update's sums sq = ((u + 2 w_b) + 2 w_c) + w_d and sa = ((a + 2 b)
+         * + 2 c) + e built as their terms appear, so that a stage's values
+         * die with the next stage (gd_rk4.c says why). w: the stage's
+         * velocities, f: its accelerations. */
         VD sq0, sq1, sq2, sq3, sq4, sq5, sa0, sa1, sa2, sa3, sa4, sa5;
-        VD w0, w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5;
+        VD w0 = u0, w1 = u1, w2 = u2, w3 = u3, w4 = u4, w5 = u5;
+        VD f0, f1, f2, f3, f4, f5;
         BACCEL(ka, EA, EDA, TA, q0, q1, q2, q3, q4, q5, u0, u1, u2, u3, u4, u5,
-               sa0, sa1, sa2, sa3, sa4, sa5);
-        /* stage b: velocities u + h/2 a (w), positions q + h/2 u */
-        w0 = u0 + h2 * sa0, w1 = u1 + h2 * sa1, w2 = u2 + h2 * sa2;
-        w3 = u3 + h2 * sa3, w4 = u4 + h2 * sa4, w5 = u5 + h2 * sa5;
+               f0, f1, f2, f3, f4, f5);
+        sa0 = f0, sa1 = f1, sa2 = f2, sa3 = f3, sa4 = f4, sa5 = f5;
+        BSTAGE(h2, kb, EB, EDB, TB);                 /* at q + h/2 u, u + h/2 a */
         sq0 = u0 + 2.0 * w0, sq1 = u1 + 2.0 * w1, sq2 = u2 + 2.0 * w2;
         sq3 = u3 + 2.0 * w3, sq4 = u4 + 2.0 * w4, sq5 = u5 + 2.0 * w5;
-        BACCEL(kb, EB, EDB, TB, q0 + h2 * u0, q1 + h2 * u1, q2 + h2 * u2, q3 + h2 * u3,
-               q4 + h2 * u4, q5 + h2 * u5, w0, w1, w2, w3, w4, w5, f0, f1, f2, f3, f4, f5);
-        sa0 = sa0 + 2.0 * f0, sa1 = sa1 + 2.0 * f1, sa2 = sa2 + 2.0 * f2;
-        sa3 = sa3 + 2.0 * f3, sa4 = sa4 + 2.0 * f4, sa5 = sa5 + 2.0 * f5;
-        /* stage c: u + h/2 b, positions q + h/2 u_b (w still u_b here) */
-        {
-            const VD p0 = q0 + h2 * w0, p1 = q1 + h2 * w1, p2 = q2 + h2 * w2;
-            const VD p3 = q3 + h2 * w3, p4 = q4 + h2 * w4, p5 = q5 + h2 * w5;
-            w0 = u0 + h2 * f0, w1 = u1 + h2 * f1, w2 = u2 + h2 * f2;
-            w3 = u3 + h2 * f3, w4 = u4 + h2 * f4, w5 = u5 + h2 * f5;
-            BACCEL(kb, EB, EDB, TB, p0, p1, p2, p3, p4, p5, w0, w1, w2, w3, w4, w5,
-                   f0, f1, f2, f3, f4, f5);
-        }
-        sq0 = sq0 + 2.0 * w0, sq1 = sq1 + 2.0 * w1, sq2 = sq2 + 2.0 * w2;
-        sq3 = sq3 + 2.0 * w3, sq4 = sq4 + 2.0 * w4, sq5 = sq5 + 2.0 * w5;
-        sa0 = sa0 + 2.0 * f0, sa1 = sa1 + 2.0 * f1, sa2 = sa2 + 2.0 * f2;
-        sa3 = sa3 + 2.0 * f3, sa4 = sa4 + 2.0 * f4, sa5 = sa5 + 2.0 * f5;
-        /* stage d: u + h c, positions q + h u_c */
-        {
-            const VD p0 = q0 + h * w0, p1 = q1 + h * w1, p2 = q2 + h * w2;
-            const VD p3 = q3 + h * w3, p4 = q4 + h * w4, p5 = q5 + h * w5;
-            w0 = u0 + h * f0, w1 = u1 + h * f1, w2 = u2 + h * f2;
-            w3 = u3 + h * f3, w4 = u4 + h * f4, w5 = u5 + h * f5;
-            BACCEL(kc, EC, EDC, TC, p0, p1, p2, p3, p4, p5, w0, w1, w2, w3, w4, w5,
-                   f0, f1, f2, f3, f4, f5);
-        }
+        BADD2(sa, f);
+        BSTAGE(h2, kb, EB, EDB, TB);
+        BADD2(sq, w);
+        BADD2(sa, f);
+        BSTAGE(h, kc, EC, EDC, TC);
         q0 += h6 * (sq0 + w0), q1 += h6 * (sq1 + w1), q2 += h6 * (sq2 + w2);
         q3 += h6 * (sq3 + w3), q4 += h6 * (sq4 + w4), q5 += h6 * (sq5 + w5);
         u0 += h6 * (sa0 + f0), u1 += h6 * (sa1 + f1), u2 += h6 * (sa2 + f2);
@@ -297,6 +294,8 @@ static void GD_BATCH_CAT3(batch_steps_, GD_BATCH_MODE, GD_BATCH_W)(batch_lanes *
 #undef BFORCE
 #undef BDELTA
 #undef BBELOW
+#undef BSTAGE
+#undef BADD2
 #undef SUBE
 #undef SEL
 #undef VDU
