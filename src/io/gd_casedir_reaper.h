@@ -5,8 +5,9 @@
  * system is mounted with online discard (ext4's `discard`, as on the
  * machines the README's figures are from): each unlink that frees blocks
  * waits for their discard to complete, about 0.3 ms a file. A run that
- * rewrites a 20-case study spent about 20 ms of its 270 ms waiting so,
- * on the path of the next case. A thread that only waits costs no CPU.
+ * rewrites a 20-case study spent 20-30 ms of its 270-340 ms waiting so,
+ * on the path of the next case (README, Speed, "Overwriting"). A thread
+ * that waits costs no CPU.
  *
  * Between gd_casedir_reaper_begin and gd_casedir_reaper_end (nested
  * pairs count), gd_casedir_commit hands the old folder to the reaper
@@ -23,8 +24,9 @@
  * reaper keeps the folder as <id>.kept-<pid> as the commit would, without
  * a report.
  *
- * Deliberately not here: fsync, more than one thread (the waits are the
- * disk's, and one thread at a time keeps the removals in commit order).
+ * Deliberately not here: fsync, more than one thread of its own (the
+ * waits are the disk's; threads that would otherwise wait help instead,
+ * gd_casedir_reaper_help).
  */
 #ifndef GD_CASEDIR_REAPER_H
 #define GD_CASEDIR_REAPER_H
