@@ -294,9 +294,11 @@ static void reaper_removes_replaced(void **state)
     snprintf(old, sizeof old, "%s/.a.old-%ld-0", dir, (long)getpid());
     snprintf(final_path, sizeof final_path, "%s/a", dir);
     make_temporary(dir, strrchr(old, '/') + 1, "params.json");
+    assert_false(gd_casedir_reaper_running());
     assert_false(gd_casedir_reaper_take(old, final_path));
 
     gd_casedir_reaper_begin();
+    assert_true(gd_casedir_reaper_running());
     gd_casedir_reaper_begin();   /* nested: the inner end leaves it running */
     assert_true(gd_casedir_reaper_take(old, final_path));
     gd_casedir_reaper_end();
@@ -314,6 +316,7 @@ static void reaper_removes_replaced(void **state)
     write_text(path, "{\"case\": \"c\"}\n");
     assert_int_equal(run_case(&m, dir, NULL, &err), GD_OK);
     gd_casedir_reaper_end();
+    assert_false(gd_casedir_reaper_running());
 
     snprintf(path, sizeof path, "%s/c", dir);
     list_dir(path, list, sizeof list);

@@ -96,7 +96,9 @@ gd_status gd_analysis_compute_rows_keep(const gd_model *m, const gd_analysis_pla
     const gd_spectrum_window *win = &plan->spectrum;
     size_t bins = gd_spectrum_bins(win->rows);
     size_t pscratch = GD_PERIODICITY_SIGNALS * plan->periodicity.samples;
-    double *scratch = malloc((bins + pscratch + 1) * sizeof *scratch);
+    /* One signal's amplitudes at a time, unless amp_all keeps them all. */
+    const size_t amp_room = amp_all != NULL ? 0 : bins;
+    double *scratch = malloc((amp_room + pscratch + 1) * sizeof *scratch);
     if (scratch == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "analysis: out of memory for %zu bins", bins);
     const double *sig[GD_SIGNAL_COUNT];
@@ -116,7 +118,7 @@ gd_status gd_analysis_compute_rows_keep(const gd_model *m, const gd_analysis_pla
         double t_first = (double)pp->first_row * pp->dt_row_s;
         if (rows->t_s != NULL && pp->first_row < pp->rows)
             t_first = rows->t_s[pp->first_row - rows->row0];
-        st = gd_periodicity_classify_rows(pp, x, rows->row0, t_first, scratch + bins,
+        st = gd_periodicity_classify_rows(pp, x, rows->row0, t_first, scratch + amp_room,
                                           &out->periodicity, err);
     }
     free(scratch);

@@ -401,13 +401,16 @@ gd_status gd_casedir_commit(gd_casedir *cd, gd_error *err)
                             cd->final_path, strerror(e));
     }
     cd->open = false;
-    /* The old folder checked again (something not geardyn's may have
-     * appeared since the check above): only a clean one goes to the reaper
-     * (gd_casedir_reaper.h), so that what is kept is reported here. */
-    char bad[GD_ATOMIC_PATH_MAX + 96];
-    find_foreign(old, false, bad, sizeof bad);
-    if (bad[0] == '\0' && gd_casedir_reaper_take(old, cd->final_path))
-        return GD_OK;
+    /* With a reaper (gd_casedir_reaper.h), the old folder checked again
+     * (something not geardyn's may have appeared since the check above):
+     * only a clean one goes to it, so that what is kept is reported here.
+     * Without one, the removal below finds that itself. */
+    if (gd_casedir_reaper_running()) {
+        char bad[GD_ATOMIC_PATH_MAX + 96];
+        find_foreign(old, false, bad, sizeof bad);
+        if (bad[0] == '\0' && gd_casedir_reaper_take(old, cd->final_path))
+            return GD_OK;
+    }
     (void)gd_casedir_remove_replaced(old, cd->final_path, cd->kept_path, sizeof cd->kept_path);
     return GD_OK;
 }

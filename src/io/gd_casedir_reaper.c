@@ -100,6 +100,14 @@ void gd_casedir_reaper_begin(void)
     pthread_mutex_unlock(&scope);
 }
 
+bool gd_casedir_reaper_running(void)
+{
+    pthread_mutex_lock(&reaper.lock);
+    const bool on = reaper.running && !reaper.stop;
+    pthread_mutex_unlock(&reaper.lock);
+    return on;
+}
+
 bool gd_casedir_reaper_help(void)
 {
     reaper_item it;

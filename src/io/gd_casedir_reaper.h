@@ -36,6 +36,10 @@
 void gd_casedir_reaper_begin(void);
 void gd_casedir_reaper_end(void);
 
+/* Whether a reaper runs now (a begin without its end, and its thread
+ * started): gd_casedir_reaper_take may take a folder. */
+bool gd_casedir_reaper_running(void);
+
 /* Removes the oldest folder queued for the reaper on the calling thread,
  * so that a thread with nothing else to do shortens the queue; false when
  * the queue was empty. */
