@@ -252,10 +252,10 @@ static void kept_rows_independent_of_t_end(void **state)
     assert_int_equal(kept[0], 802);
     assert_int_equal(kept[1], 802);
     assert_int_equal(held[0], held[1]);
-    /* 12 columns of 802 rows, the CSV buffer (a 1 MiB block and a line),
+    /* 12 columns of 802 rows, the CSV buffer (a 512 KiB block and a line),
      * the 800-sample workspace's three arrays, and the 401 bins of the
      * frequency, the order and the 11 signals' amplitudes. */
-    assert_int_equal(held[0], 12 * 802 * 8 + (1u << 20) + 4096 + 800 * 3 * 8 + 13 * 401 * 8);
+    assert_int_equal(held[0], 12 * 802 * 8 + (512u << 10) + 4096 + 800 * 3 * 8 + 13 * 401 * 8);
     assert_int_equal(gd_test_remove_dir(dir), 0);
     free(dir);
 }

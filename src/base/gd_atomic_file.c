@@ -55,7 +55,7 @@ gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err
  * the temporary in one call (Linux fallocate, mode 0: the file's size
  * becomes what the write then makes it). Why: ext4's delayed allocation
  * otherwise reserves the blocks page by page inside write(2); ahead of
- * response.csv's 1 MiB blocks this took 0.35-0.5 of the 1.7 ms of kernel
+ * response.csv's blocks (of 1 MiB then) this took 0.35-0.5 of the 1.7 ms of kernel
  * time of the paper case's 4.6 MB, thread CPU time (README, Speed,
  * Formatting). A file system without it (EOPNOTSUPP) or a failure leaves
  * the write to do as before (a full disk then fails the write, as before);

@@ -80,6 +80,14 @@ gd_status gd_atomic_file_write_all(const char *path, const void *data, size_t n,
  * every folio costs its allocation and block reservation in write(2).
  * Exact blocks make one folio each (README, Speed, Writing, third round:
  * the six cases of examples/paper.ini, 2 093 folios before, 114 after).
+ * Why 512 KiB: the block is copied out of the buffer by write(2), and a
+ * buffer larger than a core's L2 (512 KiB on this host's Zen 3) has
+ * likely lost its first half to L3 or memory by then. The write calls of
+ * a 20-case `run --jobs 2` (eight buffers filling at once) took 61.3 ms
+ * of thread CPU time with 1 MiB blocks, 43.7 ms with 512 KiB, and
+ * response.csv / solve in `gd_bench --writing` was 0.87-1.29 against
+ * 0.52-0.69 (README, Speed, Writing, the block size). Smaller blocks cost
+ * more folios and write calls: 256 KiB 43.8 ms, 128 KiB 51.6, 64 KiB 60.4.
  * The buffer holds a block and one line more: a line is made in
  * place at gd_atomic_blocks_end, and when the block is full it is written
  * whole and the part of the line past it moves to the front.
@@ -87,7 +95,7 @@ gd_status gd_atomic_file_write_all(const char *path, const void *data, size_t n,
  * Use: open -> (make a line of at most line_max bytes at end(); add(n))
  * ... -> finish (writes the rest; f is STAGED: commit b.file to rename it)
  * or abort. Any failure aborts: the temporary is removed. */
-#define GD_ATOMIC_BLOCK ((size_t)1 << 20)
+#define GD_ATOMIC_BLOCK ((size_t)512 << 10)
 #define GD_ATOMIC_LINE_MAX ((size_t)4096)  /* the largest line_max */
 typedef struct {
     gd_atomic_file file;

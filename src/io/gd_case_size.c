@@ -17,7 +17,7 @@
  * Memory. The solve streams its rows to response.csv (gd_pipeline.c) and
  * holds only the analysis window: the last analysis.spectrum_periods mesh
  * periods of the steady window and one period more, 1 + GD_SIGNAL_COUNT
- * doubles a row, beside a 1 MiB write buffer, and the spectrum a few
+ * doubles a row, beside the write buffer (GD_ATOMIC_BLOCK), and the spectrum a few
  * doubles per window row; the report's audit streams too and holds the
  * same window with the velocities. So memory grows with the rows per mesh
  * period and the window, not with t_end.
@@ -37,6 +37,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include "gd_atomic_file.h"
 #include "geardyn/response.h"
 
 /* JSON files of one case, generously (the paper's: 27 kB). */
@@ -71,7 +72,7 @@ void gd_case_size_estimate(const gd_model *m, gd_case_size_kind kind, gd_case_si
     const double per_period = m->rows_per_mesh_period > 0 ? (double)m->rows_per_mesh_period
                                                           : m->mesh_period_s / dt_row;
     const double held_rows = fmin(out->rows, fmax(window, 0.0) + per_period + 1.0);
-    const double response_mem = held_rows * cols * sizeof(double) + 1048576.0;
+    const double response_mem = held_rows * cols * sizeof(double) + (double)GD_ATOMIC_BLOCK;
     /* The spectrum: its input (n doubles), output (n/2 complex) and the
      * amplitudes of every signal (GD_SIGNAL_COUNT n/2 doubles). */
     const double spectrum_mem = (2.0 + 0.5 * GD_SIGNAL_COUNT) * fmax(window, 2.0) *

@@ -13,7 +13,7 @@
  * Speed. response.csv is formatted a row at a time with one
  * gd_format_doubles17_room call (which overlaps the row's numbers,
  * gd_format.c) straight into the buffer of a gd_atomic_blocks, which
- * writes it in aligned 1 MiB blocks (gd_atomic_file.h says why); there is
+ * writes it in aligned 512 KiB blocks (gd_atomic_file.h says why); there is
  * no stdio call per number. The same writer takes rows one at a
  * time (gd_output_csv_*), so the pipeline streams them as they are solved
  * and never holds more than the buffer.

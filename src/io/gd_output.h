@@ -54,7 +54,7 @@ gd_status gd_output_write_summary(const char *path, const gd_model *m, const gd_
 /* response.csv row by row: the header at open, one row per call (%.17g,
  * checked finite first: GD_ERR_INPUT naming the row, time and column, the
  * file left open for abort), formatted into the buffer of a
- * gd_atomic_blocks, written in 1 MiB blocks as it fills. finish writes the
+ * gd_atomic_blocks, written in 512 KiB blocks as it fills. finish writes the
  * rest and closes the temporary (gd_atomic_file STAGED: commit
  * w.blocks.file to rename it); on a write error the temporary is removed.
  * abort removes it in any state. Holds the buffer only, whatever the row

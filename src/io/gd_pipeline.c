@@ -2,7 +2,7 @@
  * gd_pipeline.h), in memory that does not grow with t_end.
  *
  * The solve hands each row to one sink (gd_solve_stream) that
- *   - writes it to response.csv (gd_output_csv: a 1 MiB buffer),
+ *   - writes it to response.csv (gd_output_csv: a 512 KiB buffer),
  *   - adds a steady row to the running summary (gd_summary_acc: the bits
  *     of gd_summary_compute),
  *   - keeps it when the analysis will read it: the rows from the analysis
