@@ -82,12 +82,13 @@ gd_status gd_atomic_file_write_all(const char *path, const void *data, size_t n,
  * the six cases of examples/paper.ini, 2 093 folios before, 114 after).
  * Why 512 KiB: the block is copied out of the buffer by write(2), and a
  * buffer larger than a core's L2 (512 KiB on this host's Zen 3) has
- * likely lost its first half to L3 or memory by then. The write calls of
- * a 20-case `run --jobs 2` (eight buffers filling at once) took 61.3 ms
- * of thread CPU time with 1 MiB blocks, 43.7 ms with 512 KiB, and
- * response.csv / solve in `gd_bench --writing` was 0.87-1.29 against
- * 0.52-0.69 (README, Speed, Writing, the block size). Smaller blocks cost
- * more folios and write calls: 256 KiB 43.8 ms, 128 KiB 51.6, 64 KiB 60.4.
+ * likely lost its first half to L3 or memory by then. In ABBA order, the
+ * write calls of a 20-case `run --jobs 2` (eight buffers filling at once)
+ * took 38.0 ms of thread CPU time with 1 MiB blocks (third quartile 51.4),
+ * 34.0 ms with 512 KiB (38.6), and response.csv / solve in `gd_bench
+ * --writing` was lower with 512 KiB in each of four pairs (README, Speed,
+ * Writing, the block size). Smaller blocks cost more folios and write
+ * calls: 256 KiB 43.8 ms, 128 KiB 51.6, 64 KiB 60.4 in one sitting.
  * The buffer holds a block and one line more: a line is made in
  * place at gd_atomic_blocks_end, and when the block is full it is written
  * whole and the part of the line past it moves to the front.
