@@ -606,9 +606,10 @@ static double pair_slowdown(void)
  * pipeline without response.csv less the solve is the analysis and the
  * small files, counted as writing here).
  *
- * WRITING_RUNS sittings of the three, back to back, the two pipelines in
- * alternating order, each into a folder of its own (an overwrite would
- * charge one run for freeing the other's pages: README, Speed, Writing).
+ * WRITING_RUNS sittings of the three, back to back, after one untimed,
+ * the two pipelines in alternating order, each into a folder of its own
+ * (an overwrite would charge one run for freeing the other's pages:
+ * README, Speed, Writing), removed after the sitting (remove_sitting).
  * The ratio is the median of the sittings' own ratios: this host's speed
  * moves by a fifth from one second to the next, so the difference of two
  * best-of times taken seconds apart came out anywhere from -0.3 to 1.3;
@@ -619,6 +620,22 @@ static int cmp_double(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
+}
+
+/* Removes sitting run's two folders, outside the timed parts. Why: on
+ * this host a page the page cache takes from memory freed a few seconds
+ * ago or longer faults in the host on its first write (the guest reports
+ * its free memory to the host), which made response.csv / solve 1.03-1.10
+ * after 3 s of idle against 0.52-0.60 right after another run, the same
+ * build (README, Speed, Writing, the block size). Each sitting then
+ * writes to the pages the one before it freed, as a run over its own
+ * results folder does, and the first sitting, which writes to the memory
+ * as found, is printed apart and left out of the figures. */
+static int remove_sitting(const char *dir, int run)
+{
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s/%d'b '%s/%d'f", dir, run, dir, run);
+    return system(cmd) == 0;
 }
 
 static int writing_row(void)
@@ -632,18 +649,19 @@ static int writing_row(void)
     if (mkdtemp(dir) == NULL)
         return 0;
     gd_spectrum *ws = NULL;
-    for (int run = 0; run < WRITING_RUNS; run++) {
+    double found = 0.0;
+    for (int run = -1; run < WRITING_RUNS; run++) {
         gd_solve_stats st;
         gd_error err = {0};
         double c0 = cpu_seconds();
         if (gd_solve_stream(&m, NULL, drop_row, &rows, &st, &err) != GD_OK)
             return 0;
         const double s = cpu_seconds() - c0;
-        if (solve == 0.0 || s < solve)
+        if (run >= 0 && (solve == 0.0 || s < solve))
             solve = s;
         double c[2];
         for (int k = 0; k < 2; k++) {
-            const int with = (run + k) % 2;
+            const int with = (run + 2 + k) % 2;   /* run + k, and 0 or 1 at run -1 */
             char sub[sizeof dir + 16];
             snprintf(sub, sizeof sub, "%s/%d%c", dir, run, with ? 'f' : 'b');
             gd_pipeline_timing t;
@@ -655,8 +673,14 @@ static int writing_row(void)
             }
             c[with] = cpu_seconds() - c0;
             double *best = with ? &full : &bare;
-            if (*best == 0.0 || c[with] < *best)
+            if (run >= 0 && (*best == 0.0 || c[with] < *best))
                 *best = c[with];
+        }
+        if (!remove_sitting(dir, run))
+            return 0;
+        if (run < 0) {
+            found = (c[1] - c[0]) / s;
+            continue;
         }
         ratio[run] = (c[1] - c[0]) / s;
         all[run] = (c[1] - s) / s;
@@ -671,6 +695,8 @@ static int writing_row(void)
     printf("  response.csv / solve         : median %.2f of %d sittings (quartiles %.2f .. %.2f); "
            "every file and the analysis / solve: median %.2f\n", med, WRITING_RUNS,
            ratio[WRITING_RUNS / 4], ratio[3 * WRITING_RUNS / 4], all[WRITING_RUNS / 2]);
+    printf("  the untimed first sitting    : response.csv / solve %.2f, on the memory as found "
+           "(the sittings after it most likely write to the pages the one before freed)\n", found);
     add_verdict("response.csv / solve, paper case 1 s (CPU)", "<= 0.5", med <= 0.5 ? 1 : 0,
                 "%.2f (median; quartiles %.2f .. %.2f)", med, ratio[WRITING_RUNS / 4],
                 ratio[3 * WRITING_RUNS / 4]);
