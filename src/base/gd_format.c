@@ -951,8 +951,27 @@ static inline bool reads_back_even(uint64_t q, int j, uint64_t want)
  *   decides. An odd decimal of 2^53 or more is not a double, so not one
  *   for Clinger's path either: snprintf's.
  * - %.17g: always reads back (17 digits separate the doubles).
- * The exponent must keep Clinger's |j| <= 22, otherwise 0. */
-static size_t shortest_fast(double x, char *buf, int *tried16)
+ * Clinger's path needs |j| <= 22 (and an even decimal above 2^53); past
+ * it the candidate's text is read back by strtod when by_strtod (which
+ * the caller sets only where the locale's point is '.', the one the
+ * layout writes) and x is normal, otherwise 0. Not subnormals: there the
+ * rounding interval is wider than above, and both 15-digit candidates of
+ * an R ending in 50 can read back (-0x0.00626168c7956p-1022 read back
+ * from ...35e-311 and ...36e-311; %.15g is ...36), so the first that does
+ * is not %.15g's. Why strtod: a case's numbers past 1e-8 or 1e22
+ * (mode shapes, small displacements) went through three snprintf and
+ * strtod rounds, about a third of the time of writing the JSON files of
+ * a short case (README, Speed, JSON numbers past Clinger's range); the
+ * candidates are the same, and strtod is correctly rounded. */
+static inline bool text_reads_back(const char *text, uint64_t want)
+{
+    const double v = strtod(text, NULL);
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    return (bits & ~(UINT64_C(1) << 63)) == want;
+}
+
+static size_t shortest_fast(double x, char *buf, int *tried16, bool by_strtod)
 {
     uint64_t bits, r;
     int e, side;
@@ -960,6 +979,7 @@ static size_t shortest_fast(double x, char *buf, int *tried16)
     const int negative = (int)(bits >> 63);
     const uint64_t want = bits & ~(UINT64_C(1) << 63);
     *tried16 = 0;
+    by_strtod = by_strtod && (want >> 52) != 0;    /* normal */
     const int st = decide_side(bits, &r, &e, &side);
     if (st == ZERO) {
         char *p = buf;
@@ -980,10 +1000,16 @@ static size_t shortest_fast(double x, char *buf, int *tried16)
             c /= 10u;
             e15++;
         }
-        if (e15 - 14 < -22 || e15 - 14 > 22)
-            return 0;
-        if (reads_back(c, e15 - 14, want))
-            return layout_p(buf, negative, c * 100u, e15, 15);
+        if (e15 - 14 >= -22 && e15 - 14 <= 22) {
+            if (reads_back(c, e15 - 14, want))
+                return layout_p(buf, negative, c * 100u, e15, 15);
+        } else {
+            if (!by_strtod)
+                return 0;
+            const size_t len = layout_p(buf, negative, c * 100u, e15, 15);
+            if (text_reads_back(buf, want))
+                return len;
+        }
     }
     /* 16 digits: round(D / 10), which is round(R / 10) unless R ends in 5;
      * then D's side of R decides (a tie, D = R, or a side decide_side does
@@ -998,10 +1024,16 @@ static size_t shortest_fast(double x, char *buf, int *tried16)
         c16 /= 10u;
         e16++;
     }
-    if (e16 - 15 < -22 || e16 - 15 > 22 || (c16 >= TWO53 && (c16 & 1u)))
-        return 0;
-    if (c16 < TWO53 ? reads_back(c16, e16 - 15, want) : reads_back_even(c16, e16 - 15, want))
-        return layout_p(buf, negative, c16 * 10u, e16, 16);
+    if (e16 - 15 >= -22 && e16 - 15 <= 22 && !(c16 >= TWO53 && (c16 & 1u))) {
+        if (c16 < TWO53 ? reads_back(c16, e16 - 15, want) : reads_back_even(c16, e16 - 15, want))
+            return layout_p(buf, negative, c16 * 10u, e16, 16);
+    } else {
+        if (!by_strtod)
+            return 0;
+        const size_t len = layout_p(buf, negative, c16 * 10u, e16, 16);
+        if (text_reads_back(buf, want))
+            return len;
+    }
     return layout(buf, negative, r, e);            /* %.17g, which always reads back */
 }
 
@@ -1011,7 +1043,7 @@ size_t gd_format_double_shortest_fast(double x, char *buf)
     ensure_tables();
     char out[GD_FORMAT_DOUBLE17_ROOM];
     int tried16;
-    const size_t len = shortest_fast(x, out, &tried16);
+    const size_t len = shortest_fast(x, out, &tried16, false);
     if (len > 0)
         memcpy(buf, out, len + 1);
     return len;
@@ -1023,7 +1055,9 @@ size_t gd_format_double_shortest(double x, char *buf)
     ensure_tables();
     char out[GD_FORMAT_DOUBLE17_ROOM];
     int tried16;
-    size_t len = shortest_fast(x, out, &tried16);
+    const struct lconv *lc = localeconv();
+    const bool dot = lc == NULL || lc->decimal_point == NULL || strcmp(lc->decimal_point, ".") == 0;
+    size_t len = shortest_fast(x, out, &tried16, dot);
     /* Otherwise snprintf and strtod decide (in the locale's notation, which
      * reads back its own), from the first precision not yet ruled out. */
     for (int digits = tried16 ? 16 : 15; len == 0 && digits <= 17; digits++) {

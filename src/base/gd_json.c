@@ -98,25 +98,46 @@ cJSON *gd_json_number_array(const double *x, size_t n)
     return a;
 }
 
+/* Where raw_numbers is: the item and its index in its parent, below the
+ * frame of the parent (NULL at the root's children). */
+typedef struct key_frame {
+    const struct key_frame *up;
+    const cJSON *item;
+    size_t index;
+} key_frame;
+
+/* The key path "a.b[3].c" of frame f into out (cap bytes, truncated as
+ * snprintf truncates). Made only for the message of a refused number:
+ * making it for every node took a snprintf each, 7 692 of them in `run
+ * examples/paper.ini`, 1.4 % of its instructions (callgrind). */
+static void key_path_of(const key_frame *f, char *out, size_t cap)
+{
+    if (f == NULL) {
+        out[0] = '\0';
+        return;
+    }
+    key_path_of(f->up, out, cap);
+    const size_t len = strlen(out);
+    if (f->item->string != NULL)
+        snprintf(out + len, cap - len, "%s%s", len > 0 ? "." : "", f->item->string);
+    else
+        snprintf(out + len, cap - len, "[%zu]", f->index);
+}
+
 /* Turns every number below node into a raw token of our form, refusing a
- * non-finite one by its key path (path[0 .. len) is node's). The node is
- * changed in place: cJSON_Delete frees valuestring of any node with
- * cJSON's allocator, which cJSON_malloc is. */
-static gd_status raw_numbers(cJSON *node, const char *file, char *path, size_t len,
-                             size_t cap, gd_error *err)
+ * non-finite one by its key path (up: node's frame). The node is changed
+ * in place: cJSON_Delete frees valuestring of any node with cJSON's
+ * allocator, which cJSON_malloc is. */
+static gd_status raw_numbers(cJSON *node, const char *file, const key_frame *up, gd_error *err)
 {
     gd_status st = GD_OK;
     size_t index = 0;
     for (cJSON *c = node->child; c != NULL && st == GD_OK; c = c->next, index++) {
-        size_t n;
-        if (c->string != NULL)
-            n = (size_t)snprintf(path + len, cap - len, "%s%s", len > 0 ? "." : "", c->string);
-        else
-            n = (size_t)snprintf(path + len, cap - len, "[%zu]", index);
-        size_t sub = len + n < cap ? len + n : cap - 1;
-
+        const key_frame here = {up, c, index};
         if (cJSON_IsNumber(c)) {
             if (!isfinite(c->valuedouble)) {
+                char path[KEY_PATH_MAX];
+                key_path_of(&here, path, sizeof path);
                 st = gd_error_set(err, GD_ERR_INPUT, "'%s': %s = %g is not a finite number",
                                   file, path, c->valuedouble);
                 break;
@@ -134,9 +155,8 @@ static gd_status raw_numbers(cJSON *node, const char *file, char *path, size_t l
             c->type = cJSON_Raw;
             c->valuestring = raw;
         } else if (cJSON_IsObject(c) || cJSON_IsArray(c)) {
-            st = raw_numbers(c, file, path, sub, cap, err);
+            st = raw_numbers(c, file, &here, err);
         }
-        path[len] = '\0';
     }
     return st;
 }
@@ -146,8 +166,7 @@ gd_status gd_json_stage_file(gd_atomic_file *f, const char *path, cJSON *root, g
     assert(f != NULL && path != NULL);
     if (root == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "'%s': out of memory building the JSON", path);
-    char key_path[KEY_PATH_MAX] = "";
-    gd_status st = raw_numbers(root, path, key_path, 0, sizeof key_path, err);
+    gd_status st = raw_numbers(root, path, NULL, err);
     if (st != GD_OK)
         return st;
     char *text = cJSON_Print(root);
