@@ -91,9 +91,12 @@
  * Not done here: NaN and Inf (assertions: the callers refuse them first),
  * other precisions, locales (the point is always '.', as the contract says).
  */
+#define _POSIX_C_SOURCE 200809L   /* nl_langinfo */
+
 #include "gd_format.h"
 
 #include <assert.h>
+#include <langinfo.h>
 #include <locale.h>
 #include <math.h>
 #include <stdint.h>
@@ -1055,8 +1058,10 @@ size_t gd_format_double_shortest(double x, char *buf)
     ensure_tables();
     char out[GD_FORMAT_DOUBLE17_ROOM];
     int tried16;
-    const struct lconv *lc = localeconv();
-    const bool dot = lc == NULL || lc->decimal_point == NULL || strcmp(lc->decimal_point, ".") == 0;
+    /* nl_langinfo, not localeconv: localeconv fills a whole struct lconv
+     * on each call, 1.8 % of a short study's instructions. */
+    const char *point = nl_langinfo(RADIXCHAR);
+    const bool dot = point == NULL || strcmp(point, ".") == 0;
     size_t len = shortest_fast(x, out, &tried16, dot);
     /* Otherwise snprintf and strtod decide (in the locale's notation, which
      * reads back its own), from the first precision not yet ruled out. */
