@@ -974,6 +974,26 @@ static inline bool text_reads_back(const char *text, uint64_t want)
     return (bits & ~(UINT64_C(1) << 63)) == want;
 }
 
+/* Whether the p-digit decimal c 10^(e - p + 1) reads back as the positive
+ * double with bits want: 1 (its text in buf, the length in *len), 0, or
+ * -1 where Clinger's path cannot tell and by_strtod is false. */
+static inline int candidate_reads_back(char *buf, int negative, uint64_t c, int e, int p,
+                                       uint64_t want, bool by_strtod, size_t *len)
+{
+    const uint64_t to17 = p == 15 ? 100u : 10u;
+    const int j = e - (p - 1);
+    if (j >= -22 && j <= 22 && !(c >= TWO53 && (c & 1u))) {
+        if (!(c < TWO53 ? reads_back(c, j, want) : reads_back_even(c, j, want)))
+            return 0;
+        *len = layout_p(buf, negative, c * to17, e, p);
+        return 1;
+    }
+    if (!by_strtod)
+        return -1;
+    *len = layout_p(buf, negative, c * to17, e, p);
+    return text_reads_back(buf, want) ? 1 : 0;
+}
+
 static size_t shortest_fast(double x, char *buf, int *tried16, bool by_strtod)
 {
     uint64_t bits, r;
@@ -1003,16 +1023,10 @@ static size_t shortest_fast(double x, char *buf, int *tried16, bool by_strtod)
             c /= 10u;
             e15++;
         }
-        if (e15 - 14 >= -22 && e15 - 14 <= 22) {
-            if (reads_back(c, e15 - 14, want))
-                return layout_p(buf, negative, c * 100u, e15, 15);
-        } else {
-            if (!by_strtod)
-                return 0;
-            const size_t len = layout_p(buf, negative, c * 100u, e15, 15);
-            if (text_reads_back(buf, want))
-                return len;
-        }
+        size_t len;
+        const int k = candidate_reads_back(buf, negative, c, e15, 15, want, by_strtod, &len);
+        if (k != 0)
+            return k > 0 ? len : 0;
     }
     /* 16 digits: round(D / 10), which is round(R / 10) unless R ends in 5;
      * then D's side of R decides (a tie, D = R, or a side decide_side does
@@ -1027,16 +1041,10 @@ static size_t shortest_fast(double x, char *buf, int *tried16, bool by_strtod)
         c16 /= 10u;
         e16++;
     }
-    if (e16 - 15 >= -22 && e16 - 15 <= 22 && !(c16 >= TWO53 && (c16 & 1u))) {
-        if (c16 < TWO53 ? reads_back(c16, e16 - 15, want) : reads_back_even(c16, e16 - 15, want))
-            return layout_p(buf, negative, c16 * 10u, e16, 16);
-    } else {
-        if (!by_strtod)
-            return 0;
-        const size_t len = layout_p(buf, negative, c16 * 10u, e16, 16);
-        if (text_reads_back(buf, want))
-            return len;
-    }
+    size_t len;
+    const int k = candidate_reads_back(buf, negative, c16, e16, 16, want, by_strtod, &len);
+    if (k != 0)
+        return k > 0 ? len : 0;
     return layout(buf, negative, r, e);            /* %.17g, which always reads back */
 }
 
