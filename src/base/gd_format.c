@@ -961,7 +961,7 @@ static inline bool reads_back_even(uint64_t q, int j, uint64_t want)
  * rounding interval is wider than above, and both 15-digit candidates of
  * an R ending in 50 can read back (-0x0.00626168c7956p-1022 read back
  * from ...35e-311 and ...36e-311; %.15g is ...36), so the first that does
- * is not %.15g's. Why strtod: a case's numbers past 1e-8 or 1e22
+ * is not %.15g's. Why strtod: a case's numbers below 1e-8 or above 1e36
  * (mode shapes, small displacements) went through three snprintf and
  * strtod rounds, about a third of the time of writing the JSON files of
  * a short case (README, Speed, JSON numbers past Clinger's range); the

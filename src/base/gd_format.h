@@ -48,8 +48,9 @@ size_t gd_format_doubles17_room(const double *x, size_t n, char *buf);
  * (gd_json.h). buf as gd_format_double17's. Most numbers take no snprintf
  * or strtod: %.17g's digits are exact (as above), and whether a 15- or
  * 16-digit rounding of them reads back is one multiplication or division
- * (Clinger's fast path); gd_format.c says why that is exact and when
- * snprintf and strtod still decide. Thread-safe. */
+ * (Clinger's fast path), past its range one strtod of the candidate's
+ * text; gd_format.c says why that is exact and when snprintf and strtod
+ * still decide. Thread-safe. */
 size_t gd_format_double_shortest(double x, char *buf);
 
 /* Its fast path alone: the same text, or 0 where snprintf and strtod would
