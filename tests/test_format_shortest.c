@@ -3,7 +3,9 @@
  * %.16g, %.17g whose strtod gives back x's bits (the 17 always), byte for
  * byte, on
  *   - hand-checked texts where the precision changes the layout (1e+15
- *     at 15 digits, 1234567890123456 fixed at 16, -0, 0.1, 1/3);
+ *     at 15 digits, 1234567890123456 fixed at 16, -0, 0.1, 1/3), past
+ *     Clinger's range, and a subnormal both of whose 15-digit candidates
+ *     read back;
  *   - decimals of 1..17 significant digits at exponents -30..40 (what a
  *     case file holds and what the solver computes), read with strtod;
  *   - 16-digit decimals whose 17-digit text ends in 5 and whose 15-digit
@@ -109,6 +111,13 @@ static void test_known_texts(void **state)
         {DBL_MAX, "1.7976931348623157e+308"},
         {DBL_MIN, "2.2250738585072014e-308"},
         {DBL_TRUE_MIN, "4.94065645841247e-324"},
+        /* Past Clinger's range (|j| > 22), read back by strtod. */
+        {1.234e-20, "1.234e-20"},
+        {6.02214076e+40, "6.02214076e+40"},
+        /* A subnormal whose 15-digit candidates ...35 and ...36 both read
+         * back: %.15g's is ...36, so the first that reads back is not it
+         * (why the strtod path leaves subnormals to snprintf). */
+        {-0x0.00626168c7956p-1022, "-3.34020828241136e-311"},
     };
     for (size_t i = 0; i < sizeof known / sizeof known[0]; i++) {
         char buf[GD_FORMAT_DOUBLE17_MAX + 1], ref[64];

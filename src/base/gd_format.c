@@ -938,34 +938,8 @@ static inline bool reads_back_even(uint64_t q, int j, uint64_t want)
 
 #define TWO53 (UINT64_C(1) << 53)
 
-/* The fast path of gd_format_double_shortest: its text and length, or 0
- * where it cannot decide (then the caller asks snprintf and strtod).
- * R (17 digits) and E are %.17g's, exact (decide). Then:
- * - %.15g reads back iff one of the 15-digit decimals next to R / 100
- *   does: their spacing, 10^(E-14), is more than four times the width of
- *   the interval of reals that round to x (ulp(x) < 2.3e-16 x), so at most
- *   one decimal of 15 digits lies in it, and the nearest to x, %.15g's,
- *   does when any does. Which are next: round(D / 100) (D = |x| 10^(16-E),
- *   within 1/2 of R) is round(R / 100) unless R ends in 50, and then it is
- *   R / 100 or the one above; both are tried (one at most reads back).
- * - %.16g: the spacing 10^(E-15) may be narrower than the interval, so
- *   two decimals may read back and %.16g's must be found: round(D / 10) is
- *   round(R / 10) unless R ends in 5, where D's side of R (decide_side)
- *   decides. An odd decimal of 2^53 or more is not a double, so not one
- *   for Clinger's path either: snprintf's.
- * - %.17g: always reads back (17 digits separate the doubles).
- * Clinger's path needs |j| <= 22 (and an even decimal above 2^53); past
- * it the candidate's text is read back by strtod when by_strtod (which
- * the caller sets only where the locale's point is '.', the one the
- * layout writes) and x is normal, otherwise 0. Not subnormals: there the
- * rounding interval is wider than above, and both 15-digit candidates of
- * an R ending in 50 can read back (-0x0.00626168c7956p-1022 read back
- * from ...35e-311 and ...36e-311; %.15g is ...36), so the first that does
- * is not %.15g's. Why strtod: a case's numbers below 1e-8 or above 1e36
- * (mode shapes, small displacements) went through three snprintf and
- * strtod rounds, about a third of the time of writing the JSON files of
- * a short case (README, Speed, JSON numbers past Clinger's range); the
- * candidates are the same, and strtod is correctly rounded. */
+/* Whether strtod reads text back as the positive double with bits want
+ * (the sign of the text aside). */
 static inline bool text_reads_back(const char *text, uint64_t want)
 {
     const double v = strtod(text, NULL);
@@ -994,6 +968,34 @@ static inline int candidate_reads_back(char *buf, int negative, uint64_t c, int 
     return text_reads_back(buf, want) ? 1 : 0;
 }
 
+/* The fast path of gd_format_double_shortest: its text and length, or 0
+ * where it cannot decide (then the caller asks snprintf and strtod).
+ * R (17 digits) and E are %.17g's, exact (decide). Then:
+ * - %.15g reads back iff one of the 15-digit decimals next to R / 100
+ *   does: their spacing, 10^(E-14), is more than four times the width of
+ *   the interval of reals that round to x (ulp(x) < 2.3e-16 x), so at most
+ *   one decimal of 15 digits lies in it, and the nearest to x, %.15g's,
+ *   does when any does. Which are next: round(D / 100) (D = |x| 10^(16-E),
+ *   within 1/2 of R) is round(R / 100) unless R ends in 50, and then it is
+ *   R / 100 or the one above; both are tried (one at most reads back).
+ * - %.16g: the spacing 10^(E-15) may be narrower than the interval, so
+ *   two decimals may read back and %.16g's must be found: round(D / 10) is
+ *   round(R / 10) unless R ends in 5, where D's side of R (decide_side)
+ *   decides. An odd decimal of 2^53 or more is not a double, so not one
+ *   for Clinger's path either: snprintf's.
+ * - %.17g: always reads back (17 digits separate the doubles).
+ * Clinger's path needs |j| <= 22 (and an even decimal above 2^53); past
+ * it the candidate's text is read back by strtod when by_strtod (which
+ * the caller sets only where the locale's point is '.', the one the
+ * layout writes) and x is normal, otherwise 0. Not subnormals: there the
+ * rounding interval is wider than above, and both 15-digit candidates of
+ * an R ending in 50 can read back (-0x0.00626168c7956p-1022 read back
+ * from ...35e-311 and ...36e-311; %.15g is ...36), so the first that does
+ * is not %.15g's. Why strtod: a case's numbers below 1e-8 or above 1e36
+ * (mode shapes, small displacements) went through three snprintf and
+ * strtod rounds, about a third of the time of writing the JSON files of
+ * a short case (README, Speed, JSON numbers past Clinger's range); the
+ * candidates are the same, and strtod is correctly rounded. */
 static size_t shortest_fast(double x, char *buf, int *tried16, bool by_strtod)
 {
     uint64_t bits, r;
