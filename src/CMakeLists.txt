@@ -22,7 +22,7 @@
 gd_add_layer(base
   SOURCES base/gd_status.c base/gd_clock.c base/gd_atomic_file.c base/gd_json.c
           base/gd_format.c base/gd_sha256.c base/gd_version.c base/gd_text_file.c
-          base/gd_parallel.c
+          base/gd_parallel.c base/gd_bigbuf.c
   LINKS PkgConfig::CJSON PkgConfig::NETTLE Threads::Threads m)
 target_include_directories(geardyn_base PUBLIC ${PROJECT_SOURCE_DIR}/include
                            ${PROJECT_BINARY_DIR}/generated)

@@ -8,3 +8,6 @@ set_tests_properties(test_format_10M PROPERTIES LABELS slow
 # The JSON numbers' shortest of %.15g..%.17g (gd_format_double_shortest)
 # against snprintf and strtod.
 gd_add_test(test_format_shortest)
+# The huge-page working buffers (gd_bigbuf.c): bytes kept apart, spans cut
+# into pieces and reused, huge pages where the kernel gives them.
+gd_add_test(test_bigbuf)

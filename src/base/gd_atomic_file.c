@@ -9,11 +9,11 @@
 #define _GNU_SOURCE       /* fallocate (Linux); otherwise POSIX.1-2008 */
 
 #include "gd_atomic_file.h"
+#include "gd_bigbuf.h"
 
 #include <assert.h>
 #include <errno.h>
 #include <fcntl.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -150,45 +150,24 @@ gd_status gd_atomic_file_write_all(const char *path, const void *data, size_t n,
     return st;
 }
 
-/* Block buffers kept for the next file. Why: a buffer of a block is above
- * malloc's mmap threshold, which glibc moves to the size of the last
- * mapped block freed; buffers of different sizes (a line_max each)
- * therefore kept crossing it, and each crossing was fresh pages, a page
- * fault for each of its 257 pages (about 4.4 us apiece on this host's
- * virtual machine), their zeroing and their unmapping at free.
- * gd_bench --writing took 36 036 page faults so, 2 300 with the pool
- * (README, Speed, Writing, third round). All buffers are one size, and a
- * pipeline has at most a few files open at once (one response.csv per
- * case in flight, a spectrum.csv at a time per thread); more than
- * POOL_MAX idle buffers are freed. The pool's buffers live to the end of
- * the process (reachable, so no leak to LeakSanitizer). */
-#define POOL_MAX 8
+/* Block buffers from gd_bigbuf (huge pages, kept for the next file).
+ * Why: a buffer of a block is above malloc's mmap threshold, which glibc
+ * moves to the size of the last mapped block freed; buffers of different
+ * sizes (a line_max each) therefore kept crossing it, and each crossing
+ * was fresh pages, a page fault for each of its 129 pages, their zeroing
+ * and their unmapping at free: gd_bench --writing took 36 036 page faults
+ * so, 2 300 with a pool of these buffers (README, Speed, Writing, third
+ * round), which gd_bigbuf now is. All buffers are one size. */
 #define POOL_BYTES (GD_ATOMIC_BLOCK + GD_ATOMIC_LINE_MAX)
-static pthread_mutex_t pool_lock = PTHREAD_MUTEX_INITIALIZER;
-static char *pool[POOL_MAX];
-static int pool_n;
 
 static char *buffer_take(void)
 {
-    char *buf = NULL;
-    pthread_mutex_lock(&pool_lock);
-    if (pool_n > 0)
-        buf = pool[--pool_n];
-    pthread_mutex_unlock(&pool_lock);
-    return buf != NULL ? buf : malloc(POOL_BYTES);
+    return gd_bigbuf_alloc(POOL_BYTES);
 }
 
 static void buffer_give(char *buf)
 {
-    if (buf == NULL)
-        return;
-    pthread_mutex_lock(&pool_lock);
-    if (pool_n < POOL_MAX) {
-        pool[pool_n++] = buf;
-        buf = NULL;
-    }
-    pthread_mutex_unlock(&pool_lock);
-    free(buf);
+    gd_bigbuf_free(buf, POOL_BYTES);
 }
 
 gd_status gd_atomic_blocks_open(gd_atomic_blocks *b, const char *path, size_t line_max,

@@ -104,9 +104,9 @@ typedef struct {
     size_t used, line_max;
 } gd_atomic_blocks;
 
-/* line_max <= GD_ATOMIC_LINE_MAX. The buffer comes from a small pool of
- * the process (gd_atomic_file.c says why) and goes back to it at finish
- * or abort. */
+/* line_max <= GD_ATOMIC_LINE_MAX. The buffer comes from gd_bigbuf (huge
+ * pages, kept for the next file: gd_atomic_file.c says why) and goes back
+ * to it at finish or abort. */
 gd_status gd_atomic_blocks_open(gd_atomic_blocks *b, const char *path, size_t line_max,
                                 gd_error *err);
 /* Where the next line goes, with line_max bytes of room. */

@@ -38,6 +38,7 @@
 #include <string.h>
 
 #include "gd_analysis_output.h"
+#include "gd_bigbuf.h"
 #include "gd_casedir.h"
 #include "gd_clock.h"
 #include "gd_output.h"
@@ -115,12 +116,18 @@ struct gd_pipeline_case {
     double t_write;
 };
 
+/* The kept rows' bytes: the time and each signal, keep_rows each. */
+static size_t kept_bytes_of(size_t keep_rows)
+{
+    return (size_t)(1 + GD_SIGNAL_COUNT) * sizeof(double) * keep_rows;
+}
+
 /* Ends a case that failed (or was written: st GD_OK) after its folder was
  * begun: the folder committed or removed, the timing's write share. */
 static gd_status end_case(gd_pipeline_case *pc, gd_status st, gd_error *err)
 {
     gd_pipeline_timing *timing = pc->timing;
-    free(pc->k.kept);
+    gd_bigbuf_free(pc->k.kept, kept_bytes_of(pc->k.keep_rows));
     double t0 = gd_clock_seconds();
     if (st == GD_OK)
         st = gd_casedir_commit(&pc->cd, err);
@@ -187,13 +194,13 @@ gd_status gd_pipeline_case_begin_observed(const gd_model *m, const char *out_dir
     k->keep_rows = layout.rows - k->keep_begin;
     /* A library caller is not bounded by the command line's size checks:
      * the product is checked before it is allocated. */
-    const size_t row_bytes = (size_t)(1 + GD_SIGNAL_COUNT) * sizeof(double);
+    const size_t row_bytes = kept_bytes_of(1);
     if (k->keep_rows > SIZE_MAX / row_bytes)
         return end_case(pc, gd_error_set(err, GD_ERR_NOMEM,
                                          "analysis: %zu rows do not fit in memory",
                                          k->keep_rows), err);
-    const size_t kept_bytes = row_bytes * k->keep_rows;
-    k->kept = malloc(kept_bytes);
+    const size_t kept_bytes = kept_bytes_of(k->keep_rows);
+    k->kept = gd_bigbuf_alloc(kept_bytes);
     if (k->kept == NULL)
         return end_case(pc, gd_error_set(err, GD_ERR_NOMEM,
                                          "analysis: out of memory for %zu rows", k->keep_rows),
@@ -281,7 +288,7 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
      * from the analysis, so that the writer transforms nothing again. */
     const size_t amp_bytes =
         GD_ANALYSIS_SPECTRUM_COLUMNS * gd_spectrum_bins(plan.spectrum.rows) * sizeof(double);
-    double *amp_all = st == GD_OK ? malloc(amp_bytes) : NULL;
+    double *amp_all = st == GD_OK ? gd_bigbuf_alloc(amp_bytes) : NULL;
     if (st == GD_OK && amp_all == NULL)
         st = gd_error_set(err, GD_ERR_NOMEM, "analysis: out of memory for the spectra");
     if (st == GD_OK)
@@ -304,7 +311,7 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
         st = gd_analysis_write_spectrum_amps(path, &plan, amp_all,
                                              pc->obs_ctx != NULL ? pc->obs->spectrum : NULL,
                                              pc->obs_ctx, err);
-    free(amp_all);
+    gd_bigbuf_free(amp_all, amp_bytes);
     if (st == GD_OK)
         st = gd_analysis_write_modes_case(dir, m, err);
     if (st == GD_OK)   /* potential_energy only: mesh_stiffness.csv, transmission_error.csv */
