@@ -7,11 +7,12 @@
  * committing thread removes its folder itself: the disk is then the
  * bottleneck, and waiting is what the caller would do anyway.
  */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE   /* SCHED_BATCH (Linux); otherwise POSIX.1-2008 */
 
 #include "gd_casedir_reaper.h"
 
 #include <pthread.h>
+#include <sched.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -70,6 +71,19 @@ static void remove_item(reaper_item it)
 static void *reaper_main(void *arg)
 {
     (void)arg;
+#if defined(SCHED_BATCH)
+    /* A batch thread does not preempt the solving threads when it wakes.
+     * Why: on ext4 without a journal each unlink of a file with blocks
+     * waits for its discard (blkdev_issue_discard, about 0.2 ms a file
+     * here), so this thread woke some 200 times a `run --jobs 2` of 20
+     * cases and each time took a busy vCPU from a solver at once. As a
+     * batch thread it runs at the solver's next tick or when a vCPU is
+     * idle, with the same share of the CPU: --jobs 2 of that study 0.152
+     * -> 0.145 s wall, 0.266 -> 0.250 s CPU (medians of 16 interleaved
+     * pairs; README, Speed, "Page faults"). No privilege is needed. */
+    struct sched_param sp = {0};
+    (void)pthread_setschedparam(pthread_self(), SCHED_BATCH, &sp);
+#endif
     pthread_mutex_lock(&reaper.lock);
     for (;;) {
         reaper_item it;
