@@ -70,8 +70,9 @@ static char *map_span(size_t len)
 }
 
 /* An idle piece of `size` bytes (the one freed last), or a new span cut
- * into as many pieces of it as fit (a study's cases ask for the same sizes, so the rest are
- * taken by the next cases in flight); NULL when the spans are used up. */
+ * into as many pieces of it as fit (a study's cases ask for the same
+ * sizes, so the rest are taken by the next cases in flight); NULL when
+ * the spans are used up. */
 static void *take_piece(size_t size)
 {
     for (int i = idle_n - 1; i >= 0; i--)   /* the last freed first: likely in cache */

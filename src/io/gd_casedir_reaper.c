@@ -77,10 +77,11 @@ static void *reaper_main(void *arg)
      * waits for its discard (blkdev_issue_discard, about 0.2 ms a file
      * here), so this thread woke some 200 times a `run --jobs 2` of 20
      * cases and each time took a busy vCPU from a solver at once. As a
-     * batch thread it runs at the solver's next tick or when a vCPU is
-     * idle, with the same share of the CPU: --jobs 2 of that study 0.152
-     * -> 0.145 s wall, 0.266 -> 0.250 s CPU (medians of 16 interleaved
-     * pairs; README, Speed, "Page faults"). No privilege is needed. */
+     * batch thread it runs at the busy vCPU's next scheduler tick, or at
+     * once on an idle one, with the same share of the CPU: --jobs 2 of
+     * that study 0.152 -> 0.145 s wall, 0.266 -> 0.250 s CPU (medians of
+     * 16 interleaved pairs; README, Speed, "Page faults"). No privilege
+     * is needed. */
     struct sched_param sp = {0};
     (void)pthread_setschedparam(pthread_self(), SCHED_BATCH, &sp);
 #endif
