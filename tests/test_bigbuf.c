@@ -1,7 +1,7 @@
 /* test_bigbuf.c — the huge-page working buffers (gd_bigbuf.h): buffers of
- * every kind of size hold their own bytes and none of another's; where
- * spans are mapped, a span is cut into pieces of the size asked for, a
- * freed piece is what the next request of its size gets, and a buffer
+ * every kind of size hold their own bytes and none of another's; a freed
+ * buffer is what the next request of its size gets; where spans are
+ * mapped, a span is cut into pieces of the size asked for, and a buffer
  * written whole sits in huge pages when the kernel gives them to
  * madvise(MADV_HUGEPAGE) regions. */
 #define _POSIX_C_SOURCE 200809L
@@ -53,7 +53,31 @@ static void test_buffers_hold_their_bytes(void **state)
     gd_bigbuf_free(NULL, 800 * KIB);   /* ignored */
 }
 
-static void test_pieces_and_reuse(void **state)
+/* A freed buffer is what the next request of its size gets (in every
+ * build: spans or malloc's), and a request of another size does not take
+ * it. */
+static void test_reuse(void **state)
+{
+    (void)state;
+    const size_t n = 520 * KIB, other = 900 * KIB;   /* sizes no other test asks for */
+    unsigned char *a = gd_bigbuf_alloc(n), *b = gd_bigbuf_alloc(n);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_true(a != b);
+    gd_bigbuf_free(a, n);
+    unsigned char *c = gd_bigbuf_alloc(other);
+    assert_true(c != a);
+    /* A request that rounds to the same 4 KiB multiple is the same size. */
+    unsigned char *d = gd_bigbuf_alloc(n - 100);
+    assert_ptr_equal(d, a);
+    fill(d, n - 100, 7);
+    assert_true(holds(d, n - 100, 7));
+    gd_bigbuf_free(b, n);
+    gd_bigbuf_free(c, other);
+    gd_bigbuf_free(d, n - 100);
+}
+
+static void test_pieces_of_a_span(void **state)
 {
     (void)state;
     if (!gd_bigbuf_mapped()) {
@@ -71,17 +95,10 @@ static void test_pieces_and_reuse(void **state)
     /* The fourth does not fit: a new span. */
     unsigned char *d = gd_bigbuf_alloc(n);
     assert_int_equal((uintptr_t)d % (2 * 1024 * KIB), 0);
-    /* A freed piece is the next of its size; another size does not take it. */
-    gd_bigbuf_free(b, n);
-    unsigned char *e = gd_bigbuf_alloc(900 * KIB);
-    assert_true(e != b);
-    unsigned char *f = gd_bigbuf_alloc(n);
-    assert_ptr_equal(f, b);
     gd_bigbuf_free(a, n);
+    gd_bigbuf_free(b, n);
     gd_bigbuf_free(c, n);
     gd_bigbuf_free(d, n);
-    gd_bigbuf_free(e, 900 * KIB);
-    gd_bigbuf_free(f, n);
 }
 
 /* The kernel's THP mode: "[madvise]" or "[always]" gives huge pages to the
@@ -141,7 +158,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_buffers_hold_their_bytes),
-        cmocka_unit_test(test_pieces_and_reuse),
+        cmocka_unit_test(test_reuse),
+        cmocka_unit_test(test_pieces_of_a_span),
         cmocka_unit_test(test_huge_pages),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

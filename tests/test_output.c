@@ -25,7 +25,6 @@
 #include <unistd.h>
 
 #include "gd_atomic_file.h"
-#include "gd_bigbuf.h"
 #include "gd_output.h"
 #include "geardyn/solve.h"
 #include "geardyn/summary.h"
@@ -861,18 +860,14 @@ static void test_atomic_blocks_whole_blocks(void **state)
     assert_int_equal(gd_atomic_file_commit(&b.file, &e), GD_OK);
     gd_atomic_blocks_abort(&b);                   /* after commit: does nothing */
     /* The next file takes the buffer the last one gave back (its pages
-     * already touched), not a fresh one; an abort gives it back too.
-     * Where gd_bigbuf is malloc (AddressSanitizer, which holds freed
-     * blocks back), any buffer. */
+     * already mapped), not a fresh one; an abort gives it back too. */
     gd_atomic_blocks b2;
     snprintf(tmp, sizeof tmp, "%s2", path);
     assert_int_equal(gd_atomic_blocks_open(&b2, tmp, line_max, &e), GD_OK);
-    if (gd_bigbuf_mapped())
-        assert_ptr_equal(b2.buf, first);
+    assert_ptr_equal(b2.buf, first);
     gd_atomic_blocks_abort(&b2);
     assert_int_equal(gd_atomic_blocks_open(&b2, tmp, 1, &e), GD_OK);
-    if (gd_bigbuf_mapped())
-        assert_ptr_equal(b2.buf, first);
+    assert_ptr_equal(b2.buf, first);
     gd_atomic_blocks_abort(&b2);
     assert_file_bytes(path, want, total);
     free(want);

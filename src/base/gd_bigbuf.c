@@ -23,32 +23,44 @@
 #endif
 #endif
 
-#if GD_BIGBUF_MAPPED
-
 #define HUGE_BYTES ((size_t)2 << 20)
 #define PIECE_ALIGN ((size_t)4 << 10)
 #define SPANS_MAX 128
 #define IDLE_MAX 256
 
-/* Under the lock: the spans mapped (never unmapped: a span holds several
- * pieces, each of which may be in use), and the pieces not in use. */
+/* Under the lock: the buffers not in use, by size (pieces of spans, or
+ * malloc's where there are no spans or they are used up), and the bytes
+ * of the malloc'd ones among them. */
 static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
+static struct {
+    char *p;
+    size_t size;
+} idle[IDLE_MAX];
+static int idle_n;
+static size_t idle_malloc_bytes;
+
+static size_t round_up(size_t n, size_t to)
+{
+    return (n + to - 1) & ~(to - 1);
+}
+
+static void push_idle(char *p, size_t size)
+{
+    idle[idle_n].p = p;
+    idle[idle_n].size = size;
+    idle_n++;
+}
+
+#if GD_BIGBUF_MAPPED
+
+/* Under the lock: the spans mapped, never unmapped (a span holds several
+ * pieces, each of which may be in use). */
 static struct {
     char *p;
     size_t len;
 } spans[SPANS_MAX];
 static int spans_n;
 static size_t mapped_bytes;
-static struct {
-    char *p;
-    size_t size;
-} idle[IDLE_MAX];
-static int idle_n;
-
-static size_t round_up(size_t n, size_t to)
-{
-    return (n + to - 1) & ~(to - 1);
-}
 
 /* A fresh span of len bytes (a multiple of HUGE_BYTES), 2 MiB aligned:
  * mapped HUGE_BYTES longer, the ends cut off. */
@@ -69,18 +81,11 @@ static char *map_span(size_t len)
     return p;
 }
 
-/* An idle piece of `size` bytes (the one freed last), or a new span cut
- * into as many pieces of it as fit (a study's cases ask for the same
- * sizes, so the rest are taken by the next cases in flight); NULL when
- * the spans are used up. */
-static void *take_piece(size_t size)
+/* A new span cut into as many pieces of `size` as fit (a study's cases
+ * ask for the same sizes, so the rest are taken by the next cases in
+ * flight): the first, the rest idle. NULL when the spans are used up. */
+static char *new_piece(size_t size)
 {
-    for (int i = idle_n - 1; i >= 0; i--)   /* the last freed first: likely in cache */
-        if (idle[i].size == size) {
-            void *p = idle[i].p;
-            idle[i] = idle[--idle_n];
-            return p;
-        }
     const size_t len = round_up(size, HUGE_BYTES);
     if (spans_n == SPANS_MAX || mapped_bytes + len > GD_BIGBUF_KEEP)
         return NULL;
@@ -92,11 +97,8 @@ static void *take_piece(size_t size)
     spans_n++;
     mapped_bytes += len;
     /* Pushed from the span's end, so that they are taken in address order. */
-    for (size_t k = len / size - 1; k >= 1 && idle_n < IDLE_MAX; k--) {
-        idle[idle_n].p = span + k * size;
-        idle[idle_n].size = size;
-        idle_n++;
-    }
+    for (size_t k = len / size - 1; k >= 1 && idle_n < IDLE_MAX; k--)
+        push_idle(span + k * size, size);
     return span;
 }
 
@@ -108,38 +110,6 @@ static int in_a_span(const char *p)
     return 0;
 }
 
-void *gd_bigbuf_alloc(size_t n)
-{
-    if (n < GD_BIGBUF_MIN || n > GD_BIGBUF_KEEP)
-        return malloc(n);
-    const size_t size = round_up(n, PIECE_ALIGN);
-    pthread_mutex_lock(&lock);
-    void *p = take_piece(size);
-    pthread_mutex_unlock(&lock);
-    return p != NULL ? p : malloc(n);
-}
-
-void gd_bigbuf_free(void *p, size_t n)
-{
-    if (p == NULL)
-        return;
-    int ours = 0;
-    if (n >= GD_BIGBUF_MIN && n <= GD_BIGBUF_KEEP) {
-        pthread_mutex_lock(&lock);
-        ours = in_a_span(p);
-        /* With IDLE_MAX pieces idle already, this one stays unused in
-         * its span to the end of the process. */
-        if (ours && idle_n < IDLE_MAX) {
-            idle[idle_n].p = p;
-            idle[idle_n].size = round_up(n, PIECE_ALIGN);
-            idle_n++;
-        }
-        pthread_mutex_unlock(&lock);
-    }
-    if (!ours)
-        free(p);
-}
-
 int gd_bigbuf_mapped(void)
 {
     return 1;
@@ -147,20 +117,70 @@ int gd_bigbuf_mapped(void)
 
 #else
 
+static char *new_piece(size_t size)
+{
+    (void)size;
+    return NULL;
+}
+
+static int in_a_span(const char *p)
+{
+    (void)p;
+    return 0;
+}
+
 int gd_bigbuf_mapped(void)
 {
     return 0;
 }
 
+#endif
+
 void *gd_bigbuf_alloc(size_t n)
 {
-    return malloc(n);
+    if (n < GD_BIGBUF_MIN || n > GD_BIGBUF_KEEP)
+        return malloc(n);
+    const size_t size = round_up(n, PIECE_ALIGN);
+    char *p = NULL;
+    pthread_mutex_lock(&lock);
+    for (int i = idle_n - 1; i >= 0; i--)   /* the last freed first: likely in cache */
+        if (idle[i].size == size) {
+            p = idle[i].p;
+            if (!in_a_span(p))
+                idle_malloc_bytes -= size;
+            idle[i] = idle[--idle_n];
+            break;
+        }
+    if (p == NULL)
+        p = new_piece(size);
+    pthread_mutex_unlock(&lock);
+    /* malloc's are of the size's whole bytes: kept, they serve any
+     * request that rounds to it. */
+    return p != NULL ? p : malloc(size);
 }
 
 void gd_bigbuf_free(void *p, size_t n)
 {
-    (void)n;
-    free(p);
+    if (p == NULL)
+        return;
+    if (n < GD_BIGBUF_MIN || n > GD_BIGBUF_KEEP) {
+        free(p);
+        return;
+    }
+    const size_t size = round_up(n, PIECE_ALIGN);
+    pthread_mutex_lock(&lock);
+    const int in_span = in_a_span(p);
+    /* Kept while there is room; a piece of a span that finds none stays
+     * unused in its span to the end of the process, a malloc'd one is
+     * freed. */
+    const int keep =
+        idle_n < IDLE_MAX && (in_span || idle_malloc_bytes + size <= GD_BIGBUF_KEEP);
+    if (keep) {
+        push_idle(p, size);
+        if (!in_span)
+            idle_malloc_bytes += size;
+    }
+    pthread_mutex_unlock(&lock);
+    if (!keep && !in_span)
+        free(p);
 }
-
-#endif

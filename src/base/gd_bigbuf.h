@@ -22,10 +22,11 @@
  * is kept for the next request of its size. Spans are never unmapped;
  * they stop at GD_BIGBUF_KEEP bytes in all.
  *
- * A request under GD_BIGBUF_MIN bytes, a system without MADV_HUGEPAGE and
- * a build under AddressSanitizer (which sees overruns only in its own
- * allocations), and any request once the spans are used up, take malloc
- * and free instead. Thread-safe. */
+ * A request under GD_BIGBUF_MIN bytes is malloc's and free's. Without
+ * spans (a system without MADV_HUGEPAGE, or a build under
+ * AddressSanitizer, which sees overruns only in its own allocations), and
+ * once the spans are used up, a buffer is malloc'd and kept on free the
+ * same way, up to GD_BIGBUF_KEEP bytes idle. Thread-safe. */
 #ifndef GD_BIGBUF_H
 #define GD_BIGBUF_H
 
@@ -39,7 +40,7 @@ void *gd_bigbuf_alloc(size_t n);
 /* p from gd_bigbuf_alloc(n), with the same n; NULL is ignored. */
 void gd_bigbuf_free(void *p, size_t n);
 /* 1 where requests of GD_BIGBUF_MIN bytes and more are pieces of mapped
- * spans, 0 where every request is malloc's (for the tests). */
+ * spans, 0 where they are malloc's (for the tests). */
 int gd_bigbuf_mapped(void);
 
 #endif
