@@ -15,8 +15,8 @@
  * environment says so, for the whole process
  * (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, read at start-up), so these
  * buffers are mapped here: spans of 2 MiB and multiples, 2 MiB
- * aligned, madvise(MADV_HUGEPAGE) (the kernel's "madvise" mode, Debian's
- * default). A span is cut into as many pieces of the size asked for as fit
+ * aligned, madvise(MADV_HUGEPAGE) (the kernel's THP modes "madvise", this
+ * host's, and "always" give them huge pages). A span is cut into as many pieces of the size asked for as fit
  * (a study's cases ask for the same sizes: two analysis buffers of the
  * paper's 1 s case, or three write blocks, to a span), and a piece freed
  * is kept for the next request of its size. Spans are never unmapped;
