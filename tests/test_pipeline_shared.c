@@ -7,9 +7,14 @@
  *   thread between rounds or without untaken cases, a thread never started
  *   only by an idle thief, the thief's times for a thread that has
  *   finished no case;
+ * - the shares' bounds (whole rounds of the lanes beyond a round a thread,
+ *   the short round the last thread's; even shares up to it; every count
+ *   covered once in order) and the rule that hands a finish over (only
+ *   with untaken cases of its own, to a thread with fewer rounds left);
  * - seven short cases of the paper's pair (four helix angles, a TE, a
  *   diverging one, one on the adaptive method, which the lanes do not
- *   take) run on 1, 2 and 3 threads: every file of every case the bytes
+ *   take) run on 1, 2 and 3 threads of four lanes and of two (shares of
+ *   whole rounds, finishes handed over): every file of every case the bytes
  *   gd_pipeline_run_case_ex writes for it alone, the statuses and messages
  *   the same, done() called once a case in case order.
  */
@@ -98,6 +103,108 @@ static void test_steal_rule(void **state)
     assert_int_equal(gd_pipeline_steal_from(s, 1, 0, now), -1);
 }
 
+/* share w's bounds as [lo, hi). */
+static void assert_share(size_t n, int jobs, int lanes, int w, size_t lo, size_t hi)
+{
+    size_t a = 99, b = 99;
+    gd_pipeline_share_bounds(n, jobs, lanes, w, &a, &b);
+    assert_int_equal(a, lo);
+    assert_int_equal(b, hi);
+}
+
+static void test_share_bounds(void **state)
+{
+    (void)state;
+    /* Twenty cases on two threads of four lanes: five rounds, 3 + 2. */
+    assert_share(20, 2, 4, 0, 0, 12);
+    assert_share(20, 2, 4, 1, 12, 20);
+    /* Eighteen: the short round (two cases) is the last thread's. */
+    assert_share(18, 2, 4, 0, 0, 12);
+    assert_share(18, 2, 4, 1, 12, 18);
+    /* Twenty-two: six rounds, 3 + 3, the last short. */
+    assert_share(22, 2, 4, 0, 0, 12);
+    assert_share(22, 2, 4, 1, 12, 22);
+    /* Thirty on three threads: eight rounds, 3 + 3 + 2. */
+    assert_share(30, 3, 4, 0, 0, 12);
+    assert_share(30, 3, 4, 1, 12, 24);
+    assert_share(30, 3, 4, 2, 24, 30);
+    /* Seven on two threads of two lanes: four rounds, 2 + 2, the last
+     * short; on three: 2 + 1 + 1. */
+    assert_share(7, 2, 2, 0, 0, 4);
+    assert_share(7, 2, 2, 1, 4, 7);
+    assert_share(7, 3, 2, 0, 0, 4);
+    assert_share(7, 3, 2, 1, 4, 6);
+    assert_share(7, 3, 2, 2, 6, 7);
+    /* At most a round a thread: even shares, as before. */
+    assert_share(8, 2, 4, 0, 0, 4);
+    assert_share(8, 2, 4, 1, 4, 8);
+    assert_share(7, 2, 4, 0, 0, 3);
+    assert_share(7, 2, 4, 1, 3, 7);
+    assert_share(1, 2, 4, 0, 0, 0);
+    assert_share(1, 2, 4, 1, 0, 1);
+    assert_share(0, 2, 4, 1, 0, 0);
+    /* One thread: everything. */
+    assert_share(20, 1, 4, 0, 0, 20);
+    /* The shares cover the cases once, in order, for every count. */
+    for (int jobs = 1; jobs <= 5; jobs++)
+        for (int lanes = 1; lanes <= 8; lanes *= 2)
+            for (size_t n = 0; n <= 60; n++) {
+                size_t at = 0;
+                for (int w = 0; w < jobs; w++) {
+                    size_t lo, hi;
+                    gd_pipeline_share_bounds(n, jobs, lanes, w, &lo, &hi);
+                    assert_int_equal(lo, at);
+                    assert_true(hi >= lo);
+                    at = hi;
+                }
+                assert_int_equal(at, n);
+            }
+}
+
+static void test_defer_rule(void **state)
+{
+    (void)state;
+    const double t[4] = {1.0, 1.0, 1.0, 1.0};
+    gd_pipeline_share s[3];
+    /* 12 + 8 after the first round: the first thread has 8 untaken and 4
+     * in flight (three rounds), the second 4 and 4 (two): the first hands
+     * its finishes over, the second does its own. */
+    s[0] = share(8, 4, t, 0.6, 0.1);
+    s[1] = share(4, 4, t, 0.6, 0.1);
+    assert_true(gd_pipeline_defer_finish(s, 2, 0, 4));
+    assert_false(gd_pipeline_defer_finish(s, 2, 1, 4));
+    /* Its lanes refilling one by one: 8 + 3, then 7 + 4 are still three
+     * rounds. */
+    s[0] = share(8, 3, t, 0.6, 0.1);
+    assert_true(gd_pipeline_defer_finish(s, 2, 0, 4));
+    s[0] = share(7, 4, t, 0.6, 0.1);
+    assert_true(gd_pipeline_defer_finish(s, 2, 0, 4));
+    /* Even shares (10 + 10, then one lane ahead): the same rounds left, so
+     * each thread finishes its own cases. */
+    s[0] = share(6, 4, t, 0.6, 0.1);
+    s[1] = share(6, 4, t, 0.6, 0.1);
+    assert_false(gd_pipeline_defer_finish(s, 2, 0, 4));
+    s[1] = share(6, 3, t, 0.6, 0.1);
+    assert_false(gd_pipeline_defer_finish(s, 2, 0, 4));
+    assert_false(gd_pipeline_defer_finish(s, 2, 1, 4));
+    /* Nothing untaken of its own: its lanes will not refill, so it
+     * finishes its cases (a helper waiting takes them, feed_done). */
+    s[0] = share(0, 4, t, 0.6, 0.1);
+    s[1] = share(0, 0, NULL, 0.6, 0.1);
+    assert_false(gd_pipeline_defer_finish(s, 2, 0, 4));
+    /* A thread done solving, against one with a round to go. */
+    s[0] = share(4, 4, t, 0.6, 0.1);
+    assert_true(gd_pipeline_defer_finish(s, 2, 0, 4));
+    /* Of three threads, one behind the others is enough. */
+    s[0] = share(8, 4, t, 0.6, 0.1);
+    s[1] = share(8, 4, t, 0.6, 0.1);
+    s[2] = share(2, 4, t, 0.6, 0.1);
+    assert_true(gd_pipeline_defer_finish(s, 3, 0, 4));
+    assert_false(gd_pipeline_defer_finish(s, 2, 0, 4));
+    /* One thread: nobody to hand over to. */
+    assert_false(gd_pipeline_defer_finish(s, 1, 0, 4));
+}
+
 #define NCASES 7
 
 typedef struct {
@@ -155,9 +262,13 @@ static void test_shared_same_bytes(void **state)
         st0[i] = gd_pipeline_run_case_ex(&m[i], ref, GD_WINDOW_RECT, &ws[0], NULL, NULL, &t,
                                          &err0[i]);
     }
-    for (int jobs = 1; jobs <= 3; jobs++) {
+    for (int run = 0; run < 6; run++) {
+        /* Four lanes: at most a round a thread, even shares; two lanes:
+         * shares of whole rounds on two and three threads, finishes
+         * handed over (gd_pipeline_defer_finish). */
+        const int jobs = 1 + run % 3, lanes = run < 3 ? 4 : 2;
         char out[300];
-        snprintf(out, sizeof out, "%s/jobs%d", dir, jobs);
+        snprintf(out, sizeof out, "%s/jobs%d_lanes%d", dir, jobs, lanes);
         gd_pipeline_timing t[NCASES];
         gd_pipeline_timing *tp[NCASES];
         gd_status st[NCASES];
@@ -169,8 +280,8 @@ static void test_shared_same_bytes(void **state)
             ep[i] = &err[i];
         }
         done_log d = {0, 0, true};
-        assert_int_equal(gd_pipeline_run_shared(mp, NCASES, jobs, 4, out, GD_WINDOW_RECT, ws, tp,
-                                                st, ep, log_done, &d, &e),
+        assert_int_equal(gd_pipeline_run_shared(mp, NCASES, jobs, lanes, out, GD_WINDOW_RECT, ws,
+                                                tp, st, ep, log_done, &d, &e),
                          GD_OK);
         assert_int_equal(d.calls, NCASES);
         assert_true(d.in_order);
@@ -182,7 +293,8 @@ static void test_shared_same_bytes(void **state)
         }
         assert_int_equal(st[5], GD_ERR_DIVERGED);
         assert_int_equal(st[6], GD_OK);
-        print_message("%d thread(s): %d cases, the same bytes as each alone\n", jobs, NCASES);
+        print_message("%d thread(s) of %d lanes: %d cases, the same bytes as each alone\n", jobs,
+                      lanes, NCASES);
     }
     for (int w = 0; w < 3; w++)
         gd_spectrum_free(ws[w]);
@@ -195,6 +307,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_steal_rule),
+        cmocka_unit_test(test_share_bounds),
+        cmocka_unit_test(test_defer_rule),
         cmocka_unit_test(test_shared_same_bytes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -6,7 +6,8 @@
  * gd_pipeline_steal_from; a case is finished (analysis, files, commit) in
  * the feed's done, on the thread that solved it, or handed to a thread
  * that has run out of cases (below). So a thread holds at most its lanes'
- * cases in flight, and each case's files are those of
+ * cases in flight (and the finishes it handed over, below), and each
+ * case's files are those of
  * gd_pipeline_run_case_ex: the lanes give the scalar path's bits in any
  * lane of any thread, and a case's finish does not depend on the thread.
  *
@@ -20,6 +21,16 @@
  * not yet given one, and finishes it itself otherwise. While no finish is
  * handed over, the helper removes replaced folders queued for the reaper
  * (gd_casedir_reaper_help).
+ *
+ * Whole rounds. Shares of whole rounds of the lanes (20 cases on two
+ * threads of four: 12 and 8, gd_pipeline_share_bounds) leave one thread a
+ * round short; a lane's done of the other hands its finish over even with
+ * no helper waiting yet (gd_pipeline_defer_finish), its lanes take their
+ * next cases at once, and the first thread finishes those cases once its
+ * own are solved. Traced on two vCPUs: the 12-case thread solved its three
+ * rounds back to back while the other finished its 8 cases and then 8 of
+ * the first's, and the run took 5 rounds of the lanes where even shares
+ * of 10 took 6 (4 + 4 + 2 on each thread).
  */
 #include "gd_pipeline_shared.h"
 
@@ -81,6 +92,42 @@ int gd_pipeline_steal_from(const gd_pipeline_share *shares, int count, int thief
     return best;
 }
 
+void gd_pipeline_share_bounds(size_t n, int jobs, int lanes, int w, size_t *lo, size_t *hi)
+{
+    assert(jobs >= 1 && lanes >= 1 && w >= 0 && w < jobs);
+    const size_t J = (size_t)jobs, L = (size_t)lanes, W = (size_t)w;
+    if (n <= J * L) {
+        *lo = W * n / J;
+        *hi = (W + 1) * n / J;
+        return;
+    }
+    const size_t rounds = (n + L - 1) / L, base = rounds / J, extra = rounds % J;
+    const size_t before = W * base + (W < extra ? W : extra);
+    const size_t mine = base + (W < extra ? 1 : 0);
+    *lo = before * L;                     /* < n: rounds before the last */
+    *hi = (before + mine) * L < n ? (before + mine) * L : n;
+}
+
+/* The rounds of `lanes` a share has left to solve: its cases untaken and
+ * in flight, a round begun counted whole. */
+static size_t rounds_left(const gd_pipeline_share *s, int lanes)
+{
+    const size_t left = (s->end - s->next) + (size_t)busy_lanes(s);
+    return (left + (size_t)lanes - 1) / (size_t)lanes;
+}
+
+bool gd_pipeline_defer_finish(const gd_pipeline_share *shares, int count, int own, int lanes)
+{
+    const gd_pipeline_share *o = &shares[own];
+    if (o->next >= o->end)
+        return false;
+    const size_t mine = rounds_left(o, lanes);
+    for (int v = 0; v < count; v++)
+        if (v != own && rounds_left(&shares[v], lanes) < mine)
+            return true;
+    return false;
+}
+
 typedef struct {
     const gd_model *const *models;
     size_t n;
@@ -107,6 +154,7 @@ typedef struct {
     pthread_cond_t wake;
     struct handoff *ring;
     size_t ring_cap, ring_head, pending;
+    size_t pending_bytes;   /* what the finishes waiting hold (held_bytes) */
     int idle, solvers;
 } shared_list;
 
@@ -116,6 +164,7 @@ struct handoff {
     gd_pipeline_case *pc;
     gd_status status;
     gd_solve_stats stats;
+    size_t held_bytes;
 };
 
 /* One thread's feed: its lanes' cases in flight (which lanes hold one:
@@ -248,12 +297,21 @@ static void feed_done(gd_batch_case *c, void *ctx)
     const double t0 = gd_clock_seconds();
     if (c->status != GD_OK)
         *s->err[i] = c->err;
+    const size_t held = s->timing[i]->held_bytes;
     pthread_mutex_lock(&s->lock);
-    if (s->idle > (int)s->pending) {
-        /* A helper is free: the finish is its, the lane refills now. */
+    /* A helper is free, or a thread with a round less to solve will be
+     * (gd_pipeline_defer_finish): the finish is a helper's, the lane
+     * refills now. A case waiting so holds its rows and its open
+     * response.csv: at most a round of every thread's lanes, and
+     * GD_PIPELINE_DEFER_BYTES, wait. */
+    if (s->idle > (int)s->pending ||
+        (s->pending < (size_t)s->jobs * (size_t)s->lanes &&
+         s->pending_bytes + held <= GD_PIPELINE_DEFER_BYTES &&
+         gd_pipeline_defer_finish(s->shares, s->jobs, f->share, s->lanes))) {
         assert(s->pending < s->ring_cap);
         s->ring[(s->ring_head + s->pending++) % s->ring_cap] =
-            (struct handoff){i, f->pc[lane], c->status, c->stats};
+            (struct handoff){i, f->pc[lane], c->status, c->stats, held};
+        s->pending_bytes += held;
         pthread_cond_signal(&s->wake);
         own->busy[lane] = false;
         own->solve_s = t0 - own->began_s[lane];
@@ -288,6 +346,7 @@ static void help(shared_list *s, int worker)
             const struct handoff h = s->ring[s->ring_head];
             s->ring_head = (s->ring_head + 1) % s->ring_cap;
             s->pending--;
+            s->pending_bytes -= h.held_bytes;
             pthread_mutex_unlock(&s->lock);
             s->st[h.i] = gd_pipeline_case_finish(h.pc, h.status, &h.stats, &s->ws[worker],
                                                  s->err[h.i]);
@@ -359,11 +418,8 @@ gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jo
         free(s.ring);
         return gd_error_set(e, GD_ERR_NOMEM, "%zu cases on %d threads: out of memory", n, jobs);
     }
-    /* Even shares in case order: share w is cases w n / jobs .. */
-    for (int w = 0; w < jobs; w++) {
-        s.shares[w].next = (size_t)w * n / (size_t)jobs;
-        s.shares[w].end = (size_t)(w + 1) * n / (size_t)jobs;
-    }
+    for (int w = 0; w < jobs; w++)
+        gd_pipeline_share_bounds(n, jobs, lanes, w, &s.shares[w].next, &s.shares[w].end);
     atomic_init(&s.untaken, n);
     atomic_init(&s.changes, 0);
     pthread_mutex_init(&s.lock, NULL);

@@ -1,14 +1,15 @@
 /* gd_pipeline_shared.h — the cases of a run on `jobs` threads, the lanes
  * of every thread fed from one list of cases, and the rule by which a
- * thread whose own share is done takes a case from another's.
+ * thread whose own share is done takes a case from another's, or one
+ * with less left to solve finishes another's cases.
  *
  * Why a shared list rather than a fixed share a thread (gd_pipeline_group
  * of gd_pipeline.h): the two vCPUs of a virtual machine do not run at the
  * same speed at the same time (another guest on one of them), and with
  * fixed shares the run waits for the slower. Each thread starts on its own
- * even share of the cases, so that on equal cores the shares end together
- * as before; one that runs out takes the last untaken case of a thread
- * that is behind.
+ * share of the cases (gd_pipeline_share_bounds), so that on equal cores
+ * the shares end together as before; one that runs out takes the last
+ * untaken case of a thread that is behind.
  *
  * Not here: the audit's tap and the observer of a study (gd_study.c keeps
  * its groups), what a case writes (gd_pipeline.c).
@@ -54,6 +55,36 @@ typedef struct {
  * (not yet running). -1: none. A pure function of the shares, so that
  * tests can ask it. */
 int gd_pipeline_steal_from(const gd_pipeline_share *shares, int count, int thief, double now_s);
+
+/* Where share w (0 .. jobs-1) of n cases on `jobs` threads of `lanes`
+ * lanes each begins and ends: cases *lo .. *hi-1, in case order. When
+ * every thread holds at most one round of its lanes (n <= jobs x lanes),
+ * even shares. Beyond that, whole rounds: the ceil(n / lanes) rounds of
+ * the run dealt out as evenly as they go, the threads with one more
+ * first, and the last thread's share short by what the last round lacks.
+ * Why: a round costs about what a full one does however few of its lanes
+ * are busy (the lanes step together), so 20 cases in even shares of 10
+ * make three rounds a thread, six in all, where whole rounds make five,
+ * 12 + 8; the thread with fewer rounds then takes finishes off the other
+ * (gd_pipeline_defer_finish), which evens the ends. */
+void gd_pipeline_share_bounds(size_t n, int jobs, int lanes, int w, size_t *lo, size_t *hi);
+
+/* Whether thread `own`, at the end of one of its cases' solve, hands the
+ * case's finish (analysis, files, commit) to the list instead of doing it
+ * before its lanes take new cases: when it still has untaken cases of its
+ * own, and another thread has fewer rounds of `lanes` left to solve (its
+ * cases untaken and in flight, a round begun counted whole), so that it
+ * will run out of solving first and take the finishes handed over (a
+ * thread whose batch is over does them, in the order they came). A pure
+ * function of the shares, as gd_pipeline_steal_from. */
+bool gd_pipeline_defer_finish(const gd_pipeline_share *shares, int count, int own, int lanes);
+
+/* The most bytes the finishes handed over may hold while they wait (their
+ * cases' held_bytes, gd_pipeline.h): a case of the paper's pair for 1 s
+ * holds 1.4 MB, so that a round of two threads' lanes fits many times
+ * over, and cases with analysis windows of hundreds of MB are finished by
+ * the thread that solved them, as before. */
+#define GD_PIPELINE_DEFER_BYTES ((size_t)64 << 20)
 
 /* Cases in order, done(i, ctx) called for 0, 1, ... in that order (under
  * the list's lock, by whichever thread finished the last of them) once
