@@ -350,6 +350,17 @@ gd_status gd_pipeline_run_case_observed(const gd_model *m, const char *out_dir,
     return gd_pipeline_case_finish(pc, st, &stats, ws, err);
 }
 
+size_t gd_pipeline_window_rows(const gd_model *m)
+{
+    gd_solve_layout layout;
+    gd_analysis_plan plan;
+    if (gd_solve_layout_of(m, &layout, NULL) != GD_OK ||
+        gd_analysis_plan_make(m, layout.rows, layout.steady_begin, layout.dt_row_s, &plan,
+                              NULL) != GD_OK)
+        return 0;
+    return plan.spectrum.rows;
+}
+
 size_t gd_pipeline_group_size(size_t n, int jobs, int lanes)
 {
     if (lanes == 1 || n == 0)

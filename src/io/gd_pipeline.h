@@ -95,6 +95,11 @@ gd_status gd_pipeline_case_row(const gd_row *row, void *ctx, gd_error *err);
 gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
                                   const gd_solve_stats *stats, gd_spectrum **ws, gd_error *err);
 
+/* The samples of m's spectra (the analysis window gd_pipeline_case_finish
+ * transforms), for a spectrum workspace made ahead (gd_spectrum_prepare);
+ * 0 when the case cannot be laid out (its begin would fail). */
+size_t gd_pipeline_window_rows(const gd_model *m);
+
 /* Up to GD_PIPELINE_GROUP_MAX cases solved and written on this thread,
  * the batched RK4 (gd_solve_batch, `lanes` lanes: 0 the default, 1 none)
  * taking those it supports together, each into its own sink; the others

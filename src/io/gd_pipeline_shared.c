@@ -155,6 +155,10 @@ typedef struct {
     struct handoff *ring;
     size_t ring_cap, ring_head, pending;
     size_t pending_bytes;   /* what the finishes waiting hold (held_bytes) */
+    /* The workspaces made ahead (prewarm), under the lock: spare[w] is
+     * worker w's until it takes it; taken[w] once it no longer may. */
+    gd_spectrum **spare;
+    bool *taken;
     int idle, solvers;
 } shared_list;
 
@@ -209,13 +213,72 @@ static void publish(shared_list *s, size_t i)
     pthread_mutex_unlock(&s->lock);
 }
 
+/* Worker w's spectrum workspace for a finish: the one made ahead, when
+ * the worker has none of its own and it is ready (else the finish makes
+ * its own, as without one). */
+static gd_spectrum **workspace(shared_list *s, int w)
+{
+    pthread_mutex_lock(&s->lock);
+    if (!s->taken[w]) {
+        s->taken[w] = true;
+        if (s->ws[w] == NULL) {
+            s->ws[w] = s->spare[w];
+            s->spare[w] = NULL;
+        }
+    }
+    pthread_mutex_unlock(&s->lock);
+    return &s->ws[w];
+}
+
+/* The workspaces made ahead, one a worker, on a thread of their own while
+ * the lanes solve their first cases. Why: a case's first finish in a
+ * process planned its transform (FFTW_ESTIMATE for the paper's 8 960
+ * samples: 6.5-7 ms the first time in a process, 0.02 ms after, FFTW
+ * keeping what it planned) and computed the window tables (1.3 ms), on
+ * the path of the run, and on two threads the second waited for the
+ * planner's lock (gd_spectrum.c) the first held. Here the planning is
+ * done on the other vCPU at --jobs 1 and beside the first round at
+ * --jobs 2. The workspace is what the worker would have made (the same
+ * length, plan and tables), so the bytes are the same. */
+typedef struct {
+    shared_list *s;
+    size_t n;
+} prewarm_job;
+
+static void *prewarm(void *p)
+{
+    prewarm_job *j = p;
+    shared_list *s = j->s;
+    for (int w = 0; w < s->jobs; w++) {
+        pthread_mutex_lock(&s->lock);
+        const bool wanted = !s->taken[w];
+        pthread_mutex_unlock(&s->lock);
+        if (!wanted)
+            continue;
+        gd_spectrum *ws = gd_spectrum_alloc(j->n, NULL);
+        if (ws != NULL && gd_spectrum_prepare(ws, j->n, NULL) != GD_OK) {
+            gd_spectrum_free(ws);
+            ws = NULL;
+        }
+        pthread_mutex_lock(&s->lock);
+        if (!s->taken[w]) {
+            s->spare[w] = ws;
+            ws = NULL;
+        }
+        pthread_mutex_unlock(&s->lock);
+        gd_spectrum_free(ws);   /* too late: the worker made its own */
+    }
+    return NULL;
+}
+
 /* Case i alone on the scalar path (gd_pipeline_run_case_ex), on this
  * thread's worker. */
 static void run_alone(share_feed *f, size_t i)
 {
     shared_list *s = f->s;
-    s->st[i] = gd_pipeline_run_case_ex(s->models[i], s->out_dir, s->window, &s->ws[f->worker],
-                                       NULL, NULL, s->timing[i], s->err[i]);
+    s->st[i] = gd_pipeline_run_case_ex(s->models[i], s->out_dir, s->window,
+                                       workspace(s, f->worker), NULL, NULL, s->timing[i],
+                                       s->err[i]);
     publish(s, i);
 }
 
@@ -320,8 +383,8 @@ static void feed_done(gd_batch_case *c, void *ctx)
         return;
     }
     pthread_mutex_unlock(&s->lock);
-    s->st[i] = gd_pipeline_case_finish(f->pc[lane], c->status, &c->stats, &s->ws[f->worker],
-                                       s->err[i]);
+    s->st[i] = gd_pipeline_case_finish(f->pc[lane], c->status, &c->stats,
+                                       workspace(s, f->worker), s->err[i]);
     const double t1 = gd_clock_seconds();
     pthread_mutex_lock(&s->lock);
     own->busy[lane] = false;
@@ -348,8 +411,8 @@ static void help(shared_list *s, int worker)
             s->pending--;
             s->pending_bytes -= h.held_bytes;
             pthread_mutex_unlock(&s->lock);
-            s->st[h.i] = gd_pipeline_case_finish(h.pc, h.status, &h.stats, &s->ws[worker],
-                                                 s->err[h.i]);
+            s->st[h.i] = gd_pipeline_case_finish(h.pc, h.status, &h.stats,
+                                                 workspace(s, worker), s->err[h.i]);
             pthread_mutex_lock(&s->lock);
             mark_finished(s, h.i);
             continue;
@@ -412,10 +475,15 @@ gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jo
     s.finished = calloc(n ? n : 1, sizeof *s.finished);
     s.ring_cap = (size_t)jobs * GD_PIPELINE_SHARED_LANES;
     s.ring = calloc(s.ring_cap, sizeof *s.ring);
-    if (s.shares == NULL || s.finished == NULL || s.ring == NULL) {
+    s.spare = calloc((size_t)jobs, sizeof *s.spare);
+    s.taken = calloc((size_t)jobs, sizeof *s.taken);
+    if (s.shares == NULL || s.finished == NULL || s.ring == NULL || s.spare == NULL ||
+        s.taken == NULL) {
         free(s.shares);
         free(s.finished);
         free(s.ring);
+        free(s.spare);
+        free(s.taken);
         return gd_error_set(e, GD_ERR_NOMEM, "%zu cases on %d threads: out of memory", n, jobs);
     }
     for (int w = 0; w < jobs; w++)
@@ -424,18 +492,34 @@ gd_status gd_pipeline_run_shared(const gd_model *const *models, size_t n, int jo
     atomic_init(&s.changes, 0);
     pthread_mutex_init(&s.lock, NULL);
     pthread_cond_init(&s.wake, NULL);
+    /* The workspaces made ahead for the first case's window (a caller's
+     * own workspace is kept: taken from the start). */
+    bool want = false;
+    for (int w = 0; w < jobs; w++) {
+        s.taken[w] = ws[w] != NULL;
+        want = want || !s.taken[w];
+    }
+    prewarm_job pj = {&s, n > 0 ? gd_pipeline_window_rows(models[0]) : 0};
+    pthread_t pt;
+    const bool prewarming = want && pj.n >= 2 && pthread_create(&pt, NULL, prewarm, &pj) == 0;
     const gd_parallel_loop loop = {NULL, run_share, NULL, &s};
     gd_casedir_reaper_begin();
     gd_status rc = gd_parallel_run((size_t)jobs, jobs, &loop, e);
     if (rc != GD_OK) /* its bookkeeping only: every share on this thread */
         for (int w = 0; w < jobs; w++)
             run_share((size_t)w, 0, &s);
+    if (prewarming)
+        pthread_join(pt, NULL);
     gd_casedir_reaper_end();
     assert(s.pending == 0 && s.solvers == 0);
     pthread_cond_destroy(&s.wake);
     pthread_mutex_destroy(&s.lock);
+    for (int w = 0; w < jobs; w++)   /* a worker that finished no case */
+        gd_spectrum_free(s.spare[w]);
     free(s.shares);
     free(s.finished);
     free(s.ring);
+    free(s.spare);
+    free(s.taken);
     return GD_OK;
 }
