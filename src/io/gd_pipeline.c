@@ -242,6 +242,25 @@ gd_status gd_pipeline_case_row(const gd_row *row, void *ctx, gd_error *err)
     return sink_row(row, &pc->k, err);
 }
 
+gd_status gd_pipeline_case_end_rows(gd_pipeline_case *pc, gd_status solved, gd_error *err)
+{
+    assert(pc != NULL);
+    gd_status st = solved;
+    const double t0 = gd_clock_seconds();
+    if (pc->response) {
+        if (st == GD_OK)
+            st = gd_output_csv_finish(&pc->csv, err);
+        else
+            gd_output_csv_abort(&pc->csv);
+        if (st == GD_OK)
+            st = gd_atomic_file_commit(&pc->csv.blocks.file, err);
+        pc->response = false;   /* done: finish does not do it again */
+        pc->k.csv = NULL;
+    }
+    pc->t_write += gd_clock_seconds() - t0;
+    return st;
+}
+
 gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
                                   const gd_solve_stats *stats, gd_spectrum **ws, gd_error *err)
 {
@@ -258,16 +277,8 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
     timing->steps = stats->steps;
     if (st == GD_OK)
         timing->rows = stats->layout.rows;
-    double t0 = gd_clock_seconds();
-    if (pc->response) {
-        if (st == GD_OK)
-            st = gd_output_csv_finish(&pc->csv, err);
-        else
-            gd_output_csv_abort(&pc->csv);
-        if (st == GD_OK)
-            st = gd_atomic_file_commit(&pc->csv.blocks.file, err);
-    }
-    pc->t_write += gd_clock_seconds() - t0;
+    st = gd_pipeline_case_end_rows(pc, st, err);
+    double t0;
 
     gd_analysis_plan plan = pc->plan;
     gd_analysis analysis;

@@ -88,6 +88,14 @@ gd_status gd_pipeline_case_begin_observed(const gd_model *m, const char *out_dir
 /* The case's row sink (gd_row_sink_fn; ctx is the gd_pipeline_case). */
 gd_status gd_pipeline_case_row(const gd_row *row, void *ctx, gd_error *err);
 
+/* Ends response.csv after the case's last row: its last block written
+ * and the file complete in the case folder (or removed when `solved` is
+ * not GD_OK), its write buffer given back, so that a case waiting for its
+ * finish holds only its analysis rows. Returns the status to finish the
+ * case with (a write error named in err). Finish does this itself when it
+ * was not done; once done, it is not done again. */
+gd_status gd_pipeline_case_end_rows(gd_pipeline_case *pc, gd_status solved, gd_error *err);
+
 /* Ends the case after its solve: `solved` is the solve's status (err
  * holding its message when it failed) and *stats its statistics. Writes
  * the remaining files and commits the folder, or removes it; frees pc.

@@ -41,6 +41,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "gd_atomic_file.h"
 #include "gd_casedir_reaper.h"
 #include "gd_clock.h"
 #include "gd_parallel.h"
@@ -360,7 +361,11 @@ static void feed_done(gd_batch_case *c, void *ctx)
     const double t0 = gd_clock_seconds();
     if (c->status != GD_OK)
         *s->err[i] = c->err;
-    const size_t held = s->timing[i]->held_bytes;
+    /* response.csv ended here, on the solving thread, whoever finishes:
+     * its write buffer goes back for the case its lane takes next, and a
+     * finish handed over holds only the analysis rows. */
+    const gd_status solved = gd_pipeline_case_end_rows(f->pc[lane], c->status, s->err[i]);
+    const size_t held = s->timing[i]->held_bytes - (GD_ATOMIC_BLOCK + GD_ATOMIC_LINE_MAX);
     pthread_mutex_lock(&s->lock);
     /* A helper is free, or a thread with a round less to solve will be
      * (gd_pipeline_defer_finish): the finish is a helper's, the lane
@@ -373,7 +378,7 @@ static void feed_done(gd_batch_case *c, void *ctx)
          gd_pipeline_defer_finish(s->shares, s->jobs, f->share, s->lanes))) {
         assert(s->pending < s->ring_cap);
         s->ring[(s->ring_head + s->pending++) % s->ring_cap] =
-            (struct handoff){i, f->pc[lane], c->status, c->stats, held};
+            (struct handoff){i, f->pc[lane], solved, c->stats, held};
         s->pending_bytes += held;
         pthread_cond_signal(&s->wake);
         own->busy[lane] = false;
@@ -383,7 +388,7 @@ static void feed_done(gd_batch_case *c, void *ctx)
         return;
     }
     pthread_mutex_unlock(&s->lock);
-    s->st[i] = gd_pipeline_case_finish(f->pc[lane], c->status, &c->stats,
+    s->st[i] = gd_pipeline_case_finish(f->pc[lane], solved, &c->stats,
                                        workspace(s, f->worker), s->err[i]);
     const double t1 = gd_clock_seconds();
     pthread_mutex_lock(&s->lock);
