@@ -369,9 +369,8 @@ static void feed_done(gd_batch_case *c, void *ctx)
     pthread_mutex_lock(&s->lock);
     /* A helper is free, or a thread with a round less to solve will be
      * (gd_pipeline_defer_finish): the finish is a helper's, the lane
-     * refills now. A case waiting so holds its rows and its open
-     * response.csv: at most a round of every thread's lanes, and
-     * GD_PIPELINE_DEFER_BYTES, wait. */
+     * refills now. A case waiting so holds its analysis rows: at most a
+     * round of every thread's lanes, and GD_PIPELINE_DEFER_BYTES, wait. */
     if (s->idle > (int)s->pending ||
         (s->pending < (size_t)s->jobs * (size_t)s->lanes &&
          s->pending_bytes + held <= GD_PIPELINE_DEFER_BYTES &&
