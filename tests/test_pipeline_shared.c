@@ -195,7 +195,7 @@ static void test_defer_rule(void **state)
     /* A thread done solving, against one with a round to go. */
     s[0] = share(4, 4, t, 0.6, 0.1);
     assert_true(gd_pipeline_defer_finish(s, 2, 0, 4));
-    /* Of three threads, one behind the others is enough. */
+    /* Of three threads, one with fewer rounds left is enough. */
     s[0] = share(8, 4, t, 0.6, 0.1);
     s[1] = share(8, 4, t, 0.6, 0.1);
     s[2] = share(2, 4, t, 0.6, 0.1);
