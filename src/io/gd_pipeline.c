@@ -278,11 +278,10 @@ gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,
     if (st == GD_OK)
         timing->rows = stats->layout.rows;
     st = gd_pipeline_case_end_rows(pc, st, err);
-    double t0;
 
     gd_analysis_plan plan = pc->plan;
     gd_analysis analysis;
-    t0 = gd_clock_seconds();
+    double t0 = gd_clock_seconds();
     gd_summary s;
     gd_summary_acc_finish(&k->acc, m, &s);
     const size_t n = k->keep_rows;
