@@ -11,16 +11,16 @@
  * (its trim threshold), so every case touched its buffers anew: a 20-case
  * study of the paper's pair took 5 932 page faults at --jobs 1 and 6 667
  * at --jobs 2, and 705 and 906 with these buffers (README, Speed, "Page
- * faults"). glibc's malloc asks for huge pages only when the
- * environment says so, for the whole process
- * (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, read at start-up), so these
- * buffers are mapped here: spans of 2 MiB and multiples, 2 MiB
- * aligned, madvise(MADV_HUGEPAGE) (the kernel's THP modes "madvise", this
- * host's, and "always" give them huge pages). A span is cut into as many pieces of the size asked for as fit
- * (a study's cases ask for the same sizes: two analysis buffers of the
- * paper's 1 s case, or three write blocks, to a span), and a piece freed
- * is kept for the next request of its size. Spans are never unmapped;
- * they stop at GD_BIGBUF_KEEP bytes in all.
+ * faults"). glibc's malloc asks for huge pages only when the environment
+ * says so, for the whole process (GLIBC_TUNABLES=glibc.malloc.hugetlb=1,
+ * read at start-up), so these buffers are mapped here: spans of 2 MiB and
+ * multiples, 2 MiB aligned, madvise(MADV_HUGEPAGE) (the kernel's THP
+ * modes "madvise", this host's, and "always" give them huge pages). A
+ * span is cut into as many pieces of the size asked for as fit (a study's
+ * cases ask for the same sizes: two analysis buffers of the paper's 1 s
+ * case, or three write blocks, to a span), and a piece freed is kept for
+ * the next request of its size. Spans are never unmapped; they stop at
+ * GD_BIGBUF_KEEP bytes in all.
  *
  * A request under GD_BIGBUF_MIN bytes is malloc's and free's. Without
  * spans (a system without MADV_HUGEPAGE, or a build under

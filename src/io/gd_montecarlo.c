@@ -369,14 +369,8 @@ static gd_status finish(sample_job *j, gd_status st, const gd_solve_stats *stats
         sample_sink *k = &j->k;
         if (st == GD_OK)
             gd_summary_acc_set_contact(&k->acc, &stats->contact);
-        if (k->csv != NULL) {
-            if (st == GD_OK)
-                st = gd_output_csv_finish(&j->csv, e);
-            else
-                gd_output_csv_abort(&j->csv);
-            if (st == GD_OK)
-                st = gd_atomic_file_commit(&j->csv.blocks.file, e);
-        }
+        if (k->csv != NULL)
+            st = gd_output_csv_end(&j->csv, st, e);
         gd_periodicity per;
         if (st == GD_OK) {
             const double *x[GD_PERIODICITY_SIGNALS];

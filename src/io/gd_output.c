@@ -366,6 +366,18 @@ void gd_output_csv_abort(gd_output_csv *w)
     gd_atomic_blocks_abort(&w->blocks);
 }
 
+gd_status gd_output_csv_end(gd_output_csv *w, gd_status st, gd_error *err)
+{
+    if (st != GD_OK) {
+        gd_output_csv_abort(w);
+        return st;
+    }
+    st = gd_output_csv_finish(w, err);
+    if (st == GD_OK)
+        st = gd_atomic_file_commit(&w->blocks.file, err);
+    return st;
+}
+
 /* m: the model the response was solved from, for te_m (e at the row
  * times, as the streamed rows carry it); NULL writes no te_m. */
 static gd_status stage_response(const char *path, const gd_model *m, const gd_response *r,

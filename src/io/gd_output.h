@@ -75,6 +75,10 @@ gd_status gd_output_csv_row_te(gd_output_csv *w, size_t row, double t, const dou
                                double te_m, gd_error *err);
 gd_status gd_output_csv_finish(gd_output_csv *w, gd_error *err);
 void gd_output_csv_abort(gd_output_csv *w);
+/* The end of a file whose rows came from a solve of status st: when st is
+ * GD_OK, finish and rename onto its name (gd_atomic_file_commit), else
+ * abort. Returns st, or the write's failure (named in err). */
+gd_status gd_output_csv_end(gd_output_csv *w, gd_status st, gd_error *err);
 
 /* params.json's tree of m (the caller cJSON_Deletes it), for a file that
  * carries it for a case without params.json; NULL (err set) when out of

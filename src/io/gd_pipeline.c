@@ -248,17 +248,17 @@ gd_status gd_pipeline_case_end_rows(gd_pipeline_case *pc, gd_status solved, gd_e
     gd_status st = solved;
     const double t0 = gd_clock_seconds();
     if (pc->response) {
-        if (st == GD_OK)
-            st = gd_output_csv_finish(&pc->csv, err);
-        else
-            gd_output_csv_abort(&pc->csv);
-        if (st == GD_OK)
-            st = gd_atomic_file_commit(&pc->csv.blocks.file, err);
+        st = gd_output_csv_end(&pc->csv, st, err);
         pc->response = false;   /* done: finish does not do it again */
         pc->k.csv = NULL;
     }
     pc->t_write += gd_clock_seconds() - t0;
     return st;
+}
+
+size_t gd_pipeline_case_rows_bytes(const gd_pipeline_case *pc)
+{
+    return kept_bytes_of(pc->k.keep_rows);
 }
 
 gd_status gd_pipeline_case_finish(gd_pipeline_case *pc, gd_status solved,

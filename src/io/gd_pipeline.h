@@ -95,6 +95,9 @@ gd_status gd_pipeline_case_row(const gd_row *row, void *ctx, gd_error *err);
  * case with (a write error named in err). Finish does this itself when it
  * was not done; once done, it is not done again. */
 gd_status gd_pipeline_case_end_rows(gd_pipeline_case *pc, gd_status solved, gd_error *err);
+/* What the case holds after gd_pipeline_case_end_rows until its finish:
+ * its analysis rows (held_bytes less the write buffer). */
+size_t gd_pipeline_case_rows_bytes(const gd_pipeline_case *pc);
 
 /* Ends the case after its solve: `solved` is the solve's status (err
  * holding its message when it failed) and *stats its statistics. Writes

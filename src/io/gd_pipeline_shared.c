@@ -41,7 +41,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "gd_atomic_file.h"
 #include "gd_casedir_reaper.h"
 #include "gd_clock.h"
 #include "gd_parallel.h"
@@ -365,7 +364,7 @@ static void feed_done(gd_batch_case *c, void *ctx)
      * its write buffer goes back for the case its lane takes next, and a
      * finish handed over holds only the analysis rows. */
     const gd_status solved = gd_pipeline_case_end_rows(f->pc[lane], c->status, s->err[i]);
-    const size_t held = s->timing[i]->held_bytes - (GD_ATOMIC_BLOCK + GD_ATOMIC_LINE_MAX);
+    const size_t held = gd_pipeline_case_rows_bytes(f->pc[lane]);
     pthread_mutex_lock(&s->lock);
     /* A helper is free, or a thread with a round less to solve will be
      * (gd_pipeline_defer_finish): the finish is a helper's, the lane

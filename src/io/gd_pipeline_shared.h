@@ -80,11 +80,10 @@ void gd_pipeline_share_bounds(size_t n, int jobs, int lanes, int w, size_t *lo, 
 bool gd_pipeline_defer_finish(const gd_pipeline_share *shares, int count, int own, int lanes);
 
 /* The most bytes the finishes handed over may hold while they wait (their
- * cases' analysis rows: held_bytes of gd_pipeline.h less the write buffer,
- * which gd_pipeline_case_end_rows gave back): a case of the paper's pair
- * for 1 s holds 0.9 MB, so that a round of two threads' lanes fits many
- * times over, and cases with analysis windows of hundreds of MB are
- * finished by the thread that solved them, as before. */
+ * cases' analysis rows, gd_pipeline_case_rows_bytes of gd_pipeline.h): a
+ * case of the paper's pair for 1 s holds 0.9 MB, so that a round of two
+ * threads' lanes fits many times over, and cases with analysis windows of
+ * hundreds of MB are finished by the thread that solved them, as before. */
 #define GD_PIPELINE_DEFER_BYTES ((size_t)64 << 20)
 
 /* Cases in order, done(i, ctx) called for 0, 1, ... in that order (under

@@ -459,12 +459,7 @@ static gd_status chain_end(sweep_chain *ch, gd_status st)
     point_sink *sk = &ch->sink;
     gd_sweep_point *pt = sk->pt;
     if (ch->has_csv) {
-        if (st == GD_OK)
-            st = gd_output_csv_finish(&ch->csv, err);
-        else
-            gd_output_csv_abort(&ch->csv);
-        if (st == GD_OK)
-            st = gd_atomic_file_commit(&ch->csv.blocks.file, err);
+        st = gd_output_csv_end(&ch->csv, st, err);
         ch->has_csv = false;
     }
     if (st == GD_OK) {
