@@ -14,17 +14,89 @@
 #include <assert.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <unistd.h>
 
-gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err)
+static _Atomic gd_atomic_spare_fn spares;
+
+void gd_atomic_file_set_spares(gd_atomic_spare_fn fn)
+{
+    atomic_store(&spares, fn);
+}
+
+int gd_atomic_file_adopt(const char *old_path, const char *tmp_path)
+{
+#if defined(__linux__) && defined(F_SETLEASE) && defined(F_SETSIG)
+    char dir[GD_ATOMIC_PATH_MAX + 32];
+    const char *slash = strrchr(tmp_path, '/');
+    if (slash == NULL)
+        snprintf(dir, sizeof dir, ".");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - tmp_path), tmp_path);
+    struct stat ds, fs;
+    if (stat(dir, &ds) != 0)
+        return -1;
+    /* O_NONBLOCK: a file someone else holds a lease on fails at once
+     * instead of waiting for the lease to break. */
+    const int fd = open(old_path, O_WRONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0)
+        return -1;
+    /* What a new file in dir gets: dir's owner and group (ours, or the
+     * group of a set-group-ID parent) and 0666 less the umask, as dir got
+     * 0777 less it. */
+    bool ok = fstat(fd, &fs) == 0 && S_ISREG(fs.st_mode) && fs.st_nlink == 1
+              && fs.st_dev == ds.st_dev && fs.st_uid == ds.st_uid && fs.st_gid == ds.st_gid
+              && (fs.st_mode & 07777) == (ds.st_mode & 0666);
+    /* The lease's break signal, should a process open the file in the
+     * moment the lease is held, is SIGURG, which is ignored unless handled
+     * (SIGIO, the default, would end the process). */
+    ok = ok && fcntl(fd, F_SETSIG, SIGURG) == 0 && fcntl(fd, F_SETLEASE, F_WRLCK) == 0;
+    if (ok)
+        (void)fcntl(fd, F_SETLEASE, F_UNLCK);
+    ok = ok && fcntl(fd, F_SETFL, 0) == 0 && rename(old_path, tmp_path) == 0;
+    if (!ok) {
+        close(fd);
+        return -1;
+    }
+    return fd;
+#else
+    (void)old_path, (void)tmp_path;
+    return -1;
+#endif
+}
+
+/* The file's temporary over a spare (gd_atomic_file_set_spares) when
+ * spare is true and one is given; NULL: none. */
+static FILE *open_spare(gd_atomic_file *f, bool spare)
+{
+    const gd_atomic_spare_fn fn = spare ? atomic_load(&spares) : NULL;
+    if (fn == NULL)
+        return NULL;
+    const char *slash = strrchr(f->path, '/');
+    const int fd = fn(slash != NULL ? slash + 1 : f->path, f->tmp_path);
+    if (fd < 0)
+        return NULL;
+    /* "w" does not truncate a stream from fdopen (POSIX): the old bytes
+     * stay until they are written over or cut at finish. */
+    FILE *fp = fdopen(fd, "wb");
+    if (fp == NULL) {
+        close(fd);
+        (void)remove(f->tmp_path);
+    }
+    return fp;
+}
+
+static gd_status open_file(gd_atomic_file *f, const char *path, bool spare, gd_error *err)
 {
     assert(f != NULL && path != NULL);
     f->fp = NULL;
     f->state = GD_ATOMIC_IDLE;
+    f->over_spare = false;
     f->path[0] = '\0';
     f->tmp_path[0] = '\0';
 
@@ -38,7 +110,10 @@ gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err
     /* The pid keeps concurrent runs writing the same folder apart. */
     snprintf(f->tmp_path, sizeof f->tmp_path, "%s.tmp.%ld", path, (long)getpid());
 
-    f->fp = fopen(f->tmp_path, "wb");
+    f->fp = open_spare(f, spare);
+    f->over_spare = f->fp != NULL;
+    if (f->fp == NULL)
+        f->fp = fopen(f->tmp_path, "wb");
     if (f->fp == NULL) {
         int e = errno;
         return gd_error_set(err, GD_ERR_IO, "cannot create '%s': %s", f->tmp_path, strerror(e));
@@ -49,6 +124,11 @@ gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err
     (void)setvbuf(f->fp, NULL, _IONBF, 0);
     f->state = GD_ATOMIC_OPEN;
     return GD_OK;
+}
+
+gd_status gd_atomic_file_open(gd_atomic_file *f, const char *path, gd_error *err)
+{
+    return open_file(f, path, false, err);
 }
 
 /* Allocates the blocks of the n bytes about to be written at the end of
@@ -93,15 +173,21 @@ gd_status gd_atomic_file_finish(gd_atomic_file *f, gd_error *err)
     assert(f != NULL && f->state == GD_ATOMIC_OPEN);
     /* fclose flushes; a full disk often shows only here. ferror catches an
      * earlier failed write that fwrite's count did not report. */
-    int bad = ferror(f->fp);
+    int bad = ferror(f->fp), e = 0;
+    if (!bad && f->over_spare) {   /* the spare's bytes past the new end */
+        const off_t end = ftello(f->fp);
+        bad = end < 0 || ftruncate(fileno(f->fp), end) != 0;
+        e = errno;
+    }
     int rc = fclose(f->fp);
-    int e = errno;
+    if (rc != 0)
+        e = errno;
     f->fp = NULL;
     f->state = GD_ATOMIC_STAGED;
     if (bad || rc != 0) {
         gd_atomic_file_abort(f);
         return gd_error_set(err, GD_ERR_IO, "cannot write '%s': %s", f->path,
-                            rc != 0 ? strerror(e) : "write error");
+                            e != 0 ? strerror(e) : "write error");
     }
     return GD_OK;
 }
@@ -180,7 +266,7 @@ gd_status gd_atomic_blocks_open(gd_atomic_blocks *b, const char *path, size_t li
     b->buf = buffer_take();
     if (b->buf == NULL)
         return gd_error_set(err, GD_ERR_NOMEM, "'%s': out of memory for the write buffer", path);
-    gd_status st = gd_atomic_file_open(&b->file, path, err);
+    gd_status st = open_file(&b->file, path, true, err);
     if (st != GD_OK)
         gd_atomic_blocks_abort(b);
     return st;

@@ -26,6 +26,7 @@
 #ifndef GD_ATOMIC_FILE_H
 #define GD_ATOMIC_FILE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -44,6 +45,7 @@ typedef enum {
 typedef struct {
     FILE *fp;                              /* the temporary while OPEN */
     gd_atomic_state state;
+    bool over_spare;                       /* written over a spare: cut at finish */
     char path[GD_ATOMIC_PATH_MAX];         /* final name */
     char tmp_path[GD_ATOMIC_PATH_MAX + 32];
 } gd_atomic_file;
@@ -121,6 +123,35 @@ gd_status gd_atomic_blocks_add(gd_atomic_blocks *b, size_t n, gd_error *err);
 gd_status gd_atomic_blocks_finish(gd_atomic_blocks *b, gd_error *err);
 /* gd_atomic_file_abort, and frees the buffer. Idempotent. */
 void gd_atomic_blocks_abort(gd_atomic_blocks *b);
+
+/* Spares: files of a replaced folder written over instead of deleted
+ * (README, Output files, "How a case folder is written"). Why: where a
+ * replaced folder's files are deleted while the next cases are written,
+ * each 4.6 MB response.csv is freed twice over, its page cache emptied
+ * (0.2 ms of CPU) and its blocks discarded (0.2 ms more where the disk is
+ * mounted with online discard), while the next case's file takes fresh
+ * pages and blocks of the same size. Written over, the old file's cached
+ * pages and blocks are used again: a rewritten 20-case study at --jobs 2
+ * took 11-12 % longer than into an empty folder, and about 6 % longer
+ * when every spare was used (README, Speed, "Spares").
+ *
+ * gd_atomic_blocks_open asks the process's source of spares, when one is
+ * set, for a file to write over under the new temporary's name (fn gets
+ * the final name's last component, "response.csv", and the temporary's
+ * path, and returns a descriptor open for writing on a file it has moved
+ * there with gd_atomic_file_adopt, or -1). The bytes past the new end are
+ * cut at finish, so the file is the same bytes as a new one. NULL: none. */
+typedef int (*gd_atomic_spare_fn)(const char *name, const char *tmp_path);
+void gd_atomic_file_set_spares(gd_atomic_spare_fn fn);
+
+/* Moves old_path (a file geardyn wrote, in a folder it replaced) to
+ * tmp_path and returns a descriptor open for writing on it, when nobody
+ * could see it change: a regular file with one link, the owner, group and
+ * permissions a new file in tmp_path's folder gets, on the same file
+ * system, and open nowhere else (Linux: a write lease is refused when any
+ * other descriptor is open on the file; the lease is given back at once).
+ * Otherwise, or elsewhere than Linux, -1 and old_path is untouched. */
+int gd_atomic_file_adopt(const char *old_path, const char *tmp_path);
 
 /* mkdir -p: creates the folder and any missing parents (mode 0777 & umask).
  * An existing folder is success; an existing non-folder or a failed mkdir is

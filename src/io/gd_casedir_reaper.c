@@ -13,16 +13,23 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "gd_atomic_file.h"
 #include "gd_casedir.h"
 
 #define REAPER_QUEUE 64
 
 typedef struct {
     char *old, *final_path;
+    unsigned spent;   /* spare_names given out of it (bit i: spare_names[i]) */
 } reaper_item;
+
+/* The files a queued folder gives out as spares (gd_atomic_file.h): the
+ * large ones, written in blocks. */
+static const char *const spare_names[] = {"response.csv", "spectrum.csv", "samples.csv"};
 
 /* scope: held through each begin and end, so that a begin cannot start a
  * thread while the last end still joins the one before (the thread never
@@ -102,6 +109,34 @@ static void *reaper_main(void *arg)
     return NULL;
 }
 
+/* The source of spares (gd_atomic_file_set_spares): name from the folder
+ * queued last that has not given it out yet. Why the last: the thread
+ * takes the first, so the two seldom meet; when they do, either the
+ * rename or the unlink comes first and the other finds nothing, and the
+ * file is new or gone as without spares. */
+static int take_spare(const char *name, const char *tmp_path)
+{
+    unsigned bit = 0;
+    for (size_t i = 0; i < sizeof spare_names / sizeof spare_names[0]; i++)
+        if (strcmp(name, spare_names[i]) == 0)
+            bit = 1u << i;
+    if (bit == 0)
+        return -1;
+    char path[GD_ATOMIC_PATH_MAX];
+    bool found = false;
+    pthread_mutex_lock(&reaper.lock);
+    for (size_t k = reaper.count; k-- > 0 && !found;) {
+        reaper_item *it = &reaper.ring[(reaper.head + k) % REAPER_QUEUE];
+        if ((it->spent & bit) == 0
+            && (size_t)snprintf(path, sizeof path, "%s/%s", it->old, name) < sizeof path) {
+            it->spent |= bit;
+            found = true;
+        }
+    }
+    pthread_mutex_unlock(&reaper.lock);
+    return found ? gd_atomic_file_adopt(path, tmp_path) : -1;
+}
+
 void gd_casedir_reaper_begin(void)
 {
     pthread_mutex_lock(&scope);
@@ -110,6 +145,8 @@ void gd_casedir_reaper_begin(void)
         reaper.stop = false;
         /* No thread (EAGAIN): the commits remove their folders themselves. */
         reaper.running = pthread_create(&reaper.thread, NULL, reaper_main, NULL) == 0;
+        if (reaper.running)
+            gd_atomic_file_set_spares(take_spare);
     }
     pthread_mutex_unlock(&reaper.lock);
     pthread_mutex_unlock(&scope);
@@ -147,6 +184,7 @@ void gd_casedir_reaper_end(void)
         pthread_cond_wait(&reaper.idle, &reaper.lock);
     const bool last = --reaper.users == 0 && reaper.running;
     if (last) {
+        gd_atomic_file_set_spares(NULL);
         reaper.stop = true;
         pthread_cond_signal(&reaper.wake);
     }
@@ -165,7 +203,7 @@ bool gd_casedir_reaper_take(const char *old, const char *final_path)
     pthread_mutex_lock(&reaper.lock);
     bool taken = false;
     if (reaper.running && !reaper.stop && reaper.count < REAPER_QUEUE) {
-        reaper_item it = {strdup(old), strdup(final_path)};
+        reaper_item it = {strdup(old), strdup(final_path), 0};
         if (it.old != NULL && it.final_path != NULL) {
             reaper.ring[(reaper.head + reaper.count++) % REAPER_QUEUE] = it;
             pthread_cond_signal(&reaper.wake);

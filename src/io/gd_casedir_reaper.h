@@ -24,6 +24,13 @@
  * reaper keeps the folder as <id>.kept-<pid> as the commit would, without
  * a report.
  *
+ * While a reaper runs, the folders in its queue are also the source of
+ * spares (gd_atomic_file.h): a block writer opening response.csv,
+ * spectrum.csv or samples.csv takes the file of that name out of the
+ * folder queued last that still has it, if gd_atomic_file_adopt finds
+ * nobody could see it change, and writes over it; the thread then
+ * deletes the rest of that folder.
+ *
  * Deliberately not here: fsync, more than one thread of its own (the
  * waits are the disk's; threads that would otherwise wait help instead,
  * gd_casedir_reaper_help).
