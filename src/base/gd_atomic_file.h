@@ -131,9 +131,9 @@ void gd_atomic_blocks_abort(gd_atomic_blocks *b);
  * (0.2 ms of CPU) and its blocks discarded (0.2 ms more where the disk is
  * mounted with online discard), while the next case's file takes fresh
  * pages and blocks of the same size. Written over, the old file's cached
- * pages and blocks are used again: a rewritten 20-case study at --jobs 2
- * took 11-12 % longer than into an empty folder, and about 6 % longer
- * when every spare was used (README, Speed, "Spares").
+ * pages and blocks are used again: a 20-case study rewritten at --jobs 2
+ * took 11-12 % longer than into an empty folder, 3-6 % less with spares
+ * (README, Speed, "Spares").
  *
  * gd_atomic_blocks_open asks the process's source of spares, when one is
  * set, for a file to write over under the new temporary's name (fn gets
