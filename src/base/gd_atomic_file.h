@@ -125,15 +125,15 @@ gd_status gd_atomic_blocks_finish(gd_atomic_blocks *b, gd_error *err);
 void gd_atomic_blocks_abort(gd_atomic_blocks *b);
 
 /* Spares: files of a replaced folder written over instead of deleted
- * (README, Output files, "How a case folder is written"). Why: where a
- * replaced folder's files are deleted while the next cases are written,
- * each 4.6 MB response.csv is freed twice over, its page cache emptied
- * (0.2 ms of CPU) and its blocks discarded (0.2 ms more where the disk is
- * mounted with online discard), while the next case's file takes fresh
- * pages and blocks of the same size. Written over, the old file's cached
- * pages and blocks are used again: a 20-case study rewritten at --jobs 2
- * took 11-12 % longer than into an empty folder, 3-6 % less with spares
- * (README, Speed, "Spares").
+ * (README, Output files, "How a case folder is written"). Why: deleting
+ * a replaced folder's 4.6 MB response.csv empties its page cache (0.2 ms
+ * of CPU) and, where the disk is mounted with online discard, waits for
+ * the discard of its blocks (0.2 ms more), while the next case's file
+ * takes fresh pages and blocks of the same size. Written over, the old
+ * file's cached pages and blocks are used again. A 20-case study
+ * rewritten at --jobs 2 took 11-12 % longer than into an empty folder;
+ * with spares the rewrite is 2.6-5.8 % faster (median pairs; README,
+ * Speed, "Spares").
  *
  * gd_atomic_blocks_open asks the process's source of spares, when one is
  * set, for a file to write over under the new temporary's name (fn gets
