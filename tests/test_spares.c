@@ -4,7 +4,8 @@
  * (another descriptor open on it, a second link, other permissions, a
  * symbolic link: each refused, the file untouched); a block writer over a
  * spare longer and one shorter than what it writes leaves exactly the new
- * bytes in the spare's inode; an aborted one leaves no temporary; and
+ * bytes in the spare's inode; an aborted one leaves no temporary; the
+ * reaper's last queued folder gives its file out once; and
  * `geardyn run --jobs 2` rerun into its own results folder writes the
  * bytes of a run into an empty one.
  */
@@ -23,6 +24,7 @@
 #include <unistd.h>
 
 #include "gd_atomic_file.h"
+#include "gd_casedir_reaper.h"
 
 static char *make_dir(void)
 {
@@ -33,11 +35,14 @@ static char *make_dir(void)
 
 static void write_bytes(const char *path, char c, size_t n)
 {
+    char *bytes = malloc(n ? n : 1);
+    assert_non_null(bytes);
+    memset(bytes, c, n);
     FILE *fp = fopen(path, "wb");
     assert_non_null(fp);
-    for (size_t i = 0; i < n; i++)
-        assert_int_equal(fputc(c, fp), c);
+    assert_int_equal(fwrite(bytes, 1, n, fp), n);
     assert_int_equal(fclose(fp), 0);
+    free(bytes);
 }
 
 static ino_t inode_of(const char *path)
@@ -274,6 +279,79 @@ static void blocks_write_over_spares(void **state)
     free(dir);
 }
 
+/* Through the reaper's queue (gd_casedir_reaper.h): a replaced folder
+ * queued last gives its response.csv to the next block writer of that
+ * name, once; the folder is gone by the end. The thread deletes the
+ * queue from its oldest end, so 40 folders are queued at once before it
+ * to keep the thread busy meanwhile (a writer taking from the oldest end
+ * would find their files missing); should the thread still reach the
+ * last one first (the test thread stalled for milliseconds), the
+ * attempt is repeated, up to 5. */
+static void reaper_gives_spares(void **state)
+{
+    (void)state;
+    umask(022);
+    char *dir = make_dir();
+    char old[512], final_path[512], path[600];
+    gd_casedir_reaper_begin();
+    bool taken = false;
+    int attempt = 0;
+    for (; attempt < 5 && !taken; attempt++) {
+        /* Every folder made first, then all queued at once. */
+        for (int k = 0; k < 40; k++) {
+            snprintf(old, sizeof old, "%s/.d%d.old-%ld-%d", dir, k, (long)getpid(), attempt);
+            assert_int_equal(mkdir(old, 0777), 0);
+            snprintf(path, sizeof path, "%s/params.json", old);
+            write_bytes(path, '{', 100);
+        }
+        snprintf(old, sizeof old, "%s/.a.old-%ld-%d", dir, (long)getpid(), attempt);
+        assert_int_equal(mkdir(old, 0777), 0);
+        snprintf(path, sizeof path, "%s/response.csv", old);
+        write_bytes(path, 'x', 1u << 20);
+        const ino_t ino = inode_of(path);
+        for (int k = 0; k < 40; k++) {
+            snprintf(old, sizeof old, "%s/.d%d.old-%ld-%d", dir, k, (long)getpid(), attempt);
+            snprintf(final_path, sizeof final_path, "%s/d%d", dir, k);
+            assert_true(gd_casedir_reaper_take(old, final_path));
+        }
+        snprintf(old, sizeof old, "%s/.a.old-%ld-%d", dir, (long)getpid(), attempt);
+        snprintf(final_path, sizeof final_path, "%s/a", dir);
+        assert_true(gd_casedir_reaper_take(old, final_path));
+
+        char tmp[600], *expect = NULL;
+        size_t n = 0;
+        snprintf(tmp, sizeof tmp, "%s/t%d", dir, attempt);
+        assert_int_equal(mkdir(tmp, 0777), 0);
+        snprintf(path, sizeof path, "%s/t%d/response.csv", dir, attempt);
+        assert_int_equal(write_lines(path, 30000, true, &expect, &n), GD_OK);
+        assert_file_is(path, expect, n);
+        free(expect);
+        taken = inode_of(path) == ino;
+        if (taken) {
+            /* Given out once: the next writer of the name gets a new file. */
+            snprintf(path, sizeof path, "%s/t%d/again", dir, attempt);
+            assert_int_equal(mkdir(path, 0777), 0);
+            snprintf(path, sizeof path, "%s/t%d/again/response.csv", dir, attempt);
+            assert_int_equal(write_lines(path, 100, true, &expect, &n), GD_OK);
+            assert_file_is(path, expect, n);
+            free(expect);
+            assert_true(inode_of(path) != ino);
+        }
+    }
+    gd_casedir_reaper_end();
+    printf("reaper_gives_spares: %s\n", taken ? (attempt == 1 ? "taken at the first try" : "taken at a later try") : "not taken");
+    assert_int_equal(taken, leases_on());
+    /* Only the writers' folders are left. */
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    for (struct dirent *e; (e = readdir(d)) != NULL;)
+        assert_true(e->d_name[0] == 't' || strcmp(e->d_name, ".") == 0
+                    || strcmp(e->d_name, "..") == 0);
+    closedir(d);
+    assert_int_equal(gd_test_remove_dir(dir), 0);
+    free(dir);
+}
+
 /* examples/paper.ini (six cases) run at --jobs 2 into A and B, then into
  * A twice more: A's files are B's bytes each time, whichever of them went
  * over a replaced folder's files. One lane a thread (GD_BATCH_LANES=1),
@@ -338,6 +416,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(adopt_refuses_what_could_be_seen),
         cmocka_unit_test(blocks_write_over_spares),
+        cmocka_unit_test(reaper_gives_spares),
         cmocka_unit_test(rerun_writes_the_same_bytes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
