@@ -158,41 +158,6 @@ static int test_spare(const char *name, const char *tmp_path)
     return fd;
 }
 
-/* Lines "<k>,<k*k>\n" for k = 0 .. n-1 through a block writer to path:
- * their bytes into *expect (caller frees). Committed when commit. */
-static gd_status write_lines(const char *path, size_t n, bool commit, char **expect,
-                             size_t *len)
-{
-    gd_atomic_blocks b;
-    gd_error err;
-    gd_error_init(&err);
-    gd_status st = gd_atomic_blocks_open(&b, path, 64, &err);
-    if (st != GD_OK)
-        return st;
-    size_t cap = n * 24 + 1, used = 0;
-    char *all = malloc(cap);
-    assert_non_null(all);
-    for (size_t k = 0; k < n && st == GD_OK; k++) {
-        char *at = gd_atomic_blocks_end(&b);
-        const int w = snprintf(at, 64, "%zu,%zu\n", k, k * k);
-        memcpy(all + used, at, (size_t)w);
-        used += (size_t)w;
-        st = gd_atomic_blocks_add(&b, (size_t)w, &err);
-    }
-    if (!commit) {
-        gd_atomic_blocks_abort(&b);
-        free(all);
-        return GD_OK;
-    }
-    if (st == GD_OK)
-        st = gd_atomic_blocks_finish(&b, &err);
-    if (st == GD_OK)
-        st = gd_atomic_file_commit(&b.file, &err);
-    *expect = all;
-    *len = used;
-    return st;
-}
-
 static void assert_file_is(const char *path, const char *bytes, size_t n)
 {
     size_t got;
@@ -201,6 +166,49 @@ static void assert_file_is(const char *path, const char *bytes, size_t n)
     assert_int_equal(got, n);
     assert_memory_equal(data, bytes, n);
     free(data);
+}
+
+/* Lines "<k>,<k*k>\n" for k = 0 .. n-1 through a block writer to path,
+ * committed or, when not commit, aborted before its finish. A committed
+ * file is checked to hold exactly those bytes; their count is returned. */
+static size_t write_lines(const char *path, size_t n, bool commit)
+{
+    gd_atomic_blocks b;
+    gd_error err;
+    gd_error_init(&err);
+    assert_int_equal(gd_atomic_blocks_open(&b, path, 64, &err), GD_OK);
+    char *all = malloc(n * 24 + 1);
+    assert_non_null(all);
+    size_t used = 0;
+    for (size_t k = 0; k < n; k++) {
+        char *at = gd_atomic_blocks_end(&b);
+        const int w = snprintf(at, 64, "%zu,%zu\n", k, k * k);
+        memcpy(all + used, at, (size_t)w);
+        used += (size_t)w;
+        assert_int_equal(gd_atomic_blocks_add(&b, (size_t)w, &err), GD_OK);
+    }
+    if (!commit) {
+        gd_atomic_blocks_abort(&b);
+        free(all);
+        return 0;
+    }
+    assert_int_equal(gd_atomic_blocks_finish(&b, &err), GD_OK);
+    assert_int_equal(gd_atomic_file_commit(&b.file, &err), GD_OK);
+    assert_file_is(path, all, used);
+    free(all);
+    return used;
+}
+
+/* The entries of dir but . and .. */
+static int entries_in(const char *dir)
+{
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    int n = 0;
+    for (struct dirent *e; (e = readdir(d)) != NULL;)
+        n += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+    closedir(d);
+    return n;
 }
 
 /* Over a spare of 3 MB (longer than the 1.1 MB written: cut at finish)
@@ -226,17 +234,13 @@ static void blocks_write_over_spares(void **state)
         write_bytes(spare_path, 'x', sizes[i]);
         const ino_t ino = inode_of(spare_path);
         snprintf(path, sizeof path, "%s/new/response.csv", dir);
-        char *expect = NULL;
-        size_t n = 0;
-        assert_int_equal(write_lines(path, 80000, true, &expect, &n), GD_OK);
+        const size_t n = write_lines(path, 80000, true);
         assert_true(n > 2 * GD_ATOMIC_BLOCK && n < sizes[0]);
-        assert_file_is(path, expect, n);
         snprintf(listing, sizeof listing, "%s/old/response.csv", dir);
         assert_true(on ? inode_of(path) == ino && !exists(listing)
                        : inode_of(path) != ino && exists(listing));
         if (!on)
             assert_int_equal(unlink(listing), 0);
-        free(expect);
     }
 
     /* Aborted over a spare: neither the temporary nor the spare is left. */
@@ -245,14 +249,8 @@ static void blocks_write_over_spares(void **state)
     snprintf(path, sizeof path, "%s/new/again/response.csv", dir);
     snprintf(listing, sizeof listing, "%s/new/again", dir);
     assert_int_equal(mkdir(listing, 0777), 0);
-    assert_int_equal(write_lines(path, 1000, false, NULL, NULL), GD_OK);
-    DIR *d = opendir(listing);
-    assert_non_null(d);
-    int entries = 0;
-    for (struct dirent *e; (e = readdir(d)) != NULL;)
-        entries += e->d_name[0] != '.';
-    closedir(d);
-    assert_int_equal(entries, 0);
+    (void)write_lines(path, 1000, false);
+    assert_int_equal(entries_in(listing), 0);
     snprintf(listing, sizeof listing, "%s/old/response.csv", dir);
     assert_int_equal(exists(listing), !on);
 
@@ -261,19 +259,13 @@ static void blocks_write_over_spares(void **state)
     snprintf(spare_path, sizeof spare_path, "%s/old/response.csv", dir);
     write_bytes(spare_path, 'z', 100);
     snprintf(path, sizeof path, "%s/new/spectrum.csv", dir);
-    char *expect = NULL;
-    size_t n = 0;
-    assert_int_equal(write_lines(path, 10, true, &expect, &n), GD_OK);
+    (void)write_lines(path, 10, true);
     assert_int_equal(spare_calls, 1);
-    assert_file_is(path, expect, n);
-    free(expect);
     gd_atomic_file_set_spares(NULL);
     snprintf(path, sizeof path, "%s/new/response.csv", dir);
-    assert_int_equal(write_lines(path, 10, true, &expect, &n), GD_OK);
+    (void)write_lines(path, 10, true);
     assert_int_equal(spare_calls, 1);
-    assert_file_is(path, expect, n);
     assert_true(exists(spare_path));
-    free(expect);
     spare_path[0] = '\0';
     assert_int_equal(gd_test_remove_dir(dir), 0);
     free(dir);
@@ -318,23 +310,17 @@ static void reaper_gives_spares(void **state)
         snprintf(final_path, sizeof final_path, "%s/a", dir);
         assert_true(gd_casedir_reaper_take(old, final_path));
 
-        char tmp[600], *expect = NULL;
-        size_t n = 0;
-        snprintf(tmp, sizeof tmp, "%s/t%d", dir, attempt);
-        assert_int_equal(mkdir(tmp, 0777), 0);
+        snprintf(path, sizeof path, "%s/t%d", dir, attempt);
+        assert_int_equal(mkdir(path, 0777), 0);
         snprintf(path, sizeof path, "%s/t%d/response.csv", dir, attempt);
-        assert_int_equal(write_lines(path, 30000, true, &expect, &n), GD_OK);
-        assert_file_is(path, expect, n);
-        free(expect);
+        (void)write_lines(path, 30000, true);
         taken = inode_of(path) == ino;
         if (taken) {
             /* Given out once: the next writer of the name gets a new file. */
             snprintf(path, sizeof path, "%s/t%d/again", dir, attempt);
             assert_int_equal(mkdir(path, 0777), 0);
             snprintf(path, sizeof path, "%s/t%d/again/response.csv", dir, attempt);
-            assert_int_equal(write_lines(path, 100, true, &expect, &n), GD_OK);
-            assert_file_is(path, expect, n);
-            free(expect);
+            (void)write_lines(path, 100, true);
             assert_true(inode_of(path) != ino);
         }
     }
@@ -399,13 +385,7 @@ static void rerun_writes_the_same_bytes(void **state)
         printf("rerun %d: %d of 12 response.csv and spectrum.csv over a replaced one\n",
                rerun + 1, reused);
         snprintf(a, sizeof a, "%s/a", dir);
-        DIR *d = opendir(a);
-        assert_non_null(d);
-        int entries = 0;
-        for (struct dirent *e; (e = readdir(d)) != NULL;)
-            entries += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
-        closedir(d);
-        assert_int_equal(entries, 6);   /* no hidden old folder left */
+        assert_int_equal(entries_in(a), 6);   /* no hidden old folder left */
     }
     assert_int_equal(gd_test_remove_dir(dir), 0);
     free(dir);
