@@ -524,6 +524,54 @@ static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
+/* Two geardyn runs at once, each a child of this process with its output
+ * to /dev/null: the wall seconds until both have exited, and their CPU
+ * seconds together (wait4). 0 when either could not be run or failed.
+ * Their peak RSS is not wanted here, so no gd_bench_spawn between. */
+static int run_geardyn_two(const char *const *a, const char *const *b, double *wall_s,
+                           double *cpu_s)
+{
+    const char *const *args[2] = {a, b};
+    pid_t pid[2];
+    fflush(NULL);
+    const double t0 = gd_clock_seconds();
+    for (int k = 0; k < 2; k++) {
+        const char *argv[20] = {GD_GEARDYN_EXE};
+        int n = 1;
+        while (args[k][n - 1] != NULL && n < 19) {
+            argv[n] = args[k][n - 1];
+            n++;
+        }
+        argv[n] = NULL;
+        pid[k] = fork();
+        if (pid[k] == 0) {
+            if (freopen("/dev/null", "w", stdout) == NULL ||
+                freopen("/dev/null", "w", stderr) == NULL)
+                _exit(127);
+            execv(GD_GEARDYN_EXE, (char *const *)argv);
+            _exit(127);
+        }
+        if (pid[k] < 0) {
+            if (k == 1)
+                waitpid(pid[0], NULL, 0);
+            return 0;
+        }
+    }
+    int ok = 1;
+    *cpu_s = 0.0;
+    for (int k = 0; k < 2; k++) {
+        int status = 0;
+        struct rusage ru;
+        if (wait4(pid[k], &status, 0, &ru) != pid[k])
+            return 0;
+        *cpu_s += (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
+                  + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+        ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    }
+    *wall_s = gd_clock_seconds() - t0;
+    return ok;
+}
+
 /* The report, --from and animate rows: the best wall time of
  * COMMAND_RUNS runs in a row, with that run's CPU time and peak RSS (one
  * run alone is at the mercy of whatever else the host does in its
@@ -721,10 +769,26 @@ static int command_rows(const char *casefile)
     snprintf(out, sizeof out, "%s/out", dir);
     if (!gd_bench_write_study20(casefile, ini))
         return 0;
-    /* --jobs 1 and 2 interleaved, five of each, best wall time, with the
-     * CPU time of the same run. On a machine that other jobs load, the
-     * wall-time speed-up says how many free cores there were, not what
-     * --jobs 2 can do: the target is judged only when the runs had the
+    /* The same 20 cases split by hand: the first 10 and the last 10, each
+     * `run --jobs 1` in a process of its own, the two at once (the issue's
+     * "two processes by hand"). They share no memory, allocator, files or
+     * lock, so their speed-up over --jobs 1 is what this machine's two
+     * vCPUs give this study by themselves; --jobs 2 against them is what
+     * the threads of one process add or lose. */
+    char half_ini[2][128], half_out[2][128];
+    for (int h = 0; h < 2; h++) {
+        snprintf(half_ini[h], sizeof half_ini[h], "%s/half%d.ini", dir, h);
+        snprintf(half_out[h], sizeof half_out[h], "%s/half%d", dir, h);
+        if (!gd_bench_write_study_part(casefile, half_ini[h], 10 * h, 10))
+            return 0;
+    }
+    const char *half0[] = {"run", half_ini[0], "--out", half_out[0], "--jobs", "1", NULL};
+    const char *half1[] = {"run", half_ini[1], "--out", half_out[1], "--jobs", "1", NULL};
+    double hand[5], hand_cpu[5];
+    /* --jobs 1 and 2 interleaved, five of each (each pair followed by the
+     * study split by hand), best wall time, with the CPU time of the same
+     * run. On a machine that other jobs load, the wall-time speed-up says
+     * how many free cores there were, not what --jobs 2 can do: the target is judged only when the runs had the
      * machine, by measurement (gd_bench_idle.h): /proc/stat before and
      * after each run, less the CPU time of the child and of this process,
      * is what the rest of the machine took; more than a tenth of a core,
@@ -754,6 +818,8 @@ static int command_rows(const char *casefile)
                 best[j] = wall;
             if (cpu[j] == 0.0 || child_cpu_s < cpu[j])
                 cpu[j] = child_cpu_s;
+            if (j == 1 && !run_geardyn_two(half0, half1, &hand[rep], &hand_cpu[rep]))
+                return 0;
         }
     const double speedup = best[0] / best[1], ideal = 2.0 * cpu[0] / cpu[1];
     /* The median of the five pairs' own ratios, and the spread of one
@@ -761,18 +827,20 @@ static int command_rows(const char *casefile)
      * a third from run to run with nothing else in the guest, and a best
      * of five favours --jobs 1 (one lucky vCPU) over --jobs 2 (two at
      * once), so the best-of ratio alone can say NOT MET for the host. */
-    double pair_ratio[5], cpu1_min = cpus[0][0], cpu1_max = cpus[0][0];
+    double pair_ratio[5], hand_ratio[5], over_hand[5], cpu1_min = cpus[0][0],
+        cpu1_max = cpus[0][0], hand_best = hand[0], hand_best_cpu = hand_cpu[0];
     for (int rep = 0; rep < 5; rep++) {
         pair_ratio[rep] = walls[rep][0] / walls[rep][1];
+        hand_ratio[rep] = walls[rep][0] / hand[rep];
+        over_hand[rep] = hand[rep] / walls[rep][1];
+        if (hand[rep] < hand_best)
+            hand_best = hand[rep], hand_best_cpu = hand_cpu[rep];
         cpu1_min = fmin(cpu1_min, cpus[rep][0]);
         cpu1_max = fmax(cpu1_max, cpus[rep][0]);
     }
-    for (int a = 1; a < 5; a++)   /* insertion sort of five */
-        for (int b = a; b > 0 && pair_ratio[b - 1] > pair_ratio[b]; b--) {
-            const double t = pair_ratio[b];
-            pair_ratio[b] = pair_ratio[b - 1];
-            pair_ratio[b - 1] = t;
-        }
+    qsort(pair_ratio, 5, sizeof pair_ratio[0], cmp_double);
+    qsort(hand_ratio, 5, sizeof hand_ratio[0], cmp_double);
+    qsort(over_hand, 5, sizeof over_hand[0], cmp_double);
     const double slowdown = pair_slowdown();
     const double others = gd_bench_idle_others_cores(&idle);
     const double steal = gd_bench_idle_steal_share(&idle);
@@ -788,13 +856,17 @@ static int command_rows(const char *casefile)
     printf("  pair by pair                 : median %.2f x wall (%.2f .. %.2f); --jobs 1 "
            "took %.3f .. %.3f s of CPU over its five runs\n", pair_ratio[2], pair_ratio[0],
            pair_ratio[4], cpu1_min, cpu1_max);
+    printf("  two processes by hand        : the first and the last 10 cases, each run "
+           "--jobs 1, at once: %.3f s wall, %.3f s CPU (best of 5); %.2f x faster than "
+           "--jobs 1, and --jobs 2 %.2f x faster than they (median pairs)\n", hand_best,
+           hand_best_cpu, hand_ratio[2], over_hand[2]);
     printf("  two busy vCPUs               : the paper's case solved on two threads at once "
            "takes %.2f x the CPU time of one alone (1.00: the cores share nothing; more: "
            "--jobs 2 pays it on every case)\n", slowdown);
     if (quiet)
         add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", speedup >= 1.8,
-                    "%.2f x wall (median pair %.2f), %.2f x CPU-bound", speedup,
-                    pair_ratio[2], ideal);
+                    "%.2f x wall (median pair %.2f), %.2f x CPU-bound, by hand %.2f x",
+                    speedup, pair_ratio[2], ideal, hand_ratio[2]);
     else
         add_verdict("run, 20-case study, --jobs 2 / --jobs 1", ">= 1.8 x", -2,
                     "%.2f x (others %.0f %% of a core, steal %.0f %%)", speedup,

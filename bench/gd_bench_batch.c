@@ -163,6 +163,11 @@ static int lane_rows(double t_end, double *ratio4)
 
 int gd_bench_write_study20(const char *casefile, const char *ini)
 {
+    return gd_bench_write_study_part(casefile, ini, 0, 20);
+}
+
+int gd_bench_write_study_part(const char *casefile, const char *ini, int first, int count)
+{
     FILE *in = fopen(casefile, "r"), *f = fopen(ini, "w");
     if (in == NULL || f == NULL) {
         fprintf(stderr, "gd_bench: cannot read %s or write %s\n", casefile, ini);
@@ -176,8 +181,8 @@ int gd_bench_write_study20(const char *casefile, const char *ini)
     while (fgets(line, sizeof line, in) != NULL && strncmp(line, "[study", 6) != 0)
         fputs(line, f);
     fputs("\n[study torque]\noperation.pinion_torque_N_m = ", f);
-    for (int i = 0; i < 20; i++)
-        fprintf(f, "%s%d", i ? ", " : "", 50 + 10 * i);
+    for (int i = first; i < first + count; i++)
+        fprintf(f, "%s%d", i > first ? ", " : "", 50 + 10 * i);
     fputs("\n", f);
     fclose(in);
     return fclose(f) == 0;

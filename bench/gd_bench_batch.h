@@ -13,4 +13,8 @@ int gd_bench_batch_rows(double t_end, const char *casefile, double *ratio4);
  * Returns 1 on success, 0 (a message on stderr) on failure. */
 int gd_bench_write_study20(const char *casefile, const char *ini);
 
+/* The same with the count values of that study from the first-th on
+ * (0-based): a part of it, run by a process of its own. */
+int gd_bench_write_study_part(const char *casefile, const char *ini, int first, int count);
+
 #endif
