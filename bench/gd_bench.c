@@ -29,7 +29,9 @@
 #include <string.h>
 
 #include <math.h>
+#include <fcntl.h>
 #include <pthread.h>
+#include <spawn.h>
 #include <stdarg.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -47,6 +49,8 @@
 #include "geardyn/model.h"
 #include "gd_pipeline.h"
 #include "geardyn/solve.h"
+
+extern char **environ;   /* POSIX: the program declares it (unistd.h need not) */
 
 int main(int argc, char **argv);
 
@@ -524,18 +528,27 @@ static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
-/* Two geardyn runs at once, each a child of this process with its output
- * to /dev/null: the wall seconds until both have exited, and their CPU
- * seconds together (wait4). 0 when either could not be run or failed.
+/* Two geardyn runs at once, each started with posix_spawn (glibc's
+ * clone with CLONE_VM | CLONE_VFORK: no copy of this process's page
+ * tables, which a fork of the benchmark after its solves would take, and
+ * which the runs through gd_bench_spawn do not time either) with its
+ * output on /dev/null: the wall seconds until both have exited, and their
+ * CPU seconds together (wait4). 0 when either could not be run or failed.
  * Their peak RSS is not wanted here, so no gd_bench_spawn between. */
 static int run_geardyn_two(const char *const *a, const char *const *b, double *wall_s,
                            double *cpu_s)
 {
     const char *const *args[2] = {a, b};
+    posix_spawn_file_actions_t fa;
+    if (posix_spawn_file_actions_init(&fa) != 0)
+        return 0;
+    int ok = posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0) == 0
+             && posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0) == 0;
     pid_t pid[2];
+    int started = 0;
     fflush(NULL);
     const double t0 = gd_clock_seconds();
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; ok && k < 2; k++) {
         const char *argv[20] = {GD_GEARDYN_EXE};
         int n = 1;
         while (args[k][n - 1] != NULL && n < 19) {
@@ -543,32 +556,23 @@ static int run_geardyn_two(const char *const *a, const char *const *b, double *w
             n++;
         }
         argv[n] = NULL;
-        pid[k] = fork();
-        if (pid[k] == 0) {
-            if (freopen("/dev/null", "w", stdout) == NULL ||
-                freopen("/dev/null", "w", stderr) == NULL)
-                _exit(127);
-            execv(GD_GEARDYN_EXE, (char *const *)argv);
-            _exit(127);
-        }
-        if (pid[k] < 0) {
-            if (k == 1)
-                waitpid(pid[0], NULL, 0);
-            return 0;
-        }
+        ok = posix_spawn(&pid[k], GD_GEARDYN_EXE, &fa, NULL, (char *const *)argv, environ) == 0;
+        started += ok;
     }
-    int ok = 1;
     *cpu_s = 0.0;
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < started; k++) {
         int status = 0;
         struct rusage ru;
-        if (wait4(pid[k], &status, 0, &ru) != pid[k])
-            return 0;
+        if (wait4(pid[k], &status, 0, &ru) != pid[k]) {
+            ok = 0;
+            continue;
+        }
         *cpu_s += (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
                   + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
         ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
     }
     *wall_s = gd_clock_seconds() - t0;
+    posix_spawn_file_actions_destroy(&fa);
     return ok;
 }
 
@@ -788,14 +792,14 @@ static int command_rows(const char *casefile)
     /* --jobs 1 and 2 interleaved, five of each (each pair followed by the
      * study split by hand), best wall time, with the CPU time of the same
      * run. On a machine that other jobs load, the wall-time speed-up says
-     * how many free cores there were, not what --jobs 2 can do: the target is judged only when the runs had the
-     * machine, by measurement (gd_bench_idle.h): /proc/stat before and
-     * after each run, less the CPU time of the child and of this process,
-     * is what the rest of the machine took; more than a tenth of a core,
-     * or steal above 3 %, and the row is "not measurable". Besides, 2
-     * CPU(jobs 1) / CPU(jobs 2) is the speed-up if each worker had a core
-     * of its own and the work split evenly (an upper bound: it ignores the
-     * serial start and end). */
+     * how many free cores there were, not what --jobs 2 can do: the target
+     * is judged only when the runs had the machine, by measurement
+     * (gd_bench_idle.h): /proc/stat before and after each run, less the
+     * CPU time of the child and of this process, is what the rest of the
+     * machine took; more than a tenth of a core, or steal above 3 %, and
+     * the row is "not measurable". Besides, 2 CPU(jobs 1) / CPU(jobs 2) is
+     * the speed-up if each worker had a core of its own and the work split
+     * evenly (an upper bound: it ignores the serial start and end). */
     double best[2] = {0.0, 0.0}, cpu[2] = {0.0, 0.0}, wall, rss, load_max = 0.0;
     double walls[5][2], cpus[5][2];
     gd_bench_idle idle = {0};
