@@ -464,14 +464,27 @@ static int whole_paper_run(const char *casefile)
  * command: what the machine's accounting of gd_bench_idle.h sees). */
 static double child_cpu_s, spawn_wall_s, spawn_cpu_s;
 
+/* User + system seconds of a getrusage or wait4 record. */
+static double rusage_cpu_s(const struct rusage *ru)
+{
+    return (double)ru->ru_utime.tv_sec + 1e-6 * (double)ru->ru_utime.tv_usec
+           + (double)ru->ru_stime.tv_sec + 1e-6 * (double)ru->ru_stime.tv_usec;
+}
+
 /* This process's CPU seconds (user + system, every thread). */
 static double self_cpu_seconds(void)
 {
     struct rusage ru;
-    if (getrusage(RUSAGE_SELF, &ru) != 0)
-        return 0.0;
-    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
-           + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+    return getrusage(RUSAGE_SELF, &ru) == 0 ? rusage_cpu_s(&ru) : 0.0;
+}
+
+/* argv[n], argv[n + 1], ... = args (NULL-terminated), then NULL, in an
+ * argv of 20 entries. */
+static void append_args(const char **argv, int n, const char *const *args)
+{
+    for (int k = 0; args[k] != NULL && n < 19; k++)
+        argv[n++] = args[k];
+    argv[n] = NULL;
 }
 
 /* Runs the geardyn program with args (NULL-terminated, after argv[0])
@@ -488,12 +501,7 @@ static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
     char fdarg[16];
     snprintf(fdarg, sizeof fdarg, "%d", fd[1]);
     const char *argv[20] = {GD_BENCH_SPAWN_EXE, fdarg, GD_GEARDYN_EXE};
-    int n = 3;
-    while (args[n - 3] != NULL && n < 19) {
-        argv[n] = args[n - 3];
-        n++;
-    }
-    argv[n] = NULL;
+    append_args(argv, 3, args);
     fflush(NULL);
     const double t0 = gd_clock_seconds();
     const pid_t pid = fork();
@@ -519,8 +527,7 @@ static int run_geardyn(const char *const *args, double *wall_s, double *rss_mib)
     if (wait4(pid, &status, 0, &ru) != pid)
         return 0;
     spawn_wall_s = gd_clock_seconds() - t0;
-    spawn_cpu_s = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
-                  + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+    spawn_cpu_s = rusage_cpu_s(&ru);
     long maxrss_kib = 0;
     if (sscanf(line, "%lf %lf %ld", wall_s, &child_cpu_s, &maxrss_kib) != 3)
         return 0;
@@ -550,12 +557,7 @@ static int run_geardyn_two(const char *const *a, const char *const *b, double *w
     const double t0 = gd_clock_seconds();
     for (int k = 0; ok && k < 2; k++) {
         const char *argv[20] = {GD_GEARDYN_EXE};
-        int n = 1;
-        while (args[k][n - 1] != NULL && n < 19) {
-            argv[n] = args[k][n - 1];
-            n++;
-        }
-        argv[n] = NULL;
+        append_args(argv, 1, args[k]);
         ok = posix_spawn(&pid[k], GD_GEARDYN_EXE, &fa, NULL, (char *const *)argv, environ) == 0;
         started += ok;
     }
@@ -567,8 +569,7 @@ static int run_geardyn_two(const char *const *a, const char *const *b, double *w
             ok = 0;
             continue;
         }
-        *cpu_s += (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
-                  + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+        *cpu_s += rusage_cpu_s(&ru);
         ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
     }
     *wall_s = gd_clock_seconds() - t0;

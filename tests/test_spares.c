@@ -325,7 +325,8 @@ static void reaper_gives_spares(void **state)
         }
     }
     gd_casedir_reaper_end();
-    printf("reaper_gives_spares: %s\n", taken ? (attempt == 1 ? "taken at the first try" : "taken at a later try") : "not taken");
+    printf("reaper_gives_spares: %s\n",
+           !taken ? "not taken" : attempt == 1 ? "taken at the first try" : "taken at a later try");
     assert_int_equal(taken, leases_on());
     /* Only the writers' folders are left. */
     DIR *d = opendir(dir);
@@ -343,7 +344,10 @@ static void reaper_gives_spares(void **state)
  * over a replaced folder's files. One lane a thread (GD_BATCH_LANES=1),
  * so that each thread's later cases start after its earlier ones were
  * committed. How many went over one is printed (it depends on when the
- * deleting thread reaches each old folder). */
+ * deleting thread reaches each old folder: 2-7 a rerun in 38 runs of
+ * this test, under ASan and with both vCPUs busy too); with leases, at
+ * least one over the two reruns, so that the run's own writers are seen
+ * to take spares. */
 static void rerun_writes_the_same_bytes(void **state)
 {
     (void)state;
@@ -356,6 +360,7 @@ static void rerun_writes_the_same_bytes(void **state)
              "'%s' run '%s/examples/paper.ini' --out '%s/a' --jobs 2 --quiet",
              GD_GEARDYN_EXE, GD_SOURCE_DIR, dir, GD_GEARDYN_EXE, GD_SOURCE_DIR, dir);
     assert_int_equal(system(cmd), 0);
+    int reused_in_all = 0;
     for (int rerun = 0; rerun < 2; rerun++) {
         ino_t before[12];
         char a[600], b[600];
@@ -384,9 +389,11 @@ static void rerun_writes_the_same_bytes(void **state)
         }
         printf("rerun %d: %d of 12 response.csv and spectrum.csv over a replaced one\n",
                rerun + 1, reused);
+        reused_in_all += reused;
         snprintf(a, sizeof a, "%s/a", dir);
         assert_int_equal(entries_in(a), 6);   /* no hidden old folder left */
     }
+    assert_int_equal(reused_in_all > 0, leases_on());
     assert_int_equal(gd_test_remove_dir(dir), 0);
     free(dir);
 }

@@ -177,7 +177,8 @@ gd_status gd_atomic_file_finish(gd_atomic_file *f, gd_error *err)
     if (!bad && f->over_spare) {   /* the spare's bytes past the new end */
         const off_t end = ftello(f->fp);
         bad = end < 0 || ftruncate(fileno(f->fp), end) != 0;
-        e = errno;
+        if (bad)
+            e = errno;
     }
     int rc = fclose(f->fp);
     if (rc != 0)
